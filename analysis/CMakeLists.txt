@@ -1,0 +1,29 @@
+# densus_analysis: coarse-graining, constitutive fits, scaling collapses, prediction, figures.
+# densus-analyze: the command-line front end (one file per subcommand in cli/).
+find_package(GSL REQUIRED)
+
+add_library(densus_analysis STATIC
+  lib/run_reader.cpp
+  lib/steady_state.cpp
+  lib/block_average.cpp
+  lib/slab_overlap.cpp
+  lib/line_stress.cpp
+  lib/velocity_fluctuation.cpp
+  lib/profiles.cpp
+  lib/profile_io.cpp
+  lib/points.cpp
+  lib/levmar.cpp
+  lib/fit_laws.cpp
+  lib/text_io.cpp
+  lib/results_io.cpp)
+target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
+  PRIVATE densus_warnings)
+
+add_executable(densus-analyze
+  cli/main.cpp
+  cli/cmd_profiles.cpp
+  cli/cmd_fit.cpp
+  cli/stubs.cpp
+)
+target_link_libraries(densus-analyze PRIVATE densus_analysis densus_warnings)

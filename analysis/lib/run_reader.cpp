@@ -1,0 +1,154 @@
+#include "run_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "error.hpp"
+
+namespace densus::analysis {
+
+void require(bool ok, const std::string& name, double value, const std::string& allowed) {
+  if (ok) return;
+  std::ostringstream s;
+  s << name << " = " << value << " is out of range; allowed: " << allowed;
+  throw InputError(s.str());
+}
+
+double RunParameters::number(const std::string& name, double fallback) const {
+  auto it = numbers.find(name);
+  return it == numbers.end() ? fallback : it->second;
+}
+
+std::string RunParameters::string(const std::string& name, const std::string& fallback) const {
+  auto it = strings.find(name);
+  return it == strings.end() ? fallback : it->second;
+}
+
+namespace {
+
+std::string where(const std::string& file) { return file + ": "; }
+
+// Checks that a time-series group has step/time/value with value rows shaped `row`.
+hsize_t check_series(const h5::Group& g, const std::string& name, const h5::Dims& row,
+                     const std::string& file) {
+  if (!g.exists(name))
+    throw InputError(where(file) + "time series " + g.path() + "/" + name + " missing");
+  const auto ts = h5::TimeSeries::open(g, name);
+  const auto d = ts.value().dims();
+  if (d.size() != row.size() + 1 || !std::equal(row.begin(), row.end(), d.begin() + 1)) {
+    std::ostringstream s;
+    s << where(file) << g.path() << "/" << name << "/value has shape [";
+    for (std::size_t k = 0; k < d.size(); ++k) s << (k ? "," : "") << d[k];
+    s << "], expected [T";
+    for (auto r : row) s << "," << r;
+    s << "]";
+    throw InputError(s.str());
+  }
+  return std::min({ts.value().rows(), ts.time().rows(), ts.step().rows()});
+}
+
+}  // namespace
+
+RunReader::RunReader(const std::string& filename)
+    : filename_(filename), file_(filename, h5::File::Mode::read) {
+  const auto root = file_.root();
+  if (!root.exists("h5md"))
+    throw InputError(where(filename) +
+                     "not an H5MD run file (group /h5md missing); densus-analyze reads files "
+                     "written by the densus engine, see docs/FILE_FORMAT.md");
+  for (const char* g : {"parameters", "particles/all", "particles/all/box"})
+    if (!root.exists(g)) throw InputError(where(filename) + "group /" + g + " missing");
+
+  const auto pg = root.open_group("parameters");
+  for (const auto& name : pg.attr_names()) {
+    try {
+      params_.numbers[name] = pg.attr_double(name);
+    } catch (const h5::Error&) {
+      try {
+        params_.strings[name] = pg.attr_string(name);
+      } catch (const h5::Error&) {
+        // vector or exotic attribute: not needed by the analysis
+      }
+    }
+  }
+
+  const auto all = root.open_group("particles/all");
+  const auto edges = all.open_group("box").open_dataset("edges").read_all<double>();
+  if (edges.size() != 3) throw InputError(where(filename) + "/particles/all/box/edges is not [3]");
+  for (int k = 0; k < 3; ++k) {
+    box_[static_cast<std::size_t>(k)] = edges[static_cast<std::size_t>(k)];
+    if (!(edges[static_cast<std::size_t>(k)] > 0))
+      throw InputError(where(filename) + "box edge " + std::to_string(k) + " is not positive");
+  }
+  if (!all.exists("radius")) throw InputError(where(filename) + "dataset /particles/all/radius missing");
+  radius_ = all.open_dataset("radius").read_all<double>();
+  const hsize_t n = radius_.size();
+  if (n == 0) throw InputError(where(filename) + "no particles (/particles/all/radius is empty)");
+
+  hsize_t rows = check_series(all, "position", {n, 3}, filename);
+  rows = std::min(rows, check_series(all, "velocity", {n, 3}, filename));
+  rows = std::min(rows, check_series(all, "stress", {n, 3, 3}, filename));
+  const auto pos = h5::TimeSeries::open(all, "position");
+  if (pos.samples() != rows || h5::TimeSeries::open(all, "stress").samples() != rows)
+    warnings_.push_back("position/velocity/stress have unequal lengths (interrupted run?); using "
+                        "the first " + std::to_string(rows) + " complete snapshots");
+  times_ = pos.time().read_rows<double>(0, rows);
+  steps_ = pos.step().read_rows<std::int64_t>(0, rows);
+
+  if (all.exists("body") && root.exists("particles/bodies")) {
+    body_ = all.open_dataset("body").read_all<std::int32_t>();
+    if (body_.size() != n) throw InputError(where(filename) + "/particles/all/body is not [N]");
+    const auto bodies = root.open_group("particles/bodies");
+    const auto bpos = h5::TimeSeries::open(bodies, "position");
+    const auto bd = bpos.value().dims();
+    if (bd.size() != 3) throw InputError(where(filename) + "/particles/bodies/position malformed");
+    n_bodies_ = bd[1];
+    const hsize_t nb = n_bodies_;
+    hsize_t brows = check_series(bodies, "position", {nb, 3}, filename);
+    brows = std::min(brows, check_series(bodies, "velocity", {nb, 3}, filename));
+    brows = std::min(brows, check_series(bodies, "stress", {nb, 3, 3}, filename));
+    if (brows < times_.size()) {
+      warnings_.push_back("body series shorter than particle series; truncating");
+      times_.resize(brows);
+      steps_.resize(brows);
+    }
+    for (auto b : body_)
+      if (b >= static_cast<std::int32_t>(n_bodies_))
+        throw InputError(where(filename) + "/particles/all/body refers to a missing body");
+  }
+}
+
+void RunReader::read(std::size_t k, ParticleSet set, Frame& frame) const {
+  if (k >= times_.size())
+    throw InputError(where(filename_) + "snapshot " + std::to_string(k) + " beyond the " +
+                     std::to_string(times_.size()) + " stored");
+  if (set == ParticleSet::bodies && !has_bodies())
+    throw InputError(where(filename_) + "file has no rigid bodies (/particles/bodies missing)");
+  const auto g = file_.root().open_group(set == ParticleSet::bodies ? "particles/bodies"
+                                                                    : "particles/all");
+  frame.step = steps_[k];
+  frame.time = times_[k];
+  frame.position = h5::TimeSeries::open(g, "position").value().read_rows<double>(k, 1);
+  frame.velocity = h5::TimeSeries::open(g, "velocity").value().read_rows<double>(k, 1);
+  frame.stress = h5::TimeSeries::open(g, "stress").value().read_rows<double>(k, 1);
+}
+
+bool RunReader::has_observable(const std::string& name) const {
+  return file_.root().exists("observables/" + name + "/value");
+}
+
+Series RunReader::observable(const std::string& name) const {
+  if (!has_observable(name))
+    throw InputError(where(filename_) + "time series /observables/" + name + " missing");
+  const auto ts = h5::TimeSeries::open(file_.root().open_group("observables"), name);
+  const hsize_t rows = std::min(ts.time().rows(), ts.value().rows());
+  Series s;
+  s.time = ts.time().read_rows<double>(0, rows);
+  s.value = ts.value().read_rows<double>(0, rows);
+  if (s.value.size() != s.time.size())
+    throw InputError(where(filename_) + "/observables/" + name + " is not a scalar series");
+  return s;
+}
+
+}  // namespace densus::analysis

@@ -1,0 +1,40 @@
+# Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
+set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
+    test_predict test_errors)
+foreach(t ${DENSUS_ANALYSIS_TESTS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
+    add_executable(${t} ${t}.cpp)
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${t} PRIVATE densus_analysis GTest::gtest_main densus_warnings)
+    gtest_discover_tests(${t})
+  endif()
+endforeach()
+
+# CLI: a synthetic run, a foreign file, a truncated file, bad options.
+add_executable(make_synthetic_run make_synthetic_run.cpp)
+target_include_directories(make_synthetic_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(make_synthetic_run PRIVATE densus_h5 densus_warnings)
+set(CLI_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli)
+add_test(NAME analysis_cli_setup COMMAND make_synthetic_run ${CLI_DIR})
+set_tests_properties(analysis_cli_setup PROPERTIES FIXTURES_SETUP analysis_cli)
+macro(cli_test name regex)
+  add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_cli
+    PASS_REGULAR_EXPRESSION "${regex}")
+endmacro()
+cli_test(profiles "wrote .*sinus.profiles.h5" profiles ${CLI_DIR}/sinus.h5
+  -o ${CLI_DIR}/sinus.profiles.h5 --csv ${CLI_DIR}/sinus.csv)
+cli_test(homogeneous "J = " profiles ${CLI_DIR}/shear.h5 -o ${CLI_DIR}/shear.profiles.h5)
+cli_test(foreign "not an HDF5 file" profiles ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+cli_test(foreign_h5 "not an H5MD run file" profiles ${CLI_DIR}/foreign.h5)
+cli_test(truncated "not an HDF5 file \\(or is truncated\\)|damaged|truncated" profiles
+  ${CLI_DIR}/truncated.h5)
+cli_test(missing_group "/particles/all/stress missing" profiles ${CLI_DIR}/nostress.h5)
+cli_test(empty "holds no complete snapshot|no particles" profiles ${CLI_DIR}/empty.h5)
+cli_test(bad_bin_width "bin_width = -1 is out of range; allowed: 0 < bin_width <= Ly" profiles
+  ${CLI_DIR}/sinus.h5 --bin-width -1)
+cli_test(bad_bin_width_big "bin_width = 1000 is out of range" profiles ${CLI_DIR}/sinus.h5
+  --bin-width 1000)
+cli_test(bad_pressure "--pressure: bogus not in|pressure" profiles ${CLI_DIR}/sinus.h5
+  --pressure bogus)
+cli_test(missing_file "file not found|does not exist" profiles ${CLI_DIR}/nope.h5)
