@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+if(DENSUS_ENGINE)
+  add_subdirectory(engine)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET densus_analysis)
+  add_subdirectory(analysis)
+endif()

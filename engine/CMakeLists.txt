@@ -1,0 +1,23 @@
+# densus_engine: the DEM library (no Python, no globals).
+add_library(densus_engine STATIC
+  core/flow.cpp
+  core/particles.cpp
+  core/neighbour_list.cpp
+  core/scene.cpp
+  forces/pair_forces.cpp
+  forces/drag_engine.cpp
+  integrate/velocity_verlet.cpp
+  setup/packing.cpp
+  io/h5md_writer.cpp
+  io/checkpoint.cpp
+)
+target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5
+  PRIVATE densus_warnings)
+target_compile_definitions(densus_engine PUBLIC DENSUS_VERSION="${DENSUS_VERSION_STRING}")
+# The pair loop is the hot path: let the compiler use the host's vector units only when asked
+# (portable binaries by default).
+option(DENSUS_NATIVE "Compile for the host CPU (-march=native)" OFF)
+if(DENSUS_NATIVE)
+  target_compile_options(densus_engine PUBLIC -march=native)
+endif()

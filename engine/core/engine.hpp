@@ -1,0 +1,24 @@
+// An engine is one operation applied to the scene every step, in list order (YADE's idiom:
+// a scene is particles + box + flow + an ordered list of engines).
+#pragma once
+
+#include <string>
+
+#include "core/time_step.hpp"
+
+namespace densus {
+
+class Scene;
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual std::string name() const = 0;
+  virtual void apply(Scene& scene) = 0;
+  // Engines that output per-particle stress say so, so the pair loop fills it only then.
+  virtual bool wants_particle_stress(const Scene&) const { return false; }
+  // Engines that apply forces add their stability limits.
+  virtual void add_time_step_limits(const Scene&, TimeStepLimits&) const {}
+};
+
+}  // namespace densus

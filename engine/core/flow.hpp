@@ -1,0 +1,61 @@
+// Imposed streaming flows U(r) and their local rotation rate Omega = (1/2) curl U (SPEC §3.1).
+// All flows here are U = U_x(y) x^, so Omega = -(1/2) dU_x/dy z^.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace densus {
+
+class Box;
+
+class Flow {
+ public:
+  virtual ~Flow() = default;
+  virtual std::string name() const = 0;
+  virtual double ux(double y) const = 0;
+  virtual double dux_dy(double y) const = 0;
+  // x-velocity of the periodic image above the box relative to the box (Lees-Edwards);
+  // zero for flows that are periodic in y.
+  virtual double lees_edwards_velocity() const { return 0.0; }
+  // Largest |dU_x/dy| in the box: sets the Stokes number and the shear time scale.
+  virtual double max_shear_rate() const = 0;
+
+  Vec3 velocity(const Vec3& r) const { return {ux(r.y()), 0.0, 0.0}; }
+  Vec3 rotation(const Vec3& r) const { return {0.0, 0.0, -0.5 * dux_dy(r.y())}; }
+};
+
+// U_x = gammadot (y - Ly/2): zero velocity on the mid-plane, Lees-Edwards images move at
+// +-gammadot Ly. (SPEC writes U_x = gammadot y with y measured from the box centre.)
+class SimpleShear final : public Flow {
+ public:
+  SimpleShear(double shear_rate, double ly);
+  std::string name() const override { return "simple_shear"; }
+  double ux(double y) const override { return rate_ * (y - 0.5 * ly_); }
+  double dux_dy(double) const override { return rate_; }
+  double lees_edwards_velocity() const override { return rate_ * ly_; }
+  double max_shear_rate() const override;
+  double shear_rate() const { return rate_; }
+
+ private:
+  double rate_, ly_;
+};
+
+// U_x = kappa sin(2 pi y / Ly) in a fixed periodic box (Kolmogorov-type driving).
+class Sinusoidal final : public Flow {
+ public:
+  Sinusoidal(double kappa, double ly);
+  std::string name() const override { return "sinusoidal"; }
+  double ux(double y) const override;
+  double dux_dy(double y) const override;
+  double max_shear_rate() const override;
+  double kappa() const { return kappa_; }
+
+ private:
+  double kappa_, ly_, k_;
+};
+
+}  // namespace densus

@@ -1,0 +1,181 @@
+#include "core/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+#include "core/errors.hpp"
+
+namespace densus {
+
+namespace {
+
+struct CellGrid {
+  Vec3i n;
+  Vec3 width;
+  std::vector<std::int32_t> start;  // size cells+1
+  std::vector<std::int32_t> items;  // particle indices sorted by cell
+  int index(int cx, int cy, int cz) const { return (cx * n.y() + cy) * n.z() + cz; }
+};
+
+CellGrid bin(const Particles& p, const Box& box, double rc) {
+  CellGrid g;
+  const Vec3& L = box.edges();
+  for (int d = 0; d < 3; ++d) {
+    g.n[d] = std::max(1, static_cast<int>(std::floor(L[d] / rc)));
+    g.width[d] = L[d] / g.n[d];
+  }
+  const int cells = g.n.prod();
+  std::vector<std::int32_t> cell_of(p.x.size());
+  g.start.assign(static_cast<std::size_t>(cells) + 1, 0);
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    int c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp(static_cast<int>(p.x[i][d] / g.width[d]), 0, g.n[d] - 1);
+    cell_of[i] = g.index(c[0], c[1], c[2]);
+    ++g.start[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (int c = 0; c < cells; ++c) g.start[c + 1] += g.start[c];
+  g.items.resize(p.x.size());
+  std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < p.x.size(); ++i)
+    g.items[static_cast<std::size_t>(fill[cell_of[i]]++)] = static_cast<std::int32_t>(i);
+  return g;
+}
+
+int wrap_index(int c, int n) { return ((c % n) + n) % n; }
+
+}  // namespace
+
+NeighbourList::NeighbourList(double skin, double gap_rel) : skin_(skin), gap_rel_(gap_rel) {
+  require(std::isfinite(skin) && skin > 0, "skin", skin, "finite and > 0 (units of a)");
+  require(std::isfinite(gap_rel) && gap_rel >= 0, "neighbour gap cut-off", gap_rel,
+          "finite and >= 0 (units of min(a_i, a_j))");
+}
+
+bool NeighbourList::needs_rebuild(const Particles& p, const Box& box) const {
+  if (p.size() != n_at_build_) return true;
+  double max2 = 0;
+  const auto n = static_cast<std::ptrdiff_t>(p.x.size());
+#pragma omp parallel for reduction(max : max2) schedule(static) if (n >= kMinParallel)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Vec3 d = p.x[i] - x_at_build_[i];
+    box.minimum_image(d);
+    max2 = std::max(max2, d.squaredNorm());
+  }
+  const double doff = std::abs(box.unwrapped_offset() - offset_at_build_);
+  return 2 * std::sqrt(max2) + 3 * doff > skin_;
+}
+
+void NeighbourList::build(const Particles& p, const Box& box) {
+  const Index n = p.size();
+  double amax = 0;
+  for (double a : p.radius) amax = std::max(amax, a);
+  const double rc = 2 * amax + gap_rel_ * amax + skin_;
+  const Vec3& L = box.edges();
+  for (int d = 0; d < 3; ++d)
+    require(L[d] >= 2 * rc, std::string("box edge L") + "xyz"[d], L[d],
+            ">= 2 x the neighbour range (" + std::to_string(2 * rc) +
+                ") so that each pair has one nearest image");
+  const CellGrid g = bin(p, box, rc);
+
+  std::vector<std::int64_t> counts(static_cast<std::size_t>(n) + 1, 0);
+  const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
+  std::vector<std::vector<std::int32_t>> chunk(static_cast<std::size_t>(nthreads));
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    auto& mine = chunk[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    std::vector<std::int32_t> cand;
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      const Vec3& xi = p.x[i];
+      int c[3];
+      for (int d = 0; d < 3; ++d)
+        c[d] = std::clamp(static_cast<int>(xi[d] / g.width[d]), 0, g.n[d] - 1);
+      cand.clear();
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int cy2 = c[1] + dy;
+        const int ky = cy2 < 0 ? -1 : (cy2 >= g.n.y() ? 1 : 0);
+        const int cy = wrap_index(cy2, g.n.y());
+        // Row cy seen through image ky sits shifted by ky * offset in x.
+        const double shift = ky * box.le_offset();
+        const int x_lo = static_cast<int>(std::floor((xi.x() - rc - shift) / g.width.x()));
+        const int x_hi = static_cast<int>(std::floor((xi.x() + rc - shift) / g.width.x()));
+        const int x_count = std::min(x_hi - x_lo + 1, g.n.x());
+        for (int kx = 0; kx < x_count; ++kx) {
+          const int cx = wrap_index(x_lo + kx, g.n.x());
+          const int z_count = std::min(3, g.n.z());
+          for (int kz = 0; kz < z_count; ++kz) {
+            const int cz = wrap_index(c[2] - 1 + kz, g.n.z());
+            const int cell = g.index(cx, cy, cz);
+            for (std::int32_t s = g.start[cell]; s < g.start[cell + 1]; ++s) {
+              const std::int32_t j = g.items[static_cast<std::size_t>(s)];
+              if (j > i) cand.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+      std::int64_t kept = 0;
+      for (std::int32_t j : cand) {
+        Vec3 d = p.x[j] - xi;
+        box.minimum_image(d);
+        const double ai = p.radius[i], aj = p.radius[j];
+        const double range = ai + aj + gap_rel_ * std::min(ai, aj) + skin_;
+        if (d.squaredNorm() < range * range) {
+          mine.push_back(j);
+          ++kept;
+        }
+      }
+      counts[static_cast<std::size_t>(i) + 1] = kept;
+    }
+  }
+
+  std::vector<std::int64_t> offsets(static_cast<std::size_t>(n) + 1, 0);
+  for (Index i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + counts[i + 1];
+  std::vector<std::int32_t> partners;
+  partners.reserve(static_cast<std::size_t>(offsets[n]));
+  for (const auto& c : chunk) partners.insert(partners.end(), c.begin(), c.end());
+
+  // Carry the per-pair state over: both lists are sorted by (i, j), so merge row by row.
+  std::vector<Vec3> state(partners.size(), Vec3::Zero());
+  if (n_at_build_ == n) {
+    for (Index i = 0; i < n; ++i) {
+      std::int64_t a = offsets_[i], b = offsets[i];
+      while (a < offsets_[i + 1] && b < offsets[i + 1]) {
+        if (partners_[a] < partners[b]) {
+          ++a;
+        } else if (partners_[a] > partners[b]) {
+          ++b;
+        } else {
+          state[b++] = state_[a++];
+        }
+      }
+    }
+  }
+  offsets_ = std::move(offsets);
+  partners_ = std::move(partners);
+  state_ = std::move(state);
+  x_at_build_ = p.x;
+  offset_at_build_ = box.unwrapped_offset();
+  n_at_build_ = n;
+  ++builds_;
+}
+
+void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s) {
+  if (i > j) std::swap(i, j);
+  if (i < 0 || i >= n_at_build_)
+    throw InputError("pair state: particle index " + std::to_string(i) + " out of range");
+  const auto first = partners_.begin() + offsets_[i];
+  const auto last = partners_.begin() + offsets_[i + 1];
+  const auto it = std::lower_bound(first, last, static_cast<std::int32_t>(j));
+  if (it == last || *it != j)
+    throw InputError("pair state: pair (" + std::to_string(i) + ", " + std::to_string(j) +
+                     ") is not within neighbour range");
+  state_[static_cast<std::size_t>(it - partners_.begin())] = s;
+}
+
+}  // namespace densus

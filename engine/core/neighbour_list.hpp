@@ -1,0 +1,52 @@
+// Cell list + Verlet (half) neighbour list with a skin, O(N) per build, Lees-Edwards aware.
+//
+// A pair (i < j) is listed when |r_ij| < a_i + a_j + gap_rel * min(a_i, a_j) + skin. The list
+// also carries one Vec3 of per-pair state (the tangential contact spring), which survives
+// rebuilds: after a rebuild every pair that is still listed keeps its state.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+
+namespace densus {
+
+class NeighbourList {
+ public:
+  NeighbourList(double skin, double gap_rel);
+
+  // True when some pair may have moved from beyond the listed range into interaction range:
+  // 2 max|displacement| + 3 |change of Lees-Edwards offset| > skin (the offset term covers
+  // pairs across the sheared boundary, whose images slide by the offset change).
+  bool needs_rebuild(const Particles& p, const Box& box) const;
+  void build(const Particles& p, const Box& box);
+
+  double skin() const { return skin_; }
+  double gap_rel() const { return gap_rel_; }
+  std::int64_t builds() const { return builds_; }
+  std::size_t pair_count() const { return partners_.size(); }
+
+  // CSR half list: partners of i (all > i, ascending) are partners()[offsets()[i] ..
+  // offsets()[i+1]).
+  const std::vector<std::int64_t>& offsets() const { return offsets_; }
+  const std::vector<std::int32_t>& partners() const { return partners_; }
+  std::vector<Vec3>& pair_state() { return state_; }
+  const std::vector<Vec3>& pair_state() const { return state_; }
+
+  // Sets the state of pair (i, j), i != j; the pair must be listed (used by checkpoints).
+  void set_pair_state(Index i, Index j, const Vec3& s);
+
+ private:
+  double skin_, gap_rel_;
+  std::vector<std::int64_t> offsets_;
+  std::vector<std::int32_t> partners_;
+  std::vector<Vec3> state_;
+  std::vector<Vec3> x_at_build_;
+  double offset_at_build_ = 0;
+  std::int64_t builds_ = 0;
+  Index n_at_build_ = -1;
+};
+
+}  // namespace densus

@@ -1,0 +1,29 @@
+// Sphere data, structure-of-arrays so Python sees each field as one [N, 3] numpy array.
+// Velocities are lab-frame; w is the angular velocity.
+#pragma once
+
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace densus {
+
+struct Particles {
+  std::vector<Vec3> x, v, w;   // position (wrapped), velocity, angular velocity
+  std::vector<Vec3> f, t;      // force and torque of the current step
+  std::vector<Vec3i> image;    // periodic image counters (for unwrapping)
+  std::vector<double> radius, mass, inertia;  // inertia: moment of a solid sphere, 2/5 m a^2
+  std::vector<double> inv_mass, inv_inertia;
+  std::vector<int> species;  // 0 = small, 1 = large (bidisperse packings), free otherwise
+  // Per-particle stress S_i = -(1/2) sum_j r_ij (x) F_ij (force x length), split into the
+  // contact and lubrication parts; filled only on steps where an engine asks for it.
+  std::vector<Mat3> stress_contact, stress_lubrication;
+
+  Index size() const { return static_cast<Index>(x.size()); }
+
+  // Adds a sphere of radius a and density rho at rest; returns its index.
+  Index add(const Vec3& position, double a, double rho, int species_id = 0);
+  void reserve(Index n);
+};
+
+}  // namespace densus

@@ -1,0 +1,89 @@
+#include "core/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+
+namespace densus {
+
+double TimeStepLimits::chosen() const { return std::min({contact, lubrication, drag}); }
+
+std::string TimeStepLimits::limiting() const {
+  const double c = chosen();
+  if (c == lubrication) return "lubrication";
+  if (c == contact) return "contact";
+  return "drag";
+}
+
+Scene::Scene(Box b, std::shared_ptr<Flow> flow, double eta, double rho)
+    : box(std::move(b)), flow_(std::move(flow)), eta_(eta), rho_(rho) {
+  if (!flow_) throw InputError("flow must be given (simple_shear, sinusoidal or tabulated)");
+  require_positive("eta", eta);
+  require_positive("rho", rho);
+  box.set_le_velocity(flow_->lees_edwards_velocity());
+}
+
+void Scene::set_dt(double dt) {
+  require(std::isfinite(dt) && dt > 0, "dt", dt, "finite and > 0");
+  dt_ = dt;
+}
+
+TimeStepLimits Scene::time_step_limits() const {
+  TimeStepLimits lim;
+  for (const auto& e : engines) e->add_time_step_limits(*this, lim);
+  return lim;
+}
+
+TimeStepLimits Scene::choose_time_step() {
+  const TimeStepLimits lim = time_step_limits();
+  if (!std::isfinite(lim.chosen()))
+    throw InputError("no engine limits the time step: add force engines before choosing dt");
+  set_dt(lim.chosen());
+  return lim;
+}
+
+void Scene::run(Index steps) {
+  require(steps > 0, "steps", static_cast<double>(steps), ">= 1");
+  if (dt_ <= 0) throw InputError("dt is not set: call choose_time_step() or set dt > 0");
+  if (particles.size() == 0) throw InputError("the scene has no particles");
+  for (Index s = 0; s < steps; ++s) step_once();
+}
+
+void Scene::step_once() {
+  want_stress_ = std::any_of(engines.begin(), engines.end(),
+                             [&](const auto& e) { return e->wants_particle_stress(*this); });
+  std::fill(particles.f.begin(), particles.f.end(), Vec3::Zero());
+  std::fill(particles.t.begin(), particles.t.end(), Vec3::Zero());
+  if (want_stress_) {
+    std::fill(particles.stress_contact.begin(), particles.stress_contact.end(), Mat3::Zero());
+    std::fill(particles.stress_lubrication.begin(), particles.stress_lubrication.end(),
+              Mat3::Zero());
+  }
+  sums.clear();
+  for (const auto& e : engines) e->apply(*this);
+  ++step_;
+  time_ += dt_;
+}
+
+Observables Scene::observables() const {
+  Observables o;
+  const double V = box.volume();
+  o.stress_contact = -sums.virial_contact / V;
+  o.stress_lubrication = -sums.virial_lubrication / V;
+  o.stress = o.stress_contact + o.stress_lubrication;
+  o.pressure = -o.stress.trace() / 3;
+  o.shear_stress = o.stress(0, 1);
+  const double rate = flow_->max_shear_rate();
+  o.mu = o.pressure != 0 ? o.shear_stress / o.pressure : 0.0;
+  o.viscous_number = o.pressure > 0 ? eta_ * rate / o.pressure : 0.0;
+  const Index n = particles.size();
+  o.contact_number = n > 0 ? 2.0 * static_cast<double>(sums.contacts) / static_cast<double>(n) : 0;
+  double amax = 0;
+  for (double a : particles.radius) amax = std::max(amax, a);
+  o.max_stokes = rho_ * rate * amax * amax / eta_;
+  o.strain = rate * time_;
+  return o;
+}
+
+}  // namespace densus

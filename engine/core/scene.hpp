@@ -1,0 +1,74 @@
+// The scene: particles + box + flow + an ordered list of engines, run step by step.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/engine.hpp"
+#include "core/flow.hpp"
+#include "core/particles.hpp"
+
+namespace densus {
+
+// Sums the pair loop leaves behind each step: W = sum over pairs of r_ij (x) F_ij (F_ij the
+// force on j), so that the bulk stress is sigma = -W / V (SPEC §5).
+struct PairSums {
+  Mat3 virial_contact = Mat3::Zero();
+  Mat3 virial_lubrication = Mat3::Zero();
+  Index contacts = 0;
+  void clear() { *this = PairSums{}; }
+};
+
+struct Observables {
+  Mat3 stress, stress_contact, stress_lubrication;  // bulk sigma (tension positive)
+  double pressure = 0;        // P = -tr(sigma)/3
+  double shear_stress = 0;    // sigma_xy
+  double mu = 0;              // sigma_xy / P
+  double viscous_number = 0;  // J = eta |gammadot| / P (gammadot: the flow's max shear rate)
+  double contact_number = 0;  // 2 contacts / N
+  double max_stokes = 0;      // rho gammadot_max a_max^2 / eta
+  double strain = 0;          // gammadot_max * t
+};
+
+class Scene {
+ public:
+  Scene(Box box, std::shared_ptr<Flow> flow, double eta = 1.0, double rho = 1.0);
+
+  Particles particles;
+  Box box;
+  std::vector<std::shared_ptr<Engine>> engines;
+  PairSums sums;  // of the last step
+
+  const Flow& flow() const { return *flow_; }
+  std::shared_ptr<Flow> flow_ptr() const { return flow_; }
+  double eta() const { return eta_; }
+  double rho() const { return rho_; }
+  double dt() const { return dt_; }
+  void set_dt(double dt);
+  double time() const { return time_; }
+  Index step() const { return step_; }
+  void set_clock(Index step, double time) {
+    step_ = step;
+    time_ = time;
+  }
+  bool particle_stress_requested() const { return want_stress_; }
+
+  // Limits of every engine; choose_time_step() sets dt to the smallest and returns them.
+  TimeStepLimits time_step_limits() const;
+  TimeStepLimits choose_time_step();
+
+  void run(Index steps);
+  Observables observables() const;
+
+ private:
+  void step_once();
+  std::shared_ptr<Flow> flow_;
+  double eta_, rho_;
+  double dt_ = 0;
+  double time_ = 0;
+  Index step_ = 0;
+  bool want_stress_ = false;
+};
+
+}  // namespace densus

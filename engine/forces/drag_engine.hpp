@@ -1,0 +1,15 @@
+// Engine applying Stokes drag and torque relative to the scene's streaming flow.
+#pragma once
+
+#include "core/engine.hpp"
+
+namespace densus {
+
+class StokesDrag final : public Engine {
+ public:
+  std::string name() const override { return "StokesDrag"; }
+  void apply(Scene& scene) override;
+  void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override;
+};
+
+}  // namespace densus

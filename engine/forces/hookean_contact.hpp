@@ -1,0 +1,57 @@
+// Hookean contact with a tangential spring and a Coulomb cap (SPEC §3.3). Pure kernel: the
+// spring xi is passed in and out; the pair loop stores it between steps.
+#pragma once
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "forces/pair_geometry.hpp"
+
+namespace densus {
+
+struct ContactParams {
+  double k_n = 7000.0;  // normal stiffness
+  double k_t = 7000.0;  // tangential stiffness
+  double mu_p = 0.0;    // interparticle (Coulomb) friction coefficient; 0 = frictionless
+
+  void validate() const {
+    require_positive("k_n", k_n);
+    require_non_negative("k_t", k_t);
+    require_non_negative("mu_p", mu_p);
+  }
+};
+
+// Adds the contact force on i and its torques, updates the spring xi over one step dt.
+// Returns true when the pair is in contact (h < 0); otherwise forgets xi.
+inline bool hookean_contact_force(const ContactParams& p, const PairGeometry& g, double dt,
+                                  Vec3& xi, PairForce& out) {
+  if (g.h >= 0) {
+    xi.setZero();
+    return false;
+  }
+  const double delta = -g.h;
+  out.f_i -= p.k_n * delta * g.n;
+  if (p.mu_p <= 0 || p.k_t <= 0) {
+    xi.setZero();
+    return true;
+  }
+  // Keep the spring in the current tangent plane: the pair has rotated since last step.
+  const double len2 = xi.squaredNorm();
+  if (len2 > 0) {
+    xi -= xi.dot(g.n) * g.n;
+    const double now2 = xi.squaredNorm();
+    if (now2 > 0) xi *= std::sqrt(len2 / now2);
+  }
+  xi += g.vt * dt;
+  const double cap = p.mu_p * p.k_n * delta;
+  const double ft_norm = p.k_t * xi.norm();
+  if (ft_norm > cap) xi *= cap / ft_norm;  // slide: spring stretched to the Coulomb cap
+  const Vec3 ft = p.k_t * xi;
+  out.f_i += ft;
+  const Vec3 arm = g.n.cross(ft);
+  out.torque_i += g.ai * arm;
+  out.torque_j += g.aj * arm;
+  return true;
+}
+
+}  // namespace densus

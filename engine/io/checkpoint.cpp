@@ -1,0 +1,127 @@
+#include "io/checkpoint.hpp"
+
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "core/scene.hpp"
+#include "forces/pair_forces.hpp"
+#include "h5/h5.hpp"
+
+namespace densus {
+
+Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
+  Checkpoint c;
+  const Particles& p = scene.particles;
+  c.step = scene.step();
+  c.time = scene.time();
+  c.dt = scene.dt();
+  c.le_offset_unwrapped = scene.box.unwrapped_offset();
+  c.x = p.x;
+  c.v = p.v;
+  c.w = p.w;
+  c.image = p.image;
+  c.radius = p.radius;
+  c.species = p.species;
+  if (pairs) {
+    const auto& nl = pairs->neighbours();
+    const auto& off = nl.offsets();
+    for (Index i = 0; i + 1 < static_cast<Index>(off.size()); ++i)
+      for (std::int64_t k = off[i]; k < off[i + 1]; ++k)
+        if (nl.pair_state()[k].squaredNorm() > 0) {
+          c.pair_i.push_back(i);
+          c.pair_j.push_back(nl.partners()[k]);
+          c.pair_xi.push_back(nl.pair_state()[k]);
+        }
+  }
+  return c;
+}
+
+void save_checkpoint(const Checkpoint& c, const std::string& filename) {
+  const std::string tmp = filename + ".tmp";
+  {
+    h5::File f(tmp, h5::File::Mode::create);
+    auto g = f.root().create_group("checkpoint");
+    g.set_attr("step", static_cast<std::int64_t>(c.step));
+    g.set_attr("time", c.time);
+    g.set_attr("dt", c.dt);
+    g.set_attr("le_offset_unwrapped", c.le_offset_unwrapped);
+    g.set_attr("version", DENSUS_VERSION);
+    const auto n = static_cast<hsize_t>(c.x.size());
+    g.write("position", c.x.data()->data(), {n, 3});
+    g.write("velocity_half_step", c.v.data()->data(), {n, 3});
+    g.write("angular_velocity_half_step", c.w.data()->data(), {n, 3});
+    std::vector<std::int32_t> img;
+    for (const auto& im : c.image) img.insert(img.end(), {im.x(), im.y(), im.z()});
+    g.write("image", img.data(), {n, 3});
+    g.write("radius", c.radius.data(), {n});
+    std::vector<std::int32_t> sp(c.species.begin(), c.species.end());
+    g.write("species", sp.data(), {n});
+    const auto np = static_cast<hsize_t>(c.pair_i.size());
+    std::vector<std::int64_t> ij;
+    for (std::size_t k = 0; k < c.pair_i.size(); ++k) ij.insert(ij.end(), {c.pair_i[k], c.pair_j[k]});
+    g.write("contact_pairs", ij.data(), {np, 2});
+    g.write("contact_springs", np ? c.pair_xi.data()->data() : nullptr, {np, 3});
+    f.flush();
+  }
+  std::filesystem::rename(tmp, filename);  // atomic on POSIX: never a half-written checkpoint
+}
+
+Checkpoint load_checkpoint(const std::string& filename) {
+  h5::File f(filename, h5::File::Mode::read);
+  auto g = f.root().open_group("checkpoint");
+  Checkpoint c;
+  c.step = g.attr_int("step");
+  c.time = g.attr_double("time");
+  c.dt = g.attr_double("dt");
+  c.le_offset_unwrapped = g.attr_double("le_offset_unwrapped");
+  auto to_vec3 = [](const std::vector<double>& flat) {
+    std::vector<Vec3> out(flat.size() / 3);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    return out;
+  };
+  c.x = to_vec3(g.open_dataset("position").read_all<double>());
+  c.v = to_vec3(g.open_dataset("velocity_half_step").read_all<double>());
+  c.w = to_vec3(g.open_dataset("angular_velocity_half_step").read_all<double>());
+  const auto img = g.open_dataset("image").read_all<std::int32_t>();
+  for (std::size_t i = 0; i + 2 < img.size(); i += 3)
+    c.image.emplace_back(img[i], img[i + 1], img[i + 2]);
+  c.radius = g.open_dataset("radius").read_all<double>();
+  const auto sp = g.open_dataset("species").read_all<std::int32_t>();
+  c.species.assign(sp.begin(), sp.end());
+  const auto ij = g.open_dataset("contact_pairs").read_all<std::int64_t>();
+  for (std::size_t k = 0; k + 1 < ij.size(); k += 2) {
+    c.pair_i.push_back(ij[k]);
+    c.pair_j.push_back(ij[k + 1]);
+  }
+  c.pair_xi = to_vec3(g.open_dataset("contact_springs").read_all<double>());
+  if (c.v.size() != c.x.size() || c.w.size() != c.x.size() || c.radius.size() != c.x.size() ||
+      c.pair_xi.size() != c.pair_i.size())
+    throw h5::Error("checkpoint " + filename + " is inconsistent (truncated?)");
+  return c;
+}
+
+void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
+  Particles& p = scene.particles;
+  if (static_cast<std::size_t>(p.size()) != c.x.size())
+    throw InputError("checkpoint has " + std::to_string(c.x.size()) +
+                     " particles, the scene has " + std::to_string(p.size()));
+  for (std::size_t i = 0; i < c.x.size(); ++i)
+    if (p.radius[i] != c.radius[i])
+      throw InputError("checkpoint radius of particle " + std::to_string(i) +
+                       " differs from the scene's: not the same scene");
+  p.x = c.x;
+  p.v = c.v;
+  p.w = c.w;
+  p.image = c.image;
+  scene.box.set_le_offset(c.le_offset_unwrapped);
+  scene.set_clock(c.step, c.time);
+  scene.set_dt(c.dt);
+  if (pairs) {
+    pairs->neighbours().build(p, scene.box);
+    for (std::size_t k = 0; k < c.pair_i.size(); ++k)
+      pairs->neighbours().set_pair_state(c.pair_i[k], c.pair_j[k], c.pair_xi[k]);
+  }
+}
+
+}  // namespace densus

@@ -1,0 +1,34 @@
+// Checkpoints: the complete dynamic state between two steps (positions, half-step
+// velocities, image counters, clock, Lees-Edwards offset and the contact springs), written
+// to `<file>.tmp` and renamed, so a checkpoint on disk is always whole.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace densus {
+
+class Scene;
+class PairForces;
+
+struct Checkpoint {
+  Index step = 0;
+  double time = 0, dt = 0, le_offset_unwrapped = 0;
+  std::vector<Vec3> x, v, w;
+  std::vector<Vec3i> image;
+  std::vector<double> radius;
+  std::vector<int> species;
+  std::vector<Index> pair_i, pair_j;  // pairs with a non-zero contact spring
+  std::vector<Vec3> pair_xi;
+};
+
+Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs);
+void save_checkpoint(const Checkpoint& c, const std::string& filename);
+Checkpoint load_checkpoint(const std::string& filename);
+// Puts the state back into a scene built with the same particles (same radii, same order)
+// and, if given, restores the contact springs into its pair loop.
+void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs);
+
+}  // namespace densus

@@ -1,0 +1,165 @@
+#include "io/h5md_writer.hpp"
+
+#include <optional>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/scene.hpp"
+#include "h5/h5.hpp"
+
+namespace densus {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+static_assert(sizeof(Mat3) == 9 * sizeof(double), "Mat3 must be nine packed doubles");
+
+namespace {
+const char* observable_names[] = {"stress",        "stress_contact", "stress_lubrication",
+                                  "pressure",      "shear_stress",   "mu",
+                                  "viscous_number", "contact_number", "strain",
+                                  "max_stokes_number"};
+}
+
+struct H5MDWriter::Impl {
+  h5::File file;
+  Index snapshot_every, observable_every;
+  std::vector<h5::TimeSeries> obs;  // in observable_names order
+  // Filled in the constructor body (TimeSeries has no empty state).
+  std::optional<h5::TimeSeries> le_offset, position, image, velocity, angular_velocity, stress,
+      stress_contact;
+  std::vector<Vec3> vbuf;
+  std::vector<Mat3> sbuf;
+  std::vector<std::int32_t> ibuf;
+
+  static h5::TimeSeries series(const h5::Group& g, const std::string& name, const h5::Dims& d,
+                               bool create, bool integer = false) {
+    if (!create) return h5::TimeSeries::open(g, name);
+    return integer ? h5::TimeSeries::create<std::int32_t>(g, name, d)
+                   : h5::TimeSeries::create<double>(g, name, d);
+  }
+
+  Impl(const Scene& scene, const std::string& fn, Index snap, Index obs_every,
+       const RunParameters& params, bool create)
+      : file(fn, create ? h5::File::Mode::create : h5::File::Mode::read_write),
+        snapshot_every(snap),
+        observable_every(obs_every) {
+    const auto n = static_cast<hsize_t>(scene.particles.size());
+    const h5::Group root = file.root();
+    if (create) {
+      auto h5md = root.create_group("h5md");
+      h5md.set_attr("version", std::vector<std::int64_t>{1, 1});
+      h5md.create_group("author").set_attr("name", "densus user");
+      auto creator = h5md.create_group("creator");
+      creator.set_attr("name", "densus");
+      creator.set_attr("version", DENSUS_VERSION);
+      auto pg = root.create_group("parameters");
+      for (const auto& [k, v] : params.items())
+        std::visit([&, &key = k](const auto& x) { pg.set_attr(key, x); }, v);
+      pg.set_attr("flow", scene.flow().name());
+      pg.set_attr("dt", scene.dt());
+      pg.set_attr("eta", scene.eta());
+      pg.set_attr("rho", scene.rho());
+      pg.set_attr("n_particles", static_cast<std::int64_t>(n));
+      pg.set_attr("snapshot_every", static_cast<std::int64_t>(snap));
+      pg.set_attr("observable_every", static_cast<std::int64_t>(obs_every));
+      std::vector<std::string> engines;
+      for (const auto& e : scene.engines) engines.push_back(e->name());
+      pg.set_attr("engines", engines);
+      auto all = root.create_group("particles").create_group("all");
+      auto box = all.create_group("box");
+      box.set_attr("dimension", std::int64_t{3});
+      box.set_attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
+      box.write("edges", scene.box.edges().data(), {3});
+      const auto& p = scene.particles;
+      all.write("radius", p.radius.data(), {n});
+      all.write("mass", p.mass.data(), {n});
+      std::vector<std::int32_t> sp(p.species.begin(), p.species.end());
+      all.write("species", sp.data(), {n});
+      root.create_group("observables");
+    }
+    const auto all = root.open_group("particles/all");
+    const auto box = all.open_group("box");
+    const auto og = root.open_group("observables");
+    for (const char* name : observable_names) {
+      const bool tensor = std::string(name).rfind("stress", 0) == 0;
+      obs.push_back(series(og, name, tensor ? h5::Dims{3, 3} : h5::Dims{}, create));
+    }
+    le_offset = series(box, "lees_edwards_offset", {}, create);
+    position = series(all, "position", {n, 3}, create);
+    image = series(all, "image", {n, 3}, create, true);
+    velocity = series(all, "velocity", {n, 3}, create);
+    angular_velocity = series(all, "angular_velocity", {n, 3}, create);
+    stress = series(all, "stress", {n, 3, 3}, create);
+    stress_contact = series(all, "stress_contact", {n, 3, 3}, create);
+    if (!create) {
+      // Drop what was written after the checkpoint we resume from.
+      const std::int64_t keep_upto = scene.step() - 1;
+      for (auto& ts : obs) ts.truncate_after(keep_upto);
+      for (auto* ts : {&le_offset, &position, &image, &velocity, &angular_velocity, &stress,
+                       &stress_contact})
+        (*ts)->truncate_after(keep_upto);
+    }
+    file.flush();
+  }
+};
+
+H5MDWriter::H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
+                       Index observable_every, const RunParameters& parameters, Mode mode) {
+  require(snapshot_every >= 1, "snapshot_every", static_cast<double>(snapshot_every), ">= 1");
+  require(observable_every >= 1, "observable_every", static_cast<double>(observable_every),
+          ">= 1");
+  if (scene.particles.size() == 0) throw InputError("H5MDWriter: the scene has no particles");
+  impl_ = std::make_unique<Impl>(scene, filename, snapshot_every, observable_every, parameters,
+                                 mode == Mode::create);
+}
+
+H5MDWriter::~H5MDWriter() = default;
+
+const std::string& H5MDWriter::filename() const { return impl_->file.name(); }
+void H5MDWriter::flush() { impl_->file.flush(); }
+
+bool H5MDWriter::wants_particle_stress(const Scene& scene) const {
+  return scene.step() % impl_->snapshot_every == 0;
+}
+
+void H5MDWriter::apply(Scene& scene) {
+  Impl& m = *impl_;
+  const Index step = scene.step();
+  const double time = scene.time();
+  bool wrote = false;
+  if (step % m.observable_every == 0) {
+    const Observables o = scene.observables();
+    const double scalars[] = {o.pressure,       o.shear_stress, o.mu,
+                              o.viscous_number, o.contact_number, o.strain,
+                              o.max_stokes};
+    m.obs[0].append(step, time, o.stress.data());
+    m.obs[1].append(step, time, o.stress_contact.data());
+    m.obs[2].append(step, time, o.stress_lubrication.data());
+    for (std::size_t k = 0; k < 7; ++k) m.obs[3 + k].append(step, time, &scalars[k]);
+    wrote = true;
+  }
+  if (step % m.snapshot_every == 0) {
+    const Particles& p = scene.particles;
+    const double half = 0.5 * scene.dt();
+    const std::size_t n = p.x.size();
+    m.le_offset->append(step, time, std::vector<double>{scene.box.le_offset()}.data());
+    m.position->append(step, time, p.x.data()->data());
+    m.ibuf.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) m.ibuf[3 * i + d] = p.image[i][d];
+    m.image->append(step, time, m.ibuf.data());
+    // Full-step velocities: the integrator keeps half-step ones (see velocity_verlet.hpp).
+    m.vbuf.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m.vbuf[i] = p.v[i] + p.f[i] * (half * p.inv_mass[i]);
+    m.velocity->append(step, time, m.vbuf.data()->data());
+    for (std::size_t i = 0; i < n; ++i) m.vbuf[i] = p.w[i] + p.t[i] * (half * p.inv_inertia[i]);
+    m.angular_velocity->append(step, time, m.vbuf.data()->data());
+    m.sbuf.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m.sbuf[i] = p.stress_contact[i] + p.stress_lubrication[i];
+    m.stress->append(step, time, m.sbuf.data()->data());
+    m.stress_contact->append(step, time, p.stress_contact.data()->data());
+    wrote = true;
+  }
+  if (wrote) m.file.flush();
+}
+
+}  // namespace densus

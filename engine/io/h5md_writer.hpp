@@ -1,0 +1,36 @@
+// Writes a run as H5MD (layout: docs/FILE_FORMAT.md). Place it after the force engines and
+// before the integrator, so that a snapshot holds positions, forces, stresses and the
+// full-step velocities of one and the same step. The file is flushed after every write, so
+// an interrupted run keeps every completed sample.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/engine.hpp"
+#include "core/types.hpp"
+#include "io/run_parameters.hpp"
+
+namespace densus {
+
+class H5MDWriter final : public Engine {
+ public:
+  // mode create: new file (replaces an old one). mode resume: reopen an existing file and drop
+  // every sample at or after the scene's current step (they were written after the checkpoint
+  // the scene was restored from).
+  enum class Mode { create, resume };
+  H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
+             Index observable_every, const RunParameters& parameters, Mode mode = Mode::create);
+  ~H5MDWriter() override;
+  std::string name() const override { return "H5MDWriter"; }
+  void apply(Scene& scene) override;
+  bool wants_particle_stress(const Scene& scene) const override;
+  const std::string& filename() const;
+  void flush();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace densus

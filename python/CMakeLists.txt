@@ -1,0 +1,13 @@
+# The pybind11 module `densus`, built for Debian's /usr/bin/python3 (not pyenv's python3).
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for")
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(_densus MODULE export_module.cpp export_core.cpp export_engines.cpp
+  export_io.cpp)
+target_link_libraries(_densus PRIVATE densus_engine)
+# Put the compiled module next to the pure-Python package so that PYTHONPATH=<build>/python
+# gives `import densus`.
+set_target_properties(_densus PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/densus)
+configure_file(densus/__init__.py ${CMAKE_BINARY_DIR}/python/densus/__init__.py COPYONLY)
+configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py COPYONLY)
+configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)

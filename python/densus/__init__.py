@@ -1,0 +1,21 @@
+"""densus: DEM of dense non-Brownian suspensions (frictional spheres, rods) in a viscous liquid.
+
+Units (SPEC.md §1): small radius a = 1, viscosity eta = 1, density rho = 1.
+
+A scene is particles + box + flow + an ordered list of engines, as in YADE::
+
+    import densus
+    pack = densus.random_packing(phi=0.55, n=1000, seed=1)
+    scene = densus.Scene(pack.box, densus.SimpleShear(0.01, pack.box.edges[1]))
+    for x, a, s in zip(pack.x, pack.radius, pack.species):
+        scene.particles.add(x, a, 1.0, s)
+    pairs = densus.PairForces(densus.Lubrication(), densus.HookeanContact(mu_p=0.2))
+    scene.engines = [pairs, densus.StokesDrag(), densus.VelocityVerlet()]
+    scene.choose_time_step()
+    scene.run(1000)
+    print(scene.observables().mu)
+
+`densus.scenes` builds the standard scenes; `densus.progress` shows progress of long runs.
+"""
+from ._densus import *  # noqa: F401,F403
+from ._densus import __version__  # noqa: F401

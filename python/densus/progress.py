@@ -1,0 +1,48 @@
+"""Progress display for long runs: step, strain, steps/s, time left, current mu and P."""
+import sys
+import time
+
+
+class Progress:
+    """Prints one status line per update (rewritten in place on a terminal)."""
+
+    def __init__(self, total_steps, first_step=0, stream=None, every_seconds=2.0):
+        self.total = total_steps
+        self.first = first_step
+        self.stream = stream or sys.stderr
+        self.every = every_seconds
+        self.t0 = time.monotonic()
+        self.last = -1e9
+        self.tty = self.stream.isatty()
+
+    def update(self, scene, force=False):
+        now = time.monotonic()
+        if not force and now - self.last < self.every:
+            return
+        self.last = now
+        obs = scene.observables()
+        done = scene.step - self.first
+        rate = done / max(now - self.t0, 1e-9)
+        left = (self.total - scene.step) / rate if rate > 0 else float("inf")
+        line = (f"step {scene.step}/{self.total}  strain {obs.strain:.4f}  "
+                f"{rate:,.0f} steps/s  left {_fmt(left)}  mu {obs.mu:.4f}  P {obs.pressure:.4g}  "
+                f"Z {obs.contact_number:.2f}")
+        if self.tty:
+            self.stream.write("\r" + line + "\033[K")
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+    def close(self, scene):
+        self.update(scene, force=True)
+        if self.tty:
+            self.stream.write("\n")
+
+
+def _fmt(seconds):
+    if seconds == float("inf"):
+        return "?"
+    seconds = int(seconds)
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else f"{m}m{s:02d}s"

@@ -1,0 +1,112 @@
+"""Standard scenes and the run driver shared by the scripts in scripts/.
+
+A run writes `<out>.h5` (H5MD) and keeps `<out>.checkpoint.h5` up to date, so an interrupted
+run is resumed from its last checkpoint with the same command plus --resume.
+"""
+import math
+import os
+import sys
+
+from . import _densus as core
+from .progress import Progress
+
+
+def _check(name, value, ok, allowed):
+    if not ok:
+        raise ValueError(f"{name} = {value!r} is invalid: must be {allowed}")
+
+
+def _finite_positive(name, value):
+    _check(name, value, isinstance(value, (int, float)) and math.isfinite(value) and value > 0,
+           "a finite number > 0")
+
+
+def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
+                log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
+                dt=None, packing=None):
+    """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5).
+
+    Give n (with a box aspect, e.g. (1, 5, 1) for the paper's 20 x 100 x 20 shape) or box.
+    Returns (scene, pairs, parameters): pairs is the PairForces engine (for checkpoints),
+    parameters every run parameter, for the output file.
+    """
+    _finite_positive("shear_rate", shear_rate)
+    _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
+           "a finite number >= 0")
+    if packing is None:
+        packing = core.random_packing(phi=phi, n=n, box=box, aspect=list(aspect), seed=seed)
+    ly = packing.box.edges[1]
+    scene = core.Scene(packing.box, core.SimpleShear(shear_rate, ly))
+    for x, a, s in zip(packing.x, packing.radius, packing.species):
+        scene.particles.add(x, a, 1.0, s)
+    # Start from the streaming flow: shortens the transient, changes nothing in steady state.
+    p = scene.particles
+    v = p.v
+    v[:, 0] = shear_rate * (p.x[:, 1] - 0.5 * ly)
+    p.w[:, 2] = -0.5 * shear_rate
+    lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term)
+    pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
+    scene.engines = [pairs, core.StokesDrag(), core.VelocityVerlet()]
+    limits = scene.choose_time_step()
+    if dt is not None:
+        scene.dt = dt
+    lx, ly, lz = packing.box.edges
+    parameters = dict(
+        flow="simple_shear", shear_rate=float(shear_rate), kappa=0.0, phi=float(packing.phi),
+        phi_target=float(phi), mu_p=float(mu_p), k_n=float(k_n), k_t=float(k_t),
+        h_c=float(h_c), h_out=float(h_out), log_term=bool(log_term), seed=int(seed),
+        Lx=lx, Ly=ly, Lz=lz, radius_small=1.0, radius_large=1.4, skin=float(skin),
+        dt_limit_contact=limits.contact, dt_limit_lubrication=limits.lubrication,
+        dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
+        packing_min_gap=float(packing.min_gap),
+    )
+    return scene, pairs, parameters
+
+
+def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
+        checkpoint_every=None, resume=False, quiet=False):
+    """Runs to total `strain` (in units of 1/max shear rate), writing `out` as H5MD."""
+    _finite_positive("strain", strain)
+    rate = scene.flow.max_shear_rate
+    _finite_positive("max shear rate of the flow", rate)
+    total_steps = int(math.ceil(strain / (rate * scene.dt)))
+    _check("total steps (strain / (rate dt))", total_steps, total_steps >= 1, ">= 1")
+    _check("snapshot_every", snapshot_every, snapshot_every >= 1, ">= 1 step")
+    observable_every = observable_every or max(1, snapshot_every // 10)
+    checkpoint_every = checkpoint_every or snapshot_every * 10
+    parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,
+                      checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv))
+    ckpt = out + ".checkpoint.h5"
+    if resume:
+        if not os.path.exists(ckpt):
+            raise FileNotFoundError(f"--resume: no checkpoint {ckpt}")
+        core.restore_checkpoint(scene, pairs, ckpt)
+    writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
+                             resume=resume)
+    engines = scene.engines
+    scene.engines = engines[:-1] + [writer, engines[-1]]  # writer just before the integrator
+    progress = Progress(total_steps, first_step=scene.step)
+    st = scene.observables().max_stokes
+    if st > 0.01 and not quiet:
+        print(f"warning: max Stokes number {st:.3g} > 0.01: not in the rate-independent regime "
+              "(SPEC §1); lower the shear rate", file=sys.stderr)
+    if not quiet:
+        lim = scene.time_step_limits()
+        print(f"densus {core.__version__}: {len(scene.particles)} particles, box "
+              f"{' x '.join(f'{e:.2f}' for e in scene.box.edges)}, phi {parameters['phi']:.4f}, "
+              f"dt {scene.dt:.3g} ({lim.limiting}-limited; limits contact {lim.contact:.3g}, "
+              f"lubrication {lim.lubrication:.3g}, drag {lim.drag:.3g}), {total_steps} steps",
+              file=sys.stderr)
+    # Steps 0..total_steps are all evaluated (and written where due), so the file ends with
+    # the state at the full strain.
+    while scene.step <= total_steps:
+        chunk = min(snapshot_every - scene.step % snapshot_every, total_steps + 1 - scene.step)
+        scene.run(chunk)
+        if scene.step % checkpoint_every == 0 or scene.step > total_steps:
+            core.save_checkpoint(scene, pairs, ckpt)
+        if not quiet:
+            progress.update(scene)
+    if not quiet:
+        progress.close(scene)
+    writer.flush()
+    return writer

@@ -1,0 +1,167 @@
+// Box, flows, particles (numpy views) and the scene.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "core/scene.hpp"
+
+namespace py = pybind11;
+using namespace densus;
+
+namespace {
+
+// [N, 3] float64 view on a vector of Vec3, kept alive by `owner`.
+py::array vec3_view(std::vector<Vec3>& v, py::handle owner) {
+  return py::array_t<double>({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
+                             {py::ssize_t{sizeof(Vec3)}, py::ssize_t{sizeof(double)}},
+                             v.empty() ? nullptr : v.data()->data(), owner);
+}
+py::array mat3_view(std::vector<Mat3>& v, py::handle owner) {
+  return py::array_t<double>(
+      {static_cast<py::ssize_t>(v.size()), py::ssize_t{3}, py::ssize_t{3}},
+      {py::ssize_t{sizeof(Mat3)}, py::ssize_t{3 * sizeof(double)}, py::ssize_t{sizeof(double)}},
+      v.empty() ? nullptr : v.data()->data(), owner);
+}
+template <class T>
+py::array scalar_view(std::vector<T>& v, py::handle owner) {
+  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(T)}},
+                        v.data(), owner);
+}
+void assign_vec3(std::vector<Vec3>& dst, const py::array_t<double, py::array::c_style |
+                                                                      py::array::forcecast>& a,
+                 const char* name) {
+  if (a.ndim() != 2 || a.shape(1) != 3 || static_cast<std::size_t>(a.shape(0)) != dst.size())
+    throw InputError(std::string(name) + " must have shape (" + std::to_string(dst.size()) +
+                     ", 3)");
+  auto r = a.unchecked<2>();
+  for (std::size_t i = 0; i < dst.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      require_finite(name, r(static_cast<py::ssize_t>(i), d));
+      dst[i][d] = r(static_cast<py::ssize_t>(i), d);
+    }
+}
+
+}  // namespace
+
+void export_core(py::module_& m) {
+  py::class_<Box>(m, "Box", "Periodic box [0,Lx)x[0,Ly)x[0,Lz), Lees-Edwards in y for shear.")
+      .def(py::init<double, double, double>(), py::arg("lx"), py::arg("ly"), py::arg("lz"))
+      .def_property_readonly("edges", [](const Box& b) {
+        return std::vector<double>{b.edges().x(), b.edges().y(), b.edges().z()};
+      })
+      .def_property_readonly("volume", &Box::volume)
+      .def_property_readonly("le_offset", &Box::le_offset)
+      .def_property_readonly("le_velocity", &Box::le_velocity)
+      .def("minimum_image", [](const Box& b, const std::vector<double>& d) {
+        Vec3 v(d.at(0), d.at(1), d.at(2));
+        const int ky = b.minimum_image(v);
+        return py::make_tuple(std::vector<double>{v.x(), v.y(), v.z()}, ky);
+      });
+
+  py::class_<Flow, std::shared_ptr<Flow>>(m, "Flow", "Imposed streaming flow U_x(y) x^.")
+      .def_property_readonly("name", &Flow::name)
+      .def("ux", &Flow::ux, py::arg("y"))
+      .def("dux_dy", &Flow::dux_dy, py::arg("y"))
+      .def_property_readonly("max_shear_rate", &Flow::max_shear_rate);
+  py::class_<SimpleShear, Flow, std::shared_ptr<SimpleShear>>(
+      m, "SimpleShear", "U_x = shear_rate (y - Ly/2) with Lees-Edwards boundaries.")
+      .def(py::init<double, double>(), py::arg("shear_rate"), py::arg("ly"))
+      .def_property_readonly("shear_rate", &SimpleShear::shear_rate);
+  py::class_<Sinusoidal, Flow, std::shared_ptr<Sinusoidal>>(
+      m, "Sinusoidal", "U_x = kappa sin(2 pi y / Ly) in a fixed periodic box.")
+      .def(py::init<double, double>(), py::arg("kappa"), py::arg("ly"))
+      .def_property_readonly("kappa", &Sinusoidal::kappa);
+
+  py::class_<Particles>(m, "Particles",
+                        "Sphere arrays. x, v, w, f, t, stress views are numpy arrays sharing "
+                        "memory with the engine (valid until particles are added).")
+      .def("add", &Particles::add, py::arg("position"), py::arg("radius"), py::arg("rho") = 1.0,
+           py::arg("species") = 0)
+      .def("__len__", &Particles::size)
+      .def_property("x", [](py::object s) { return vec3_view(s.cast<Particles&>().x, s); },
+                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+                      assign_vec3(p.x, a, "x");
+                    })
+      .def_property("v", [](py::object s) { return vec3_view(s.cast<Particles&>().v, s); },
+                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+                      assign_vec3(p.v, a, "v");
+                    })
+      .def_property("w", [](py::object s) { return vec3_view(s.cast<Particles&>().w, s); },
+                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+                      assign_vec3(p.w, a, "w");
+                    })
+      .def_property_readonly("f", [](py::object s) { return vec3_view(s.cast<Particles&>().f, s); })
+      .def_property_readonly("t", [](py::object s) { return vec3_view(s.cast<Particles&>().t, s); })
+      .def_property_readonly("radius", [](py::object s) { return scalar_view(s.cast<Particles&>().radius, s); })
+      .def_property_readonly("mass", [](py::object s) { return scalar_view(s.cast<Particles&>().mass, s); })
+      .def_property_readonly("species", [](py::object s) { return scalar_view(s.cast<Particles&>().species, s); })
+      .def_property_readonly("stress_contact", [](py::object s) {
+        return mat3_view(s.cast<Particles&>().stress_contact, s);
+      })
+      .def_property_readonly("stress_lubrication", [](py::object s) {
+        return mat3_view(s.cast<Particles&>().stress_lubrication, s);
+      })
+      .def_property_readonly("stress", [](const Particles& p) {
+        // Sum of the two parts: a new array, not a view.
+        py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{3}, py::ssize_t{3}});
+        auto o = out.mutable_unchecked<3>();
+        for (Index i = 0; i < p.size(); ++i)
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+              o(i, a, b) = p.stress_contact[i](a, b) + p.stress_lubrication[i](a, b);
+        return out;
+      });
+
+  py::class_<TimeStepLimits>(m, "TimeStepLimits")
+      .def_readonly("contact", &TimeStepLimits::contact)
+      .def_readonly("lubrication", &TimeStepLimits::lubrication)
+      .def_readonly("drag", &TimeStepLimits::drag)
+      .def_property_readonly("chosen", &TimeStepLimits::chosen)
+      .def_property_readonly("limiting", &TimeStepLimits::limiting)
+      .def("__repr__", [](const TimeStepLimits& l) {
+        return "TimeStepLimits(contact=" + std::to_string(l.contact) +
+               ", lubrication=" + std::to_string(l.lubrication) +
+               ", drag=" + std::to_string(l.drag) + ", limiting='" + l.limiting() + "')";
+      });
+
+  py::class_<Observables>(m, "Observables", "Bulk rheology of the last step (SPEC §5).")
+      .def_property_readonly("stress", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress.data()); })
+      .def_property_readonly("stress_contact", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress_contact.data()); })
+      .def_property_readonly("stress_lubrication", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress_lubrication.data()); })
+      .def_readonly("pressure", &Observables::pressure)
+      .def_readonly("shear_stress", &Observables::shear_stress)
+      .def_readonly("mu", &Observables::mu)
+      .def_readonly("viscous_number", &Observables::viscous_number)
+      .def_readonly("contact_number", &Observables::contact_number)
+      .def_readonly("max_stokes", &Observables::max_stokes)
+      .def_readonly("strain", &Observables::strain);
+
+  py::class_<Scene>(m, "Scene",
+                    "Particles + box + flow + an ordered list of engines (YADE's idiom).\n"
+                    "Typical engine order: PairForces, StokesDrag, [H5MDWriter], VelocityVerlet.")
+      .def(py::init<Box, std::shared_ptr<Flow>, double, double>(), py::arg("box"),
+           py::arg("flow"), py::arg("eta") = 1.0, py::arg("rho") = 1.0)
+      .def_property_readonly("particles", [](Scene& s) -> Particles& { return s.particles; },
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("box", [](Scene& s) -> Box& { return s.box; },
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("flow", &Scene::flow_ptr)
+      .def_property("engines", [](const Scene& s) { return s.engines; },
+                    [](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
+                      for (const auto& x : e)
+                        if (!x) throw InputError("engines must not contain None");
+                      s.engines = std::move(e);
+                    })
+      .def_property("dt", &Scene::dt, &Scene::set_dt)
+      .def_property_readonly("time", &Scene::time)
+      .def_property_readonly("step", &Scene::step)
+      .def_property_readonly("eta", &Scene::eta)
+      .def_property_readonly("rho", &Scene::rho)
+      .def("time_step_limits", &Scene::time_step_limits)
+      .def("choose_time_step", &Scene::choose_time_step,
+           "Sets dt to the smallest stability limit of the engines and returns the limits.")
+      .def("run", &Scene::run, py::arg("steps"), py::call_guard<py::gil_scoped_release>(),
+           "Runs `steps` steps (GIL released).")
+      .def("observables", &Scene::observables);
+}

@@ -1,0 +1,66 @@
+// Engines and their parameter structs. Parameters are declared once, in the C++ structs;
+// here they only get names and doc lines.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "core/scene.hpp"
+#include "forces/drag_engine.hpp"
+#include "forces/pair_forces.hpp"
+#include "integrate/velocity_verlet.hpp"
+
+namespace py = pybind11;
+using namespace densus;
+
+void export_engines(py::module_& m) {
+  py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation applied every step.")
+      .def_property_readonly("name", &Engine::name);
+
+  py::class_<LubricationParams>(m, "Lubrication",
+                                "Regularised lubrication (SPEC §3.2): squeeze 6 pi eta "
+                                "(a_i a_j/(a_i+a_j))^2 v_n / max(h, h_c a') and the log shear "
+                                "term, zero beyond h_out a'.")
+      .def(py::init([](double eta, double h_c, double h_out, bool log_term) {
+             LubricationParams p{eta, h_c, h_out, log_term};
+             p.validate();
+             return p;
+           }),
+           py::arg("eta") = 1.0, py::arg("h_c") = 1e-3, py::arg("h_out") = 0.5,
+           py::arg("log_term") = true)
+      .def_readonly("eta", &LubricationParams::eta)
+      .def_readonly("h_c", &LubricationParams::h_c)
+      .def_readonly("h_out", &LubricationParams::h_out)
+      .def_readonly("log_term", &LubricationParams::log_term);
+
+  py::class_<ContactParams>(m, "HookeanContact",
+                            "Hookean contact (SPEC §3.3): -k_n delta n + k_t xi, Coulomb cap "
+                            "|k_t xi| <= mu_p k_n delta; mu_p = 0 is frictionless.")
+      .def(py::init([](double k_n, double k_t, double mu_p) {
+             ContactParams p{k_n, k_t, mu_p};
+             p.validate();
+             return p;
+           }),
+           py::arg("k_n") = 7000.0, py::arg("k_t") = 7000.0, py::arg("mu_p") = 0.0)
+      .def_readonly("k_n", &ContactParams::k_n)
+      .def_readonly("k_t", &ContactParams::k_t)
+      .def_readonly("mu_p", &ContactParams::mu_p);
+
+  py::class_<PairForces, Engine, std::shared_ptr<PairForces>>(
+      m, "PairForces",
+      "Generic pair loop: neighbour list (cell + Verlet, skin), contact history, stress.")
+      .def(py::init<std::optional<LubricationParams>, std::optional<ContactParams>, double>(),
+           py::arg("lubrication") = py::none(), py::arg("contact") = py::none(),
+           py::arg("skin") = 0.3)
+      .def_property_readonly("lubrication", &PairForces::lubrication)
+      .def_property_readonly("contact", &PairForces::contact)
+      .def_property_readonly("neighbour_builds",
+                             [](const PairForces& p) { return p.neighbours().builds(); })
+      .def_property_readonly("neighbour_pairs",
+                             [](const PairForces& p) { return p.neighbours().pair_count(); });
+
+  py::class_<StokesDrag, Engine, std::shared_ptr<StokesDrag>>(
+      m, "StokesDrag", "F = 6 pi eta a (U - u), T = 8 pi eta a^3 (Omega - w).")
+      .def(py::init<>());
+  py::class_<VelocityVerlet, Engine, std::shared_ptr<VelocityVerlet>>(
+      m, "VelocityVerlet", "Velocity Verlet (kick-drift form) with rotation; place it last.")
+      .def(py::init<>());
+}

@@ -1,0 +1,113 @@
+// File output, checkpoints and initial packings.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "core/scene.hpp"
+#include "forces/pair_forces.hpp"
+#include "io/checkpoint.hpp"
+#include "io/h5md_writer.hpp"
+#include "setup/packing.hpp"
+
+namespace py = pybind11;
+using namespace densus;
+
+namespace {
+RunParameters to_parameters(const py::dict& d) {
+  RunParameters p;
+  for (auto [k, v] : d) {
+    const auto key = py::str(k).cast<std::string>();
+    if (py::isinstance<py::bool_>(v)) {
+      p.set(key, static_cast<std::int64_t>(v.cast<bool>()));
+    } else if (py::isinstance<py::int_>(v)) {
+      p.set(key, v.cast<std::int64_t>());
+    } else if (py::isinstance<py::float_>(v)) {
+      p.set(key, v.cast<double>());
+    } else {
+      p.set(key, py::str(v).cast<std::string>());
+    }
+  }
+  return p;
+}
+}  // namespace
+
+void export_io(py::module_& m) {
+  py::class_<H5MDWriter, Engine, std::shared_ptr<H5MDWriter>>(
+      m, "H5MDWriter",
+      "Writes the run as H5MD (docs/FILE_FORMAT.md). Place after the force engines, before "
+      "the integrator. resume=True reopens the file and drops samples at or after the "
+      "scene's current step.")
+      .def(py::init([](const Scene& scene, const std::string& filename, Index snapshot_every,
+                       Index observable_every, const py::dict& parameters, bool resume) {
+             return std::make_shared<H5MDWriter>(
+                 scene, filename, snapshot_every, observable_every, to_parameters(parameters),
+                 resume ? H5MDWriter::Mode::resume : H5MDWriter::Mode::create);
+           }),
+           py::arg("scene"), py::arg("filename"), py::arg("snapshot_every"),
+           py::arg("observable_every"), py::arg("parameters") = py::dict(),
+           py::arg("resume") = false)
+      .def_property_readonly("filename", &H5MDWriter::filename)
+      .def("flush", &H5MDWriter::flush);
+
+  m.def(
+      "save_checkpoint",
+      [](const Scene& scene, std::shared_ptr<PairForces> pairs, const std::string& filename) {
+        save_checkpoint(capture_checkpoint(scene, pairs.get()), filename);
+      },
+      py::arg("scene"), py::arg("pairs"), py::arg("filename"),
+      "Atomically writes the state between two steps (with the contact springs of `pairs`).");
+  m.def(
+      "restore_checkpoint",
+      [](Scene& scene, std::shared_ptr<PairForces> pairs, const std::string& filename) {
+        restore_checkpoint(load_checkpoint(filename), scene, pairs.get());
+      },
+      py::arg("scene"), py::arg("pairs"), py::arg("filename"),
+      "Restores a checkpoint into a scene built with the same particles.");
+
+  py::class_<Packing>(m, "Packing")
+      .def_readonly("box", &Packing::box)
+      .def_property_readonly("x", [](const Packing& p) {
+        py::array_t<double> a({static_cast<py::ssize_t>(p.x.size()), py::ssize_t{3}});
+        auto r = a.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < p.x.size(); ++i)
+          for (int d = 0; d < 3; ++d) r(static_cast<py::ssize_t>(i), d) = p.x[i][d];
+        return a;
+      })
+      .def_readonly("radius", &Packing::radius)
+      .def_readonly("species", &Packing::species)
+      .def_readonly("phi", &Packing::phi)
+      .def_readonly("min_gap", &Packing::min_gap)
+      .def_readonly("iterations", &Packing::iterations);
+
+  m.attr("MAX_PACKING_PHI") = PackingParams::max_phi();
+  m.def(
+      "random_packing",
+      [](double phi, std::optional<Index> n, std::optional<std::vector<double>> box,
+         std::vector<double> aspect, std::uint64_t seed, double size_ratio) {
+        PackingParams p;
+        p.phi = phi;
+        p.seed = seed;
+        p.size_ratio = size_ratio;
+        p.validate();
+        if (n && box) throw InputError("give either n or box, not both");
+        Box b;
+        Index count = 0;
+        if (box) {
+          if (box->size() != 3) throw InputError("box must be [Lx, Ly, Lz]");
+          b = Box((*box)[0], (*box)[1], (*box)[2]);
+          count = particles_for_phi(b, p);
+        } else {
+          if (!n) throw InputError("give n (number of particles) or box");
+          if (aspect.size() != 3) throw InputError("aspect must be [ax, ay, az]");
+          count = *n;
+          b = box_for_particles(count, p, Vec3(aspect[0], aspect[1], aspect[2]));
+        }
+        py::gil_scoped_release release;
+        return random_packing(b, count, p);
+      },
+      py::arg("phi"), py::arg("n") = py::none(), py::arg("box") = py::none(),
+      py::arg("aspect") = std::vector<double>{1, 1, 1}, py::arg("seed") = 1,
+      py::arg("size_ratio") = 1.4,
+      "Random overlap-free 1:size_ratio bidisperse packing (equal numbers) at volume fraction "
+      "phi, with n particles in a box of the given aspect, or as many as fill `box`.");
+}

@@ -1,0 +1,22 @@
+// The only translation units that include pybind11 are python/export_*.cpp.
+#include <pybind11/pybind11.h>
+
+#include "core/errors.hpp"
+#include "h5/h5.hpp"
+
+namespace py = pybind11;
+
+void export_core(py::module_& m);
+void export_engines(py::module_& m);
+void export_io(py::module_& m);
+
+PYBIND11_MODULE(_densus, m) {
+  m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
+  m.attr("__version__") = DENSUS_VERSION;
+  // Bad input raises ValueError naming the parameter and its allowed range.
+  py::register_exception<densus::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<densus::h5::Error>(m, "FileError", PyExc_OSError);
+  export_core(m);
+  export_engines(m);
+  export_io(m);
+}

@@ -1,0 +1,7 @@
+set(ENGINE_TESTS test_lubrication test_contact test_drag test_lees_edwards test_stress
+  test_stability test_neighbour_list test_packing test_run_control)
+foreach(t ${ENGINE_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE densus_engine GTest::gtest_main densus_warnings)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine ENVIRONMENT OMP_NUM_THREADS=1)
+endforeach()

@@ -1,0 +1,60 @@
+"""The pybind11 module: numpy views, scene building, input errors."""
+import numpy as np
+import pytest
+
+import densus
+from densus import scenes
+
+
+def small_scene(**kw):
+    args = dict(phi=0.5, mu_p=0.2, shear_rate=0.01, n=200, seed=3, log_term=False)
+    args.update(kw)
+    return scenes.shear_scene(**args)
+
+
+def test_arrays_are_views_without_copies():
+    scene, pairs, _ = small_scene()
+    p = scene.particles
+    x = p.x
+    assert x.shape == (200, 3) and x.dtype == np.float64
+    assert not x.flags["OWNDATA"]  # a view on the engine's memory
+    x[0, 2] = 1.25
+    assert p.x[0, 2] == 1.25
+    assert p.radius.shape == (200,)
+    assert set(np.unique(p.radius)) == {1.0, 1.4}
+    assert p.stress_contact.shape == (200, 3, 3)
+
+
+def test_run_gives_finite_rheology_and_reports_time_step():
+    scene, pairs, params = small_scene()
+    lim = scene.time_step_limits()
+    assert lim.limiting == "lubrication"
+    assert scene.dt == pytest.approx(2e-4, rel=0.05)
+    scene.run(2000)
+    o = scene.observables()
+    assert np.isfinite(o.mu) and np.isfinite(o.pressure)
+    assert o.max_stokes == pytest.approx(0.01 * 1.4 ** 2)
+    assert params["phi"] == pytest.approx(0.5, abs=0.01)
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(phi=0.9), "phi"),
+    (dict(phi=float("nan")), "phi"),
+    (dict(mu_p=-0.1), "mu_p"),
+    (dict(shear_rate=0.0), "shear_rate"),
+    (dict(shear_rate=float("inf")), "shear_rate"),
+    (dict(n=1), "n_particles"),
+])
+def test_bad_input_names_parameter(kw, name):
+    with pytest.raises(ValueError, match=name):
+        small_scene(**kw)
+
+
+def test_zero_steps_and_bad_radius_rejected():
+    scene, _, _ = small_scene()
+    with pytest.raises(ValueError, match="steps"):
+        scene.run(0)
+    with pytest.raises(ValueError, match="radius"):
+        scene.particles.add([1.0, 1.0, 1.0], -1.0)
+    with pytest.raises(ValueError, match="radius"):
+        scene.particles.add([1.0, 1.0, 1.0], 0.0)

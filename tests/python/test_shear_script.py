@@ -1,0 +1,87 @@
+"""scripts/shear.py end to end: H5MD layout, stored parameters, resume after interruption."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+SCRIPT = os.path.join(ROOT, "scripts", "shear.py")
+
+
+def run_script(*args, check=True):
+    env = dict(os.environ)
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True,
+                          env=env, check=check)
+
+
+def test_writes_h5md_layout(tmp_path):
+    out = str(tmp_path / "run.h5")
+    r = run_script("--n", "200", "--phi", "0.5", "--strain", "0.01", "--snapshot-every", "250",
+                   "--observable-every", "50", "--out", out)
+    assert "mu" in r.stdout
+    with h5py.File(out, "r") as f:
+        assert list(f["h5md"].attrs["version"]) == [1, 1]
+        assert f["h5md/creator"].attrs["name"] == "densus"
+        par = f["parameters"].attrs
+        for key in ["phi", "mu_p", "shear_rate", "seed", "dt", "k_n", "h_c", "log_term", "flow"]:
+            assert key in par, key
+        assert par["flow"] == "simple_shear"
+        n_steps = int(par["total_steps"])
+        all_ = f["particles/all"]
+        pos = all_["position/value"]
+        assert pos.shape[1:] == (200, 3)
+        assert all_["stress/value"].shape[1:] == (200, 3, 3)
+        steps = all_["position/step"][...]
+        assert steps[0] == 0 and steps[-1] == n_steps  # ends at the full strain
+        assert np.all(np.diff(steps) == 250)
+        assert np.all((pos[...] >= 0) & (pos[...] < f["particles/all/box/edges"][...]))
+        obs = f["observables"]
+        for name in ["stress", "stress_contact", "stress_lubrication", "pressure", "mu",
+                     "viscous_number", "contact_number", "max_stokes_number"]:
+            assert len(obs[name + "/value"]) == len(obs[name + "/step"])
+        # Bulk stress = sum of per-particle stresses / V, on snapshot steps.
+        V = np.prod(f["particles/all/box/edges"][...])
+        s_bulk = obs["stress/value"][list(obs["stress/step"][...]).index(steps[-1])]
+        s_part = all_["stress/value"][-1].sum(axis=0) / V
+        np.testing.assert_allclose(s_part, s_bulk, rtol=1e-9, atol=1e-12)
+        # Parts add up.
+        np.testing.assert_allclose(obs["stress_contact/value"][...] + obs["stress_lubrication/value"][...],
+                                   obs["stress/value"][...], rtol=1e-12, atol=1e-14)
+
+
+def test_resume_after_kill_matches_uninterrupted(tmp_path):
+    common = ["--n", "150", "--phi", "0.52", "--strain", "0.04", "--snapshot-every", "200",
+              "--checkpoint-every", "400", "--quiet"]
+    ref = str(tmp_path / "ref.h5")
+    run_script(*common, "--out", ref)
+    # Kill -9 a run at a random moment after its first checkpoint, then resume it.
+    cut = str(tmp_path / "cut.h5")
+    proc = subprocess.Popen([sys.executable, SCRIPT, *common, "--out", cut])
+    deadline = time.time() + 120
+    while not os.path.exists(cut + ".checkpoint.h5") and time.time() < deadline:
+        time.sleep(0.01)
+    time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the run finished before it could be killed"
+    run_script(*common, "--out", cut, "--resume")
+    with h5py.File(ref, "r") as a, h5py.File(cut, "r") as b:
+        for name in ["particles/all/position", "particles/all/velocity", "observables/mu"]:
+            np.testing.assert_array_equal(a[name + "/step"][...], b[name + "/step"][...])
+            np.testing.assert_allclose(a[name + "/value"][...], b[name + "/value"][...],
+                                       rtol=1e-9, atol=1e-9)
+
+
+def test_bad_input_exits_with_message(tmp_path):
+    r = run_script("--phi", "0.75", "--out", str(tmp_path / "x.h5"), check=False)
+    assert r.returncode == 2
+    assert "phi = 0.75" in r.stderr
+    r = run_script("--mu-p", "-1", "--out", str(tmp_path / "x.h5"), check=False)
+    assert r.returncode == 2 and "mu_p" in r.stderr
+    r = run_script("--strain", "0", "--n", "100", "--out", str(tmp_path / "x.h5"), check=False)
+    assert r.returncode == 2 and "strain" in r.stderr
