@@ -15,7 +15,9 @@ add_library(densus_analysis STATIC
   lib/levmar.cpp
   lib/fit_laws.cpp
   lib/text_io.cpp
-  lib/results_io.cpp)
+  lib/results_io.cpp
+  lib/collapse.cpp
+  lib/predict.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings)
@@ -24,6 +26,7 @@ add_executable(densus-analyze
   cli/main.cpp
   cli/cmd_profiles.cpp
   cli/cmd_fit.cpp
+  cli/cmd_collapse.cpp
   cli/stubs.cpp
 )
 target_link_libraries(densus-analyze PRIVATE densus_analysis densus_warnings)

@@ -1,5 +1,4 @@
 #include <CLI/CLI.hpp>
-void setup_collapse(CLI::App&) {}
 void setup_predict(CLI::App&) {}
 void setup_plot(CLI::App&) {}
 void setup_report(CLI::App&) {}

@@ -10,6 +10,8 @@ namespace densus::analysis {
 double LawFit::get(const std::string& n) const {
   for (std::size_t k = 0; k < names.size(); ++k)
     if (names[k] == n) return value[k];
+  for (std::size_t k = 0; k < fixed_names.size(); ++k)
+    if (fixed_names[k] == n) return fixed[k];
   throw InputError("fit '" + name + "' has no parameter " + n);
 }
 

@@ -19,11 +19,14 @@ struct LawFit {
   std::string name, formula;
   std::vector<std::string> names;
   std::vector<double> value, error;
+  // constants of the law that were not fitted (weights, exponents, breaks), by name
+  std::vector<std::string> fixed_names;
+  std::vector<double> fixed;
   double chi2 = 0, chi2_red = 0;
   std::size_t n_points = 0, dof = 0;
   bool weighted = false, converged = false;
   std::string message;
-  double get(const std::string& n) const;  // parameter by name
+  double get(const std::string& n) const;  // fitted parameter or fixed constant by name
 };
 
 // y = c + d x^e fitted to (x, y) with errors (sx, sy may be empty: unweighted).

@@ -10,6 +10,9 @@
 
 namespace densus::analysis {
 
+void write_laws_group(const h5::Group& root, const std::string& group,
+                      const std::vector<LawFit>& fits);
+
 void write_points_h5(const std::string& filename, const std::string& kind,
                      const std::vector<Point>& pts, const std::vector<LawFit>& fits) {
   h5::File f(filename, h5::File::Mode::create);
@@ -34,7 +37,12 @@ void write_points_h5(const std::string& filename, const std::string& kind,
   col("homogeneous", [](const Point& p) { return p.homogeneous ? 1.0 : 0.0; });
   col("set", [](const Point& p) { return static_cast<double>(p.set); });
   col("y", [](const Point& p) { return p.y; });
-  const auto lg = root.create_group("laws");
+  write_laws_group(root, "laws", fits);
+}
+
+void write_laws_group(const h5::Group& root, const std::string& group,
+                      const std::vector<LawFit>& fits) {
+  const auto lg = root.create_group(group);
   for (const auto& l : fits) {
     const auto g = lg.create_group(l.name);
     g.set_attr("formula", l.formula);
@@ -45,6 +53,13 @@ void write_points_h5(const std::string& filename, const std::string& kind,
     }
     g.set_attr("names", names);
     g.set_attr("value", l.value);
+    std::string fixed_names;
+    for (const auto& nm : l.fixed_names) {
+      if (!fixed_names.empty()) fixed_names.push_back(',');
+      fixed_names.append(nm);
+    }
+    g.set_attr("fixed_names", fixed_names);
+    g.set_attr("fixed", l.fixed);
     g.set_attr("error", l.error);
     g.set_attr("chi2", l.chi2);
     g.set_attr("chi2_red", l.chi2_red);
@@ -85,6 +100,11 @@ std::vector<LawFit> read_laws_h5(const std::string& filename, const std::string&
     l.message = g.attr_string("message");
     std::stringstream names(g.attr_string("names"));  // comma-separated
     for (std::string item; std::getline(names, item, ',');) l.names.push_back(item);
+    if (g.has_attr("fixed_names")) {
+      std::stringstream fn(g.attr_string("fixed_names"));
+      for (std::string item; std::getline(fn, item, ',');) l.fixed_names.push_back(item);
+      if (!l.fixed_names.empty()) l.fixed = g.attr_doubles("fixed");
+    }
     out.push_back(l);
   }
   return out;
@@ -128,15 +148,13 @@ std::string laws_text(const std::vector<LawFit>& fits) {
                     k < l.names.size() ? l.names[k].c_str() : "?", l.value[k], l.error[k]);
       s << buf;
     }
+    for (std::size_t k = 0; k < l.fixed.size() && k < l.fixed_names.size(); ++k)
+      s << "    " << l.fixed_names[k] << " = " << format_number(l.fixed[k]) << " (fixed)\n";
   }
   return s.str();
 }
 
-std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, bool weighted) {
-  Json root;
-  root.str("densus_analysis", "fit");
-  root.num("n_points", static_cast<double>(n_points));
-  root.str("weighting", weighted ? "errors" : "unit, covariance scaled by chi2_red");
+Json laws_json_object(const std::vector<LawFit>& fits) {
   Json laws;
   for (const auto& l : fits) {
     Json j;
@@ -148,12 +166,128 @@ std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, boo
       if (k >= l.names.size()) key.append(std::to_string(k));
       j.obj(key, p);
     }
+    for (std::size_t k = 0; k < l.fixed.size() && k < l.fixed_names.size(); ++k)
+      j.num(l.fixed_names[k] + " (fixed)", l.fixed[k]);
     j.num("chi2", l.chi2).num("chi2_red", l.chi2_red).num("n_points",
                                                           static_cast<double>(l.n_points));
     j.str("status", l.message);
     laws.obj(l.name, j);
   }
-  root.obj("laws", laws);
+  return laws;
+}
+
+std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, bool weighted) {
+  Json root;
+  root.str("densus_analysis", "fit");
+  root.num("n_points", static_cast<double>(n_points));
+  root.str("weighting", weighted ? "errors" : "unit, covariance scaled by chi2_red");
+  root.obj("laws", laws_json_object(fits));
+  return root.dump() + "\n";
+}
+
+}  // namespace densus::analysis
+
+namespace densus::analysis {
+
+void write_collapse_h5(const std::string& filename, const CollapseOutput& c) {
+  write_points_h5(filename, "collapse", c.points, c.laws_paper);
+  h5::File f(filename, h5::File::Mode::read_write);
+  const auto root = f.root();
+  root.set_attr("system", c.system);
+  root.set_attr("phi_JH", c.phi_JH);
+  write_laws_group(root, "laws_optimum", c.laws_optimum);
+  const auto og = root.create_group("optimum");
+  for (const auto& o : c.optima) {
+    const auto g = og.create_group(o.relation);
+    g.set_attr("weight_name", o.weight_name);
+    g.set_attr("paper_value", o.paper_value);
+    g.set_attr("optimum", o.optimum);
+    g.set_attr("S_paper", o.S_paper);
+    g.set_attr("S_min", o.S_min);
+    g.set_attr("S1_low", o.lo_S1);
+    g.set_attr("S1_high", o.hi_S1);
+    g.set_attr("bootstrap_sd", o.bootstrap_sd);
+    g.set_attr("n_bootstrap", static_cast<std::int64_t>(o.n_boot));
+    g.set_attr("n_used", static_cast<std::int64_t>(o.n_used));
+    g.write("scan_weight", o.scan_w.data(), {o.scan_w.size()});
+    g.write("scan_S", o.scan_S.data(), {o.scan_S.size()});
+  }
+}
+
+CollapseOutput read_collapse_h5(const std::string& filename) {
+  if (kind_of_result(filename) != "collapse")
+    throw InputError(filename + " is not a collapse result (densus-analyze collapse)");
+  CollapseOutput c;
+  c.points = read_points_h5(filename);
+  c.laws_paper = read_laws_h5(filename, "laws");
+  c.laws_optimum = read_laws_h5(filename, "laws_optimum");
+  h5::File f(filename, h5::File::Mode::read);
+  const auto root = f.root();
+  c.system = root.attr_string("system");
+  c.phi_JH = root.attr_double("phi_JH");
+  const auto og = root.open_group("optimum");
+  for (const auto& name : og.children()) {
+    const auto g = og.open_group(name);
+    OptimumResult o;
+    o.relation = name;
+    o.weight_name = g.attr_string("weight_name");
+    o.paper_value = g.attr_double("paper_value");
+    o.optimum = g.attr_double("optimum");
+    o.S_paper = g.attr_double("S_paper");
+    o.S_min = g.attr_double("S_min");
+    o.lo_S1 = g.attr_double("S1_low");
+    o.hi_S1 = g.attr_double("S1_high");
+    o.bootstrap_sd = g.attr_double("bootstrap_sd");
+    o.n_boot = static_cast<std::size_t>(g.attr_int("n_bootstrap"));
+    o.n_used = static_cast<std::size_t>(g.attr_int("n_used"));
+    o.scan_w = g.open_dataset("scan_weight").read_all<double>();
+    o.scan_S = g.open_dataset("scan_S").read_all<double>();
+    c.optima.push_back(o);
+  }
+  return c;
+}
+
+std::string collapse_text(const CollapseOutput& c) {
+  std::ostringstream s;
+  s << "system: " << c.system << ", " << c.points.size() << " state points, phi_J^H = "
+    << format_number(c.phi_JH) << "\n\nmaster curves with the paper's weights:\n"
+    << laws_text(c.laws_paper) << "\noptimised weights (Houdayer-Hartmann quality S):\n";
+  for (const auto& o : c.optima) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "  %-4s %s = %.4f  (S+1 interval [%.4f, %.4f], bootstrap sd %.3g over %zu)"
+                  "  S_min = %.4g;  paper %s = %.3g: S = %.4g (%.2fx S_min)\n",
+                  o.relation.c_str(), o.weight_name.c_str(), o.optimum, o.lo_S1, o.hi_S1,
+                  o.bootstrap_sd, o.n_boot, o.S_min, o.weight_name.c_str(), o.paper_value,
+                  o.S_paper, o.S_paper / o.S_min);
+    s << buf;
+  }
+  s << "\nmaster curves with the optimised weights:\n" << laws_text(c.laws_optimum);
+  return s.str();
+}
+
+std::string collapse_json(const CollapseOutput& c) {
+  Json root;
+  root.str("densus_analysis", "collapse");
+  root.str("system", c.system);
+  root.num("n_points", static_cast<double>(c.points.size()));
+  root.num("phi_JH", c.phi_JH);
+  root.obj("master_curves_paper_weights", laws_json_object(c.laws_paper));
+  root.obj("master_curves_optimised_weights", laws_json_object(c.laws_optimum));
+  Json opt;
+  for (const auto& o : c.optima) {
+    Json j;
+    j.str("weight", o.weight_name)
+        .num("optimum", o.optimum)
+        .nums("S_plus_1_interval", {o.lo_S1, o.hi_S1})
+        .num("bootstrap_sd", o.bootstrap_sd)
+        .num("S_min", o.S_min)
+        .num("paper_value", o.paper_value)
+        .num("S_at_paper_value", o.S_paper)
+        .num("S_paper_over_S_min", o.S_paper / o.S_min);
+    opt.obj(o.relation, j);
+  }
+  root.obj("optimised_weights", opt);
   return root.dump() + "\n";
 }
 

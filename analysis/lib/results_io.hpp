@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "fit_laws.hpp"
+#include "h5/h5.hpp"
 #include "points.hpp"
+#include "text_io.hpp"
 
 namespace densus::analysis {
 
@@ -19,7 +21,29 @@ std::vector<LawFit> read_laws_h5(const std::string& filename, const std::string&
 std::vector<Point> read_points_h5(const std::string& filename);
 std::string kind_of_result(const std::string& filename);  // root@densus_analysis
 
+void write_laws_group(const h5::Group& root, const std::string& group,
+                      const std::vector<LawFit>& fits);
+Json laws_json_object(const std::vector<LawFit>& fits);
 std::string laws_text(const std::vector<LawFit>& fits);
 std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, bool weighted);
+
+}  // namespace densus::analysis
+
+#include "collapse.hpp"
+
+namespace densus::analysis {
+
+struct CollapseOutput {
+  std::string system;
+  double phi_JH = 0;                // homogeneous jamming point used to split F1a
+  std::vector<Point> points;
+  std::vector<LawFit> laws_paper;   // master curves with the paper's weights
+  std::vector<LawFit> laws_optimum; // master curves with the optimised weights
+  std::vector<OptimumResult> optima;
+};
+void write_collapse_h5(const std::string& filename, const CollapseOutput& c);
+CollapseOutput read_collapse_h5(const std::string& filename);
+std::string collapse_text(const CollapseOutput& c);
+std::string collapse_json(const CollapseOutput& c);
 
 }  // namespace densus::analysis

@@ -1,0 +1,83 @@
+// `densus-analyze collapse FILES...`: scaling relations of SPEC §7 on mixed H and IH data.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "collapse.hpp"
+#include "fit_laws.hpp"
+#include "points.hpp"
+#include "results_io.hpp"
+#include "text_io.hpp"
+
+namespace {
+struct CollapseArgs {
+  std::vector<std::string> inputs;
+  std::string output = "collapse", system = "spheres", phi = "centre";
+  std::size_t bootstrap = 100;
+  double phi_JH = std::nan("");
+};
+
+void run_collapse(const CollapseArgs& a) {
+  using namespace densus::analysis;
+  std::size_t dropped = 0;
+  const auto set = load_points(a.inputs, a.phi == "overlap" ? PhiEstimator::overlap
+                                                            : PhiEstimator::centre, &dropped);
+  const System sys = a.system == "rods" ? System::rods : System::spheres;
+  CollapseOutput out;
+  out.system = a.system;
+  out.points = set.points;
+  out.phi_JH = a.phi_JH;
+  const auto hom = set.homogeneous();
+  if (!std::isfinite(out.phi_JH) && hom.size() >= 4) {
+    bool w = true;
+    for (const auto& p : hom) w = w && p.J_err > 0 && p.mu_err > 0 && p.theta_err > 0;
+    out.phi_JH = fit_homogeneous_laws(hom, w)[1].value[0];
+  }
+  const auto spec = paper_spec(sys);
+  out.laws_paper = fit_master_curves(set.points, spec, out.phi_JH);
+  auto opt_spec = spec;
+  for (const auto& rel : relations(spec)) {
+    const auto o = optimise_relation(rel, set.points, a.bootstrap);
+    out.optima.push_back(o);
+    if (o.relation == "F2") {
+      opt_spec.f2_p = o.optimum;
+      opt_spec.f2_q = 2 - o.optimum;
+    } else if (o.relation == "F3") {
+      opt_spec.f3_r = o.optimum;
+    } else if (o.relation == "F1b") {
+      opt_spec.f1b_s = o.optimum;
+    }
+  }
+  out.laws_optimum = fit_master_curves(set.points, opt_spec, out.phi_JH);
+  write_collapse_h5(a.output + ".h5", out);
+  write_text(a.output + ".json", collapse_json(out));
+  const auto text = collapse_text(out);
+  write_text(a.output + ".txt", text);
+  std::cout << text;
+  if (dropped) std::cerr << "note: dropped " << dropped << " unusable points\n";
+  std::cout << "wrote " << a.output << ".{h5,json,txt}\n";
+}
+}  // namespace
+
+void setup_collapse(CLI::App& app) {
+  auto args = std::make_shared<CollapseArgs>();
+  auto* sub = app.add_subcommand(
+      "collapse", "Master curves F1a, F1b, F2, F3 with the paper's weights, and the weights "
+                  "that optimise the collapse (Houdayer-Hartmann quality, S+1 and bootstrap)");
+  sub->add_option("inputs", args->inputs, "profile files (H and IH runs) or CSV tables")
+      ->required();
+  sub->add_option("-o,--output", args->output, "output prefix (default: collapse)");
+  sub->add_option("--system", args->system, "spheres (frictional) or rods (frictionless)")
+      ->check(CLI::IsMember({"spheres", "rods"}));
+  sub->add_option("--phi", args->phi, "phi estimator of profile files: centre or overlap")
+      ->check(CLI::IsMember({"centre", "overlap"}));
+  sub->add_option("--bootstrap", args->bootstrap,
+                  "bootstrap replicas over data sets for the weight uncertainty (default 100; "
+                  "0: none)");
+  sub->add_option("--phi-JH", args->phi_JH,
+                  "homogeneous jamming fraction splitting F1a (default: fitted from the H "
+                  "points, phi = phi_J^H - B J^beta)");
+  sub->callback([args] { run_collapse(*args); });
+}

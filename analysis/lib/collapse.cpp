@@ -1,0 +1,489 @@
+#include "collapse.hpp"
+
+#include <gsl/gsl_multimin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <random>
+
+#include "error.hpp"
+#include "levmar.hpp"
+
+namespace densus::analysis {
+
+CollapseSpec paper_spec(System s) {
+  CollapseSpec c;
+  c.system = s;
+  if (s == System::rods) {
+    c.f1b_exponent = 2.4;
+    c.f2_p = 1.2;
+    c.f2_q = 0.8;
+    c.f3_r = 0.5;
+    c.f3_phi_power = 1.0;
+    c.break_hi = 2e-2;
+    c.break_lo = 8e-4;
+  }
+  return c;
+}
+
+// ---- Houdayer–Hartmann quality ------------------------------------------------------------
+
+double quality_hh(const CollapseData& d, std::size_t* used) {
+  const std::size_t n = d.x.size();
+  std::map<int, std::vector<std::size_t>> sets;  // indices sorted by x per set
+  for (std::size_t i = 0; i < n; ++i) sets[d.set[i]].push_back(i);
+  for (auto& [s, idx] : sets)
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d.x[a] < d.x[b]; });
+  double sum = 0;
+  std::size_t cnt = 0;
+  std::vector<std::size_t> nb;
+  for (std::size_t i = 0; i < n; ++i) {
+    nb.clear();
+    for (const auto& [s, idx] : sets) {
+      if (s == d.set[i] || idx.size() < 1) continue;
+      // neighbours of x_i in set s: the last point with x <= x_i and the first with x >= x_i
+      auto it = std::lower_bound(idx.begin(), idx.end(), d.x[i],
+                                 [&](std::size_t a, double v) { return d.x[a] < v; });
+      if (it == idx.end() || it == idx.begin()) {
+        if (it != idx.end() && d.x[*it] == d.x[i]) nb.push_back(*it);
+        continue;  // x_i outside the range of set s
+      }
+      nb.push_back(*(it - 1));
+      nb.push_back(*it);
+    }
+    if (nb.size() < 2) continue;
+    // weighted straight line through the neighbours, evaluated at x_i
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (auto j : nb) {
+      const double w = 1.0 / (d.dy[j] * d.dy[j]);
+      sw += w;
+      sx += w * d.x[j];
+      sy += w * d.y[j];
+      sxx += w * d.x[j] * d.x[j];
+      sxy += w * d.x[j] * d.y[j];
+    }
+    const double del = sw * sxx - sx * sx;
+    double Y, dY2;
+    if (std::abs(del) <= 1e-14 * sw * sxx) {  // all neighbours at one x: weighted mean
+      Y = sy / sw;
+      dY2 = 1 / sw;
+    } else {
+      Y = (sxx * sy - sx * sxy) / del + (sw * sxy - sx * sy) / del * d.x[i];
+      dY2 = (sxx - 2 * d.x[i] * sx + d.x[i] * d.x[i] * sw) / del;
+    }
+    const double r = d.y[i] - Y;
+    sum += r * r / (d.dy[i] * d.dy[i] + std::max(dY2, 0.0));
+    ++cnt;
+  }
+  if (used) *used = cnt;
+  return cnt ? sum / static_cast<double>(cnt) : std::numeric_limits<double>::infinity();
+}
+
+// ---- relations ----------------------------------------------------------------------------
+
+namespace {
+double rel_err(double e, double v) {
+  const double r = e / std::abs(v);
+  return std::isfinite(r) && r > 0 ? r : 0.0;
+}
+// floor on the error of a transformed log value: 1% (keeps S finite for error-free data)
+constexpr double kMinLogErr = 1e-2;
+}  // namespace
+
+std::vector<Relation> relations(const CollapseSpec& spec) {
+  std::vector<Relation> out;
+  Relation f2;
+  f2.name = "F2";
+  f2.weight_name = "p";
+  f2.formula = "mu^p Theta_s^(2-p) = F2(J)";
+  f2.paper_value = spec.f2_p;
+  f2.lo = 0.0;
+  f2.hi = 2.0;
+  f2.transform = [](const std::vector<Point>& pts, double p) {
+    CollapseData d;
+    for (const auto& q : pts) {
+      d.x.push_back(std::log(q.J));
+      d.y.push_back(p * std::log(q.mu) + (2 - p) * std::log(q.theta));
+      const double e = std::hypot(p * rel_err(q.mu_err, q.mu), (2 - p) * rel_err(q.theta_err, q.theta));
+      d.dy.push_back(std::hypot(e, kMinLogErr));
+      d.set.push_back(q.set);
+    }
+    return d;
+  };
+  out.push_back(f2);
+  Relation f3;
+  f3.name = "F3";
+  f3.weight_name = "r";
+  f3.formula = "J/(mu^r Theta_s) = F3(phi)";
+  f3.paper_value = spec.f3_r;
+  f3.lo = -0.5;
+  f3.hi = 2.5;
+  f3.transform = [](const std::vector<Point>& pts, double r) {
+    CollapseData d;
+    for (const auto& q : pts) {
+      d.x.push_back(q.phi);
+      d.y.push_back(std::log(q.J) - r * std::log(q.mu) - std::log(q.theta));
+      const double e = std::hypot(rel_err(q.J_err, q.J),
+                                  std::hypot(r * rel_err(q.mu_err, q.mu), rel_err(q.theta_err, q.theta)));
+      d.dy.push_back(std::hypot(e, kMinLogErr));
+      d.set.push_back(q.set);
+    }
+    return d;
+  };
+  out.push_back(f3);
+  Relation f1;
+  f1.name = "F1b";
+  f1.weight_name = "s";
+  f1.formula = "J/Theta_s^s = F1b(phi)";
+  f1.paper_value = spec.f1b_s;
+  f1.lo = 0.0;
+  f1.hi = 2.0;
+  f1.transform = [](const std::vector<Point>& pts, double s) {
+    CollapseData d;
+    for (const auto& q : pts) {
+      d.x.push_back(q.phi);
+      d.y.push_back(std::log(q.J) - s * std::log(q.theta));
+      const double e = std::hypot(rel_err(q.J_err, q.J), s * rel_err(q.theta_err, q.theta));
+      d.dy.push_back(std::hypot(e, kMinLogErr));
+      d.set.push_back(q.set);
+    }
+    return d;
+  };
+  out.push_back(f1);
+  return out;
+}
+
+// ---- optimiser ----------------------------------------------------------------------------
+
+namespace {
+struct NmData {
+  const Relation* rel;
+  const std::vector<Point>* pts;
+};
+double nm_f(const gsl_vector* v, void* p) {
+  const auto* d = static_cast<const NmData*>(p);
+  const double w = gsl_vector_get(v, 0);
+  if (w < d->rel->lo || w > d->rel->hi) return 1e30;
+  const double q = quality_hh(d->rel->transform(*d->pts, w));
+  return std::isfinite(q) ? q : 1e30;
+}
+
+// Minimises S over the weight: grid scan, then Nelder–Mead from the best grid point.
+double minimise(const Relation& rel, const std::vector<Point>& pts, std::size_t ngrid,
+                std::vector<double>* scan_w, std::vector<double>* scan_S, double* smin) {
+  double best = std::numeric_limits<double>::infinity(), wbest = rel.paper_value;
+  for (std::size_t k = 0; k <= ngrid; ++k) {
+    const double w = rel.lo + (rel.hi - rel.lo) * static_cast<double>(k) / static_cast<double>(ngrid);
+    const double S = quality_hh(rel.transform(pts, w));
+    if (scan_w) {
+      scan_w->push_back(w);
+      scan_S->push_back(S);
+    }
+    if (S < best) {
+      best = S;
+      wbest = w;
+    }
+  }
+  gsl_quiet();
+  NmData data{&rel, &pts};
+  gsl_multimin_function fn{nm_f, 1, &data};
+  gsl_vector* x = gsl_vector_alloc(1);
+  gsl_vector* step = gsl_vector_alloc(1);
+  gsl_vector_set(x, 0, wbest);
+  gsl_vector_set(step, 0, (rel.hi - rel.lo) / static_cast<double>(ngrid));
+  gsl_multimin_fminimizer* s = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 1);
+  gsl_multimin_fminimizer_set(s, &fn, x, step);
+  for (int it = 0; it < 200; ++it) {
+    if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS) break;
+    if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-5) == GSL_SUCCESS) break;
+  }
+  double w = gsl_vector_get(gsl_multimin_fminimizer_x(s), 0), S = gsl_multimin_fminimizer_minimum(s);
+  if (S > best) {
+    S = best;
+    w = wbest;
+  }
+  gsl_multimin_fminimizer_free(s);
+  gsl_vector_free(x);
+  gsl_vector_free(step);
+  if (smin) *smin = S;
+  return w;
+}
+}  // namespace
+
+OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& pts,
+                                std::size_t n_boot, unsigned seed) {
+  if (pts.size() < 4) throw InputError("collapse: need at least 4 state points");
+  OptimumResult r;
+  r.relation = rel.name;
+  r.weight_name = rel.weight_name;
+  r.paper_value = rel.paper_value;
+  r.optimum = minimise(rel, pts, 100, &r.scan_w, &r.scan_S, &r.S_min);
+  r.S_paper = quality_hh(rel.transform(pts, rel.paper_value), &r.n_used);
+  quality_hh(rel.transform(pts, r.optimum), &r.n_used);
+  // S_min + 1 interval, by bisection on each side within the search range
+  auto S_at = [&](double w) { return quality_hh(rel.transform(pts, w)); };
+  auto edge = [&](double outer) {
+    double in = r.optimum, out = outer;
+    if (S_at(out) <= r.S_min + 1) return out;  // interval reaches the end of the range
+    for (int k = 0; k < 50; ++k) {
+      const double mid = 0.5 * (in + out);
+      (S_at(mid) <= r.S_min + 1 ? in : out) = mid;
+    }
+    return 0.5 * (in + out);
+  };
+  r.lo_S1 = edge(rel.lo);
+  r.hi_S1 = edge(rel.hi);
+  // bootstrap over data sets
+  std::vector<int> set_ids;
+  for (const auto& p : pts)
+    if (std::find(set_ids.begin(), set_ids.end(), p.set) == set_ids.end()) set_ids.push_back(p.set);
+  if (n_boot > 0 && set_ids.size() >= 3) {
+    std::mt19937 gen(seed);
+    std::uniform_int_distribution<std::size_t> pick(0, set_ids.size() - 1);
+    std::vector<double> opt;
+    for (std::size_t b = 0; b < n_boot; ++b) {
+      std::vector<Point> sample;
+      for (std::size_t k = 0; k < set_ids.size(); ++k) {
+        const int s = set_ids[pick(gen)];
+        for (auto p : pts)
+          if (p.set == s) {
+            p.set = static_cast<int>(k);  // a set drawn twice counts as two sets
+            sample.push_back(p);
+          }
+      }
+      opt.push_back(minimise(rel, sample, 40, nullptr, nullptr, nullptr));
+    }
+    const double m = std::accumulate(opt.begin(), opt.end(), 0.0) / static_cast<double>(opt.size());
+    double v = 0;
+    for (double o : opt) v += (o - m) * (o - m);
+    r.bootstrap_sd = std::sqrt(v / static_cast<double>(opt.size() - 1));
+    r.n_boot = n_boot;
+  }
+  return r;
+}
+
+// ---- master curves ------------------------------------------------------------------------
+
+namespace {
+
+struct XY {
+  std::vector<double> x, y, sx, sy;  // y is a logarithm; sx error of x, sy error of y
+};
+
+// phi_J reparametrised as max(x) + exp(theta) so that phi_J - phi > 0 throughout the fit.
+LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
+                     const std::function<double(const double*, double)>& model,
+                     std::size_t jam_index, double xmax, std::vector<std::vector<double>> starts = {}) {
+  const std::size_t n = d.x.size();
+  if (n < start.size() + 1)
+    throw InputError("master-curve fit needs at least " + std::to_string(start.size() + 1) +
+                     " points, got " + std::to_string(n));
+  LmProblem prob;
+  prob.n_residuals = n;
+  prob.residuals = [&](const double* p, double* r) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double f = model(p, d.x[i]);
+      double s = 1;
+      if (weighted) {
+        const double h = 1e-6 * std::max(1.0, std::abs(d.x[i]));
+        const double df = (model(p, d.x[i] + h) - model(p, d.x[i] - h)) / (2 * h);
+        s = std::sqrt(d.sy[i] * d.sy[i] + df * df * d.sx[i] * d.sx[i]);
+        if (!(s > 0)) s = 1;
+      }
+      r[i] = (d.y[i] - f) / s;
+    }
+  };
+  if (starts.empty()) starts.push_back(start);
+  LmResult best;
+  best.chi2 = std::numeric_limits<double>::infinity();
+  for (const auto& s : starts) {
+    prob.start = s;
+    const auto res = levmar(prob, !weighted);
+    if (std::isfinite(res.chi2) && res.chi2 < best.chi2) best = res;
+  }
+  if (!std::isfinite(best.chi2)) throw InputError("master-curve fit failed from every start");
+  // weighted: PDG scale factor when the scatter exceeds the errors
+  if (weighted && best.chi2_red > 1)
+    for (auto& e : best.err) e *= std::sqrt(best.chi2_red);
+  LawFit out;
+  out.value = best.p;
+  out.error = best.err;
+  if (jam_index < best.p.size()) {  // report phi_J itself
+    const double ex = std::exp(best.p[jam_index]);
+    out.value[jam_index] = xmax + ex;
+    out.error[jam_index] = ex * best.err[jam_index];
+  }
+  out.chi2 = best.chi2;
+  out.chi2_red = best.chi2_red;
+  out.dof = best.dof;
+  out.n_points = n;
+  out.weighted = weighted;
+  out.converged = best.converged;
+  out.message = best.message;
+  return out;
+}
+
+double xmax_of(const XY& d) { return *std::max_element(d.x.begin(), d.x.end()); }
+
+}  // namespace
+
+double eval_master(const LawFit& law, double x) {
+  const auto& v = law.value;
+  if (law.name == "F1a_H" || law.name == "F1a_IH") {
+    // mu/J = eta_0 (phi_J - phi)^-nu ; value = {ln eta_0, nu, phi_J}
+    return std::exp(v[0]) * std::pow(v[2] - x, -v[1]);
+  }
+  if (law.name == "F1b") {
+    const double e = law.get("e");
+    const double d = std::pow(std::abs(v[2] - x), e);
+    const double A1 = std::exp(v[1]);
+    return std::exp(v[0]) * A1 * d / (1 + A1 * d);
+  }
+  if (law.name == "F3") {
+    const double k = law.get("k");
+    const double d = (v[2] - x) * (v[2] - x);
+    const double D1 = std::exp(v[1]);
+    return std::exp(v[0]) * std::pow(x, k) * D1 * d / (1 + D1 * d);
+  }
+  if (law.name == "F2") {
+    const double lhi = std::log(law.get("J_hi")), llo = std::log(law.get("J_lo"));
+    const double l = std::log(x);
+    double f;
+    if (l > lhi)
+      f = v[0] + v[1] * (l - lhi);
+    else if (l > llo)
+      f = v[0] + v[2] * (l - lhi);
+    else
+      f = v[0] + v[2] * (llo - lhi) + v[3] * (l - llo);
+    return std::exp(f);
+  }
+  throw InputError("unknown master curve " + law.name);
+}
+
+std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const CollapseSpec& spec,
+                                      double phi_JH) {
+  bool weighted = !pts.empty();
+  for (const auto& p : pts)
+    if (!(p.J_err > 0 && p.mu_err > 0 && p.theta_err > 0)) weighted = false;
+  std::vector<LawFit> out;
+  auto le = [](double e, double v) { return std::abs(e / v); };
+
+  // F1a (spheres): homogeneous and inhomogeneous separately
+  if (spec.system == System::spheres) {
+    for (int h = 1; h >= 0; --h) {
+      XY d;
+      for (const auto& p : pts) {
+        if (p.homogeneous != (h == 1)) continue;
+        if (!h && std::isfinite(phi_JH) && p.phi >= phi_JH) continue;
+        d.x.push_back(p.phi);
+        d.y.push_back(std::log(p.mu / p.J));
+        d.sx.push_back(p.phi_err);
+        d.sy.push_back(std::hypot(le(p.mu_err, p.mu), le(p.J_err, p.J)));
+      }
+      if (d.x.size() < 5) continue;
+      const double xm = xmax_of(d);
+      auto model = [xm](const double* q, double x) {
+        return q[0] - q[1] * std::log(xm + std::exp(q[2]) - x);
+      };
+      std::vector<std::vector<double>> starts;
+      for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)}) {
+        double m = 0;
+        for (std::size_t i = 0; i < d.x.size(); ++i)
+          m += d.y[i] + 2 * std::log(xm + std::exp(th) - d.x[i]);
+        starts.push_back({m / static_cast<double>(d.x.size()), 2.0, th});
+      }
+      LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+      f.name = h ? "F1a_H" : "F1a_IH";
+      f.formula = "mu/J = eta_0 (phi_J - phi)^-nu";
+      f.names = {"ln_eta_0", "nu", "phi_J"};
+      out.push_back(f);
+    }
+  }
+  // F1b
+  {
+    XY d;
+    for (const auto& p : pts) {
+      d.x.push_back(p.phi);
+      d.y.push_back(std::log(p.J) - spec.f1b_s * std::log(p.theta));
+      d.sx.push_back(p.phi_err);
+      d.sy.push_back(std::hypot(le(p.J_err, p.J), spec.f1b_s * le(p.theta_err, p.theta)));
+    }
+    const double xm = xmax_of(d), e = spec.f1b_exponent;
+    auto model = [xm, e](const double* q, double x) {
+      const double dd = std::pow(xm + std::exp(q[2]) - x, e);
+      const double A1 = std::exp(q[1]);
+      return q[0] + std::log(A1 * dd / (1 + A1 * dd));
+    };
+    const double ymax = *std::max_element(d.y.begin(), d.y.end());
+    std::vector<std::vector<double>> starts;
+    for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
+      for (double lA1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 0.5, lA1, th});
+    LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+    f.name = "F1b";
+    f.formula = "J/Theta_s^s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)";
+    f.names = {"ln_A0", "ln_A1", "phi_J^IH"};
+    f.fixed_names = {"e", "s"};
+    f.fixed = {e, spec.f1b_s};
+    out.push_back(f);
+  }
+  // F2: continuous piecewise power law in J
+  {
+    XY d;
+    for (const auto& p : pts) {
+      d.x.push_back(p.J);
+      d.y.push_back(spec.f2_p * std::log(p.mu) + spec.f2_q * std::log(p.theta));
+      d.sx.push_back(p.J_err);
+      d.sy.push_back(std::hypot(spec.f2_p * le(p.mu_err, p.mu), spec.f2_q * le(p.theta_err, p.theta)));
+    }
+    const double lhi = std::log(spec.break_hi), llo = std::log(spec.break_lo);
+    auto model = [lhi, llo](const double* q, double x) {
+      const double l = std::log(x);
+      if (l > lhi) return q[0] + q[1] * (l - lhi);
+      if (l > llo) return q[0] + q[2] * (l - lhi);
+      return q[0] + q[2] * (llo - lhi) + q[3] * (l - llo);
+    };
+    double ymid = 0;
+    for (double v : d.y) ymid += v / static_cast<double>(d.y.size());
+    LawFit f = fit_log_model(d, {ymid, 1.0, 0.8, 0.6}, weighted, model, 99, 0.0);
+    f.name = "F2";
+    f.formula = "mu^p Theta_s^q = F2(J) (continuous piecewise power law)";
+    f.names = {"ln_F2(J_hi)", "alpha_1", "alpha_2", "alpha_3"};
+    f.fixed_names = {"p", "q", "J_hi", "J_lo"};
+    f.fixed = {spec.f2_p, spec.f2_q, spec.break_hi, spec.break_lo};
+    out.push_back(f);
+  }
+  // F3
+  {
+    XY d;
+    for (const auto& p : pts) {
+      d.x.push_back(p.phi);
+      d.y.push_back(std::log(p.J) - spec.f3_r * std::log(p.mu) - std::log(p.theta));
+      d.sx.push_back(p.phi_err);
+      d.sy.push_back(std::hypot(le(p.J_err, p.J),
+                                std::hypot(spec.f3_r * le(p.mu_err, p.mu), le(p.theta_err, p.theta))));
+    }
+    const double xm = xmax_of(d), k = spec.f3_phi_power;
+    auto model = [xm, k](const double* q, double x) {
+      const double dd = (xm + std::exp(q[2]) - x) * (xm + std::exp(q[2]) - x);
+      const double D1 = std::exp(q[1]);
+      return q[0] + k * std::log(x) + std::log(D1 * dd / (1 + D1 * dd));
+    };
+    const double ymax = *std::max_element(d.y.begin(), d.y.end());
+    std::vector<std::vector<double>> starts;
+    for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
+      for (double lD1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 1.0, lD1, th});
+    LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+    f.name = "F3";
+    f.formula = "J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)";
+    f.names = {"ln_D0", "ln_D1", "phi_J^IH"};
+    f.fixed_names = {"r", "k"};
+    f.fixed = {spec.f3_r, k};
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace densus::analysis

@@ -1,0 +1,79 @@
+// Scaling relations of SPEC §7 (paper Eqs. 9–20) on mixed homogeneous and inhomogeneous data.
+//
+// (a) Master curves with given weights, fitted in log space by Levenberg–Marquardt:
+//   F1a  mu/J = eta_0 (phi_J - phi)^-nu            (spheres; H and IH data separately,
+//                                                    IH restricted to phi < phi_J^H)
+//   F1b  J/Theta_s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)          (e = 2 spheres, 2.4 rods)
+//   F2   mu^p Theta_s^q = F2(J), continuous piecewise power law with breaks J_hi, J_lo:
+//        ln F2 = c1 + alpha_k (ln J - ln J_hi) above/between, joined continuously at J_lo
+//   F3   J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)
+// (b) Optimised weights: for each relation one free weight (F2: p with q = 2 - p, so the
+//     overall scale of the logarithm, to which every collapse measure is blind, stays fixed;
+//     F3: r; F1b: s in J/Theta_s^s) minimising the Houdayer–Hartmann quality function S
+//     (J. Phys. A / PRB 70, 014418 (2004)): each point is compared with a local linear fit
+//     through the nearest neighbours on either side from every *other* data set,
+//         S = (1/N) sum_i (y_i - Y_i)^2 / (dy_i^2 + dY_i^2) .
+//     Uncertainty: the S_min + 1 interval (HH) and a bootstrap over data sets.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fit_laws.hpp"
+#include "points.hpp"
+
+namespace densus::analysis {
+
+enum class System { spheres, rods };
+
+struct CollapseSpec {
+  System system = System::spheres;
+  double f1b_exponent = 2.0;
+  double f2_p = 1.4, f2_q = 0.6;
+  double f3_r = 1.1, f3_phi_power = 3.0;
+  double f1b_s = 1.0;
+  double break_hi = 1e-2, break_lo = 5e-4;
+};
+CollapseSpec paper_spec(System s);
+
+// One collapse: transformed coordinates for a weight w.
+struct CollapseData {
+  std::vector<double> x, y, dy;
+  std::vector<int> set;
+};
+
+// Houdayer–Hartmann quality of a collapse; `used` receives the number of points compared.
+double quality_hh(const CollapseData& d, std::size_t* used = nullptr);
+
+struct Relation {  // a one-parameter family of collapses
+  std::string name, weight_name, formula;
+  double paper_value = 0, lo = 0, hi = 0;  // paper weight and search range
+  std::function<CollapseData(const std::vector<Point>&, double)> transform;
+};
+std::vector<Relation> relations(const CollapseSpec& spec);
+
+struct OptimumResult {
+  std::string relation, weight_name;
+  double paper_value = 0, optimum = 0;
+  double S_paper = 0, S_min = 0;
+  double lo_S1 = 0, hi_S1 = 0;    // S <= S_min + 1 interval
+  double bootstrap_sd = 0;        // std. dev. of the optimum over bootstrap replicas
+  std::size_t n_used = 0, n_boot = 0;
+  std::vector<double> scan_w, scan_S;
+};
+
+// Grid scan over [lo, hi] then Nelder–Mead (GSL nmsimplex2) refinement; `n_boot` bootstrap
+// replicas resample data sets with replacement (seeded, reproducible).
+OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& pts,
+                                std::size_t n_boot, unsigned seed = 12345);
+
+// Master-curve fits of (a) for the given weights; phi_JH from the homogeneous law (NaN: F1a
+// on IH data uses all points). Each LawFit's `fixed` holds the weights used.
+std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const CollapseSpec& spec,
+                                      double phi_JH);
+
+// Master-curve evaluation (law names F1a_H, F1a_IH, F1b, F2, F3): the right-hand side.
+double eval_master(const LawFit& law, double x);
+
+}  // namespace densus::analysis
