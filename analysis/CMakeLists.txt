@@ -17,7 +17,10 @@ add_library(densus_analysis STATIC
   lib/text_io.cpp
   lib/results_io.cpp
   lib/collapse.cpp
-  lib/predict.cpp)
+  lib/predict.cpp
+  lib/plot_gnuplot.cpp
+  lib/figures.cpp
+  lib/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings)
@@ -27,6 +30,7 @@ add_executable(densus-analyze
   cli/cmd_profiles.cpp
   cli/cmd_fit.cpp
   cli/cmd_collapse.cpp
-  cli/stubs.cpp
-)
+  cli/cmd_predict.cpp
+  cli/cmd_plot.cpp
+  cli/cmd_report.cpp)
 target_link_libraries(densus-analyze PRIVATE densus_analysis densus_warnings)

@@ -43,8 +43,10 @@ Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mod
   if (mode_ == ClosureMode::f1a && !has_f1a_)
     throw InputError("--closure f1a: the relations have no F1a_IH master curve");
   require(blend_width > 0, "blend_width", blend_width, "> 0");
-  phi_max_ = std::min(f1b_.value[2], f3_.value[2]);
-  if (mode_ != ClosureMode::f1b && has_f1a_) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
+  // phi range: below the jamming points of the relations the closure uses
+  phi_max_ = f3_.value[2];
+  if (mode_ != ClosureMode::f1a) phi_max_ = std::min(phi_max_, f1b_.value[2]);
+  if (mode_ != ClosureMode::f1b) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
   phi_max_ -= 1e-9;
 }
 
@@ -128,6 +130,7 @@ struct System_ {
   const Closure* cl;
   std::vector<double> sign, U_face;
   std::size_t n;
+  double lambda = 1;  // continuation factor on the stress-gradient term
 };
 
 // Face values of U (between bins l and l+1): given, or the mean of the neighbouring centres.
@@ -167,7 +170,8 @@ bool residuals(const System_& s, const double* x, double* R, std::vector<double>
     const double I = (dy / in.a) * cum;
     const double phif = 0.5 * (phi[l] + phi[u]);
     const double dmu = (ms[u] - ms[l]) / dy;
-    R[l] = s.U_face[l] * in.eta / (in.a * P) - c - I + 2 * in.drag_length / (9 * phif) * dmu;
+    R[l] = s.U_face[l] * in.eta / (in.a * P) - c - I +
+           s.lambda * 2 * in.drag_length / (9 * phif) * dmu;
     mean_phi += phi[l] / static_cast<double>(n);
   }
   R[n] = 10 * (mean_phi - in.phi_bar);
@@ -226,6 +230,44 @@ std::vector<double> forward_U(const std::vector<double>& phi, const std::vector<
   return U;
 }
 
+namespace {
+// One run of Powell's hybrid method from x (updated in place). It stalls (GSL_ENOPROG/ENOPROGJ)
+// when its trust region collapses in a stiff spot; restarting it from where it stopped (fresh
+// Jacobian and trust radius) usually gets it going again.
+int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& in,
+                std::size_t& it, std::size_t& restarts) {
+  const std::size_t n = sys.n;
+  gsl_multiroot_function F{gsl_f, n + 2, const_cast<System_*>(&sys)};
+  gsl_vector_view xv = gsl_vector_view_array(x.data(), n + 2);
+  gsl_multiroot_fsolver* s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, n + 2);
+  int status = gsl_multiroot_fsolver_set(s, &F, &xv.vector);
+  std::size_t local_restarts = 0;
+  while (status == GSL_SUCCESS && it < in.max_iterations) {
+    ++it;
+    status = gsl_multiroot_fsolver_iterate(s);
+    if (gsl_multiroot_test_residual(s->f, in.tolerance) == GSL_SUCCESS) {
+      status = GSL_SUCCESS;
+      break;
+    }
+    if (status == GSL_ENOPROG || status == GSL_ENOPROGJ) {
+      if (++local_restarts > 20) break;
+      ++restarts;
+      gsl_vector* xc = gsl_vector_alloc(n + 2);
+      gsl_vector_memcpy(xc, s->x);
+      status = gsl_multiroot_fsolver_set(s, &F, xc);
+      gsl_vector_free(xc);
+      continue;
+    }
+    if (status != GSL_SUCCESS) break;
+  }
+  if (status == GSL_SUCCESS && gsl_multiroot_test_residual(s->f, in.tolerance) != GSL_SUCCESS)
+    status = GSL_CONTINUE;
+  for (std::size_t k = 0; k < n + 2; ++k) x[k] = gsl_vector_get(s->x, k);
+  gsl_multiroot_fsolver_free(s);
+  return status;
+}
+}  // namespace
+
 PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
   require(n >= 4, "number of bins", static_cast<double>(n), ">= 4");
@@ -264,53 +306,61 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   }
 
   gsl_quiet();
-  gsl_multiroot_function F{gsl_f, n + 2, &sys};
-  gsl_vector_view xv = gsl_vector_view_array(x.data(), n + 2);
-  gsl_multiroot_fsolver* s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, n + 2);
-  int status = gsl_multiroot_fsolver_set(s, &F, &xv.vector);
+  const std::vector<double> x_start = x;
+  std::size_t it = 0, restarts = 0, steps = 0;
+  int status = solve_stage(sys, x, in, it, restarts);
   if (status != GSL_SUCCESS) {
-    gsl_multiroot_fsolver_free(s);
-    throw InputError(std::string("predict: cannot start the solver (") + gsl_strerror(status) +
-                     "): the relations fail at the uniform start phi = phi_bar");
-  }
-  // Powell's hybrid method stalls (GSL_ENOPROG/ENOPROGJ) when its trust region collapses in a
-  // stiff spot; restarting it from where it stopped (a fresh Jacobian and trust radius)
-  // usually gets it going again. Up to `max_restarts` restarts, all within max_iterations.
-  std::size_t it = 0, restarts = 0;
-  const std::size_t max_restarts = 50;
-  while (it < in.max_iterations) {
-    ++it;
-    status = gsl_multiroot_fsolver_iterate(s);
-    if (gsl_multiroot_test_residual(s->f, in.tolerance) == GSL_SUCCESS) {
-      status = GSL_SUCCESS;
-      break;
+    // Continuation in the stress-gradient term: at lambda = 0 the balance is local (J* follows
+    // dU/dy), which converges from the uniform start; lambda then grows to 1 in adaptive steps,
+    // each started from the previous solution.
+    x = x_start;
+    double lam = 0, h = 0.1;
+    sys.lambda = 0;
+    status = solve_stage(sys, x, in, it, restarts);
+    while (status == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
+      const std::vector<double> x_prev = x;
+      sys.lambda = std::min(1.0, lam + h);
+      const int st = solve_stage(sys, x, in, it, restarts);
+      ++steps;
+      if (st == GSL_SUCCESS) {
+        lam = sys.lambda;
+        h = std::min(0.5, 1.5 * h);
+      } else {
+        x = x_prev;
+        h *= 0.5;
+        if (h < 1e-4) {
+          status = st;
+          break;
+        }
+      }
     }
-    if (status == GSL_ENOPROG || status == GSL_ENOPROGJ) {
-      if (++restarts > max_restarts) break;
-      gsl_vector* xc = gsl_vector_alloc(n + 2);
-      gsl_vector_memcpy(xc, s->x);
-      status = gsl_multiroot_fsolver_set(s, &F, xc);
-      gsl_vector_free(xc);
-      if (status != GSL_SUCCESS) break;
-    } else if (status != GSL_SUCCESS) {
-      break;
-    }
-    status = GSL_CONTINUE;
+    if (status == GSL_SUCCESS && lam < 1) status = GSL_EMAXITER;
+    sys.lambda = 1;
   }
-  std::vector<double> xs(n + 2), R(n + 2);
-  for (std::size_t k = 0; k < n + 2; ++k) xs[k] = gsl_vector_get(s->x, k);
-  gsl_multiroot_fsolver_free(s);
+  const std::vector<double>& xs = x;
+  std::vector<double> R(n + 2);
   std::vector<double> phi;
   residuals(sys, xs.data(), R.data(), &phi);
   double rmax = 0;
   for (double v : R) rmax = std::max(rmax, std::abs(v));
+  double jlo = std::numeric_limits<double>::infinity(), jhi = 0;
+  for (int k = 0; k <= 200; ++k) {
+    double J, mu, th;
+    if (cl.eval(0.3 + (cl.phi_max() - 0.3) * k / 200.0, J, mu, th)) {
+      jlo = std::min(jlo, J);
+      jhi = std::max(jhi, J);
+    }
+  }
   if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10))
     throw InputError("predict: the momentum balance did not converge (" +
                      std::string(status == GSL_CONTINUE ? "iteration limit" : gsl_strerror(status)) +
-                     " after " + std::to_string(it) + " iterations, max |residual| = " +
+                     " after " + std::to_string(it) + " iterations and " + std::to_string(steps) +
+                     " continuation steps, max |residual| = " +
                      format_number(rmax) +
-                     "); check that phi_bar is inside the range of the relations and that U "
-                     "is periodic on the bins");
+                     "); the closure gives J in [" + format_number(jlo) + ", " +
+                     format_number(jhi) + "] for phi in [0.3, " + format_number(cl.phi_max()) +
+                     ") (the stagnation planes of U need J -> 0, so min J must be small); try "
+                     "another --closure, or check phi_bar and that U is periodic on the bins");
   PredictResult out;
   const double dy = in.ly / static_cast<double>(n);
   out.P = std::exp(xs[n]);
@@ -318,6 +368,7 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   out.residual = rmax;
   out.iterations = it;
   out.restarts = restarts;
+  out.continuation_steps = steps;
   out.sign = sys.sign;
   out.U = in.U;
   out.phi = phi;

@@ -22,7 +22,9 @@
 // identically (it is the phi-weighted sum of the R_l) and is reported as a check.
 // phi_l = phi_max / (1 + exp(-z_l)) keeps phi in (0, phi_max); the system is solved by GSL's
 // hybrid (Powell dogleg) root finder with a finite-difference Jacobian, from uniform
-// phi = phi_bar and P, c matched to the amplitude of U.
+// phi = phi_bar and P, c matched to the amplitude of U. If that fails, by continuation: the
+// stress-gradient term is multiplied by lambda = 0 (a local balance, J* following dU/dy) and
+// lambda is raised to 1 in adaptive steps, each solved from the previous solution.
 #pragma once
 
 #include <string>
@@ -63,7 +65,7 @@ struct PredictInput {
 struct PredictResult {
   std::vector<double> y, U, phi, J, mu, theta, sign;
   double P = 0, c = 0, residual = 0, net_drag = 0;
-  std::size_t iterations = 0, restarts = 0;
+  std::size_t iterations = 0, restarts = 0, continuation_steps = 0;
 };
 
 PredictResult predict_profiles(const PredictInput& in, const Closure& closure);

@@ -132,6 +132,7 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   info.stress_binning = root.attr_string("stress_binning");
   info.t_start = root.attr_double("t_start");
   info.t_end = root.attr_double("t_end");
+  info.t_start_method = root.attr_string("t_start_method");
   info.n_frames = static_cast<std::size_t>(root.attr_int("n_frames"));
   info.shear_rate = root.attr_double("shear_rate");
   info.kappa = root.attr_double("kappa");

@@ -59,7 +59,7 @@ void write_laws_group(const h5::Group& root, const std::string& group,
       fixed_names.append(nm);
     }
     g.set_attr("fixed_names", fixed_names);
-    g.set_attr("fixed", l.fixed);
+    if (!l.fixed.empty()) g.set_attr("fixed", l.fixed);
     g.set_attr("error", l.error);
     g.set_attr("chi2", l.chi2);
     g.set_attr("chi2_red", l.chi2_red);
@@ -139,7 +139,7 @@ std::vector<Point> read_points_h5(const std::string& filename) {
 std::string laws_text(const std::vector<LawFit>& fits) {
   std::ostringstream s;
   for (const auto& l : fits) {
-    s << l.formula << "   (" << l.n_points << " points, "
+    s << "[" << l.name << "] " << l.formula << "   (" << l.n_points << " points, "
       << (l.weighted ? "weighted" : "unweighted, errors scaled by chi2_red") << ", chi2_red = "
       << format_number(l.chi2_red) << ", " << l.message << ")\n";
     for (std::size_t k = 0; k < l.value.size(); ++k) {
@@ -261,6 +261,10 @@ std::string collapse_text(const CollapseOutput& c) {
                   o.bootstrap_sd, o.n_boot, o.S_min, o.weight_name.c_str(), o.paper_value,
                   o.S_paper, o.S_paper / o.S_min);
     s << buf;
+    const double tol = 1e-3 * (o.scan_w.empty() ? 1.0 : o.scan_w.back() - o.scan_w.front());
+    if (!o.scan_w.empty() && (o.optimum - o.scan_w.front() < tol || o.scan_w.back() - o.optimum < tol))
+      s << "       warning: the optimum lies at the edge of the search range [" << o.scan_w.front()
+        << ", " << o.scan_w.back() << "]: the collapse does not constrain " << o.weight_name << "\n";
   }
   s << "\nmaster curves with the optimised weights:\n" << laws_text(c.laws_optimum);
   return s.str();
@@ -289,6 +293,126 @@ std::string collapse_json(const CollapseOutput& c) {
   }
   root.obj("optimised_weights", opt);
   return root.dump() + "\n";
+}
+
+}  // namespace densus::analysis
+
+namespace densus::analysis {
+
+void write_prediction_h5(const std::string& filename, const PredictionOutput& p) {
+  h5::File f(filename, h5::File::Mode::create);
+  const auto root = f.root();
+  root.set_attr("densus_analysis", "prediction");
+  root.set_attr("format_version", std::int64_t{1});
+  root.set_attr("closure", p.closure);
+  root.set_attr("relations", p.relations_source);
+  root.set_attr("weights", p.weights);
+  root.set_attr("flow", p.flow);
+  root.set_attr("phi_bar", p.phi_bar);
+  root.set_attr("kappa", p.kappa);
+  const auto& r = p.result;
+  root.set_attr("P", r.P);
+  root.set_attr("c", r.c);
+  root.set_attr("residual", r.residual);
+  root.set_attr("net_drag", r.net_drag);
+  root.set_attr("iterations", static_cast<std::int64_t>(r.iterations));
+  root.set_attr("restarts", static_cast<std::int64_t>(r.restarts));
+  const auto g = root.create_group("prediction");
+  const hsize_t n = r.y.size();
+  g.write("y", r.y.data(), {n});
+  g.write("U", r.U.data(), {n});
+  g.write("phi", r.phi.data(), {n});
+  g.write("J", r.J.data(), {n});
+  g.write("mu", r.mu.data(), {n});
+  g.write("Theta_s", r.theta.data(), {n});
+  g.write("sign", r.sign.data(), {n});
+  root.set_attr("has_measured", p.has_measured);
+  if (p.has_measured) {
+    const auto m = root.create_group("measured");
+    m.set_attr("source", p.measured_source);
+    m.set_attr("P", p.measured_P);
+    m.set_attr("rms_rel_phi", p.rms_phi);
+    m.set_attr("rms_rel_J", p.rms_J);
+    m.set_attr("rms_rel_mu", p.rms_mu);
+    m.set_attr("rms_rel_Theta_s", p.rms_theta);
+    const hsize_t k = p.m_y.size();
+    m.write("y", p.m_y.data(), {k});
+    m.write("phi", p.m_phi.data(), {k});
+    m.write("J", p.m_J.data(), {k});
+    m.write("mu", p.m_mu.data(), {k});
+    m.write("Theta_s", p.m_theta.data(), {k});
+    m.write("phi_err", p.m_phi_err.data(), {k});
+    m.write("J_err", p.m_J_err.data(), {k});
+    m.write("mu_err", p.m_mu_err.data(), {k});
+    m.write("Theta_s_err", p.m_theta_err.data(), {k});
+  }
+}
+
+PredictionOutput read_prediction_h5(const std::string& filename) {
+  if (kind_of_result(filename) != "prediction")
+    throw InputError(filename + " is not a prediction (densus-analyze predict)");
+  h5::File f(filename, h5::File::Mode::read);
+  const auto root = f.root();
+  PredictionOutput p;
+  p.closure = root.attr_string("closure");
+  p.relations_source = root.attr_string("relations");
+  p.weights = root.attr_string("weights");
+  p.flow = root.attr_string("flow");
+  p.phi_bar = root.attr_double("phi_bar");
+  p.kappa = root.attr_double("kappa");
+  auto& r = p.result;
+  r.P = root.attr_double("P");
+  r.c = root.attr_double("c");
+  r.residual = root.attr_double("residual");
+  r.net_drag = root.attr_double("net_drag");
+  r.iterations = static_cast<std::size_t>(root.attr_int("iterations"));
+  const auto g = root.open_group("prediction");
+  auto get = [](const h5::Group& gg, const char* n) { return gg.open_dataset(n).read_all<double>(); };
+  r.y = get(g, "y");
+  r.U = get(g, "U");
+  r.phi = get(g, "phi");
+  r.J = get(g, "J");
+  r.mu = get(g, "mu");
+  r.theta = get(g, "Theta_s");
+  r.sign = get(g, "sign");
+  p.has_measured = root.attr_int("has_measured") != 0;
+  if (p.has_measured) {
+    const auto m = root.open_group("measured");
+    p.measured_source = m.attr_string("source");
+    p.measured_P = m.attr_double("P");
+    p.rms_phi = m.attr_double("rms_rel_phi");
+    p.rms_J = m.attr_double("rms_rel_J");
+    p.rms_mu = m.attr_double("rms_rel_mu");
+    p.rms_theta = m.attr_double("rms_rel_Theta_s");
+    p.m_y = get(m, "y");
+    p.m_phi = get(m, "phi");
+    p.m_J = get(m, "J");
+    p.m_mu = get(m, "mu");
+    p.m_theta = get(m, "Theta_s");
+    p.m_phi_err = get(m, "phi_err");
+    p.m_J_err = get(m, "J_err");
+    p.m_mu_err = get(m, "mu_err");
+    p.m_theta_err = get(m, "Theta_s_err");
+  }
+  return p;
+}
+
+std::string prediction_text(const PredictionOutput& p) {
+  std::ostringstream s;
+  const auto& r = p.result;
+  s << "prediction: " << p.flow << " flow, phi_bar = " << format_number(p.phi_bar) << ", "
+    << r.y.size() << " bins, closure " << p.closure << " (" << p.weights << " weights, "
+    << p.relations_source << ")\n"
+    << "  P = " << format_number(r.P) << ", max |residual| = "
+    << format_number(r.residual) << " after " << r.iterations << " iterations ("
+    << r.restarts << " restarts), net drag = " << format_number(r.net_drag) << "\n";
+  if (p.has_measured) {
+    s << "  against " << p.measured_source << " (measured P = " << format_number(p.measured_P)
+      << "): RMS relative error phi " << format_number(p.rms_phi) << ", J "
+      << format_number(p.rms_J) << ", mu " << format_number(p.rms_mu) << ", Theta_s "
+      << format_number(p.rms_theta) << "\n";
+  }
+  return s.str();
 }
 
 }  // namespace densus::analysis

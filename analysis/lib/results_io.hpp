@@ -47,3 +47,22 @@ std::string collapse_text(const CollapseOutput& c);
 std::string collapse_json(const CollapseOutput& c);
 
 }  // namespace densus::analysis
+
+#include "predict.hpp"
+
+namespace densus::analysis {
+
+struct PredictionOutput {
+  PredictResult result;
+  std::string closure, relations_source, weights, flow;
+  double phi_bar = 0, kappa = 0;
+  bool has_measured = false;
+  std::string measured_source;
+  std::vector<double> m_y, m_phi, m_J, m_mu, m_theta, m_phi_err, m_J_err, m_mu_err, m_theta_err;
+  double rms_phi = 0, rms_J = 0, rms_mu = 0, rms_theta = 0, measured_P = 0;
+};
+void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
+PredictionOutput read_prediction_h5(const std::string& filename);
+std::string prediction_text(const PredictionOutput& p);
+
+}  // namespace densus::analysis

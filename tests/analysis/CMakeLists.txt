@@ -13,7 +13,7 @@ endforeach()
 # CLI: a synthetic run, a foreign file, a truncated file, bad options.
 add_executable(make_synthetic_run make_synthetic_run.cpp)
 target_include_directories(make_synthetic_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(make_synthetic_run PRIVATE densus_h5 densus_warnings)
+target_link_libraries(make_synthetic_run PRIVATE densus_analysis densus_warnings)
 set(CLI_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli)
 add_test(NAME analysis_cli_setup COMMAND make_synthetic_run ${CLI_DIR})
 set_tests_properties(analysis_cli_setup PROPERTIES FIXTURES_SETUP analysis_cli)

@@ -8,7 +8,9 @@
 #include <numbers>
 #include <random>
 
+#include "predict.hpp"
 #include "synthetic_run.hpp"
+#include "text_io.hpp"
 
 using namespace densus::testing;
 
@@ -40,6 +42,59 @@ void write(const std::string& fn, SyntheticRun run, int frames) {
     w.append_frame(f);
   }
 }
+// State points for `fit`/`collapse`: homogeneous points on phi = 0.585 - 0.9 J^0.5,
+// mu = 0.35 + 1.1 J^0.45, Theta_s = 2 J^0.7; inhomogeneous sets along the closure of
+// spheres-like relations with 3% scatter per point and 5% offsets per set.
+void write_points(const std::string& fn) {
+  using namespace densus::analysis;
+  auto law = [](std::string n, std::vector<double> v, std::vector<std::string> f,
+                std::vector<double> x) {
+    LawFit l;
+    l.name = std::move(n);
+    l.value = std::move(v);
+    l.error.assign(l.value.size(), 0.0);
+    l.fixed_names = std::move(f);
+    l.fixed = std::move(x);
+    return l;
+  };
+  const std::vector<LawFit> rel = {
+      law("F1a_IH", {std::log(0.05), 2.0, 0.645}, {}, {}),
+      law("F1b", {std::log(0.5), std::log(100.0), 0.64}, {"e", "s"}, {2.0, 1.0}),
+      law("F2", {-2.63, 0.55, 0.5, 0.45}, {"p", "q", "J_hi", "J_lo"}, {1.4, 0.6, 1e-2, 5e-4}),
+      law("F3", {std::log(5.0), std::log(100.0), 0.64}, {"r", "k"}, {1.1, 3.0})};
+  const Closure cl(rel, System::spheres, ClosureMode::f1a, 0.6);
+  std::mt19937 gen(4);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<std::vector<double>> c(9);
+  std::vector<std::string> kind, set;
+  auto add = [&](double phi, double J, double mu, double th, double e, bool h, int s) {
+    const double v[9] = {phi, J, mu, th, h ? 1e-4 : 2e-3, e * J, e * mu, e * th, 0};
+    for (std::size_t k = 0; k < 8; ++k) c[k].push_back(v[k]);
+    kind.push_back(h ? "H" : "IH");
+    set.push_back(h ? "H" : "run" + std::to_string(s));
+  };
+  for (int k = 0; k < 12; ++k) {
+    const double phi = 0.45 + 0.125 * k / 11.0, J = std::pow((0.585 - phi) / 0.9, 2.0);
+    add(phi, J * (1 + 0.02 * g(gen)), (0.35 + 1.1 * std::pow(J, 0.45)) * (1 + 0.01 * g(gen)),
+        2 * std::pow(J, 0.7) * (1 + 0.02 * g(gen)), 0.02, true, 0);
+  }
+  for (int s = 0; s < 4; ++s) {
+    const double off = 1 + 0.05 * g(gen);
+    for (int k = 0; k < 25; ++k) {
+      const double phi = 0.52 + 0.1 * (k + 0.3 * s) / 25.0;
+      double J, mu, th;
+      if (!cl.eval(phi, J, mu, th)) continue;
+      add(phi, J * (1 + 0.03 * g(gen)), mu * off * (1 + 0.03 * g(gen)),
+          th / off * (1 + 0.03 * g(gen)), 0.03, false, s);
+    }
+  }
+  std::string out = "phi,J,mu,Theta_s,phi_err,J_err,mu_err,Theta_s_err,kind,set\n";
+  for (std::size_t i = 0; i < kind.size(); ++i) {
+    for (std::size_t k = 0; k < 8; ++k) out += format_number(c[k][i]) + ",";
+    out += kind[i] + "," + set[i] + "\n";
+  }
+  write_text(fn, out);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,6 +121,7 @@ int main(int argc, char** argv) {
     densus::h5::File f((dir / "foreign.h5").string(), densus::h5::File::Mode::create);
     f.root().create_group("something").set_attr("x", 1.0);
   }
+  write_points((dir / "points.csv").string());
   const auto full = std::filesystem::file_size(dir / "sinus.h5");
   std::filesystem::copy_file(dir / "sinus.h5", dir / "truncated.h5",
                              std::filesystem::copy_options::overwrite_existing);

@@ -1,0 +1,46 @@
+// Figures through gnuplot: each Figure becomes <prefix>.dat (data blocks), <prefix>.gp (the
+// plotting commands, terminal-independent) and, by running gnuplot, <prefix>.png (pngcairo)
+// and <prefix>.svg. Styles are fixed here so that every figure of the report looks alike:
+// homogeneous data black filled circles, inhomogeneous data coloured open symbols (one colour
+// per run), fitted laws black lines, predictions green lines, measured profiles red points.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace densus::analysis {
+
+enum class SeriesStyle { homogeneous, inhomogeneous, fit, prediction, measured, line };
+
+struct PlotSeries {
+  std::string title;
+  std::vector<double> x, y, yerr;  // yerr empty: no error bars
+  SeriesStyle style = SeriesStyle::line;
+  int index = 0;  // colour/symbol index among inhomogeneous sets or lines
+};
+
+struct Panel {
+  std::string title, xlabel, ylabel;
+  bool logx = false, logy = false;
+  std::vector<PlotSeries> series;
+  std::vector<double> vlines;  // vertical guide lines (dashed grey)
+  double ymin = NAN, ymax = NAN;  // fixed y range when both finite
+};
+
+struct Figure {
+  std::vector<Panel> panels;
+  int columns = 2;
+  double panel_width = 4.2, panel_height = 3.2;  // inches
+  std::string title;
+};
+
+// Writes the data and script and runs gnuplot; throws InputError if gnuplot fails or is
+// missing. Returns the image files written.
+std::vector<std::string> render(const Figure& fig, const std::string& prefix);
+
+// Log-spaced and linear grids for drawing curves.
+std::vector<double> logspace(double lo, double hi, std::size_t n);
+std::vector<double> linspace(double lo, double hi, std::size_t n);
+
+}  // namespace densus::analysis
