@@ -38,3 +38,30 @@ cli_test(bad_bin_width_big "bin_width = 1000 is out of range" profiles ${CLI_DIR
 cli_test(bad_pressure "--pressure: bogus not in|pressure" profiles ${CLI_DIR}/sinus.h5
   --pressure bogus)
 cli_test(missing_file "file not found|does not exist" profiles ${CLI_DIR}/nope.h5)
+
+# fit -> collapse -> predict -> plot/report on synthetic state points
+cli_test(fit "wrote .*fit.\\{h5,json,txt\\}" fit ${CLI_DIR}/points.csv -o ${CLI_DIR}/fit)
+cli_test(collapse "optimised weights" collapse ${CLI_DIR}/points.csv -o ${CLI_DIR}/collapse
+  --bootstrap 10)
+set_tests_properties(analysis_cli_fit analysis_cli_collapse PROPERTIES
+  FIXTURES_SETUP analysis_results)
+macro(cli_result_test name regex)
+  cli_test(${name} "${regex}" ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED "analysis_cli;analysis_results")
+endmacro()
+cli_result_test(predict "max \\|residual\\| = " predict --relations ${CLI_DIR}/collapse.h5
+  --kappa 0.05 --Ly 100 --phi-bar 0.58 --closure f1a -o ${CLI_DIR}/prediction)
+set_tests_properties(analysis_cli_predict PROPERTIES FIXTURES_SETUP analysis_prediction)
+cli_result_test(predict_bad_phi "phi_bar = 0.7 is out of range" predict --relations
+  ${CLI_DIR}/collapse.h5 --kappa 0.05 --Ly 100 --phi-bar 0.7)
+cli_result_test(predict_wrong_file "is not a collapse result" predict --relations
+  ${CLI_DIR}/fit.h5 --kappa 0.05 --Ly 100 --phi-bar 0.58)
+cli_result_test(plot_collapse "wrote .*collapse_fig.svg" plot collapse ${CLI_DIR}/collapse.h5
+  -o ${CLI_DIR}/collapse_fig)
+cli_result_test(report "wrote .*report.md" report --fit ${CLI_DIR}/fit.h5 --collapse
+  ${CLI_DIR}/collapse.h5 --prediction ${CLI_DIR}/prediction.h5 --profiles
+  ${CLI_DIR}/sinus.profiles.h5 -o ${CLI_DIR}/report)
+set_tests_properties(analysis_cli_report PROPERTIES
+  FIXTURES_REQUIRED "analysis_cli;analysis_results;analysis_prediction" DEPENDS analysis_cli_profiles)
+cli_test(bad_csv "needs columns phi, J, mu, Theta_s" fit ${CLI_DIR}/bad.csv)
+cli_test(fit_not_profile "not an HDF5 file|not a profile file" fit ${CLI_DIR}/foreign.h5)

@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
     f.root().create_group("something").set_attr("x", 1.0);
   }
   write_points((dir / "points.csv").string());
+  densus::analysis::write_text((dir / "bad.csv").string(), "a,b\n1,2\n");
   const auto full = std::filesystem::file_size(dir / "sinus.h5");
   std::filesystem::copy_file(dir / "sinus.h5", dir / "truncated.h5",
                              std::filesystem::copy_options::overwrite_existing);
