@@ -1,6 +1,5 @@
 // `densus-analyze collapse FILES...`: scaling relations of SPEC §7 on mixed H and IH data.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -22,8 +21,8 @@ struct CollapseArgs {
 void run_collapse(const CollapseArgs& a) {
   using namespace densus::analysis;
   std::size_t dropped = 0;
-  const auto set = load_points(a.inputs, a.phi == "overlap" ? PhiEstimator::overlap
-                                                            : PhiEstimator::centre, &dropped);
+  const auto set = load_points(
+      a.inputs, a.phi == "overlap" ? PhiEstimator::overlap : PhiEstimator::centre, &dropped);
   const System sys = a.system == "rods" ? System::rods : System::spheres;
   CollapseOutput out;
   out.system = a.system;
@@ -64,8 +63,9 @@ void run_collapse(const CollapseArgs& a) {
 void setup_collapse(CLI::App& app) {
   auto args = std::make_shared<CollapseArgs>();
   auto* sub = app.add_subcommand(
-      "collapse", "Master curves F1a, F1b, F2, F3 with the paper's weights, and the weights "
-                  "that optimise the collapse (Houdayer-Hartmann quality, S+1 and bootstrap)");
+      "collapse",
+      "Master curves F1a, F1b, F2, F3 with the paper's weights, and the weights "
+      "that optimise the collapse (Houdayer-Hartmann quality, S+1 and bootstrap)");
   sub->add_option("inputs", args->inputs, "profile files (H and IH runs) or CSV tables")
       ->required();
   sub->add_option("-o,--output", args->output, "output prefix (default: collapse)");

@@ -1,6 +1,5 @@
 // `densus-analyze fit FILES...`: the four homogeneous laws of SPEC §7 with uncertainties.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 
@@ -19,9 +18,8 @@ struct FitArgs {
 void run_fit(const FitArgs& a) {
   using namespace densus::analysis;
   std::size_t dropped = 0;
-  const auto set = load_points(a.inputs, a.phi == "overlap" ? PhiEstimator::overlap
-                                                            : PhiEstimator::centre,
-                               &dropped);
+  const auto set = load_points(
+      a.inputs, a.phi == "overlap" ? PhiEstimator::overlap : PhiEstimator::centre, &dropped);
   const auto hom = set.homogeneous();
   bool weighted = !a.unweighted;
   for (const auto& p : hom)

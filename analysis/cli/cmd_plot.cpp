@@ -1,6 +1,5 @@
 // `densus-analyze plot KIND INPUT`: one figure (PNG + SVG, with its data and gnuplot script).
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 

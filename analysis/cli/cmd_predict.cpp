@@ -1,6 +1,5 @@
 // `densus-analyze predict`: profiles phi, J, mu, Theta_s, P from the imposed flow (SPEC §8).
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -60,7 +59,8 @@ void run_predict(const PredictArgs& a) {
   if (!a.measured.empty()) {
     read_profiles_h5(a.measured, meas, minfo);
     if (minfo.homogeneous)
-      throw InputError("--measured " + a.measured + " is a homogeneous run; predict needs an "
+      throw InputError("--measured " + a.measured +
+                       " is a homogeneous run; predict needs an "
                        "inhomogeneous profile");
     if (!std::isfinite(ly)) ly = meas.geometry.ly;
     if (nb == 0) nb = meas.geometry.nbins;
@@ -74,7 +74,9 @@ void run_predict(const PredictArgs& a) {
     throw InputError("--phi-bar is required (or --measured to take it from a profile)");
   require(nb >= 4 && nb <= 100000, "--nbins", static_cast<double>(nb), "4 <= nbins <= 100000");
   in.phi_bar = phi_bar;
-  const auto centre = [&](std::size_t l) { return (static_cast<double>(l) + 0.5) * ly / static_cast<double>(nb); };
+  const auto centre = [&](std::size_t l) {
+    return (static_cast<double>(l) + 0.5) * ly / static_cast<double>(nb);
+  };
   if (!a.table.empty()) {
     const auto t = read_csv(a.table);
     const int cy = t.column("y"), cu = t.column("U");
@@ -90,19 +92,22 @@ void run_predict(const PredictArgs& a) {
     if (!std::isfinite(ly)) throw InputError("--Ly is required with --table (period of U)");
     for (std::size_t l = 0; l < nb; ++l) {
       in.U.push_back(periodic_interp(ty, tu, ly, centre(l)));
-      in.U_face.push_back(periodic_interp(ty, tu, ly, (static_cast<double>(l) + 1) * ly / static_cast<double>(nb)));
+      in.U_face.push_back(
+          periodic_interp(ty, tu, ly, (static_cast<double>(l) + 1) * ly / static_cast<double>(nb)));
     }
     out.flow = "tabulated";
   } else {
     if (!std::isfinite(kappa) || !std::isfinite(ly))
-      throw InputError("sinusoidal flow needs --kappa and --Ly (or --measured from a "
-                       "sinusoidal run), or give --table");
+      throw InputError(
+          "sinusoidal flow needs --kappa and --Ly (or --measured from a "
+          "sinusoidal run), or give --table");
     require(kappa != 0, "--kappa", kappa, "non-zero");
     require(ly > 0, "--Ly", ly, "> 0");
     const double k2 = 2 * std::numbers::pi / ly;
     for (std::size_t l = 0; l < nb; ++l) {
       in.U.push_back(kappa * std::sin(k2 * centre(l)));
-      in.U_face.push_back(kappa * std::sin(k2 * (static_cast<double>(l) + 1) * ly / static_cast<double>(nb)));
+      in.U_face.push_back(
+          kappa * std::sin(k2 * (static_cast<double>(l) + 1) * ly / static_cast<double>(nb)));
       const double c = std::cos(k2 * centre(l)) * kappa;
       in.sign.push_back(c > 0 ? 1.0 : (c < 0 ? -1.0 : 0.0));
     }
@@ -148,8 +153,9 @@ void run_predict(const PredictArgs& a) {
 void setup_predict(CLI::App& app) {
   auto args = std::make_shared<PredictArgs>();
   auto* sub = app.add_subcommand(
-      "predict", "Solve the momentum balance with the fitted scaling relations for phi(y), J, "
-                 "mu, Theta_s and P from the imposed U(y)");
+      "predict",
+      "Solve the momentum balance with the fitted scaling relations for phi(y), J, "
+      "mu, Theta_s and P from the imposed U(y)");
   sub->add_option("--relations", args->relations, "collapse result (.h5) from `collapse`")
       ->required();
   sub->add_option("--weights", args->weights, "master curves with paper or optimum weights")

@@ -1,6 +1,5 @@
 // `densus-analyze profiles RUN.h5`: coarse-grained y-profiles (SPEC §6) into an HDF5 file.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,19 +35,18 @@ void run_profiles(const ProfilesArgs& a) {
   ProfileRunInfo info;
   const auto r = compute_profiles(run, opt, info);
   std::string out = a.output;
-  if (out.empty())
-    out = std::filesystem::path(a.input).stem().string() + ".profiles.h5";
+  if (out.empty()) out = std::filesystem::path(a.input).stem().string() + ".profiles.h5";
   write_profiles_h5(out, r, info);
   if (!a.csv.empty()) write_profiles_csv(a.csv, r);
   for (const auto& n : info.notes) std::cerr << "note: " << n << "\n";
-  std::printf("%s: %s flow, %zu of %zu snapshots (t in [%g, %g], start by %s), %zu bins of "
-              "%g\n",
-              a.input.c_str(), info.flow.c_str(), info.n_frames, info.n_snapshots_in_file,
-              info.t_start, info.t_end, info.t_start_method.c_str(), r.geometry.nbins,
-              r.geometry.width());
+  std::printf(
+      "%s: %s flow, %zu of %zu snapshots (t in [%g, %g], start by %s), %zu bins of "
+      "%g\n",
+      a.input.c_str(), info.flow.c_str(), info.n_frames, info.n_snapshots_in_file, info.t_start,
+      info.t_end, info.t_start_method.c_str(), r.geometry.nbins, r.geometry.width());
   const auto& b = r.box;
-  std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g",
-              b.phi, b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
+  std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g", b.phi,
+              b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
   if (std::isfinite(b.J)) std::printf("  J = %.5g +- %.2g", b.J, b.J_err);
   std::printf("\nwrote %s%s%s\n", out.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
 }
@@ -57,8 +55,9 @@ void run_profiles(const ProfilesArgs& a) {
 void setup_profiles(CLI::App& app) {
   auto args = std::make_shared<ProfilesArgs>();
   auto* sub = app.add_subcommand(
-      "profiles", "Coarse-grain a run into y-profiles of phi, u_x, gammadot, du, sigma, P, mu, "
-                  "J, Theta_s (whole-box values for simple shear)");
+      "profiles",
+      "Coarse-grain a run into y-profiles of phi, u_x, gammadot, du, sigma, P, mu, "
+      "J, Theta_s (whole-box values for simple shear)");
   sub->add_option("run", args->input, "densus run file (.h5)")->required();
   sub->add_option("-o,--output", args->output, "output HDF5 (default: <run>.profiles.h5)");
   sub->add_option("--csv", args->csv, "also write the profiles as CSV to this file");

@@ -1,6 +1,5 @@
 // `densus-analyze report`: all figures plus a one-page Markdown report with the numbers.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 
@@ -8,15 +7,14 @@
 
 void setup_report(CLI::App& app) {
   auto args = std::make_shared<densus::analysis::ReportInputs>();
-  auto* sub = app.add_subcommand("report", "Figures (PNG + SVG) and report.md tying together "
-                                           "profiles, fits, collapses and predictions");
+  auto* sub = app.add_subcommand("report",
+                                 "Figures (PNG + SVG) and report.md tying together "
+                                 "profiles, fits, collapses and predictions");
   sub->add_option("--fit", args->fit, "result of `fit` (.h5)");
   sub->add_option("--collapse", args->collapse, "result of `collapse` (.h5)");
   sub->add_option("--prediction", args->prediction, "result of `predict` (.h5)");
   sub->add_option("--profiles", args->profiles, "profile files (the first three are drawn)");
   sub->add_option("--title", args->title, "report title");
   sub->add_option("-o,--output", args->output_dir, "output directory (default: report)");
-  sub->callback([args] {
-    std::cout << "wrote " << densus::analysis::write_report(*args) << "\n";
-  });
+  sub->callback([args] { std::cout << "wrote " << densus::analysis::write_report(*args) << "\n"; });
 }

@@ -1,6 +1,5 @@
 // densus-analyze: one subcommand per file (cmd_<name>.cpp, each with setup_<name>).
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 void setup_profiles(CLI::App& app);
@@ -11,8 +10,9 @@ void setup_plot(CLI::App& app);
 void setup_report(CLI::App& app);
 
 int main(int argc, char** argv) {
-  CLI::App app{"densus-analyze: coarse-grained profiles, constitutive fits, scaling collapses, "
-               "predictions and figures for densus run files (docs/ANALYSIS.md)"};
+  CLI::App app{
+      "densus-analyze: coarse-grained profiles, constitutive fits, scaling collapses, "
+      "predictions and figures for densus run files (docs/ANALYSIS.md)"};
   app.require_subcommand(1);
   setup_profiles(app);
   setup_fit(app);

@@ -36,7 +36,8 @@ double quality_hh(const CollapseData& d, std::size_t* used) {
   std::map<int, std::vector<std::size_t>> sets;  // indices sorted by x per set
   for (std::size_t i = 0; i < n; ++i) sets[d.set[i]].push_back(i);
   for (auto& [s, idx] : sets)
-    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return d.x[a] < d.x[b]; });
+    std::sort(idx.begin(), idx.end(),
+              [&](std::size_t a, std::size_t b) { return d.x[a] < d.x[b]; });
   double sum = 0;
   std::size_t cnt = 0;
   std::vector<std::size_t> nb;
@@ -107,7 +108,8 @@ std::vector<Relation> relations(const CollapseSpec& spec) {
     for (const auto& q : pts) {
       d.x.push_back(std::log(q.J));
       d.y.push_back(p * std::log(q.mu) + (2 - p) * std::log(q.theta));
-      const double e = std::hypot(p * rel_err(q.mu_err, q.mu), (2 - p) * rel_err(q.theta_err, q.theta));
+      const double e =
+          std::hypot(p * rel_err(q.mu_err, q.mu), (2 - p) * rel_err(q.theta_err, q.theta));
       d.dy.push_back(std::hypot(e, kMinLogErr));
       d.set.push_back(q.set);
     }
@@ -126,8 +128,8 @@ std::vector<Relation> relations(const CollapseSpec& spec) {
     for (const auto& q : pts) {
       d.x.push_back(q.phi);
       d.y.push_back(std::log(q.J) - r * std::log(q.mu) - std::log(q.theta));
-      const double e = std::hypot(rel_err(q.J_err, q.J),
-                                  std::hypot(r * rel_err(q.mu_err, q.mu), rel_err(q.theta_err, q.theta)));
+      const double e = std::hypot(rel_err(q.J_err, q.J), std::hypot(r * rel_err(q.mu_err, q.mu),
+                                                                    rel_err(q.theta_err, q.theta)));
       d.dy.push_back(std::hypot(e, kMinLogErr));
       d.set.push_back(q.set);
     }
@@ -176,7 +178,8 @@ double minimise(const Relation& rel, const std::vector<Point>& pts, std::size_t 
                 std::vector<double>* scan_w, std::vector<double>* scan_S, double* smin) {
   double best = std::numeric_limits<double>::infinity(), wbest = rel.paper_value;
   for (std::size_t k = 0; k <= ngrid; ++k) {
-    const double w = rel.lo + (rel.hi - rel.lo) * static_cast<double>(k) / static_cast<double>(ngrid);
+    const double w =
+        rel.lo + (rel.hi - rel.lo) * static_cast<double>(k) / static_cast<double>(ngrid);
     const double S = quality_hh(rel.transform(pts, w));
     if (scan_w) {
       scan_w->push_back(w);
@@ -200,7 +203,8 @@ double minimise(const Relation& rel, const std::vector<Point>& pts, std::size_t 
     if (gsl_multimin_fminimizer_iterate(s) != GSL_SUCCESS) break;
     if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s), 1e-5) == GSL_SUCCESS) break;
   }
-  double w = gsl_vector_get(gsl_multimin_fminimizer_x(s), 0), S = gsl_multimin_fminimizer_minimum(s);
+  double w = gsl_vector_get(gsl_multimin_fminimizer_x(s), 0),
+         S = gsl_multimin_fminimizer_minimum(s);
   if (S > best) {
     S = best;
     w = wbest;
@@ -276,7 +280,8 @@ struct XY {
 // phi_J reparametrised as max(x) + exp(theta) so that phi_J - phi > 0 throughout the fit.
 LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
                      const std::function<double(const double*, double)>& model,
-                     std::size_t jam_index, double xmax, std::vector<std::vector<double>> starts = {}) {
+                     std::size_t jam_index, double xmax,
+                     std::vector<std::vector<double>> starts = {}) {
   const std::size_t n = d.x.size();
   if (n < start.size() + 1)
     throw InputError("master-curve fit needs at least " + std::to_string(start.size() + 1) +
@@ -436,7 +441,8 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
       d.x.push_back(p.J);
       d.y.push_back(spec.f2_p * std::log(p.mu) + spec.f2_q * std::log(p.theta));
       d.sx.push_back(p.J_err);
-      d.sy.push_back(std::hypot(spec.f2_p * le(p.mu_err, p.mu), spec.f2_q * le(p.theta_err, p.theta)));
+      d.sy.push_back(
+          std::hypot(spec.f2_p * le(p.mu_err, p.mu), spec.f2_q * le(p.theta_err, p.theta)));
     }
     const double lhi = std::log(spec.break_hi), llo = std::log(spec.break_lo);
     auto model = [lhi, llo](const double* q, double x) {
@@ -462,8 +468,8 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
       d.x.push_back(p.phi);
       d.y.push_back(std::log(p.J) - spec.f3_r * std::log(p.mu) - std::log(p.theta));
       d.sx.push_back(p.phi_err);
-      d.sy.push_back(std::hypot(le(p.J_err, p.J),
-                                std::hypot(spec.f3_r * le(p.mu_err, p.mu), le(p.theta_err, p.theta))));
+      d.sy.push_back(std::hypot(
+          le(p.J_err, p.J), std::hypot(spec.f3_r * le(p.mu_err, p.mu), le(p.theta_err, p.theta))));
     }
     const double xm = xmax_of(d), k = spec.f3_phi_power;
     auto model = [xm, k](const double* q, double x) {

@@ -57,8 +57,8 @@ struct OptimumResult {
   std::string relation, weight_name;
   double paper_value = 0, optimum = 0;
   double S_paper = 0, S_min = 0;
-  double lo_S1 = 0, hi_S1 = 0;    // S <= S_min + 1 interval
-  double bootstrap_sd = 0;        // std. dev. of the optimum over bootstrap replicas
+  double lo_S1 = 0, hi_S1 = 0;  // S <= S_min + 1 interval
+  double bootstrap_sd = 0;      // std. dev. of the optimum over bootstrap replicas
   std::size_t n_used = 0, n_boot = 0;
   std::vector<double> scan_w, scan_S;
 };

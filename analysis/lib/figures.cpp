@@ -103,8 +103,8 @@ Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info) {
   f.columns = 3;
   f.panel_width = 3.8;
   f.panel_height = 2.9;
-  f.title = "Profiles of " + info.source + " (" + info.flow + ", " +
-            std::to_string(info.n_frames) + " snapshots)";
+  f.title = "Profiles of " + info.source + " (" + info.flow + ", " + std::to_string(info.n_frames) +
+            " snapshots)";
   auto prof = [&](const std::string& t, const std::string& yl, const Column& c, bool logy = false) {
     Panel p;
     p.title = t;
@@ -204,8 +204,8 @@ Figure figure_collapse(const CollapseOutput& c, bool opt) {
   const LawFit* f3 = find(laws, "F3");
   const double p = f2 ? f2->get("p") : 1.4, q = f2 ? f2->get("q") : 0.6;
   const double r = f3 ? f3->get("r") : 1.1, s = f1b ? f1b->get("s") : 1.0;
-  f.title = std::string("Scaling relations (") + c.system + ", " +
-            (opt ? "optimised" : "paper's") + " weights)";
+  f.title = std::string("Scaling relations (") + c.system + ", " + (opt ? "optimised" : "paper's") +
+            " weights)";
   const auto [plo, phi_hi] = range(c.points, [](const Point& pt) { return pt.phi; });
   const auto [jlo, jhi] = range(c.points, [](const Point& pt) { return pt.J; });
   auto curve = [](const LawFit* l, const std::vector<double>& xs, int idx = 0) {
@@ -234,16 +234,34 @@ Figure figure_collapse(const CollapseOutput& c, bool opt) {
     f.panels.push_back(a);
   }
   Panel b{"J/Θ_s^{" + fmt(s) + "} = F_{1b}(φ)", "φ", "J/Θ_s^{" + fmt(s) + "}", false, true, {}, {}};
-  add_points(b, c.points, [s](const Point& pt) { return std::pair{pt.phi, pt.J / std::pow(pt.theta, s)}; });
+  add_points(b, c.points, [s](const Point& pt) {
+    return std::pair{pt.phi, pt.J / std::pow(pt.theta, s)};
+  });
   if (f1b) b.series.push_back(curve(f1b, linspace(plo, std::min(phi_hi, f1b->value[2]), 200)));
-  Panel d{"μ^{" + fmt(p) + "} Θ_s^{" + fmt(q) + "} = F_2(J)", "J", "μ^{" + fmt(p) + "} Θ_s^{" + fmt(q) + "}", true, true, {}, {}};
-  add_points(d, c.points, [p, q](const Point& pt) { return std::pair{pt.J, std::pow(pt.mu, p) * std::pow(pt.theta, q)}; });
+  Panel d{"μ^{" + fmt(p) + "} Θ_s^{" + fmt(q) + "} = F_2(J)",
+          "J",
+          "μ^{" + fmt(p) + "} Θ_s^{" + fmt(q) + "}",
+          true,
+          true,
+          {},
+          {}};
+  add_points(d, c.points, [p, q](const Point& pt) {
+    return std::pair{pt.J, std::pow(pt.mu, p) * std::pow(pt.theta, q)};
+  });
   if (f2) {
     d.series.push_back(curve(f2, logspace(jlo, jhi, 200)));
     d.vlines = {f2->get("J_hi"), f2->get("J_lo")};
   }
-  Panel e{"J/(μ^{" + fmt(r) + "} Θ_s) = F_3(φ)", "φ", "J/(μ^{" + fmt(r) + "} Θ_s)", false, true, {}, {}};
-  add_points(e, c.points, [r](const Point& pt) { return std::pair{pt.phi, pt.J / (std::pow(pt.mu, r) * pt.theta)}; });
+  Panel e{"J/(μ^{" + fmt(r) + "} Θ_s) = F_3(φ)",
+          "φ",
+          "J/(μ^{" + fmt(r) + "} Θ_s)",
+          false,
+          true,
+          {},
+          {}};
+  add_points(e, c.points, [r](const Point& pt) {
+    return std::pair{pt.phi, pt.J / (std::pow(pt.mu, r) * pt.theta)};
+  });
   if (f3) e.series.push_back(curve(f3, linspace(plo, std::min(phi_hi, f3->value[2]), 200)));
   const char* tag[4] = {"(a) ", "(b) ", "(c) ", "(d) "};
   std::size_t k = f.panels.size();
@@ -263,7 +281,8 @@ Figure figure_quality(const CollapseOutput& c) {
   f.title = "Collapse quality S (Houdayer–Hartmann) against the free weight";
   for (const auto& o : c.optima) {
     Panel p;
-    p.title = o.relation + ": optimum " + o.weight_name + " = " + fmt(o.optimum) + ", paper " + fmt(o.paper_value);
+    p.title = o.relation + ": optimum " + o.weight_name + " = " + fmt(o.optimum) + ", paper " +
+              fmt(o.paper_value);
     p.xlabel = o.weight_name;
     p.ylabel = "S";
     p.logy = true;
@@ -289,14 +308,16 @@ Figure figure_prediction(const PredictionOutput& pr) {
     p.xlabel = "y / a";
     p.ylabel = yl;
     p.logy = logy;
-    if (pr.has_measured) p.series.push_back(series("simulation", pr.m_y, meas, SeriesStyle::measured, 0, err));
+    if (pr.has_measured)
+      p.series.push_back(series("simulation", pr.m_y, meas, SeriesStyle::measured, 0, err));
     p.series.push_back(series("prediction", r.y, pred, SeriesStyle::prediction));
     return p;
   };
   f.panels.push_back(panel("(a) φ", "φ", r.phi, pr.m_phi, pr.m_phi_err, false, pr.rms_phi));
   f.panels.push_back(panel("(b) J", "J", r.J, pr.m_J, pr.m_J_err, true, pr.rms_J));
   f.panels.push_back(panel("(c) μ", "|μ|", r.mu, pr.m_mu, pr.m_mu_err, false, pr.rms_mu));
-  f.panels.push_back(panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true, pr.rms_theta));
+  f.panels.push_back(
+      panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true, pr.rms_theta));
   return f;
 }
 

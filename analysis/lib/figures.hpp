@@ -10,10 +10,10 @@
 
 namespace densus::analysis {
 
-Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info);  // Figs. 1–2
+Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info);          // Figs. 1–2
 Figure figure_laws(const std::vector<Point>& pts, const std::vector<LawFit>& fits);  // Figs. 3, 5
-Figure figure_collapse(const CollapseOutput& c, bool optimum_weights);             // Figs. 4, 6
-Figure figure_quality(const CollapseOutput& c);  // S(weight) scans with paper and optimum
-Figure figure_prediction(const PredictionOutput& p);                                // Fig. 7
+Figure figure_collapse(const CollapseOutput& c, bool optimum_weights);               // Figs. 4, 6
+Figure figure_quality(const CollapseOutput& c);       // S(weight) scans with paper and optimum
+Figure figure_prediction(const PredictionOutput& p);  // Fig. 7
 
 }  // namespace densus::analysis

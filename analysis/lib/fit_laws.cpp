@@ -43,11 +43,11 @@ double linear_fit(const std::vector<double>& t, const std::vector<double>& y, do
 }  // namespace
 
 LawFit fit_offset_power(const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& sx, const std::vector<double>& sy,
-                        double sign) {
+                        const std::vector<double>& sx, const std::vector<double>& sy, double sign) {
   const std::size_t n = x.size();
   if (y.size() != n) throw InputError("fit: x and y of different lengths");
-  if (n < 4) throw InputError("fit y = c + d x^e needs at least 4 points, got " + std::to_string(n));
+  if (n < 4)
+    throw InputError("fit y = c + d x^e needs at least 4 points, got " + std::to_string(n));
   for (double v : x)
     if (!(v > 0)) throw InputError("fit y = c + d x^e needs x > 0");
   const bool w = weighted_ok(sx, sy, n);

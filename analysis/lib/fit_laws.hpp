@@ -32,8 +32,7 @@ struct LawFit {
 // y = c + d x^e fitted to (x, y) with errors (sx, sy may be empty: unweighted).
 // names: 3 parameter names for (c, sign*d, e); the reported second parameter is sign*d.
 LawFit fit_offset_power(const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& sx, const std::vector<double>& sy,
-                        double sign);
+                        const std::vector<double>& sx, const std::vector<double>& sy, double sign);
 // y = G x^g fitted in log space.
 LawFit fit_power(const std::vector<double>& x, const std::vector<double>& y,
                  const std::vector<double>& sx, const std::vector<double>& sy);

@@ -54,8 +54,8 @@ LmResult levmar(const LmProblem& prob, bool scale_by_chi2) {
   int status = gsl_multifit_nlinear_init(&xv.vector, &fdf, w);
   int info = 0;
   if (status == GSL_SUCCESS)
-    status = gsl_multifit_nlinear_driver(prob.max_iterations, 1e-10, 1e-10, 1e-12, nullptr,
-                                         nullptr, &info, w);
+    status = gsl_multifit_nlinear_driver(prob.max_iterations, 1e-10, 1e-10, 1e-12, nullptr, nullptr,
+                                         &info, w);
   res.converged = status == GSL_SUCCESS;
   res.message = res.converged ? (info == 1   ? "converged (small step)"
                                  : info == 2 ? "converged (small gradient)"

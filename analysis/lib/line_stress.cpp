@@ -56,7 +56,8 @@ std::vector<double> centre_split_stress(const std::vector<PairForce>& pairs,
       auto b = static_cast<std::size_t>(std::floor(wrap(y, g.ly) / w));
       b = std::min(b, nb - 1);
       for (std::size_t a = 0; a < 3; ++a)
-        for (std::size_t c = 0; c < 3; ++c) out[b * 9 + 3 * a + c] += -0.5 * p.r[a] * p.force[c] * inv_v;
+        for (std::size_t c = 0; c < 3; ++c)
+          out[b * 9 + 3 * a + c] += -0.5 * p.r[a] * p.force[c] * inv_v;
     }
   }
   return out;

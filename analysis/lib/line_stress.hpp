@@ -32,8 +32,7 @@ std::vector<double> line_split_stress(const std::vector<PairForce>& pairs, const
 
 // Binning by particle centre, as the paper does with S_i: each end of the pair receives half
 // of -r_a F_b in the bin of its own centre (for tests and comparisons with the line split).
-std::vector<double> centre_split_stress(const std::vector<PairForce>& pairs,
-                                        const SlabGeometry& g);
+std::vector<double> centre_split_stress(const std::vector<PairForce>& pairs, const SlabGeometry& g);
 
 // Method-of-planes traction sigma_y. (3 components) at the plane y (periodic).
 std::array<double, 3> plane_stress(const std::vector<PairForce>& pairs, const SlabGeometry& g,

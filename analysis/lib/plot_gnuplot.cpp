@@ -33,8 +33,10 @@ const int kPoints[] = {6, 4, 8, 10, 12, 14, 1, 2, 3};
 std::string quote(const std::string& s) {
   std::string o = "'";
   for (char c : s) {
-    if (c == '\'') o += "''";
-    else o += c;
+    if (c == '\'')
+      o += "''";
+    else
+      o += c;
   }
   return o + "'";
 }
@@ -87,7 +89,7 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
      << "\nset encoding utf8\n";
   gp << "set multiplot layout " << rows << "," << cols;
   // the font macros @FT, @FL, @FK, @FS are defined by the terminal driver script
-  if (!fig.title.empty()) gp << " title " << quote(fig.title) <<  " @FT";
+  if (!fig.title.empty()) gp << " title " << quote(fig.title) << " @FT";
   gp << "\n";
   for (const auto& panel : fig.panels) {
     gp << "reset\nset border lw 1.2\nset tics nomirror out scale 0.6\nset mxtics\nset mytics\n"
@@ -98,7 +100,8 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
        << " @FL\n";
     gp << "set tics @FS\n";
     if (std::isfinite(panel.ymin) && std::isfinite(panel.ymax))
-      gp << "set yrange [" << format_number(panel.ymin) << ":" << format_number(panel.ymax) << "]\n";
+      gp << "set yrange [" << format_number(panel.ymin) << ":" << format_number(panel.ymax)
+         << "]\n";
     if (panel.logx) gp << "set logscale x\nset format x '10^{%T}'\n";
     if (panel.logy) gp << "set logscale y\nset format y '10^{%T}'\n";
     std::ostringstream plot;
@@ -124,10 +127,10 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
       }
       if (n == 0) continue;
       data << "# " << s.title << "\n" << blk.str() << "\n\n";
-      plot << (any ? ", \\\n     " : "plot ") << quote(std::filesystem::path(dat).filename().string())
-           << " index " << block << " using 1:2" << (with_err ? ":3" : "") << " "
-           << style_of(s, with_err) << " title " << (s.title.empty() ? "''" : quote(s.title))
-           << " noenhanced";
+      plot << (any ? ", \\\n     " : "plot ")
+           << quote(std::filesystem::path(dat).filename().string()) << " index " << block
+           << " using 1:2" << (with_err ? ":3" : "") << " " << style_of(s, with_err) << " title "
+           << (s.title.empty() ? "''" : quote(s.title)) << " noenhanced";
       ++block;
       any = true;
     }
@@ -155,13 +158,15 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
     else
       drv << "set terminal svg enhanced size " << static_cast<int>(w * 96) << ","
           << static_cast<int>(h * 96) << " font 'DejaVu Sans,10' background '#ffffff'\n"
-          << "FT = \"font ',12'\"; FL = \"font ',10'\"; FK = \"font ',7.5'\"; FS = \"font ',8.5'\"\n";
-    drv << "set output " << quote(stem + "." + term) << "\nload " << quote(stem + ".gp") << "\nunset output\n";
+          << "FT = \"font ',12'\"; FL = \"font ',10'\"; FK = \"font ',7.5'\"; FS = \"font "
+             "',8.5'\"\n";
+    drv << "set output " << quote(stem + "." + term) << "\nload " << quote(stem + ".gp")
+        << "\nunset output\n";
     const std::string drvfile = prefix + "." + term + ".gp";
     write_text(drvfile, drv.str());
     const std::string cmd = "cd " + quote(dir) + " && gnuplot " +
-                            quote(std::filesystem::path(drvfile).filename().string()) +
-                            " > " + quote(stem + "." + term + ".log") + " 2>&1";
+                            quote(std::filesystem::path(drvfile).filename().string()) + " > " +
+                            quote(stem + "." + term + ".log") + " 2>&1";
     // quote() gives gnuplot-style quotes; they also work for the shell here (no ' in paths)
     if (std::system(cmd.c_str()) != 0)
       throw InputError("gnuplot failed for " + prefix + "." + term + " (see " + prefix + "." +

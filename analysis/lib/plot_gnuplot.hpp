@@ -24,7 +24,7 @@ struct Panel {
   std::string title, xlabel, ylabel;
   bool logx = false, logy = false;
   std::vector<PlotSeries> series;
-  std::vector<double> vlines;  // vertical guide lines (dashed grey)
+  std::vector<double> vlines;     // vertical guide lines (dashed grey)
   double ymin = NAN, ymax = NAN;  // fixed y range when both finite
 };
 

@@ -60,11 +60,11 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
       const int c_phi = t.column("phi"), c_j = t.column("J"), c_mu = t.column("mu"),
                 c_th = t.column("Theta_s");
       if (c_phi < 0 || c_j < 0 || c_mu < 0 || c_th < 0)
-        throw InputError(file + ": CSV needs columns phi, J, mu, Theta_s (optional: *_err, "
-                                "kind, set)");
+        throw InputError(file +
+                         ": CSV needs columns phi, J, mu, Theta_s (optional: *_err, "
+                         "kind, set)");
       const int e_phi = t.column("phi_err"), e_j = t.column("J_err"), e_mu = t.column("mu_err"),
-                e_th = t.column("Theta_s_err"), c_kind = t.column("kind"),
-                c_set = t.column("set");
+                e_th = t.column("Theta_s_err"), c_kind = t.column("kind"), c_set = t.column("set");
       std::map<std::string, int> sets;
       for (std::size_t r = 0; r < t.rows.size(); ++r) {
         Point p;
@@ -87,8 +87,9 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
                              "' is not one of H, IH, homogeneous, inhomogeneous");
         }
         const std::string label =
-            file + ":" + (c_set >= 0 ? t.rows[r][static_cast<std::size_t>(c_set)]
-                                     : (p.homogeneous ? std::string("H") : std::string("IH")));
+            file + ":" +
+            (c_set >= 0 ? t.rows[r][static_cast<std::size_t>(c_set)]
+                        : (p.homogeneous ? std::string("H") : std::string("IH")));
         auto it = sets.find(label);
         if (it == sets.end()) {
           it = sets.emplace(label, static_cast<int>(out.set_names.size())).first;
@@ -143,8 +144,9 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
     }
   }
   if (out.points.empty())
-    throw InputError("no usable state points in the inputs (all had J, Theta_s or mu <= 0 "
-                     "or non-finite)");
+    throw InputError(
+        "no usable state points in the inputs (all had J, Theta_s or mu <= 0 "
+        "or non-finite)");
   out.has_errors = all_err;
   if (dropped) *dropped = nd;
   return out;
@@ -153,8 +155,16 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
 void write_points_csv(const std::string& filename, const std::vector<Point>& pts) {
   std::vector<std::vector<double>> c(10);
   for (const auto& p : pts) {
-    const double v[10] = {p.phi, p.J, p.mu, p.theta, p.phi_err, p.J_err, p.mu_err,
-                          p.theta_err, p.homogeneous ? 1.0 : 0.0, static_cast<double>(p.set)};
+    const double v[10] = {p.phi,
+                          p.J,
+                          p.mu,
+                          p.theta,
+                          p.phi_err,
+                          p.J_err,
+                          p.mu_err,
+                          p.theta_err,
+                          p.homogeneous ? 1.0 : 0.0,
+                          static_cast<double>(p.set)};
     for (std::size_t k = 0; k < 10; ++k) c[k].push_back(v[k]);
   }
   write_csv(filename,

@@ -20,8 +20,8 @@ const LawFit* find_law(const std::vector<LawFit>& laws, const std::string& name)
 }
 }  // namespace
 
-Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mode,
-                 double phi_JH, double blend_width)
+Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mode, double phi_JH,
+                 double blend_width)
     : mode_(mode), phi_JH_(phi_JH), width_(blend_width) {
   const LawFit* b = find_law(laws, "F1b");
   const LawFit* f2 = find_law(laws, "F2");
@@ -37,9 +37,8 @@ Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mod
     has_f1a_ = true;
   }
   if (mode_ == ClosureMode::automatic)
-    mode_ = system == System::spheres && has_f1a_ && std::isfinite(phi_JH)
-                ? ClosureMode::automatic
-                : ClosureMode::f1b;
+    mode_ = system == System::spheres && has_f1a_ && std::isfinite(phi_JH) ? ClosureMode::automatic
+                                                                           : ClosureMode::f1b;
   if (mode_ == ClosureMode::f1a && !has_f1a_)
     throw InputError("--closure f1a: the relations have no F1a_IH master curve");
   require(blend_width > 0, "blend_width", blend_width, "> 0");
@@ -146,7 +145,8 @@ std::vector<double> faces_of(const PredictInput& in) {
 }
 
 // Evaluates the residuals for x = (z_0..z_{n-1}, ln P, c + 1); false if the closure fails.
-bool residuals(const System_& s, const double* x, double* R, std::vector<double>* phi_out = nullptr) {
+bool residuals(const System_& s, const double* x, double* R,
+               std::vector<double>* phi_out = nullptr) {
   const std::size_t n = s.n;
   const auto& in = *s.in;
   // x[n+1] = c + 1: keeps the finite-difference step (relative to |x|) from vanishing at c = 0
@@ -234,8 +234,8 @@ namespace {
 // One run of Powell's hybrid method from x (updated in place). It stalls (GSL_ENOPROG/ENOPROGJ)
 // when its trust region collapses in a stiff spot; restarting it from where it stopped (fresh
 // Jacobian and trust radius) usually gets it going again.
-int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& in,
-                std::size_t& it, std::size_t& restarts) {
+int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& in, std::size_t& it,
+                std::size_t& restarts) {
   const std::size_t n = sys.n;
   gsl_multiroot_function F{gsl_f, n + 2, const_cast<System_*>(&sys)};
   gsl_vector_view xv = gsl_vector_view_array(x.data(), n + 2);
@@ -352,15 +352,15 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     }
   }
   if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10))
-    throw InputError("predict: the momentum balance did not converge (" +
-                     std::string(status == GSL_CONTINUE ? "iteration limit" : gsl_strerror(status)) +
-                     " after " + std::to_string(it) + " iterations and " + std::to_string(steps) +
-                     " continuation steps, max |residual| = " +
-                     format_number(rmax) +
-                     "); the closure gives J in [" + format_number(jlo) + ", " +
-                     format_number(jhi) + "] for phi in [0.3, " + format_number(cl.phi_max()) +
-                     ") (the stagnation planes of U need J -> 0, so min J must be small); try "
-                     "another --closure, or check phi_bar and that U is periodic on the bins");
+    throw InputError(
+        "predict: the momentum balance did not converge (" +
+        std::string(status == GSL_CONTINUE ? "iteration limit" : gsl_strerror(status)) + " after " +
+        std::to_string(it) + " iterations and " + std::to_string(steps) +
+        " continuation steps, max |residual| = " + format_number(rmax) +
+        "); the closure gives J in [" + format_number(jlo) + ", " + format_number(jhi) +
+        "] for phi in [0.3, " + format_number(cl.phi_max()) +
+        ") (the stagnation planes of U need J -> 0, so min J must be small); try "
+        "another --closure, or check phi_bar and that U is periodic on the bins");
   PredictResult out;
   const double dy = in.ly / static_cast<double>(n);
   out.P = std::exp(xs[n]);

@@ -7,8 +7,9 @@
 // linear in j and F2 leaves one piecewise-linear equation for j, solved exactly branch by
 // branch. Of several roots the smallest J is taken: with the paper's exponents (alpha_3 < q <
 // alpha_1,2) the F1b closure has two roots, and only the lower one goes to J -> 0 at jamming.
-// With no root, the J of closest approach (a kink of F2) is used. Modes: f1b (rods; spheres above phi_J^H), f1a, or auto = F1a below phi_J^H and
-// F1b above, blended smoothly in log space over `blend_width` (spheres).
+// With no root, the J of closest approach (a kink of F2) is used. Modes: f1b (rods; spheres above
+// phi_J^H), f1a, or auto = F1a below phi_J^H and F1b above, blended smoothly in log space over
+// `blend_width` (spheres).
 //
 // Momentum balance on nb bins y_l = (l + 1/2) Ly/nb holding phi_l, J_l, mu_l, evaluated at the
 // faces y_{l+1/2} between bins (a staggered, compact discretisation: centred differences on
@@ -56,7 +57,7 @@ class Closure {
 struct PredictInput {
   std::vector<double> U;       // imposed U_x at the bin centres
   std::vector<double> U_face;  // U_x at the faces y_{l+1/2}; empty: means of the centres
-  std::vector<double> sign;  // sgn(gammadot_inf) per bin; empty: from centred differences of U
+  std::vector<double> sign;    // sgn(gammadot_inf) per bin; empty: from centred differences of U
   double ly = 100, phi_bar = 0.55, eta = 1, a = 1, drag_length = 1;
   std::size_t max_iterations = 2000;
   double tolerance = 1e-10;  // on max |residual|

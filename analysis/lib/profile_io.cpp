@@ -13,13 +13,17 @@ struct Named {
   const char* name;
   Column ProfileResult::*col;
 };
-const Named kColumns[] = {
-    {"n", &ProfileResult::n},           {"phi", &ProfileResult::phi},
-    {"phi_overlap", &ProfileResult::phi_overlap}, {"ux", &ProfileResult::ux},
-    {"gammadot", &ProfileResult::gammadot}, {"du", &ProfileResult::du},
-    {"P_local", &ProfileResult::P_local}, {"P", &ProfileResult::P},
-    {"mu", &ProfileResult::mu},         {"J", &ProfileResult::J},
-    {"Theta_s", &ProfileResult::theta}};
+const Named kColumns[] = {{"n", &ProfileResult::n},
+                          {"phi", &ProfileResult::phi},
+                          {"phi_overlap", &ProfileResult::phi_overlap},
+                          {"ux", &ProfileResult::ux},
+                          {"gammadot", &ProfileResult::gammadot},
+                          {"du", &ProfileResult::du},
+                          {"P_local", &ProfileResult::P_local},
+                          {"P", &ProfileResult::P},
+                          {"mu", &ProfileResult::mu},
+                          {"J", &ProfileResult::J},
+                          {"Theta_s", &ProfileResult::theta}};
 }  // namespace
 
 void write_profiles_h5(const std::string& filename, const ProfileResult& r,
@@ -121,8 +125,9 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   h5::File f(filename, h5::File::Mode::read);
   const auto root = f.root();
   if (!root.has_attr("densus_analysis") || root.attr_string("densus_analysis") != "profiles")
-    throw InputError(filename + " is not a profile file written by `densus-analyze profiles` "
-                                "(root attribute densus_analysis = \"profiles\" missing)");
+    throw InputError(filename +
+                     " is not a profile file written by `densus-analyze profiles` "
+                     "(root attribute densus_analysis = \"profiles\" missing)");
   r = ProfileResult{};
   info = ProfileRunInfo{};
   info.source = root.attr_string("source");
@@ -138,9 +143,9 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   info.kappa = root.attr_double("kappa");
   info.phi_bar = root.attr_double("phi_bar");
   info.mu_p = root.attr_double("mu_p");
-  r.pressure = root.attr_string("pressure") == "local" ? PressureMode::local : PressureMode::uniform;
-  r.geometry = SlabGeometry{root.attr_double("Lx"), root.attr_double("Ly"),
-                            root.attr_double("Lz"),
+  r.pressure =
+      root.attr_string("pressure") == "local" ? PressureMode::local : PressureMode::uniform;
+  r.geometry = SlabGeometry{root.attr_double("Lx"), root.attr_double("Ly"), root.attr_double("Lz"),
                             static_cast<std::size_t>(root.attr_int("nbins"))};
   r.delta = root.attr_double("delta");
   r.eta = root.attr_double("eta");

@@ -83,8 +83,7 @@ void ProfileAccumulator::add(const ParticleData& p, const std::vector<PairForce>
 
 ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode,
                                          double gammadot_imposed) const {
-  if (frames() == 0)
-    throw InputError("profiles: no frames were accumulated (empty time window?)");
+  if (frames() == 0) throw InputError("profiles: no frames were accumulated (empty time window?)");
   const std::size_t nb = g_.nbins;
   ProfileResult r;
   r.geometry = g_;
@@ -115,7 +114,11 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
     ProfileSummary& s = r.box;
     s.phi = m[bPhi];
     s.du = m[bDu];
-    s.du_err = err(box_, [] { std::vector<double> g(bDim, 0.0); g[bDu] = 1; return g; }());
+    s.du_err = err(box_, [] {
+      std::vector<double> g(bDim, 0.0);
+      g[bDu] = 1;
+      return g;
+    }());
     for (std::size_t q = 0; q < 9; ++q) {
       s.sigma[q] = m[bSig + q];
       std::vector<double> g(bDim, 0.0);
@@ -179,14 +182,18 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
       r.P.error[b] = r.P_local.error[b];
       const double g3 = sxy / (3 * pl * pl);
       r.mu.value[b] = sxy / pl;
-      r.mu.error[b] = err(acc, grad({{kSig + 1, 1 / pl}, {kSig, g3}, {kSig + 4, g3}, {kSig + 8, g3}}));
+      r.mu.error[b] =
+          err(acc, grad({{kSig + 1, 1 / pl}, {kSig, g3}, {kSig + 4, g3}, {kSig + 8, g3}}));
       if (m[kN] > 0) {
         const double du = m[kDu] / m[kN];
         const double c = eta / (a * pl);
         const double t3 = eta * du / (a * 3 * pl * pl);
         r.theta.value[b] = c * du;
-        r.theta.error[b] = err(acc, grad({{kDu, c / m[kN]}, {kN, -c * du / m[kN]}, {kSig, t3},
-                                          {kSig + 4, t3}, {kSig + 8, t3}}));
+        r.theta.error[b] = err(acc, grad({{kDu, c / m[kN]},
+                                          {kN, -c * du / m[kN]},
+                                          {kSig, t3},
+                                          {kSig + 4, t3},
+                                          {kSig + 8, t3}}));
       }
     } else {
       const double P = r.box.P, dP = r.box.P_err;
@@ -195,8 +202,7 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
       r.mu.value[b] = sxy / P;
       r.mu.error[b] = std::hypot(r.sigma_err[b * 9 + 1] / P, sxy * dP / (P * P));
       r.theta.value[b] = eta * r.du.value[b] / (a * P);
-      r.theta.error[b] =
-          std::hypot(eta * r.du.error[b] / (a * P), r.theta.value[b] * dP / P);
+      r.theta.error[b] = std::hypot(eta * r.du.error[b] / (a * P), r.theta.value[b] * dP / P);
     }
   }
   for (std::size_t b = 0; b < nb; ++b) {
@@ -302,8 +308,9 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     info.t_start_method = "MSER-5 on box P and mu from the snapshots (no /observables)";
   }
   if (!info.steady_state_reliable)
-    info.notes.push_back("steady state not clearly reached: MSER minimum at the edge of its "
-                         "search range (run longer, or set --t-start)");
+    info.notes.push_back(
+        "steady state not clearly reached: MSER minimum at the edge of its "
+        "search range (run longer, or set --t-start)");
   info.t_end = opt.t_end;
   std::vector<std::size_t> frames;
   for (std::size_t k = 0; k < times.size(); ++k)
@@ -318,9 +325,10 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
 
   if (opt.stress == StressBinning::line)
-    info.notes.push_back("--stress line requested, but run files store per-particle stresses "
-                         "S_i only, not pair forces: fell back to binning S_i by particle centre "
-                         "(the library's line_split_stress() takes pair forces when available)");
+    info.notes.push_back(
+        "--stress line requested, but run files store per-particle stresses "
+        "S_i only, not pair forces: fell back to binning S_i by particle centre "
+        "(the library's line_split_stress() takes pair forces when available)");
   info.stress_binning = "centre";
 
   // static per-particle data
@@ -351,8 +359,8 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
           const std::size_t j = list[b][z];
           double d2 = 0;
           for (std::size_t c = 0; c < 3; ++c) {
-            const double d = min_image(members.position[3 * j + c] - members.position[3 * i + c],
-                                       box[c]);
+            const double d =
+                min_image(members.position[3 * j + c] - members.position[3 * i + c], box[c]);
             d2 += d * d;
           }
           body_volume[b] -= lens_volume(rad[i], rad[j], std::sqrt(d2));

@@ -32,8 +32,8 @@ enum class StressBinning { centre, line };
 enum class ParticleMode { automatic, spheres, bodies, members };
 
 struct ProfileOptions {
-  double bin_width = 1.0;  // requested; the actual width is Ly / round(Ly / bin_width)
-  double delta = 0.1;      // du window half-width
+  double bin_width = 1.0;         // requested; the actual width is Ly / round(Ly / bin_width)
+  double delta = 0.1;             // du window half-width
   std::optional<double> t_start;  // default: MSER-5 on P and mu
   double t_end = std::numeric_limits<double>::infinity();
   std::size_t stride = 1;

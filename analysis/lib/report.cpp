@@ -64,13 +64,14 @@ std::string write_report(const ReportInputs& in) {
     ProfileRunInfo info;
     read_profiles_h5(pf, r, info);
     if (k == 0) s << "## 1. Profiles\n\n";
-    s << "**" << pf << "** (" << info.flow << ", " << info.n_frames << " snapshots from t = "
-      << num(info.t_start) << ", steady state by " << info.t_start_method << "): box phi = "
-      << num(r.box.phi) << ", P = " << num(r.box.P, r.box.P_err) << ", mu = "
-      << num(r.box.mu, r.box.mu_err);
+    s << "**" << pf << "** (" << info.flow << ", " << info.n_frames
+      << " snapshots from t = " << num(info.t_start) << ", steady state by " << info.t_start_method
+      << "): box phi = " << num(r.box.phi) << ", P = " << num(r.box.P, r.box.P_err)
+      << ", mu = " << num(r.box.mu, r.box.mu_err);
     if (std::isfinite(r.box.J)) s << ", J = " << num(r.box.J, r.box.J_err);
     s << ", Theta_s = " << num(r.box.theta, r.box.theta_err) << ".\n\n";
-    if (!info.homogeneous) s << figure(figure_profiles(r, info), dir, "profiles_" + std::to_string(k + 1));
+    if (!info.homogeneous)
+      s << figure(figure_profiles(r, info), dir, "profiles_" + std::to_string(k + 1));
     ++k;
   }
   if (!in.fit.empty()) {
@@ -107,7 +108,9 @@ std::string write_report(const ReportInputs& in) {
   }
   if (!in.prediction.empty()) {
     const auto p = read_prediction_h5(in.prediction);
-    s << "## 4. Prediction from the imposed flow\n\n" << "```\n" << prediction_text(p) << "```\n\n";
+    s << "## 4. Prediction from the imposed flow\n\n"
+      << "```\n"
+      << prediction_text(p) << "```\n\n";
     s << figure(figure_prediction(p), dir, "prediction");
   }
   const std::string path = (std::filesystem::path(dir) / "report.md").string();

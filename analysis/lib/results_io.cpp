@@ -74,8 +74,9 @@ std::string kind_of_result(const std::string& filename) {
   h5::File f(filename, h5::File::Mode::read);
   const auto root = f.root();
   if (!root.has_attr("densus_analysis"))
-    throw InputError(filename + " is not a densus-analyze result file (root attribute "
-                                "densus_analysis missing)");
+    throw InputError(filename +
+                     " is not a densus-analyze result file (root attribute "
+                     "densus_analysis missing)");
   return root.attr_string("densus_analysis");
 }
 
@@ -140,8 +141,8 @@ std::string laws_text(const std::vector<LawFit>& fits) {
   std::ostringstream s;
   for (const auto& l : fits) {
     s << "[" << l.name << "] " << l.formula << "   (" << l.n_points << " points, "
-      << (l.weighted ? "weighted" : "unweighted, errors scaled by chi2_red") << ", chi2_red = "
-      << format_number(l.chi2_red) << ", " << l.message << ")\n";
+      << (l.weighted ? "weighted" : "unweighted, errors scaled by chi2_red")
+      << ", chi2_red = " << format_number(l.chi2_red) << ", " << l.message << ")\n";
     for (std::size_t k = 0; k < l.value.size(); ++k) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "    %-10s = %12.6g +- %.3g\n",
@@ -168,8 +169,9 @@ Json laws_json_object(const std::vector<LawFit>& fits) {
     }
     for (std::size_t k = 0; k < l.fixed.size() && k < l.fixed_names.size(); ++k)
       j.num(l.fixed_names[k] + " (fixed)", l.fixed[k]);
-    j.num("chi2", l.chi2).num("chi2_red", l.chi2_red).num("n_points",
-                                                          static_cast<double>(l.n_points));
+    j.num("chi2", l.chi2)
+        .num("chi2_red", l.chi2_red)
+        .num("n_points", static_cast<double>(l.n_points));
     j.str("status", l.message);
     laws.obj(l.name, j);
   }
@@ -249,8 +251,9 @@ CollapseOutput read_collapse_h5(const std::string& filename) {
 
 std::string collapse_text(const CollapseOutput& c) {
   std::ostringstream s;
-  s << "system: " << c.system << ", " << c.points.size() << " state points, phi_J^H = "
-    << format_number(c.phi_JH) << "\n\nmaster curves with the paper's weights:\n"
+  s << "system: " << c.system << ", " << c.points.size()
+    << " state points, phi_J^H = " << format_number(c.phi_JH)
+    << "\n\nmaster curves with the paper's weights:\n"
     << laws_text(c.laws_paper) << "\noptimised weights (Houdayer-Hartmann quality S):\n";
   for (const auto& o : c.optima) {
     char buf[400];
@@ -262,9 +265,11 @@ std::string collapse_text(const CollapseOutput& c) {
                   o.S_paper, o.S_paper / o.S_min);
     s << buf;
     const double tol = 1e-3 * (o.scan_w.empty() ? 1.0 : o.scan_w.back() - o.scan_w.front());
-    if (!o.scan_w.empty() && (o.optimum - o.scan_w.front() < tol || o.scan_w.back() - o.optimum < tol))
+    if (!o.scan_w.empty() &&
+        (o.optimum - o.scan_w.front() < tol || o.scan_w.back() - o.optimum < tol))
       s << "       warning: the optimum lies at the edge of the search range [" << o.scan_w.front()
-        << ", " << o.scan_w.back() << "]: the collapse does not constrain " << o.weight_name << "\n";
+        << ", " << o.scan_w.back() << "]: the collapse does not constrain " << o.weight_name
+        << "\n";
   }
   s << "\nmaster curves with the optimised weights:\n" << laws_text(c.laws_optimum);
   return s.str();
@@ -367,7 +372,9 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
   r.net_drag = root.attr_double("net_drag");
   r.iterations = static_cast<std::size_t>(root.attr_int("iterations"));
   const auto g = root.open_group("prediction");
-  auto get = [](const h5::Group& gg, const char* n) { return gg.open_dataset(n).read_all<double>(); };
+  auto get = [](const h5::Group& gg, const char* n) {
+    return gg.open_dataset(n).read_all<double>();
+  };
   r.y = get(g, "y");
   r.U = get(g, "U");
   r.phi = get(g, "phi");
@@ -403,9 +410,9 @@ std::string prediction_text(const PredictionOutput& p) {
   s << "prediction: " << p.flow << " flow, phi_bar = " << format_number(p.phi_bar) << ", "
     << r.y.size() << " bins, closure " << p.closure << " (" << p.weights << " weights, "
     << p.relations_source << ")\n"
-    << "  P = " << format_number(r.P) << ", max |residual| = "
-    << format_number(r.residual) << " after " << r.iterations << " iterations ("
-    << r.restarts << " restarts), net drag = " << format_number(r.net_drag) << "\n";
+    << "  P = " << format_number(r.P) << ", max |residual| = " << format_number(r.residual)
+    << " after " << r.iterations << " iterations (" << r.restarts
+    << " restarts), net drag = " << format_number(r.net_drag) << "\n";
   if (p.has_measured) {
     s << "  against " << p.measured_source << " (measured P = " << format_number(p.measured_P)
       << "): RMS relative error phi " << format_number(p.rms_phi) << ", J "

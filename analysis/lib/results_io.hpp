@@ -35,10 +35,10 @@ namespace densus::analysis {
 
 struct CollapseOutput {
   std::string system;
-  double phi_JH = 0;                // homogeneous jamming point used to split F1a
+  double phi_JH = 0;  // homogeneous jamming point used to split F1a
   std::vector<Point> points;
-  std::vector<LawFit> laws_paper;   // master curves with the paper's weights
-  std::vector<LawFit> laws_optimum; // master curves with the optimised weights
+  std::vector<LawFit> laws_paper;    // master curves with the paper's weights
+  std::vector<LawFit> laws_optimum;  // master curves with the optimised weights
   std::vector<OptimumResult> optima;
 };
 void write_collapse_h5(const std::string& filename, const CollapseOutput& c);

@@ -81,7 +81,8 @@ RunReader::RunReader(const std::string& filename)
     if (!(edges[static_cast<std::size_t>(k)] > 0))
       throw InputError(where(filename) + "box edge " + std::to_string(k) + " is not positive");
   }
-  if (!all.exists("radius")) throw InputError(where(filename) + "dataset /particles/all/radius missing");
+  if (!all.exists("radius"))
+    throw InputError(where(filename) + "dataset /particles/all/radius missing");
   radius_ = all.open_dataset("radius").read_all<double>();
   const hsize_t n = radius_.size();
   if (n == 0) throw InputError(where(filename) + "no particles (/particles/all/radius is empty)");
@@ -91,8 +92,10 @@ RunReader::RunReader(const std::string& filename)
   rows = std::min(rows, check_series(all, "stress", {n, 3, 3}, filename));
   const auto pos = h5::TimeSeries::open(all, "position");
   if (pos.samples() != rows || h5::TimeSeries::open(all, "stress").samples() != rows)
-    warnings_.push_back("position/velocity/stress have unequal lengths (interrupted run?); using "
-                        "the first " + std::to_string(rows) + " complete snapshots");
+    warnings_.push_back(
+        "position/velocity/stress have unequal lengths (interrupted run?); using "
+        "the first " +
+        std::to_string(rows) + " complete snapshots");
   times_ = pos.time().read_rows<double>(0, rows);
   steps_ = pos.step().read_rows<std::int64_t>(0, rows);
 
@@ -125,8 +128,8 @@ void RunReader::read(std::size_t k, ParticleSet set, Frame& frame) const {
                      std::to_string(times_.size()) + " stored");
   if (set == ParticleSet::bodies && !has_bodies())
     throw InputError(where(filename_) + "file has no rigid bodies (/particles/bodies missing)");
-  const auto g = file_.root().open_group(set == ParticleSet::bodies ? "particles/bodies"
-                                                                    : "particles/all");
+  const auto g =
+      file_.root().open_group(set == ParticleSet::bodies ? "particles/bodies" : "particles/all");
   frame.step = steps_[k];
   frame.time = times_[k];
   frame.position = h5::TimeSeries::open(g, "position").value().read_rows<double>(k, 1);

@@ -21,8 +21,8 @@ void add_sphere_to_bins(double yc, double r, double ly, std::size_t nbins, doubl
   const auto last = static_cast<long>(std::floor((yc + r) / w));
   const long nb = static_cast<long>(nbins);
   for (long k = first; k <= last; ++k) {
-    const double v = sphere_slab_volume(yc, r, static_cast<double>(k) * w,
-                                        static_cast<double>(k + 1) * w);
+    const double v =
+        sphere_slab_volume(yc, r, static_cast<double>(k) * w, static_cast<double>(k + 1) * w);
     const long b = ((k % nb) + nb) % nb;  // periodic image of bin k
     out[static_cast<std::size_t>(b)] += scale * v;
   }

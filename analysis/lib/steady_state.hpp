@@ -13,7 +13,7 @@ namespace densus::analysis {
 struct SteadyStateResult {
   std::size_t start_index = 0;  // first sample of the steady state
   double start_time = 0;
-  bool reliable = true;         // false: the minimum hit the edge of the search range
+  bool reliable = true;  // false: the minimum hit the edge of the search range
 };
 
 SteadyStateResult mser_start(const std::vector<double>& time, const std::vector<double>& value,

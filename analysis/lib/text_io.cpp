@@ -48,8 +48,7 @@ double CsvTable::number(std::size_t row, int col) const {
   } catch (const std::exception&) {
     if (lower(cell) == "nan") return std::nan("");
     throw InputError(source + ": row " + std::to_string(row + 2) + ", column '" +
-                     header[static_cast<std::size_t>(col)] + "': '" + cell +
-                     "' is not a number");
+                     header[static_cast<std::size_t>(col)] + "': '" + cell + "' is not a number");
   }
 }
 
@@ -106,9 +105,7 @@ void write_csv(const std::string& filename, const std::vector<std::string>& head
 }
 
 namespace {
-std::string json_num(double v) {
-  return std::isfinite(v) ? format_number(v) : "null";
-}
+std::string json_num(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
 std::string json_str(const std::string& v) {
   std::string o = "\"";
   for (char c : v) {

@@ -22,7 +22,8 @@ std::vector<double> velocity_fluctuation(const std::vector<double>& y,
     double w = std::fmod(y[i], ly);
     yw[i] = w < 0 ? w + ly : w;
   }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return yw[a] < yw[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return yw[a] < yw[b]; });
   // extended list: [sorted - ly, sorted, sorted + ly]
   std::vector<double> ys(3 * n), py(3 * n + 1, 0.0), pz(3 * n + 1, 0.0);
   for (std::size_t c = 0; c < 3; ++c)
@@ -37,10 +38,10 @@ std::vector<double> velocity_fluctuation(const std::vector<double>& y,
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = order[k];
     const double yc = yw[i];
-    const auto lo = static_cast<std::size_t>(
-        std::lower_bound(ys.begin(), ys.end(), yc - delta) - ys.begin());
-    const auto hi = static_cast<std::size_t>(
-        std::upper_bound(ys.begin(), ys.end(), yc + delta) - ys.begin());
+    const auto lo =
+        static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), yc - delta) - ys.begin());
+    const auto hi =
+        static_cast<std::size_t>(std::upper_bound(ys.begin(), ys.end(), yc + delta) - ys.begin());
     const double cnt = static_cast<double>(hi - lo);  // >= 1: contains i itself
     const double my = (py[hi] - py[lo]) / cnt, mz = (pz[hi] - pz[lo]) / cnt;
     du[i] = std::hypot(uy[i] - my, uz[i] - mz);

@@ -33,8 +33,9 @@ std::size_t snapshots_in_file() {
 const std::string& bench_file() {
   static const std::string fn = [] {
     const std::size_t T = snapshots_in_file();
-    const auto path = std::filesystem::temp_directory_path() /
-                      ("densus_bench_" + std::to_string(kParticles) + "x" + std::to_string(T) + ".h5");
+    const auto path =
+        std::filesystem::temp_directory_path() /
+        ("densus_bench_" + std::to_string(kParticles) + "x" + std::to_string(T) + ".h5");
     if (!std::filesystem::exists(path)) {
       densus::testing::SyntheticRun run;
       run.lx = 20;
@@ -61,7 +62,8 @@ const std::string& bench_file() {
             f.velocity[3 * i] = 0.1 * std::sin(2 * std::numbers::pi * y / run.ly) + 1e-3 * g(gen);
             f.velocity[3 * i + 1] = 1e-3 * g(gen);
             f.velocity[3 * i + 2] = 1e-3 * g(gen);
-            for (std::size_t q = 0; q < 9; ++q) f.stress[9 * i + q] = (q % 4 == 0 ? -1.0 : 0.1) + 0.01 * g(gen);
+            for (std::size_t q = 0; q < 9; ++q)
+              f.stress[9 * i + q] = (q % 4 == 0 ? -1.0 : 0.1) + 0.01 * g(gen);
           }
           w.append_frame(f);
         }

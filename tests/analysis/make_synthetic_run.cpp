@@ -32,8 +32,9 @@ void write(const std::string& fn, SyntheticRun run, int frames) {
     SyntheticFrame f;
     f.time = k;
     for (std::size_t i = 0; i < n; ++i) {
-      const double ux = run.flow == "simple_shear" ? 0.01 * y[i]
-                                                   : 0.1 * std::sin(2 * std::numbers::pi * y[i] / run.ly);
+      const double ux = run.flow == "simple_shear"
+                            ? 0.01 * y[i]
+                            : 0.1 * std::sin(2 * std::numbers::pi * y[i] / run.ly);
       f.position.insert(f.position.end(), {x[i], y[i], z[i]});
       f.velocity.insert(f.velocity.end(), {ux + 1e-3 * g(gen), 1e-3 * g(gen), 1e-3 * g(gen)});
       const double p = 1 + 0.1 * g(gen), s = 0.3 + 0.05 * g(gen);

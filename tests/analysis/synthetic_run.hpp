@@ -2,9 +2,9 @@
 // the CLI tests and the benchmark.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
-#include <algorithm>
 #include <map>
 #include <optional>
 #include <string>
@@ -24,7 +24,7 @@ struct SyntheticRun {
   double lx = 4, ly = 10, lz = 4;
   double shear_rate = 0.0, kappa = 0.1, phi = 0.5, eta = 1.0;
   std::vector<double> radius;
-  std::vector<std::int32_t> body;  // empty: no rods
+  std::vector<std::int32_t> body;             // empty: no rods
   std::vector<SyntheticFrame> bodies_frames;  // rods: body position/velocity/stress per frame
   bool observables = true;
   bool write_stress = true;  // false: leave /particles/all/stress out (missing-group tests)

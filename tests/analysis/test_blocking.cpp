@@ -23,7 +23,8 @@ TEST(Blocking, CorrelatedSeriesErrorMatchesTheory) {
     const double v[2] = {x, 3.0 + 2 * x};
     acc.push(v);
   }
-  const double expected = std::sqrt(1 / (1 - rho * rho) * (1 + rho) / (1 - rho) / static_cast<double>(T));
+  const double expected =
+      std::sqrt(1 / (1 - rho * rho) * (1 + rho) / (1 - rho) / static_cast<double>(T));
   const auto e = acc.error(0);
   EXPECT_TRUE(e.plateau);
   EXPECT_NEAR(e.error, expected, 0.15 * expected);

@@ -40,9 +40,9 @@ void write_small(const std::string& fn, SyntheticRun run, int frames) {
     w.append_frame(f);
   }
 }
-#define EXPECT_MESSAGE(stmt, text)                                        \
-  do {                                                                    \
-    const std::string msg_ = message_of([&] { stmt; });                   \
+#define EXPECT_MESSAGE(stmt, text)                                            \
+  do {                                                                        \
+    const std::string msg_ = message_of([&] { stmt; });                       \
     EXPECT_NE(msg_.find(text), std::string::npos) << "message was: " << msg_; \
   } while (0)
 }  // namespace
@@ -95,12 +95,14 @@ TEST(Errors, BadOptionsNameParameterAndRange) {
   ProfileRunInfo info;
   ProfileOptions o;
   o.bin_width = 0;
-  EXPECT_MESSAGE(compute_profiles(r, o, info), "bin_width = 0 is out of range; allowed: 0 < bin_width <= Ly");
+  EXPECT_MESSAGE(compute_profiles(r, o, info),
+                 "bin_width = 0 is out of range; allowed: 0 < bin_width <= Ly");
   o.bin_width = 11;
   EXPECT_MESSAGE(compute_profiles(r, o, info), "bin_width = 11");
   o.bin_width = 1;
   o.delta = 6;
-  EXPECT_MESSAGE(compute_profiles(r, o, info), "delta = 6 is out of range; allowed: 0 < delta < Ly/2");
+  EXPECT_MESSAGE(compute_profiles(r, o, info),
+                 "delta = 6 is out of range; allowed: 0 < delta < Ly/2");
   o.delta = 0.1;
   o.t_start = 100.0;
   EXPECT_MESSAGE(compute_profiles(r, o, info), "holds no snapshot");

@@ -36,8 +36,8 @@ void expect_within(const LawFit& f, std::size_t k, double truth, double nsigma =
   EXPECT_TRUE(f.converged) << f.message;
   EXPECT_GT(f.error[k], 0);
   EXPECT_LT(std::abs(f.value[k] - truth), nsigma * f.error[k])
-      << f.name << " " << f.names[k] << " = " << f.value[k] << " +- " << f.error[k]
-      << ", planted " << truth;
+      << f.name << " " << f.names[k] << " = " << f.value[k] << " +- " << f.error[k] << ", planted "
+      << truth;
 }
 }  // namespace
 

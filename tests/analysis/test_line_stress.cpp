@@ -44,8 +44,8 @@ TEST(LineStress, PlaneStressJumpBalancesForceOnEachBin) {
       const double yi = wrap(p.yi, g.ly), yj = wrap(p.yi + p.r[1], g.ly);
       auto inside = [&](double y) { return y > y0 && y <= y1; };
       for (int c = 0; c < 3; ++c) {
-        if (inside(yj)) f[c] += p.force[static_cast<std::size_t>(c)];   // force on j
-        if (inside(yi)) f[c] -= p.force[static_cast<std::size_t>(c)];   // reaction on i
+        if (inside(yj)) f[c] += p.force[static_cast<std::size_t>(c)];  // force on j
+        if (inside(yi)) f[c] -= p.force[static_cast<std::size_t>(c)];  // reaction on i
       }
     }
     const auto t0 = plane_stress(pairs, g, y0), t1 = plane_stress(pairs, g, y1);
@@ -65,7 +65,8 @@ TEST(LineStress, BinStressIsBinAverageOfPlaneStress) {
       const auto t = plane_stress(pairs, g, static_cast<double>(b) * w + (k + 0.5) * w / m);
       for (std::size_t c = 0; c < 3; ++c) avg[c] += t[c] / m;
     }
-    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(s[9 * b + 3 + c], avg[c], 2e-3 * (1 + std::abs(avg[c])));
+    for (std::size_t c = 0; c < 3; ++c)
+      EXPECT_NEAR(s[9 * b + 3 + c], avg[c], 2e-3 * (1 + std::abs(avg[c])));
   }
 }
 

@@ -73,7 +73,8 @@ TEST(Predict, ClosureSatisfiesTheRelations) {
     ASSERT_TRUE(cl.eval(phi, J, mu, th));
     EXPECT_NEAR(J / th, eval_master(laws[1], phi), 1e-9 * J / th);
     EXPECT_NEAR(std::pow(mu, 1.4) * std::pow(th, 0.6), eval_master(laws[2], J), 1e-9);
-    EXPECT_NEAR(J / (std::pow(mu, 1.1) * th), eval_master(laws[3], phi), 1e-9 * eval_master(laws[3], phi));
+    EXPECT_NEAR(J / (std::pow(mu, 1.1) * th), eval_master(laws[3], phi),
+                1e-9 * eval_master(laws[3], phi));
   }
   const Closure ca(laws, System::spheres, ClosureMode::f1a, 0.6);
   double J, mu, th;
@@ -118,7 +119,8 @@ TEST(Predict, FailsClearlyOutsideTheRelations) {
   PredictInput in;
   in.ly = 32;
   in.U.assign(16, 0.0);
-  for (std::size_t l = 0; l < 16; ++l) in.U[l] = std::sin(2 * std::numbers::pi * (static_cast<double>(l) + 0.5) / 16);
+  for (std::size_t l = 0; l < 16; ++l)
+    in.U[l] = std::sin(2 * std::numbers::pi * (static_cast<double>(l) + 0.5) / 16);
   in.phi_bar = 0.7;
   try {
     predict_profiles(in, cl);
