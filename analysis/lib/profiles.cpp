@@ -45,7 +45,10 @@ void ProfileAccumulator::add(const ParticleData& p, const std::vector<PairForce>
       p.stress.size() != 9 * n)
     throw InputError("ProfileAccumulator::add: per-particle arrays of different lengths");
   const double w = g_.width(), vb = g_.bin_volume(), vbox = g_.lx * g_.ly * g_.lz;
-  const auto du = velocity_fluctuation(p.y, p.uy, p.uz, g_.ly, delta_);
+  std::size_t alone = 0;
+  const auto du = velocity_fluctuation(p.y, p.uy, p.uz, g_.ly, delta_, &alone);
+  alone_ += alone;
+  records_ += n;
   std::vector<double> acc(nb * kBinDim, 0.0);
   std::vector<double> boxrow(bDim, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -410,6 +413,10 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
       throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
     acc.add(pd);
   }
+  if (acc.alone_fraction() > 0.1)
+    info.notes.push_back(std::to_string(static_cast<int>(100 * acc.alone_fraction())) +
+                         "% of the particles had no neighbour within +-delta in y, so their du is "
+                         "0: raise --delta or use a larger box");
   const double gd = info.homogeneous ? info.shear_rate : std::nan("");
   if (info.homogeneous && !std::isfinite(gd))
     throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");

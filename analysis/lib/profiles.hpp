@@ -81,6 +81,10 @@ class ProfileAccumulator {
   // (the per-particle stresses are then used for the whole-box value only).
   void add(const ParticleData& p, const std::vector<PairForce>* pairs = nullptr);
   std::size_t frames() const { return box_.count(); }
+  // Fraction of particle records whose du window held no other particle (du = 0 there).
+  double alone_fraction() const {
+    return records_ ? static_cast<double>(alone_) / static_cast<double>(records_) : 0.0;
+  }
   // eta, a: units; gammadot_imposed: used for the whole-box J (NaN: none, J from profile).
   ProfileResult result(double eta, double a, PressureMode mode, double gammadot_imposed) const;
 
@@ -90,6 +94,7 @@ class ProfileAccumulator {
   std::vector<BlockingAccumulator> bins_;
   BlockingAccumulator box_;
   std::vector<double> row_;
+  std::size_t alone_ = 0, records_ = 0;
 };
 
 struct ProfileRunInfo {  // bookkeeping written next to the profiles

@@ -62,13 +62,21 @@ RunReader::RunReader(const std::string& filename)
 
   const auto pg = root.open_group("parameters");
   for (const auto& name : pg.attr_names()) {
+    // only scalar attributes are parameters the analysis reads; vectors (e.g. the list of
+    // engines) are skipped, as Group::attr_string expects a scalar
+    h5::Handle attr(
+        h5::check_id(H5Aopen(pg.id(), name.c_str(), H5P_DEFAULT), "open /parameters@" + name),
+        H5Aclose);
+    h5::Handle space(h5::check_id(H5Aget_space(attr.id()), "space of /parameters@" + name),
+                     H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.id()) != 1) continue;
     try {
       params_.numbers[name] = pg.attr_double(name);
     } catch (const h5::Error&) {
       try {
         params_.strings[name] = pg.attr_string(name);
       } catch (const h5::Error&) {
-        // vector or exotic attribute: not needed by the analysis
+        // exotic attribute type: not needed by the analysis
       }
     }
   }

@@ -10,7 +10,8 @@ namespace densus::analysis {
 
 std::vector<double> velocity_fluctuation(const std::vector<double>& y,
                                          const std::vector<double>& uy,
-                                         const std::vector<double>& uz, double ly, double delta) {
+                                         const std::vector<double>& uz, double ly, double delta,
+                                         std::size_t* alone) {
   const std::size_t n = y.size();
   if (uy.size() != n || uz.size() != n)
     throw InputError("velocity_fluctuation: y, uy, uz of different lengths");
@@ -35,6 +36,7 @@ std::vector<double> velocity_fluctuation(const std::vector<double>& y,
       pz[e + 1] = pz[e] + uz[i];
     }
   std::vector<double> du(n);
+  if (alone) *alone = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = order[k];
     const double yc = yw[i];
@@ -43,6 +45,7 @@ std::vector<double> velocity_fluctuation(const std::vector<double>& y,
     const auto hi =
         static_cast<std::size_t>(std::upper_bound(ys.begin(), ys.end(), yc + delta) - ys.begin());
     const double cnt = static_cast<double>(hi - lo);  // >= 1: contains i itself
+    if (alone && hi - lo == 1) ++*alone;
     const double my = (py[hi] - py[lo]) / cnt, mz = (pz[hi] - pz[lo]) / cnt;
     du[i] = std::hypot(uy[i] - my, uz[i] - mz);
   }

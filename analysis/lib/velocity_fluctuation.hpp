@@ -9,9 +9,11 @@
 
 namespace densus::analysis {
 
-// y, uy, uz: one entry per particle. Returns du_i in input order.
+// y, uy, uz: one entry per particle. Returns du_i in input order; `alone` (optional) counts
+// the particles whose window holds no other particle (their du_i is 0 by construction).
 std::vector<double> velocity_fluctuation(const std::vector<double>& y,
                                          const std::vector<double>& uy,
-                                         const std::vector<double>& uz, double ly, double delta);
+                                         const std::vector<double>& uz, double ly, double delta,
+                                         std::size_t* alone = nullptr);
 
 }  // namespace densus::analysis

@@ -107,3 +107,19 @@ TEST(Errors, BadOptionsNameParameterAndRange) {
   o.t_start = 100.0;
   EXPECT_MESSAGE(compute_profiles(r, o, info), "holds no snapshot");
 }
+
+TEST(Errors, VectorAttributesInParametersAreSkipped) {
+  // the engine stores e.g. the list of engines as a string vector in /parameters
+  const auto fn = tmp("densus_an_vecattr.h5");
+  write_small(fn, SyntheticRun{}, 2);
+  {
+    densus::h5::File f(fn, densus::h5::File::Mode::read_write);
+    f.root()
+        .open_group("parameters")
+        .set_attr("engines",
+                  std::vector<std::string>{"PairForces", "StokesDrag", "VelocityVerlet"});
+  }
+  RunReader r(fn);
+  EXPECT_EQ(r.parameters().flow(), "sinusoidal");
+  EXPECT_EQ(r.parameters().strings.count("engines"), 0u);
+}
