@@ -8,6 +8,10 @@ add_library(densus_engine STATIC
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
   setup/packing.cpp
+  setup/rod_packing.cpp
+  bodies/rod_geometry.cpp
+  bodies/rigid_bodies.cpp
+  bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
   io/checkpoint.cpp
 )

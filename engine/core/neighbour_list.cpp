@@ -95,6 +95,8 @@ void NeighbourList::build(const Particles& p, const Box& box) {
       for (int d = 0; d < 3; ++d)
         c[d] = std::clamp(static_cast<int>(xi[d] / g.width[d]), 0, g.n[d] - 1);
       cand.clear();
+      // Members of one rigid body never interact: leave their pairs out of the list.
+      const std::int32_t body_i = p.body.empty() ? -1 : p.body[static_cast<std::size_t>(i)];
       for (int dy = -1; dy <= 1; ++dy) {
         const int cy2 = c[1] + dy;
         const int ky = cy2 < 0 ? -1 : (cy2 >= g.n.y() ? 1 : 0);
@@ -112,7 +114,8 @@ void NeighbourList::build(const Particles& p, const Box& box) {
             const int cell = g.index(cx, cy, cz);
             for (std::int32_t s = g.start[cell]; s < g.start[cell + 1]; ++s) {
               const std::int32_t j = g.items[static_cast<std::size_t>(s)];
-              if (j > i) cand.push_back(j);
+              if (j > i && (body_i < 0 || p.body[static_cast<std::size_t>(j)] != body_i))
+                cand.push_back(j);
             }
           }
         }

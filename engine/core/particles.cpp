@@ -22,6 +22,7 @@ Index Particles::add(const Vec3& position, double a, double rho, int species_id)
   inv_mass.push_back(1.0 / m);
   inv_inertia.push_back(1.0 / moment);
   species.push_back(species_id);
+  body.push_back(-1);
   stress_contact.push_back(Mat3::Zero());
   stress_lubrication.push_back(Mat3::Zero());
   return size() - 1;
@@ -33,6 +34,7 @@ void Particles::reserve(Index n) {
   image.reserve(un);
   for (auto* vec : {&radius, &mass, &inertia, &inv_mass, &inv_inertia}) vec->reserve(un);
   species.reserve(un);
+  body.reserve(un);
   stress_contact.reserve(un);
   stress_lubrication.reserve(un);
 }

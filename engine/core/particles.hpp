@@ -2,6 +2,7 @@
 // Velocities are lab-frame; w is the angular velocity.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/types.hpp"
@@ -15,6 +16,10 @@ struct Particles {
   std::vector<double> radius, mass, inertia;  // inertia: moment of a solid sphere, 2/5 m a^2
   std::vector<double> inv_mass, inv_inertia;
   std::vector<int> species;  // 0 = small, 1 = large (bidisperse packings), free otherwise
+  // Rigid body a sphere belongs to (index into Scene::bodies), -1 for a free sphere. Members
+  // of a body are ordinary spheres to the pair loop and the drag; the rigid-body integrator
+  // moves them and the neighbour list never pairs two members of the same body.
+  std::vector<std::int32_t> body;
   // Per-particle stress S_i = -(1/2) sum_j r_ij (x) F_ij (force x length), split into the
   // contact and lubrication parts; filled only on steps where an engine asks for it.
   std::vector<Mat3> stress_contact, stress_lubrication;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "bodies/rigid_bodies.hpp"
 #include "core/box.hpp"
 #include "core/engine.hpp"
 #include "core/flow.hpp"
@@ -36,6 +37,7 @@ class Scene {
   Scene(Box box, std::shared_ptr<Flow> flow, double eta = 1.0, double rho = 1.0);
 
   Particles particles;
+  RigidBodies bodies;  // rods; their members are entries of `particles` (body >= 0)
   Box box;
   std::vector<std::shared_ptr<Engine>> engines;
   PairSums sums;  // of the last step

@@ -13,6 +13,7 @@ void VelocityVerlet::apply(Scene& scene) {
   const Index n = p.size();
 #pragma omp parallel for schedule(static) if (n >= kMinParallel)
   for (Index i = 0; i < n; ++i) {
+    if (p.body[i] >= 0) continue;  // members of rigid bodies: RigidBodyIntegrator moves them
     p.v[i] += p.f[i] * (p.inv_mass[i] * dt);
     p.w[i] += p.t[i] * (p.inv_inertia[i] * dt);
     p.x[i] += p.v[i] * dt;

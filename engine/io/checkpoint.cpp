@@ -22,6 +22,12 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
   c.image = p.image;
   c.radius = p.radius;
   c.species = p.species;
+  const RigidBodies& B = scene.bodies;
+  c.body_x = B.x;
+  c.body_v = B.v;
+  c.body_L = B.L;
+  c.body_image = B.image;
+  for (const Quat& q : B.q) c.body_q.emplace_back(q.w(), q.x(), q.y(), q.z());
   if (pairs) {
     const auto& nl = pairs->neighbours();
     const auto& off = nl.offsets();
@@ -61,6 +67,17 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     for (std::size_t k = 0; k < c.pair_i.size(); ++k) ij.insert(ij.end(), {c.pair_i[k], c.pair_j[k]});
     g.write("contact_pairs", ij.data(), {np, 2});
     g.write("contact_springs", np ? c.pair_xi.data()->data() : nullptr, {np, 3});
+    if (!c.body_x.empty()) {
+      auto bg = g.create_group("bodies");
+      const auto nb = static_cast<hsize_t>(c.body_x.size());
+      bg.write("position", c.body_x.data()->data(), {nb, 3});
+      bg.write("velocity_half_step", c.body_v.data()->data(), {nb, 3});
+      bg.write("angular_momentum_half_step", c.body_L.data()->data(), {nb, 3});
+      std::vector<std::int32_t> bimg;
+      for (const auto& im : c.body_image) bimg.insert(bimg.end(), {im.x(), im.y(), im.z()});
+      bg.write("image", bimg.data(), {nb, 3});
+      bg.write("orientation", c.body_q.data()->data(), {nb, 4});
+    }
     f.flush();
   }
   std::filesystem::rename(tmp, filename);  // atomic on POSIX: never a half-written checkpoint
@@ -95,6 +112,21 @@ Checkpoint load_checkpoint(const std::string& filename) {
     c.pair_j.push_back(ij[k + 1]);
   }
   c.pair_xi = to_vec3(g.open_dataset("contact_springs").read_all<double>());
+  if (g.exists("bodies")) {
+    const auto bg = g.open_group("bodies");
+    c.body_x = to_vec3(bg.open_dataset("position").read_all<double>());
+    c.body_v = to_vec3(bg.open_dataset("velocity_half_step").read_all<double>());
+    c.body_L = to_vec3(bg.open_dataset("angular_momentum_half_step").read_all<double>());
+    const auto bimg = bg.open_dataset("image").read_all<std::int32_t>();
+    for (std::size_t i = 0; i + 2 < bimg.size(); i += 3)
+      c.body_image.emplace_back(bimg[i], bimg[i + 1], bimg[i + 2]);
+    const auto q = bg.open_dataset("orientation").read_all<double>();
+    for (std::size_t i = 0; i + 3 < q.size(); i += 4)
+      c.body_q.emplace_back(q[i], q[i + 1], q[i + 2], q[i + 3]);
+    if (c.body_v.size() != c.body_x.size() || c.body_L.size() != c.body_x.size() ||
+        c.body_image.size() != c.body_x.size() || c.body_q.size() != c.body_x.size())
+      throw h5::Error("checkpoint " + filename + ": body state is inconsistent (truncated?)");
+  }
   if (c.v.size() != c.x.size() || c.w.size() != c.x.size() || c.radius.size() != c.x.size() ||
       c.pair_xi.size() != c.pair_i.size())
     throw h5::Error("checkpoint " + filename + " is inconsistent (truncated?)");
@@ -110,6 +142,18 @@ void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
     if (p.radius[i] != c.radius[i])
       throw InputError("checkpoint radius of particle " + std::to_string(i) +
                        " differs from the scene's: not the same scene");
+  RigidBodies& B = scene.bodies;
+  if (static_cast<std::size_t>(B.size()) != c.body_x.size())
+    throw InputError("checkpoint has " + std::to_string(c.body_x.size()) +
+                     " rigid bodies, the scene has " + std::to_string(B.size()));
+  for (std::size_t b = 0; b < c.body_x.size(); ++b) {
+    B.x[b] = c.body_x[b];
+    B.v[b] = c.body_v[b];
+    B.L[b] = c.body_L[b];
+    B.image[b] = c.body_image[b];
+    B.q[b] = Quat(c.body_q[b][0], c.body_q[b][1], c.body_q[b][2], c.body_q[b][3]);
+    B.w[b] = B.angular_velocity(static_cast<Index>(b), B.q[b], B.L[b]);
+  }
   p.x = c.x;
   p.v = c.v;
   p.w = c.w;

@@ -22,6 +22,11 @@ struct Checkpoint {
   std::vector<int> species;
   std::vector<Index> pair_i, pair_j;  // pairs with a non-zero contact spring
   std::vector<Vec3> pair_xi;
+  // Rigid bodies (empty without): centre of mass, its image counters, half-step V and L,
+  // orientation quaternion (w, x, y, z).
+  std::vector<Vec3> body_x, body_v, body_L;
+  std::vector<Vec3i> body_image;
+  std::vector<Eigen::Vector4d> body_q;
 };
 
 Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs);

@@ -29,6 +29,11 @@ struct H5MDWriter::Impl {
   std::vector<Vec3> vbuf;
   std::vector<Mat3> sbuf;
   std::vector<std::int32_t> ibuf;
+  // Rigid bodies (only when the scene has some): /particles/bodies.
+  bool has_bodies = false;
+  std::optional<h5::TimeSeries> b_position, b_image, b_orientation, b_velocity,
+      b_angular_velocity, b_stress;
+  std::vector<double> bbuf;
 
   static h5::TimeSeries series(const h5::Group& g, const std::string& name, const h5::Dims& d,
                                bool create, bool integer = false) {
@@ -74,7 +79,41 @@ struct H5MDWriter::Impl {
       all.write("mass", p.mass.data(), {n});
       std::vector<std::int32_t> sp(p.species.begin(), p.species.end());
       all.write("species", sp.data(), {n});
+      if (scene.bodies.size() > 0) {
+        std::vector<std::int32_t> body(p.body.begin(), p.body.end());
+        all.write("body", body.data(), {n});
+        const RigidBodies& B = scene.bodies;
+        const auto nb = static_cast<hsize_t>(B.size());
+        auto bg = root.open_group("particles").create_group("bodies");
+        auto bbox = bg.create_group("box");
+        bbox.set_attr("dimension", std::int64_t{3});
+        bbox.set_attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
+        bbox.write("edges", scene.box.edges().data(), {3});
+        bg.write("mass", B.mass.data(), {nb});
+        bg.write("volume", B.volume.data(), {nb});
+        bg.write("inertia", B.inertia.data()->data(), {nb, 3});
+        std::vector<std::int32_t> first, count;
+        for (Index b = 0; b < B.size(); ++b) {
+          first.push_back(static_cast<std::int32_t>(B.first[b]));
+          count.push_back(static_cast<std::int32_t>(B.count[b]));
+        }
+        bg.write("first_member", first.data(), {nb});
+        bg.write("member_count", count.data(), {nb});
+        bg.write("member_offset", B.offset.data()->data(), {static_cast<hsize_t>(B.members()), 3});
+        bg.write("spacing", B.spacing.data(), {nb});
+      }
       root.create_group("observables");
+    }
+    has_bodies = scene.bodies.size() > 0;
+    if (has_bodies) {
+      const auto bg = root.open_group("particles/bodies");
+      const auto nb = static_cast<hsize_t>(scene.bodies.size());
+      b_position = series(bg, "position", {nb, 3}, create);
+      b_image = series(bg, "image", {nb, 3}, create, true);
+      b_orientation = series(bg, "orientation", {nb, 4}, create);
+      b_velocity = series(bg, "velocity", {nb, 3}, create);
+      b_angular_velocity = series(bg, "angular_velocity", {nb, 3}, create);
+      b_stress = series(bg, "stress", {nb, 3, 3}, create);
     }
     const auto all = root.open_group("particles/all");
     const auto box = all.open_group("box");
@@ -97,6 +136,10 @@ struct H5MDWriter::Impl {
       for (auto* ts : {&le_offset, &position, &image, &velocity, &angular_velocity, &stress,
                        &stress_contact})
         (*ts)->truncate_after(keep_upto);
+      if (has_bodies)
+        for (auto* ts : {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity,
+                         &b_stress})
+          (*ts)->truncate_after(keep_upto);
     }
     file.flush();
   }
@@ -150,12 +193,53 @@ void H5MDWriter::apply(Scene& scene) {
     // Full-step velocities: the integrator keeps half-step ones (see velocity_verlet.hpp).
     m.vbuf.resize(n);
     for (std::size_t i = 0; i < n; ++i) m.vbuf[i] = p.v[i] + p.f[i] * (half * p.inv_mass[i]);
+    // Rigid bodies: full-step V = V + F dt/(2M), L = L + T dt/2, W = Q I^-1 Q^T L (with the
+    // orientation of this step); members move rigidly with them.
+    const RigidBodies& B = scene.bodies;
+    const auto nb = static_cast<std::size_t>(B.size());
+    std::vector<Vec3> bv(nb), bw(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      Vec3 F, T;
+      B.loads(p, static_cast<Index>(b), F, T);
+      bv[b] = B.v[b] + F * (half / B.mass[b]);
+      bw[b] = B.angular_velocity(static_cast<Index>(b), B.q[b], B.L[b] + T * half);
+      const Eigen::Matrix3d Q = B.rotation(static_cast<Index>(b));
+      for (Index k = 0; k < B.count[b]; ++k) {
+        const auto i = static_cast<std::size_t>(B.first[b] + k);
+        const Vec3 arm = Q * B.offset[static_cast<std::size_t>(B.first_offset[b] + k)];
+        m.vbuf[i] = p.v[i] + (bv[b] - B.v[b]) + (bw[b] - B.w[b]).cross(arm);
+      }
+    }
     m.velocity->append(step, time, m.vbuf.data()->data());
-    for (std::size_t i = 0; i < n; ++i) m.vbuf[i] = p.w[i] + p.t[i] * (half * p.inv_inertia[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      m.vbuf[i] = p.body[i] >= 0 ? bw[static_cast<std::size_t>(p.body[i])]
+                                 : Vec3(p.w[i] + p.t[i] * (half * p.inv_inertia[i]));
     m.angular_velocity->append(step, time, m.vbuf.data()->data());
     m.sbuf.resize(n);
     for (std::size_t i = 0; i < n; ++i) m.sbuf[i] = p.stress_contact[i] + p.stress_lubrication[i];
     m.stress->append(step, time, m.sbuf.data()->data());
+    if (m.has_bodies) {
+      m.b_position->append(step, time, B.x.data()->data());
+      m.ibuf.resize(3 * nb);
+      for (std::size_t b = 0; b < nb; ++b)
+        for (int d = 0; d < 3; ++d) m.ibuf[3 * b + d] = B.image[b][d];
+      m.b_image->append(step, time, m.ibuf.data());
+      m.bbuf.resize(4 * nb);
+      for (std::size_t b = 0; b < nb; ++b) {
+        m.bbuf[4 * b] = B.q[b].w();
+        m.bbuf[4 * b + 1] = B.q[b].x();
+        m.bbuf[4 * b + 2] = B.q[b].y();
+        m.bbuf[4 * b + 3] = B.q[b].z();
+      }
+      m.b_orientation->append(step, time, m.bbuf.data());
+      m.b_velocity->append(step, time, bv.data()->data());
+      m.b_angular_velocity->append(step, time, bw.data()->data());
+      std::vector<Mat3> bs(nb, Mat3::Zero());
+      for (std::size_t b = 0; b < nb; ++b)
+        for (Index k = 0; k < B.count[b]; ++k)
+          bs[b] += m.sbuf[static_cast<std::size_t>(B.first[b] + k)];
+      m.b_stress->append(step, time, bs.data()->data());
+    }
     m.stress_contact->append(step, time, p.stress_contact.data()->data());
     wrote = true;
   }

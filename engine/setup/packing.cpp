@@ -9,6 +9,7 @@
 #include "core/errors.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particles.hpp"
+#include "setup/fire.hpp"
 
 namespace densus {
 
@@ -20,73 +21,25 @@ double mean_volume(const PackingParams& p) {
   return 0.5 * (sphere_volume(p.radius_small) + sphere_volume(p.radius_small * p.size_ratio));
 }
 
-// Harmonic overlap forces with radii scaled by `scale`; returns the largest overlap
-// relative to (a_i + a_j) * scale.
-double overlap_forces(const Particles& p, const Box& box, const NeighbourList& nl, double scale,
-                      std::vector<Vec3>& f) {
-  std::fill(f.begin(), f.end(), Vec3::Zero());
-  double worst = 0;
-  const auto& off = nl.offsets();
-  const auto& nb = nl.partners();
-  for (Index i = 0; i < p.size(); ++i) {
-    for (std::int64_t k = off[i]; k < off[i + 1]; ++k) {
-      const Index j = nb[k];
-      Vec3 d = p.x[j] - p.x[i];
-      box.minimum_image(d);
-      const double sum = scale * (p.radius[i] + p.radius[j]);
-      const double r2 = d.squaredNorm();
-      if (r2 >= sum * sum) continue;
-      const double r = std::sqrt(r2);
-      const double overlap = sum - r;
-      worst = std::max(worst, overlap / sum);
-      const Vec3 fij = overlap * d / std::max(r, 1e-12);  // pushes j away from i
-      f[j] += fij;
-      f[i] -= fij;
-    }
-  }
-  return worst;
-}
-
 // FIRE minimisation at fixed radius scale until the worst relative overlap is below tol.
 // Returns iterations used; throws if the budget runs out.
 int fire_relax(Particles& p, const Box& box, NeighbourList& nl, double scale, double tol,
                int budget, double phi_stage) {
-  const double dt_max = 0.2, f_inc = 1.1, f_dec = 0.5, alpha0 = 0.1, f_alpha = 0.99;
-  const int n_min = 5;
-  double dt = 0.05, alpha = alpha0;
-  int since_negative = 0;
-  std::vector<Vec3> f(p.x.size());
-  std::vector<Vec3> v(p.x.size(), Vec3::Zero());
-  for (int it = 0; it < budget; ++it) {
-    if (nl.needs_rebuild(p, box)) nl.build(p, box);
-    const double worst = overlap_forces(p, box, nl, scale, f);
-    if (worst < tol) return it;
-    double power = 0, vnorm2 = 0, fnorm2 = 0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      power += f[i].dot(v[i]);
-      vnorm2 += v[i].squaredNorm();
-      fnorm2 += f[i].squaredNorm();
-    }
-    const double mix = fnorm2 > 0 ? std::sqrt(vnorm2 / fnorm2) : 0;
-    for (std::size_t i = 0; i < f.size(); ++i) v[i] = (1 - alpha) * v[i] + alpha * mix * f[i];
-    if (power > 0) {
-      if (++since_negative > n_min) {
-        dt = std::min(dt * f_inc, dt_max);
-        alpha *= f_alpha;
-      }
-    } else {
-      since_negative = 0;
-      dt *= f_dec;
-      alpha = alpha0;
-      std::fill(v.begin(), v.end(), Vec3::Zero());
-    }
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      v[i] += f[i] * dt;  // unit masses
-      p.x[i] += v[i] * dt;
-      Vec3 dummy = Vec3::Zero();
-      box.wrap(p.x[i], dummy, p.image[i]);
-    }
-  }
+  const int used = packing_detail::fire_minimise(
+      p.x.size(),
+      [&](std::vector<Vec3>& f) {
+        if (nl.needs_rebuild(p, box)) nl.build(p, box);
+        return packing_detail::overlap_forces(p, box, nl, scale, f);
+      },
+      [&](const std::vector<Vec3>& v, double dt) {
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          p.x[i] += v[i] * dt;
+          Vec3 dummy = Vec3::Zero();
+          box.wrap(p.x[i], dummy, p.image[i]);
+        }
+      },
+      tol, budget);
+  if (used >= 0) return used;
   std::ostringstream s;
   s << "packing did not relax at phi = " << phi_stage << " within the iteration budget ("
     << budget << "): the target is too close to jamming for this packer; use phi <= "
