@@ -394,10 +394,14 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
 }
 
 double rms_relative_error(const std::vector<double>& pred, const std::vector<double>& meas) {
-  double s = 0;
+  double s = 0, mmax = 0;
   std::size_t n = 0;
+  for (double m : meas)
+    if (std::isfinite(m)) mmax = std::max(mmax, std::abs(m));
   for (std::size_t i = 0; i < std::min(pred.size(), meas.size()); ++i) {
-    if (!std::isfinite(pred[i]) || !std::isfinite(meas[i]) || meas[i] == 0) continue;
+    // measured values that are zero to rounding (e.g. du of an isolated particle) are skipped
+    if (!std::isfinite(pred[i]) || !std::isfinite(meas[i]) || std::abs(meas[i]) <= 1e-12 * mmax)
+      continue;
     const double r = (pred[i] - meas[i]) / meas[i];
     s += r * r;
     ++n;

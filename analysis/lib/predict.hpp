@@ -76,7 +76,7 @@ std::vector<double> forward_U(const std::vector<double>& phi, const std::vector<
                               double P, double c, const PredictInput& in, const Closure& cl);
 
 // RMS relative error sqrt(mean(((pred - meas)/meas)^2)) over bins where both are finite and
-// meas != 0.
+// |meas| > 1e-12 max|meas|.
 double rms_relative_error(const std::vector<double>& pred, const std::vector<double>& meas);
 
 }  // namespace densus::analysis

@@ -130,3 +130,9 @@ TEST(Predict, FailsClearlyOutsideTheRelations) {
         << e.what();
   }
 }
+
+TEST(Predict, RmsRelativeError) {
+  EXPECT_NEAR(rms_relative_error({1.1, 1.8, 5.0}, {1.0, 2.0, 0.0}), std::sqrt((0.01 + 0.01) / 2),
+              1e-12);  // the zero measurement is skipped
+  EXPECT_TRUE(std::isnan(rms_relative_error({1.0}, {NAN})));
+}
