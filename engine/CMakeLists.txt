@@ -16,7 +16,8 @@ add_library(densus_engine STATIC
   io/checkpoint.cpp
 )
 target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5
+find_package(GSL REQUIRED)
+target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 GSL::gsl
   PRIVATE densus_warnings)
 target_compile_definitions(densus_engine PUBLIC DENSUS_VERSION="${DENSUS_VERSION_STRING}")
 # The pair loop is the hot path: let the compiler use the host's vector units only when asked

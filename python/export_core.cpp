@@ -72,6 +72,11 @@ void export_core(py::module_& m) {
       m, "Sinusoidal", "U_x = kappa sin(2 pi y / Ly) in a fixed periodic box.")
       .def(py::init<double, double>(), py::arg("kappa"), py::arg("ly"))
       .def_property_readonly("kappa", &Sinusoidal::kappa);
+  py::class_<TabulatedFlow, Flow, std::shared_ptr<TabulatedFlow>>(
+      m, "TabulatedFlow",
+      "Periodic U_x(y) from n >= 4 samples at y_k = k Ly / n (periodic cubic spline).")
+      .def(py::init<std::vector<double>, double>(), py::arg("ux_samples"), py::arg("ly"))
+      .def_property_readonly("samples", &TabulatedFlow::samples);
 
   py::class_<Particles>(m, "Particles",
                         "Sphere arrays. x, v, w, f, t, stress views are numpy arrays sharing "

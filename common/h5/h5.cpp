@@ -184,6 +184,7 @@ std::vector<double> Group::attr_doubles(const std::string& name) const {
 
 std::string Group::attr_string(const std::string& name) const {
   Handle a = open_attr(id(), path_, name);
+  if (attr_points(a) != 1) throw Error(path_ + "@" + name + " is not a scalar string");
   Handle ftype(check_id(H5Aget_type(a.id()), "attribute type"), H5Tclose);
   if (H5Tget_class(ftype.id()) != H5T_STRING)
     throw Error(path_ + "@" + name + " is not a string");

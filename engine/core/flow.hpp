@@ -58,4 +58,26 @@ class Sinusoidal final : public Flow {
   double kappa_, ly_, k_;
 };
 
+// Any periodic profile U_x(y) given at n >= 4 equally spaced points y_k = k Ly / n,
+// k = 0..n-1, interpolated by a periodic cubic spline (GSL), so U is C2 and Omega is
+// continuous; Omega comes from the spline's derivative.
+class TabulatedFlow final : public Flow {
+ public:
+  TabulatedFlow(std::vector<double> ux_samples, double ly);
+  ~TabulatedFlow() override;
+  TabulatedFlow(const TabulatedFlow&) = delete;
+  TabulatedFlow& operator=(const TabulatedFlow&) = delete;
+  std::string name() const override { return "tabulated"; }
+  double ux(double y) const override;
+  double dux_dy(double y) const override;
+  double max_shear_rate() const override { return max_rate_; }
+  const std::vector<double>& samples() const { return samples_; }
+
+ private:
+  double wrap(double y) const;
+  std::vector<double> samples_, knots_, values_;
+  double ly_, max_rate_ = 0;
+  void* spline_ = nullptr;  // gsl_spline*, kept out of the header
+};
+
 }  // namespace densus

@@ -24,6 +24,7 @@ TEST(H5, AttributesRoundTrip) {
     g.set_attr("seed", std::int64_t{42});
     g.set_attr("flow", "simple_shear");
     g.set_attr("edges", std::vector<double>{20, 100, 20});
+    g.set_attr("names", std::vector<std::string>{"x", "y", "z"});
   }
   File f(fn, File::Mode::read);
   auto g = f.root().open_group("parameters");
@@ -32,6 +33,8 @@ TEST(H5, AttributesRoundTrip) {
   EXPECT_EQ(g.attr_string("flow"), "simple_shear");
   EXPECT_EQ(g.attr_doubles("edges"), (std::vector<double>{20, 100, 20}));
   EXPECT_THROW(g.attr_double("missing"), Error);
+  EXPECT_THROW(g.attr_string("edges"), Error);  // not a string
+  EXPECT_THROW(g.attr_string("names"), Error);  // a vector, not a scalar: error, no crash
   EXPECT_THROW(f.root().open_group("nope"), Error);
   EXPECT_FALSE(f.root().exists("a/b/c"));
 }
