@@ -13,6 +13,49 @@ namespace {
 double max_gap_rel(const std::optional<LubricationParams>& lub) {
   return lub ? lub->h_out : 0.0;  // contact alone needs only touching pairs
 }
+
+// w += d (x) f, w row-major 3x3: plain scalar code (Eigen's 3x3 outer product with an
+// accumulation costs several times more instructions in this loop).
+inline void add_outer(double* w, const Vec3& d, const Vec3& f) {
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) w[3 * a + b] += d[a] * f[b];
+}
+
+// Box::minimum_image for the pair loop: separations of wrapped positions are within a box
+// or two of the nearest image, so conditional shifts replace the divisions and libm
+// roundings; anything farther (or not finite: a diverging run) takes the rounding path.
+// Returns ky, the y periods subtracted.
+struct FastImage {
+  double lx, ly, lz, hx, hy, hz, offset;
+  explicit FastImage(const Box& b)
+      : lx(b.edges().x()), ly(b.edges().y()), lz(b.edges().z()), hx(0.5 * lx), hy(0.5 * ly),
+        hz(0.5 * lz), offset(b.le_offset()) {}
+  static double wrap(double& x, double l, double h) {
+    if (x <= h && x >= -h) return 0;  // the common case (false for NaN)
+    if (!(std::abs(x) < 2.5 * l)) {
+      const double k = std::nearbyint(x / l);
+      x -= k * l;
+      return k;
+    }
+    double k = 0;
+    for (int s = 0; s < 3 && x > h; ++s) {
+      x -= l;
+      k += 1;
+    }
+    for (int s = 0; s < 3 && x < -h; ++s) {
+      x += l;
+      k -= 1;
+    }
+    return k;
+  }
+  double operator()(Vec3& d) const {
+    const double ky = wrap(d.y(), ly, hy);
+    d.x() -= ky * offset;
+    wrap(d.x(), lx, hx);
+    wrap(d.z(), lz, hz);
+    return ky;
+  }
+};
 }  // namespace
 
 PairForces::PairForces(std::optional<LubricationParams> lubrication,
@@ -83,6 +126,8 @@ void PairForces::loop(Scene& scene) {
   }
   // Interaction range of a pair: lubrication reaches h_out a', contact only touching pairs.
   const double gap_rel = Lub ? lub_->h_out : 0.0;
+  const FastImage image(box);
+  const double le_velocity = box.le_velocity();
 
   Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
   Index contacts_total = 0;
@@ -111,18 +156,20 @@ void PairForces::loop(Scene& scene) {
         sl = slb.data();
       }
     }
-    Mat3 wc = Mat3::Zero(), wl = Mat3::Zero();
+    // sum over pairs of d (x) f_i (= -W, W = r_ij (x) F_ij with F_ij = -f_i)
+    double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     Index contacts = 0;
 
 #pragma omp for schedule(static)
     for (Index i = 0; i < n; ++i) {
       const Vec3 xi = p.x[i], vi = p.v[i], wi = p.w[i];
       const double ai = p.radius[i];
+      Vec3 fi_sum = Vec3::Zero(), ti_sum = Vec3::Zero();
       for (std::int64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
         const Index j = partners[k];
         const double aj = p.radius[j];
         Vec3 d = p.x[j] - xi;
-        const int ky = box.minimum_image(d);
+        const double ky = image(d);
         const double r2 = d.squaredNorm();
         const double reach = ai + aj + gap_rel * std::min(ai, aj);
         if (r2 >= reach * reach) {
@@ -130,36 +177,53 @@ void PairForces::loop(Scene& scene) {
           continue;
         }
         Vec3 dv = p.v[j] - vi;
-        box.image_velocity(dv, ky);
+        dv.x() -= ky * le_velocity;
         const PairGeometry g = make_pair_geometry(d, std::sqrt(r2), dv, ai, aj, wi, p.w[j]);
-        PairForce lub, con;
-        if constexpr (Lub) lubrication_force(*lub_, g, lub);
-        if constexpr (Contact) {
-          if (hookean_contact_force(*contact_, g, dt, state[k], con)) ++contacts;
+        // Only the non-zero parts are accumulated.
+        if constexpr (Lub) {
+          PairForce lub;
+          lubrication_force(*lub_, g, lub);
+          fi_sum += lub.f_i;
+          f[j] -= lub.f_i;
+          add_outer(wl, d, lub.f_i);
+          if (lub_->log_term) {
+            ti_sum += lub.torque_i;
+            t[j] += lub.torque_j;
+          }
+          if constexpr (Stress) {
+            const Mat3 half = 0.5 * d * lub.f_i.transpose();
+            sl[i] += half;
+            sl[j] += half;
+          }
         }
-        const Vec3 fi = lub.f_i + con.f_i;
-        f[i] += fi;
-        f[j] -= fi;
-        t[i] += lub.torque_i + con.torque_i;
-        t[j] += lub.torque_j + con.torque_j;
-        // W = r_ij (x) F_ij with F_ij = force on j = -f_i.
-        const Mat3 wcp = -d * con.f_i.transpose();
-        const Mat3 wlp = -d * lub.f_i.transpose();
-        if constexpr (Contact) wc += wcp;
-        if constexpr (Lub) wl += wlp;
-        if constexpr (Stress) {
-          sc[i] -= 0.5 * wcp;
-          sc[j] -= 0.5 * wcp;
-          sl[i] -= 0.5 * wlp;
-          sl[j] -= 0.5 * wlp;
+        if constexpr (Contact) {
+          if (g.h < 0) {
+            PairForce con;
+            hookean_contact_force(*contact_, g, dt, state[k], con);
+            ++contacts;
+            fi_sum += con.f_i;
+            f[j] -= con.f_i;
+            ti_sum += con.torque_i;
+            t[j] += con.torque_j;
+            add_outer(wc, d, con.f_i);
+            if constexpr (Stress) {
+              const Mat3 half = 0.5 * d * con.f_i.transpose();
+              sc[i] += half;
+              sc[j] += half;
+            }
+          } else {
+            state[k].setZero();  // separated: the spring is forgotten (as the kernel does)
+          }
         }
       }
+      f[i] += fi_sum;
+      t[i] += ti_sum;
     }
 
 #pragma omp critical
     {
-      wc_total += wc;
-      wl_total += wl;
+      wc_total -= Eigen::Map<const Mat3>(wc);
+      wl_total -= Eigen::Map<const Mat3>(wl);
       contacts_total += contacts;
     }
     if (team > 1) {

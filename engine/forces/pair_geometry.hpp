@@ -23,7 +23,7 @@ inline PairGeometry make_pair_geometry(const Vec3& d, double r, const Vec3& dv, 
                                        double aj, const Vec3& wi, const Vec3& wj) {
   PairGeometry g;
   g.r = r;
-  g.n = d / r;
+  g.n = d * (1.0 / r);  // one division, not three
   g.ai = ai;
   g.aj = aj;
   g.h = r - ai - aj;
