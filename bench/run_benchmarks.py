@@ -144,9 +144,42 @@ def worker(ck, npz, steps):
     scene.run(1)  # list build + first forces, like LAMMPS' setup (outside its loop time)
     b0 = pairs.neighbour_builds
     t0 = time.perf_counter()
-    scene.run(steps)
+    if steps > 0:
+        scene.run(steps)
     dt = time.perf_counter() - t0
     print(dt, pairs.neighbour_builds - b0, scene.observables().contact_number)
+
+
+def count_instructions(cmd, toggle, env):
+    """Instructions executed inside `toggle` (valgrind --tool=callgrind), as an int."""
+    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                          "--collect-atstart=no", f"--toggle-collect={toggle}"] + cmd,
+                         env=env, capture_output=True, text=True)
+    m = re.search(r"Collected : (\d+)", out.stderr)
+    if out.returncode != 0 or not m:
+        sys.exit(f"callgrind failed ({' '.join(cmd)}):\n{out.stderr[-3000:]}")
+    return int(m.group(1))
+
+
+def instructions_per_particle_step(ck, npz, data, lmp, n, steps):
+    """Load-independent comparison: instructions per particle-step of the stepping loops
+    (LAMMPS: Verlet::run; densus: Scene::run), from two runs (steps and 0 timed steps) so
+    that set-up steps (LAMMPS' pre-steps, densus' first step with its list build) cancel."""
+    env1 = dict(os.environ, OMP_NUM_THREADS="1")
+
+    def lammps(s):
+        cmd = [lmp, "-in", LAMMPS_INPUT, "-log", "none", "-screen", "none", "-var", "data", data,
+               "-var", "steps", str(s), "-var", "mu_p", repr(MU_P), "-var", "rate", repr(RATE),
+               "-var", "dt", repr(DT), "-var", "dump", "0", "-var", "dumpfile", "none"]
+        return count_instructions(cmd, "LAMMPS_NS::Verlet::run(int)", env1)
+
+    def dens(s):
+        cmd = [sys.executable, os.path.abspath(__file__), "--worker", ck, npz, str(s)]
+        return count_instructions(cmd, "densus::Scene::run(long)", env1)
+
+    li = (lammps(steps) - lammps(0)) / (steps * n)
+    di = (dens(steps) - dens(0)) / (steps * n)
+    return li, di
 
 
 def read_dump(path, n):
@@ -241,6 +274,9 @@ def main():
     ap.add_argument("--lmp", default="/usr/bin/lmp")
     ap.add_argument("--no-check", action="store_true", help="skip the force comparison")
     ap.add_argument("--workdir", default=None, help="keep data files here")
+    ap.add_argument("--instructions", type=int, default=0, metavar="STEPS",
+                    help="also count instructions per particle-step (callgrind, 1 thread) "
+                         "for the first N over STEPS steps: independent of the machine's load")
     ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
@@ -270,6 +306,10 @@ def main():
                       f"{c['with_strain_term'][0]:.2e} (global {c['with_strain_term'][1]:.2e}); "
                       f"torque with LAMMPS' drag-torque offset {c['torque_with_bug'][0]:.2e} "
                       f"(global {c['torque_with_bug'][1]:.2e})", flush=True)
+        if k == 0 and a.instructions:
+            li, di = instructions_per_particle_step(ck, npz, data, a.lmp, n, a.instructions)
+            print(f"  instructions per particle-step (callgrind, {a.instructions} steps): "
+                  f"LAMMPS {li:.0f}, densus {di:.0f}, ratio {li / di:.2f}", flush=True)
         lm = run_lammps(a.lmp, data, a.steps, workdir)
         res = dict(n=n, lammps=1e6 * lm["loop_s"] / (lm["steps"] * lm["atoms"]),
                    lammps_builds=lm["builds"])
