@@ -9,6 +9,7 @@ namespace py = pybind11;
 void export_core(py::module_& m);
 void export_engines(py::module_& m);
 void export_io(py::module_& m);
+void export_bodies(py::module_& m);
 
 PYBIND11_MODULE(_densus, m) {
   m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_densus, m) {
   export_core(m);
   export_engines(m);
   export_io(m);
+  export_bodies(m);
 }

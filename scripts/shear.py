@@ -20,10 +20,15 @@ from densus import scenes  # noqa: E402
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--phi", type=float, default=0.55, help="volume fraction (0, %.3f]" % densus.MAX_PACKING_PHI)
-    ap.add_argument("--mu-p", type=float, default=0.2, help="interparticle friction >= 0")
+    ap.add_argument("--mu-p", type=float, default=None,
+                    help="interparticle friction >= 0 (default 0.2 for spheres, 0 for rods)")
+    ap.add_argument("--rods", action="store_true",
+                    help="rigid rods of --aspect-ratio instead of bidisperse spheres (SPEC 3.4)")
+    ap.add_argument("--aspect-ratio", type=float, default=2.0,
+                    help="rod aspect ratio with --rods: 1.5, 2, 3, ... (n_s = 2 AR - 1 spheres at spacing a)")
     ap.add_argument("--shear-rate", type=float, default=0.01, help="gammadot > 0 (St = gammadot a^2)")
     size = ap.add_mutually_exclusive_group()
-    size.add_argument("--n", type=int, default=None, help="number of particles (default 1000)")
+    size.add_argument("--n", type=int, default=None, help="number of particles, or of rods with --rods (default 1000)")
     size.add_argument("--box", type=float, nargs=3, metavar=("LX", "LY", "LZ"),
                       help="box edges; the particle number follows from phi")
     ap.add_argument("--aspect", type=float, nargs=3, default=(1.0, 1.0, 1.0),
@@ -42,6 +47,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.threads:
         os.environ["OMP_NUM_THREADS"] = str(a.threads)
+    if a.mu_p is None:
+        a.mu_p = 0.0 if a.rods else 0.2
     if a.n is None and a.box is None:
         a.n = 1000
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
@@ -50,7 +57,8 @@ def main(argv=None):
         # by seed and cheap); scenes.run then restores the checkpoint's state into it.
         scene, pairs, params = scenes.shear_scene(
             phi=a.phi, mu_p=a.mu_p, shear_rate=a.shear_rate, n=a.n, box=a.box, aspect=a.aspect,
-            seed=a.seed, log_term=not a.no_log_term, dt=a.dt)
+            seed=a.seed, log_term=not a.no_log_term, dt=a.dt, rods=a.rods,
+            aspect_ratio=a.aspect_ratio)
         steps_per_strain = 1.0 / (a.shear_rate * scene.dt)
         snap = a.snapshot_every or max(1, int(round(0.01 * steps_per_strain)))
         scenes.run(scene, pairs, params, a.out, a.strain, snap, a.observable_every,

@@ -23,30 +23,46 @@ def _finite_positive(name, value):
 
 def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
                 log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
-                dt=None, packing=None):
-    """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5).
+                dt=None, packing=None, rods=False, aspect_ratio=2.0):
+    """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5); with
+    rods=True, rigid rods of aspect_ratio (1.5, 2, 3, ...: n_s = 2 AR - 1 spheres of radius a
+    at spacing a, SPEC §3.4; the paper's rods are frictionless, mu_p = 0).
 
-    Give n (with a box aspect, e.g. (1, 5, 1) for the paper's 20 x 100 x 20 shape) or box.
+    Give n (spheres, or rods with rods=True; with a box aspect, e.g. (1, 5, 1) for the
+    paper's 20 x 100 x 20 shape) or box.
     Returns (scene, pairs, parameters): pairs is the PairForces engine (for checkpoints),
     parameters every run parameter, for the output file.
     """
     _finite_positive("shear_rate", shear_rate)
     _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
            "a finite number >= 0")
+    if packing is None and rods:
+        packing = core.rod_packing(phi=phi, n_rods=n, box=box, aspect_ratio=aspect_ratio,
+                                   aspect=list(aspect), seed=seed)
     if packing is None:
         packing = core.random_packing(phi=phi, n=n, box=box, aspect=list(aspect), seed=seed)
     ly = packing.box.edges[1]
     scene = core.Scene(packing.box, core.SimpleShear(shear_rate, ly))
-    for x, a, s in zip(packing.x, packing.radius, packing.species):
-        scene.particles.add(x, a, 1.0, s)
-    # Start from the streaming flow: shortens the transient, changes nothing in steady state.
-    p = scene.particles
-    v = p.v
-    v[:, 0] = shear_rate * (p.x[:, 1] - 0.5 * ly)
-    p.w[:, 2] = -0.5 * shear_rate
+    rods = isinstance(packing, core.RodPacking)
+    if rods:
+        # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
+        packing.add_to_scene(scene)
+        ys = scene.bodies.x[:, 1]
+        scene.set_body_velocities([[shear_rate * (y - 0.5 * ly), 0.0, 0.0] for y in ys],
+                                  [[0.0, 0.0, -0.5 * shear_rate] for y in ys])
+    else:
+        for x, a, s in zip(packing.x, packing.radius, packing.species):
+            scene.particles.add(x, a, 1.0, s)
+        # Start from the streaming flow: shortens the transient, changes nothing in steady state.
+        p = scene.particles
+        v = p.v
+        v[:, 0] = shear_rate * (p.x[:, 1] - 0.5 * ly)
+        p.w[:, 2] = -0.5 * shear_rate
     lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term)
     pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
     scene.engines = [pairs, core.StokesDrag(), core.VelocityVerlet()]
+    if rods:
+        scene.engines = scene.engines + [core.RigidBodyIntegrator()]
     limits = scene.choose_time_step()
     if dt is not None:
         scene.dt = dt
@@ -60,6 +76,10 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
         dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
         packing_min_gap=float(packing.min_gap),
     )
+    if rods:
+        parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
+                          n_s=int(packing.shape.n_s), spacing=float(packing.shape.spacing),
+                          n_bodies=len(scene.bodies), radius_large=1.0)
     return scene, pairs, parameters
 
 
@@ -84,7 +104,9 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
                              resume=resume)
     engines = scene.engines
-    scene.engines = engines[:-1] + [writer, engines[-1]]  # writer just before the integrator
+    # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
+    k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
+    scene.engines = engines[:k] + [writer] + engines[k:]
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.observables().max_stokes
     if st > 0.01 and not quiet:
