@@ -1,4 +1,5 @@
 // The only translation units that include pybind11 are python/export_*.cpp.
+#include <omp.h>
 #include <pybind11/pybind11.h>
 
 #include "core/errors.hpp"
@@ -17,6 +18,11 @@ PYBIND11_MODULE(_densus, m) {
   // Bad input raises ValueError naming the parameter and its allowed range.
   py::register_exception<densus::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<densus::h5::Error>(m, "FileError", PyExc_OSError);
+  m.def("set_num_threads", [](int n) {
+    densus::require(n >= 1, "threads", n, ">= 1");
+    omp_set_num_threads(n);
+  }, py::arg("n"), "Number of OpenMP threads for the engine's loops.");
+  m.def("get_num_threads", [] { return omp_get_max_threads(); });
   export_core(m);
   export_engines(m);
   export_io(m);

@@ -46,7 +46,7 @@ def main(argv=None):
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
     if a.threads:
-        os.environ["OMP_NUM_THREADS"] = str(a.threads)
+        densus.set_num_threads(a.threads)
     if a.mu_p is None:
         a.mu_p = 0.0 if a.rods else 0.2
     if a.n is None and a.box is None:

@@ -89,7 +89,7 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
      << "\nset encoding utf8\n";
   gp << "set multiplot layout " << rows << "," << cols;
   // the font macros @FT, @FL, @FK, @FS are defined by the terminal driver script
-  if (!fig.title.empty()) gp << " title " << quote(fig.title) << " @FT";
+  if (!fig.title.empty()) gp << " title " << quote(fig.title) << " @FT noenhanced";
   gp << "\n";
   for (const auto& panel : fig.panels) {
     gp << "reset\nset border lw 1.2\nset tics nomirror out scale 0.6\nset mxtics\nset mytics\n"

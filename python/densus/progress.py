@@ -26,6 +26,7 @@ class Progress:
         left = (self.total - scene.step) / rate if rate > 0 else float("inf")
         line = (f"step {scene.step}/{self.total}  strain {obs.strain:.4f}  "
                 f"{rate:,.0f} steps/s  left {_fmt(left)}  mu {obs.mu:.4f}  P {obs.pressure:.4g}  "
+                f"J {obs.viscous_number:.3g}  "
                 f"Z {obs.contact_number:.2f}")
         if self.tty:
             self.stream.write("\r" + line + "\033[K")

@@ -21,6 +21,64 @@ def _finite_positive(name, value):
            "a finite number > 0")
 
 
+FLOWS = ("simple_shear", "sinusoidal", "tabulated")
+
+
+def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
+    """Flow by name: simple_shear (shear_rate), sinusoidal (kappa) or tabulated (profile)."""
+    if name == "simple_shear":
+        return core.SimpleShear(shear_rate, ly)
+    if name == "sinusoidal":
+        return core.Sinusoidal(kappa, ly)
+    if name == "tabulated":
+        return core.TabulatedFlow(list(profile), ly)
+    raise ValueError(f"flow = {name!r} is invalid: must be one of {', '.join(FLOWS)}")
+
+
+def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt):
+    """Scene of the packing's spheres in `flow`, starting with the streaming velocity."""
+    _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
+           "a finite number >= 0")
+    scene = core.Scene(packing.box, flow)
+    rods = isinstance(packing, core.RodPacking)
+    if rods:
+        # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
+        packing.add_to_scene(scene)
+        ys = scene.bodies.x[:, 1]
+        scene.set_body_velocities([[flow.ux(y), 0.0, 0.0] for y in ys],
+                                  [[0.0, 0.0, -0.5 * flow.dux_dy(y)] for y in ys])
+    else:
+        for x, a, s in zip(packing.x, packing.radius, packing.species):
+            scene.particles.add(x, a, 1.0, s)
+        # Start from the streaming flow: shortens the transient, changes nothing in steady state.
+        p = scene.particles
+        y = p.x[:, 1]
+        p.v[:, 0] = [flow.ux(yy) for yy in y]
+        p.w[:, 2] = [-0.5 * flow.dux_dy(yy) for yy in y]
+    lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term)
+    pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
+    scene.engines = [pairs, core.StokesDrag(), core.VelocityVerlet()]
+    if rods:
+        scene.engines = scene.engines + [core.RigidBodyIntegrator()]
+    limits = scene.choose_time_step()
+    if dt is not None:
+        scene.dt = dt
+    lx, ly, lz = packing.box.edges
+    parameters = dict(
+        flow=flow.name, phi=float(packing.phi), mu_p=float(mu_p), k_n=float(k_n),
+        k_t=float(k_t), h_c=float(h_c), h_out=float(h_out), log_term=bool(log_term),
+        Lx=lx, Ly=ly, Lz=lz, radius_small=1.0, radius_large=1.4, skin=float(skin),
+        dt_limit_contact=limits.contact, dt_limit_lubrication=limits.lubrication,
+        dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
+        packing_min_gap=float(packing.min_gap), max_shear_rate=flow.max_shear_rate,
+    )
+    if rods:
+        parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
+                          n_s=int(packing.shape.n_s), spacing=float(packing.shape.spacing),
+                          n_bodies=len(scene.bodies), radius_large=1.0)
+    return scene, pairs, parameters
+
+
 def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
                 log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
                 dt=None, packing=None, rods=False, aspect_ratio=2.0):
@@ -34,58 +92,43 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
     parameters every run parameter, for the output file.
     """
     _finite_positive("shear_rate", shear_rate)
-    _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
-           "a finite number >= 0")
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, n_rods=n, box=box, aspect_ratio=aspect_ratio,
                                    aspect=list(aspect), seed=seed)
     if packing is None:
         packing = core.random_packing(phi=phi, n=n, box=box, aspect=list(aspect), seed=seed)
+    flow = core.SimpleShear(shear_rate, packing.box.edges[1])
+    scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
+                                           skin, dt)
+    parameters.update(shear_rate=float(shear_rate), kappa=0.0, phi_target=float(phi),
+                      seed=int(seed))
+    return scene, pairs, parameters
+
+
+def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k_t=7000.0,
+                     h_c=1e-3, h_out=0.5, skin=0.3, dt=None, profile=None, packing=None,
+                     rods=False, aspect_ratio=2.0):
+    """Spheres (or, rods=True, rigid rods of aspect_ratio) in the sinusoidal flow
+    U_x = kappa sin(2 pi y / Ly) (fixed periodic box), or in a tabulated periodic profile
+    (`profile`: U_x samples at y_k = k Ly / n)."""
+    if profile is None:
+        _finite_positive("kappa", kappa)
+    if packing is None and rods:
+        packing = core.rod_packing(phi=phi, box=list(box), aspect_ratio=aspect_ratio, seed=seed)
+    if packing is None:
+        packing = core.random_packing(phi=phi, box=list(box), seed=seed)
     ly = packing.box.edges[1]
-    scene = core.Scene(packing.box, core.SimpleShear(shear_rate, ly))
-    rods = isinstance(packing, core.RodPacking)
-    if rods:
-        # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
-        packing.add_to_scene(scene)
-        ys = scene.bodies.x[:, 1]
-        scene.set_body_velocities([[shear_rate * (y - 0.5 * ly), 0.0, 0.0] for y in ys],
-                                  [[0.0, 0.0, -0.5 * shear_rate] for y in ys])
-    else:
-        for x, a, s in zip(packing.x, packing.radius, packing.species):
-            scene.particles.add(x, a, 1.0, s)
-        # Start from the streaming flow: shortens the transient, changes nothing in steady state.
-        p = scene.particles
-        v = p.v
-        v[:, 0] = shear_rate * (p.x[:, 1] - 0.5 * ly)
-        p.w[:, 2] = -0.5 * shear_rate
-    lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term)
-    pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
-    scene.engines = [pairs, core.StokesDrag(), core.VelocityVerlet()]
-    if rods:
-        scene.engines = scene.engines + [core.RigidBodyIntegrator()]
-    limits = scene.choose_time_step()
-    if dt is not None:
-        scene.dt = dt
-    lx, ly, lz = packing.box.edges
-    parameters = dict(
-        flow="simple_shear", shear_rate=float(shear_rate), kappa=0.0, phi=float(packing.phi),
-        phi_target=float(phi), mu_p=float(mu_p), k_n=float(k_n), k_t=float(k_t),
-        h_c=float(h_c), h_out=float(h_out), log_term=bool(log_term), seed=int(seed),
-        Lx=lx, Ly=ly, Lz=lz, radius_small=1.0, radius_large=1.4, skin=float(skin),
-        dt_limit_contact=limits.contact, dt_limit_lubrication=limits.lubrication,
-        dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
-        packing_min_gap=float(packing.min_gap),
-    )
-    if rods:
-        parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
-                          n_s=int(packing.shape.n_s), spacing=float(packing.shape.spacing),
-                          n_bodies=len(scene.bodies), radius_large=1.0)
+    flow = core.Sinusoidal(kappa, ly) if profile is None else core.TabulatedFlow(list(profile), ly)
+    scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
+                                           skin, dt)
+    parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
+                      seed=int(seed))
     return scene, pairs, parameters
 
 
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
         checkpoint_every=None, resume=False, quiet=False):
-    """Runs to total `strain` (in units of 1/max shear rate), writing `out` as H5MD."""
+    """Runs to total `strain` (max shear rate x time), writing `out` as H5MD."""
     _finite_positive("strain", strain)
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
@@ -108,9 +151,9 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
     scene.engines = engines[:k] + [writer] + engines[k:]
     progress = Progress(total_steps, first_step=scene.step)
-    st = scene.observables().max_stokes
+    st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
-        print(f"warning: max Stokes number {st:.3g} > 0.01: not in the rate-independent regime "
+        print(f"warning: Stokes number {st:.3g} > 0.01: not in the rate-independent regime "
               "(SPEC §1); lower the shear rate", file=sys.stderr)
     if not quiet:
         lim = scene.time_step_limits()

@@ -58,3 +58,14 @@ def test_zero_steps_and_bad_radius_rejected():
         scene.particles.add([1.0, 1.0, 1.0], -1.0)
     with pytest.raises(ValueError, match="radius"):
         scene.particles.add([1.0, 1.0, 1.0], 0.0)
+
+
+def test_flows_by_name_and_unknown_flow():
+    assert scenes.make_flow("simple_shear", 10.0, shear_rate=0.1).ux(7.5) == pytest.approx(0.25)
+    assert scenes.make_flow("sinusoidal", 40.0, kappa=0.1).ux(10.0) == pytest.approx(0.1)
+    tab = scenes.make_flow("tabulated", 40.0, profile=np.sin(2 * np.pi * np.arange(64) / 64))
+    assert tab.ux(10.0) == pytest.approx(1.0, abs=1e-6)
+    with pytest.raises(ValueError, match="flow = 'couette'"):
+        scenes.make_flow("couette", 10.0)
+    with pytest.raises(ValueError, match="tabulated profile length"):
+        densus.TabulatedFlow([0.0, 1.0], 10.0)

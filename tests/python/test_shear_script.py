@@ -85,3 +85,20 @@ def test_bad_input_exits_with_message(tmp_path):
     assert r.returncode == 2 and "mu_p" in r.stderr
     r = run_script("--strain", "0", "--n", "100", "--out", str(tmp_path / "x.h5"), check=False)
     assert r.returncode == 2 and "strain" in r.stderr
+
+
+def test_kolmogorov_script_spheres_and_rods(tmp_path):
+    kol = os.path.join(ROOT, "scripts", "kolmogorov.py")
+    for extra in ([], ["--rods", "--aspect-ratio", "1.5"]):
+        out = str(tmp_path / ("rods.h5" if extra else "spheres.h5"))
+        r = subprocess.run([sys.executable, kol, "--phi", "0.3", "--kappa", "0.05", "--box", "10", "20", "10",
+                            "--strain", "0.01", "--snapshot-every", "100", "--quiet", "--out", out, *extra],
+                           capture_output=True, text=True, check=True)
+        assert "mu" in r.stdout
+        with h5py.File(out, "r") as f:
+            assert f["parameters"].attrs["flow"] == "sinusoidal"
+            assert f["parameters"].attrs["kappa"] == 0.05
+            assert ("bodies" in f["particles"]) == bool(extra)
+    r = subprocess.run([sys.executable, kol, "--kappa", "-1", "--out", str(tmp_path / "x.h5")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "kappa" in r.stderr
