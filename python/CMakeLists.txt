@@ -11,3 +11,4 @@ set_target_properties(_densus PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY
 configure_file(densus/__init__.py ${CMAKE_BINARY_DIR}/python/densus/__init__.py COPYONLY)
 configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py COPYONLY)
 configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)
+configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
