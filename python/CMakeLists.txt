@@ -1,8 +1,9 @@
-# The pybind11 module `densus`, built for Debian's /usr/bin/python3 (not pyenv's python3).
+# The pybind11 module `densus` (NO_EXTRAS: no LTO, whose serial-link notes are noise; the hot
+# code is in densus_engine), built for Debian's /usr/bin/python3 (not pyenv's python3).
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for")
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(_densus MODULE export_module.cpp export_core.cpp export_engines.cpp
+pybind11_add_module(_densus MODULE NO_EXTRAS export_module.cpp export_core.cpp export_engines.cpp
   export_io.cpp export_bodies.cpp)
 target_link_libraries(_densus PRIVATE densus_engine)
 # Put the compiled module next to the pure-Python package so that PYTHONPATH=<build>/python

@@ -25,11 +25,11 @@ py::array mat3_view(std::vector<Mat3>& v, py::handle owner) {
 }
 template <class T>
 py::array scalar_view(std::vector<T>& v, py::handle owner) {
-  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(T)}},
-                        v.data(), owner);
+  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(T)}}, v.data(),
+                        owner);
 }
-void assign_vec3(std::vector<Vec3>& dst, const py::array_t<double, py::array::c_style |
-                                                                      py::array::forcecast>& a,
+void assign_vec3(std::vector<Vec3>& dst,
+                 const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                  const char* name) {
   if (a.ndim() != 2 || a.shape(1) != 3 || static_cast<std::size_t>(a.shape(0)) != dst.size())
     throw InputError(std::string(name) + " must have shape (" + std::to_string(dst.size()) +
@@ -47,9 +47,11 @@ void assign_vec3(std::vector<Vec3>& dst, const py::array_t<double, py::array::c_
 void export_core(py::module_& m) {
   py::class_<Box>(m, "Box", "Periodic box [0,Lx)x[0,Ly)x[0,Lz), Lees-Edwards in y for shear.")
       .def(py::init<double, double, double>(), py::arg("lx"), py::arg("ly"), py::arg("lz"))
-      .def_property_readonly("edges", [](const Box& b) {
-        return std::vector<double>{b.edges().x(), b.edges().y(), b.edges().z()};
-      })
+      .def_property_readonly(
+          "edges",
+          [](const Box& b) {
+            return std::vector<double>{b.edges().x(), b.edges().y(), b.edges().z()};
+          })
       .def_property_readonly("volume", &Box::volume)
       .def_property_readonly("le_offset", &Box::le_offset)
       .def_property_readonly("le_velocity", &Box::le_velocity)
@@ -84,32 +86,39 @@ void export_core(py::module_& m) {
       .def("add", &Particles::add, py::arg("position"), py::arg("radius"), py::arg("rho") = 1.0,
            py::arg("species") = 0)
       .def("__len__", &Particles::size)
-      .def_property("x", [](py::object s) { return vec3_view(s.cast<Particles&>().x, s); },
-                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
-                      assign_vec3(p.x, a, "x");
-                    })
-      .def_property("v", [](py::object s) { return vec3_view(s.cast<Particles&>().v, s); },
-                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
-                      assign_vec3(p.v, a, "v");
-                    })
-      .def_property("w", [](py::object s) { return vec3_view(s.cast<Particles&>().w, s); },
-                    [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
-                      assign_vec3(p.w, a, "w");
-                    })
+      .def_property(
+          "x", [](py::object s) { return vec3_view(s.cast<Particles&>().x, s); },
+          [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+            assign_vec3(p.x, a, "x");
+          })
+      .def_property(
+          "v", [](py::object s) { return vec3_view(s.cast<Particles&>().v, s); },
+          [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+            assign_vec3(p.v, a, "v");
+          })
+      .def_property(
+          "w", [](py::object s) { return vec3_view(s.cast<Particles&>().w, s); },
+          [](Particles& p, py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+            assign_vec3(p.w, a, "w");
+          })
       .def_property_readonly("f", [](py::object s) { return vec3_view(s.cast<Particles&>().f, s); })
       .def_property_readonly("t", [](py::object s) { return vec3_view(s.cast<Particles&>().t, s); })
-      .def_property_readonly("radius", [](py::object s) { return scalar_view(s.cast<Particles&>().radius, s); })
-      .def_property_readonly("mass", [](py::object s) { return scalar_view(s.cast<Particles&>().mass, s); })
-      .def_property_readonly("species", [](py::object s) { return scalar_view(s.cast<Particles&>().species, s); })
-      .def_property_readonly("stress_contact", [](py::object s) {
-        return mat3_view(s.cast<Particles&>().stress_contact, s);
-      })
-      .def_property_readonly("stress_lubrication", [](py::object s) {
-        return mat3_view(s.cast<Particles&>().stress_lubrication, s);
-      })
+      .def_property_readonly(
+          "radius", [](py::object s) { return scalar_view(s.cast<Particles&>().radius, s); })
+      .def_property_readonly("mass",
+                             [](py::object s) { return scalar_view(s.cast<Particles&>().mass, s); })
+      .def_property_readonly(
+          "species", [](py::object s) { return scalar_view(s.cast<Particles&>().species, s); })
+      .def_property_readonly(
+          "stress_contact",
+          [](py::object s) { return mat3_view(s.cast<Particles&>().stress_contact, s); })
+      .def_property_readonly(
+          "stress_lubrication",
+          [](py::object s) { return mat3_view(s.cast<Particles&>().stress_lubrication, s); })
       .def_property_readonly("stress", [](const Particles& p) {
         // Sum of the two parts: a new array, not a view.
-        py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t{3}, py::ssize_t{3}});
+        py::array_t<double> out(
+            {static_cast<py::ssize_t>(p.size()), py::ssize_t{3}, py::ssize_t{3}});
         auto o = out.mutable_unchecked<3>();
         for (Index i = 0; i < p.size(); ++i)
           for (int a = 0; a < 3; ++a)
@@ -131,9 +140,18 @@ void export_core(py::module_& m) {
       });
 
   py::class_<Observables>(m, "Observables", "Bulk rheology of the last step (SPEC §5).")
-      .def_property_readonly("stress", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress.data()); })
-      .def_property_readonly("stress_contact", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress_contact.data()); })
-      .def_property_readonly("stress_lubrication", [](const Observables& o) { return py::array_t<double>({3, 3}, o.stress_lubrication.data()); })
+      .def_property_readonly("stress",
+                             [](const Observables& o) {
+                               return py::array_t<double>({3, 3}, o.stress.data());
+                             })
+      .def_property_readonly("stress_contact",
+                             [](const Observables& o) {
+                               return py::array_t<double>({3, 3}, o.stress_contact.data());
+                             })
+      .def_property_readonly("stress_lubrication",
+                             [](const Observables& o) {
+                               return py::array_t<double>({3, 3}, o.stress_lubrication.data());
+                             })
       .def_readonly("pressure", &Observables::pressure)
       .def_readonly("shear_stress", &Observables::shear_stress)
       .def_readonly("mu", &Observables::mu)
@@ -145,19 +163,22 @@ void export_core(py::module_& m) {
   py::class_<Scene>(m, "Scene",
                     "Particles + box + flow + an ordered list of engines (YADE's idiom).\n"
                     "Typical engine order: PairForces, StokesDrag, [H5MDWriter], VelocityVerlet.")
-      .def(py::init<Box, std::shared_ptr<Flow>, double, double>(), py::arg("box"),
-           py::arg("flow"), py::arg("eta") = 1.0, py::arg("rho") = 1.0)
-      .def_property_readonly("particles", [](Scene& s) -> Particles& { return s.particles; },
-                             py::return_value_policy::reference_internal)
-      .def_property_readonly("box", [](Scene& s) -> Box& { return s.box; },
-                             py::return_value_policy::reference_internal)
+      .def(py::init<Box, std::shared_ptr<Flow>, double, double>(), py::arg("box"), py::arg("flow"),
+           py::arg("eta") = 1.0, py::arg("rho") = 1.0)
+      .def_property_readonly(
+          "particles", [](Scene& s) -> Particles& { return s.particles; },
+          py::return_value_policy::reference_internal)
+      .def_property_readonly(
+          "box", [](Scene& s) -> Box& { return s.box; },
+          py::return_value_policy::reference_internal)
       .def_property_readonly("flow", &Scene::flow_ptr)
-      .def_property("engines", [](const Scene& s) { return s.engines; },
-                    [](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
-                      for (const auto& x : e)
-                        if (!x) throw InputError("engines must not contain None");
-                      s.engines = std::move(e);
-                    })
+      .def_property(
+          "engines", [](const Scene& s) { return s.engines; },
+          [](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
+            for (const auto& x : e)
+              if (!x) throw InputError("engines must not contain None");
+            s.engines = std::move(e);
+          })
       .def_property("dt", &Scene::dt, &Scene::set_dt)
       .def_property_readonly("time", &Scene::time)
       .def_property_readonly("step", &Scene::step)

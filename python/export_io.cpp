@@ -66,13 +66,15 @@ void export_io(py::module_& m) {
 
   py::class_<Packing>(m, "Packing")
       .def_readonly("box", &Packing::box)
-      .def_property_readonly("x", [](const Packing& p) {
-        py::array_t<double> a({static_cast<py::ssize_t>(p.x.size()), py::ssize_t{3}});
-        auto r = a.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < p.x.size(); ++i)
-          for (int d = 0; d < 3; ++d) r(static_cast<py::ssize_t>(i), d) = p.x[i][d];
-        return a;
-      })
+      .def_property_readonly(
+          "x",
+          [](const Packing& p) {
+            py::array_t<double> a({static_cast<py::ssize_t>(p.x.size()), py::ssize_t{3}});
+            auto r = a.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < p.x.size(); ++i)
+              for (int d = 0; d < 3; ++d) r(static_cast<py::ssize_t>(i), d) = p.x[i][d];
+            return a;
+          })
       .def_readonly("radius", &Packing::radius)
       .def_readonly("species", &Packing::species)
       .def_readonly("phi", &Packing::phi)

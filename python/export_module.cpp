@@ -18,10 +18,13 @@ PYBIND11_MODULE(_densus, m) {
   // Bad input raises ValueError naming the parameter and its allowed range.
   py::register_exception<densus::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<densus::h5::Error>(m, "FileError", PyExc_OSError);
-  m.def("set_num_threads", [](int n) {
-    densus::require(n >= 1, "threads", n, ">= 1");
-    omp_set_num_threads(n);
-  }, py::arg("n"), "Number of OpenMP threads for the engine's loops.");
+  m.def(
+      "set_num_threads",
+      [](int n) {
+        densus::require(n >= 1, "threads", n, ">= 1");
+        omp_set_num_threads(n);
+      },
+      py::arg("n"), "Number of OpenMP threads for the engine's loops.");
   m.def("get_num_threads", [] { return omp_get_max_threads(); });
   export_core(m);
   export_engines(m);

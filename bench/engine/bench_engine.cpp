@@ -26,7 +26,8 @@ constexpr double kPhi = 0.55;
 constexpr double kRate = 0.01;
 constexpr double kMuP = 0.2;
 constexpr std::uint64_t kSeed = 1;
-// Warm-up: a faster shear (30x: strain 0.18, contact number ~1.4 at N = 1000) then relaxation at the benchmark rate.
+// Warm-up: a faster shear (30x: strain 0.18, contact number ~1.4 at N = 1000) then relaxation at
+// the benchmark rate.
 constexpr double kWarmRate = 0.3;
 constexpr Index kWarmSteps = 3000;
 constexpr Index kRelaxSteps = 300;
@@ -213,7 +214,13 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Step)->Apply(sizes)->MinTime(2.0);
 BENCHMARK(BM_NeighbourBuild)->Apply(sizes)->MinTime(0.5);
 BENCHMARK(BM_PairLoop)->Apply(sizes)->MinTime(1.0);
-BENCHMARK(BM_Packing)->Args({1000, 1})->Args({4000, 1})->Args({16000, 1})->ArgNames({"N", "threads"})
-    ->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Packing)
+    ->Args({1000, 1})
+    ->Args({4000, 1})
+    ->Args({16000, 1})
+    ->ArgNames({"N", "threads"})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -22,7 +22,8 @@ constexpr double kPhi = 0.55, kRate = 0.01;
 constexpr int kSteps = 50;  // per benchmark iteration
 
 void add_engines(Scene& s) {
-  auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.0}, 0.3);
+  auto pairs =
+      std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.0}, 0.3);
   s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
   if (s.bodies.size() > 0) s.engines.push_back(std::make_shared<RigidBodyIntegrator>());
   s.choose_time_step();
@@ -32,7 +33,8 @@ std::unique_ptr<Scene> sphere_scene(Index n) {
   PackingParams pp;
   pp.phi = kPhi;
   const Packing pk = random_packing(box_for_particles(n, pp, Vec3(1, 1, 1)), n, pp);
-  auto s = std::make_unique<Scene>(pk.box, std::make_shared<SimpleShear>(kRate, pk.box.edges().y()));
+  auto s =
+      std::make_unique<Scene>(pk.box, std::make_shared<SimpleShear>(kRate, pk.box.edges().y()));
   for (std::size_t i = 0; i < pk.x.size(); ++i) {
     const Index k = s->particles.add(pk.x[i], pk.radius[i], 1.0, pk.species[i]);
     s->particles.v[k].x() = s->flow().ux(pk.x[i].y());
@@ -46,10 +48,12 @@ std::unique_ptr<Scene> rod_scene(double ar, Index n_rods) {
   pp.phi = kPhi;
   pp.shape = RodShape::preset(ar);
   const RodPacking pk = rod_packing(box_for_rods(n_rods, pp, Vec3(1, 1, 1)), n_rods, pp);
-  auto s = std::make_unique<Scene>(pk.box, std::make_shared<SimpleShear>(kRate, pk.box.edges().y()));
+  auto s =
+      std::make_unique<Scene>(pk.box, std::make_shared<SimpleShear>(kRate, pk.box.edges().y()));
   add_to_scene(pk, *s);
   for (Index b = 0; b < s->bodies.size(); ++b)
-    s->bodies.set_velocity(b, Vec3(s->flow().ux(s->bodies.x[b].y()), 0, 0), Vec3(0, 0, -0.5 * kRate));
+    s->bodies.set_velocity(b, Vec3(s->flow().ux(s->bodies.x[b].y()), 0, 0),
+                           Vec3(0, 0, -0.5 * kRate));
   s->bodies.place_all_members(s->particles, s->box);
   add_engines(*s);
   return s;
@@ -58,11 +62,13 @@ std::unique_ptr<Scene> rod_scene(double ar, Index n_rods) {
 void run(benchmark::State& state, Scene& s) {
   s.run(200);  // settle the neighbour list and the first contacts
   const auto members = static_cast<double>(s.particles.size());
-  const auto bodies = static_cast<double>(s.bodies.size() > 0 ? s.bodies.size() : s.particles.size());
+  const auto bodies =
+      static_cast<double>(s.bodies.size() > 0 ? s.bodies.size() : s.particles.size());
   for (auto _ : state) s.run(kSteps);
   using C = benchmark::Counter;
   state.counters["per_body_step"] = C(bodies * kSteps, C::kIsIterationInvariantRate | C::kInvert);
-  state.counters["per_member_step"] = C(members * kSteps, C::kIsIterationInvariantRate | C::kInvert);
+  state.counters["per_member_step"] =
+      C(members * kSteps, C::kIsIterationInvariantRate | C::kInvert);
   state.counters["bodies"] = bodies;
   state.counters["members"] = members;
 }

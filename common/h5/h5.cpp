@@ -29,8 +29,7 @@ void write_attr(hid_t obj, const std::string& path, const std::string& name, hid
 }
 
 Handle open_attr(hid_t obj, const std::string& path, const std::string& name) {
-  if (H5Aexists(obj, name.c_str()) <= 0)
-    throw Error("attribute '" + name + "' missing on " + path);
+  if (H5Aexists(obj, name.c_str()) <= 0) throw Error("attribute '" + name + "' missing on " + path);
   return Handle(check_id(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open " + path + "@" + name),
                 H5Aclose);
 }
@@ -102,11 +101,11 @@ bool Group::exists(const std::string& name) const {
 }
 
 Group Group::create_group(const std::string& name) const {
-  return Group(Handle(check_id(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                                          H5P_DEFAULT),
-                               "create group " + path_ + "/" + name),
-                      H5Gclose),
-               path_ + "/" + name);
+  return Group(
+      Handle(check_id(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create group " + path_ + "/" + name),
+             H5Gclose),
+      path_ + "/" + name);
 }
 
 Group Group::open_group(const std::string& name) const {
@@ -186,8 +185,7 @@ std::string Group::attr_string(const std::string& name) const {
   Handle a = open_attr(id(), path_, name);
   if (attr_points(a) != 1) throw Error(path_ + "@" + name + " is not a scalar string");
   Handle ftype(check_id(H5Aget_type(a.id()), "attribute type"), H5Tclose);
-  if (H5Tget_class(ftype.id()) != H5T_STRING)
-    throw Error(path_ + "@" + name + " is not a string");
+  if (H5Tget_class(ftype.id()) != H5T_STRING) throw Error(path_ + "@" + name + " is not a string");
   if (H5Tis_variable_str(ftype.id()) > 0) {
     Handle t = string_type();
     char* p = nullptr;
@@ -228,10 +226,10 @@ hid_t make_extendible(hid_t loc, const std::string& name, hid_t type, const Dims
   // Small rows (scalars, 3x3 tensors) are grouped 1024 to a chunk; large rows (per-particle
   // arrays) get one row per chunk so a snapshot is one contiguous read.
   if (row < 4096) chunk[0] = 1024;
-  Handle space(check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
-                                         maxdims.data()),
-                        "dataspace for " + full),
-               H5Sclose);
+  Handle space(
+      check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
+               "dataspace for " + full),
+      H5Sclose);
   Handle dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
   check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + full);
   return check_id(

@@ -55,13 +55,21 @@ using Dims = std::vector<hsize_t>;
 template <class T>
 hid_t native_type();
 template <>
-inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+inline hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
 template <>
-inline hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
+inline hid_t native_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
 template <>
-inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+inline hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 template <>
-inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+inline hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
 
 class Dataset;
 
@@ -74,7 +82,7 @@ class Group {
 
   bool exists(const std::string& name) const;  // child link (group or dataset)
   Group create_group(const std::string& name) const;
-  Group open_group(const std::string& name) const;  // throws naming the missing group
+  Group open_group(const std::string& name) const;     // throws naming the missing group
   Group require_group(const std::string& name) const;  // open or create
   std::vector<std::string> children() const;
 
@@ -238,9 +246,9 @@ std::vector<T> Dataset::read_rows(hsize_t first, hsize_t count) const {
   Dims start(d.size(), 0), cnt = d;
   start[0] = first;
   cnt[0] = count;
-  check(H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start.data(), nullptr, cnt.data(),
-                            nullptr),
-        "select " + path_);
+  check(
+      H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start.data(), nullptr, cnt.data(), nullptr),
+      "select " + path_);
   Handle mspace(
       check_id(H5Screate_simple(static_cast<int>(cnt.size()), cnt.data(), nullptr), "memspace"),
       H5Sclose);

@@ -7,9 +7,8 @@
 
 namespace densus {
 
-Index RigidBodies::add_rod(Particles& p, const Box& box, const RodShape& shape,
-                           const Vec3& centre, const Quat& orientation, double rho,
-                           int species_id) {
+Index RigidBodies::add_rod(Particles& p, const Box& box, const RodShape& shape, const Vec3& centre,
+                           const Quat& orientation, double rho, int species_id) {
   shape.validate();
   for (int d = 0; d < 3; ++d) require_finite("rod centre", centre[d]);
   const double qn = orientation.norm();

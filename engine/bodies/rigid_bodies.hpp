@@ -24,20 +24,20 @@ namespace densus {
 using Quat = Eigen::Quaterniond;
 
 struct RigidBodies {
-  std::vector<Vec3> x;      // centre of mass R (wrapped)
-  std::vector<Vec3i> image; // periodic image counters of R
-  std::vector<Vec3> v;      // centre-of-mass velocity V (lab frame)
-  std::vector<Vec3> L;      // angular momentum about the centre of mass (lab frame)
-  std::vector<Vec3> w;      // angular velocity W = Q I^-1 Q^T L (kept in step with L and q)
-  std::vector<Quat> q;      // orientation, body -> lab
+  std::vector<Vec3> x;       // centre of mass R (wrapped)
+  std::vector<Vec3i> image;  // periodic image counters of R
+  std::vector<Vec3> v;       // centre-of-mass velocity V (lab frame)
+  std::vector<Vec3> L;       // angular momentum about the centre of mass (lab frame)
+  std::vector<Vec3> w;       // angular velocity W = Q I^-1 Q^T L (kept in step with L and q)
+  std::vector<Quat> q;       // orientation, body -> lab
   std::vector<double> mass, volume;
-  std::vector<Vec3> inertia;         // principal moments, body frame
-  std::vector<Index> first, count;   // members are particles [first, first + count)
-  std::vector<Vec3> offset;          // body-frame offset d_m of each member, by particle
-                                     // index minus first of its body: offset[first_offset + k]
+  std::vector<Vec3> inertia;        // principal moments, body frame
+  std::vector<Index> first, count;  // members are particles [first, first + count)
+  std::vector<Vec3> offset;         // body-frame offset d_m of each member, by particle
+                                    // index minus first of its body: offset[first_offset + k]
   std::vector<Index> first_offset;
-  std::vector<int> n_s;              // shape: number of members (rods)
-  std::vector<double> spacing;       // shape: centre spacing
+  std::vector<int> n_s;         // shape: number of members (rods)
+  std::vector<double> spacing;  // shape: centre spacing
 
   Index size() const { return static_cast<Index>(x.size()); }
   Index members() const { return static_cast<Index>(offset.size()); }

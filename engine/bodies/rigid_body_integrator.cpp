@@ -28,8 +28,9 @@ void RigidBodyIntegrator::apply(Scene& scene) {
       if (dynamic_cast<const VelocityVerlet*>(e.get())) vv_before = true;
     }
     if (!vv_before)
-      throw InputError("RigidBodyIntegrator must come after VelocityVerlet in scene.engines "
-                       "(VelocityVerlet moves free spheres and advances the box)");
+      throw InputError(
+          "RigidBodyIntegrator must come after VelocityVerlet in scene.engines "
+          "(VelocityVerlet moves free spheres and advances the box)");
     checked_ = true;
   }
   RigidBodies& B = scene.bodies;
@@ -67,9 +68,8 @@ void RigidBodyIntegrator::add_time_step_limits(const Scene& scene, TimeStepLimit
     const double z_rot = n * 8 * pi * eta * a * a * a;
     lim.drag = std::min(lim.drag, c * B.mass[b] / (n * 6 * pi * eta * a));
     lim.drag = std::min(lim.drag, c * B.inertia[b].x() / z_rot);
-    lim.drag = std::min(lim.drag,
-                        c * std::min(B.inertia[b].y(), B.inertia[b].z()) /
-                            (6 * pi * eta * a * sum_x2 + z_rot));
+    lim.drag = std::min(lim.drag, c * std::min(B.inertia[b].y(), B.inertia[b].z()) /
+                                      (6 * pi * eta * a * sum_x2 + z_rot));
   }
 }
 

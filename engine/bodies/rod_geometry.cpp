@@ -59,8 +59,8 @@ RodProperties rod_properties(const RodShape& shape, double rho) {
       const double r2 = a * a - (x - xm) * (x - xm);  // rho(x)^2
       const double w = gw[k] * half;
       vol += w * pi * r2;
-      axial += w * 0.5 * pi * r2 * r2;              // disk: (1/2) m rho^2
-      trans += w * pi * r2 * (0.25 * r2 + x * x);   // disk: (1/4) m rho^2 + m x^2
+      axial += w * 0.5 * pi * r2 * r2;             // disk: (1/2) m rho^2
+      trans += w * pi * r2 * (0.25 * r2 + x * x);  // disk: (1/4) m rho^2 + m x^2
     }
   }
   RodProperties p;

@@ -35,8 +35,8 @@ struct RodShape {
 };
 
 struct RodProperties {
-  double volume = 0;       // union volume (overlaps counted once)
-  double mass = 0;         // rho * volume
+  double volume = 0;              // union volume (overlaps counted once)
+  double mass = 0;                // rho * volume
   double inertia_axial = 0;       // moment about the rod axis through the centre of mass
   double inertia_transverse = 0;  // moment about an axis perpendicular to it, through the COM
   // Principal moments in the body frame (axis e_x): (axial, transverse, transverse).

@@ -42,8 +42,8 @@ TabulatedFlow::TabulatedFlow(std::vector<double> ux_samples, double ly)
   spline_ = s;
   // Largest |dU/dy|: sample the spline densely (8 points per interval).
   for (std::size_t k = 0; k < 8 * n; ++k)
-    max_rate_ = std::max(max_rate_, std::abs(dux_dy(ly * static_cast<double>(k) /
-                                                    static_cast<double>(8 * n))));
+    max_rate_ = std::max(
+        max_rate_, std::abs(dux_dy(ly * static_cast<double>(k) / static_cast<double>(8 * n))));
 }
 
 TabulatedFlow::~TabulatedFlow() { gsl_spline_free(static_cast<gsl_spline*>(spline_)); }

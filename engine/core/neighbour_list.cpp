@@ -1,8 +1,9 @@
 #include "core/neighbour_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 #include "core/errors.hpp"
 

@@ -10,9 +10,9 @@
 namespace densus {
 
 struct Particles {
-  std::vector<Vec3> x, v, w;   // position (wrapped), velocity, angular velocity
-  std::vector<Vec3> f, t;      // force and torque of the current step
-  std::vector<Vec3i> image;    // periodic image counters (for unwrapping)
+  std::vector<Vec3> x, v, w;                  // position (wrapped), velocity, angular velocity
+  std::vector<Vec3> f, t;                     // force and torque of the current step
+  std::vector<Vec3i> image;                   // periodic image counters (for unwrapping)
   std::vector<double> radius, mass, inertia;  // inertia: moment of a solid sphere, 2/5 m a^2
   std::vector<double> inv_mass, inv_inertia;
   std::vector<int> species;  // 0 = small, 1 = large (bidisperse packings), free otherwise

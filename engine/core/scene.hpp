@@ -23,9 +23,9 @@ struct PairSums {
 
 struct Observables {
   Mat3 stress, stress_contact, stress_lubrication;  // bulk sigma (tension positive)
-  double pressure = 0;        // P = -tr(sigma)/3
-  double shear_stress = 0;    // sigma_xy
-  double mu = 0;              // sigma_xy / P
+  double pressure = 0;                              // P = -tr(sigma)/3
+  double shear_stress = 0;                          // sigma_xy
+  double mu = 0;                                    // sigma_xy / P
   double viscous_number = 0;  // J = eta |gammadot| / P (gammadot: the flow's max shear rate)
   double contact_number = 0;  // 2 contacts / N
   double max_stokes = 0;      // rho gammadot_max a_max^2 / eta

@@ -25,10 +25,11 @@ void StokesDrag::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
   const auto& p = scene.particles;
   for (Index i = 0; i < p.size(); ++i) {
     const double a = p.radius[i];
-    lim.drag = std::min(lim.drag, TimeStepConstants::c_drag * p.mass[i] / (6 * pi * scene.eta() * a));
+    lim.drag =
+        std::min(lim.drag, TimeStepConstants::c_drag * p.mass[i] / (6 * pi * scene.eta() * a));
     // Rotational relaxation I / (8 pi eta a^3) is 1/(20/3)... of the same order; include it.
-    lim.drag = std::min(lim.drag,
-                        TimeStepConstants::c_drag * p.inertia[i] / (8 * pi * scene.eta() * a * a * a));
+    lim.drag = std::min(
+        lim.drag, TimeStepConstants::c_drag * p.inertia[i] / (8 * pi * scene.eta() * a * a * a));
   }
 }
 

@@ -32,8 +32,7 @@ inline double squeeze_coefficient(double eta, double ai, double aj, double h_eff
 // Log shear resistance. SPEC: 6 pi eta a_i * 4 b (2 + b + 2 b^2) / (15 (1 + b)^3), b = a_j/a_i.
 // Multiplied out this is 6 pi eta * 4 a_i a_j (2 a_i^2 + a_i a_j + 2 a_j^2) / (15 (a_i+a_j)^3),
 // symmetric in i and j, so the pair force obeys Newton's third law for unequal radii.
-inline double shear_log_coefficient(double eta, double ai, double aj, double a_min,
-                                    double h_eff) {
+inline double shear_log_coefficient(double eta, double ai, double aj, double a_min, double h_eff) {
   const double s = ai + aj;
   const double shape = 4 * ai * aj * (2 * ai * ai + ai * aj + 2 * aj * aj) / (15 * s * s * s);
   return 6 * pi * eta * shape * std::log(a_min / h_eff);

@@ -28,8 +28,13 @@ inline void add_outer(double* w, const Vec3& d, const Vec3& f) {
 struct FastImage {
   double lx, ly, lz, hx, hy, hz, offset;
   explicit FastImage(const Box& b)
-      : lx(b.edges().x()), ly(b.edges().y()), lz(b.edges().z()), hx(0.5 * lx), hy(0.5 * ly),
-        hz(0.5 * lz), offset(b.le_offset()) {}
+      : lx(b.edges().x()),
+        ly(b.edges().y()),
+        lz(b.edges().z()),
+        hx(0.5 * lx),
+        hy(0.5 * ly),
+        hz(0.5 * lz),
+        offset(b.le_offset()) {}
   static double wrap(double& x, double l, double h) {
     if (x <= h && x >= -h) return 0;  // the common case (false for NaN)
     if (!(std::abs(x) < 2.5 * l)) {
@@ -80,15 +85,16 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
   auto mass = [&](double a) { return rho * 4.0 / 3.0 * pi * a * a * a; };
   if (contact_) {
     const double m_min = mass(radii.front());
-    lim.contact = std::min(lim.contact,
-                           TimeStepConstants::c_contact * std::sqrt(m_min / contact_->k_n));
+    lim.contact =
+        std::min(lim.contact, TimeStepConstants::c_contact * std::sqrt(m_min / contact_->k_n));
   }
   if (lub_) {
     for (double ai : radii)
       for (double aj : radii) {
         const double m_eff = mass(ai) * mass(aj) / (mass(ai) + mass(aj));
         const double zeta = squeeze_coefficient(lub_->eta, ai, aj, lub_->h_c * std::min(ai, aj));
-        lim.lubrication = std::min(lim.lubrication, TimeStepConstants::c_lubrication * m_eff / zeta);
+        lim.lubrication =
+            std::min(lim.lubrication, TimeStepConstants::c_lubrication * m_eff / zeta);
       }
   }
 }

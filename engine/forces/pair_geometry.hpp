@@ -9,13 +9,13 @@
 namespace densus {
 
 struct PairGeometry {
-  Vec3 n;          // unit vector from i to j
-  double r;        // centre distance |r_ij|
-  double h;        // surface gap r - a_i - a_j (< 0: overlap)
-  double ai, aj;   // radii
-  double a_min;    // a' = min(a_i, a_j)
-  double vn;       // (v_ij . n): normal relative velocity of j's surface w.r.t. i's
-  Vec3 vt;         // tangential part of v_ij
+  Vec3 n;         // unit vector from i to j
+  double r;       // centre distance |r_ij|
+  double h;       // surface gap r - a_i - a_j (< 0: overlap)
+  double ai, aj;  // radii
+  double a_min;   // a' = min(a_i, a_j)
+  double vn;      // (v_ij . n): normal relative velocity of j's surface w.r.t. i's
+  Vec3 vt;        // tangential part of v_ij
 };
 
 // d = r_j - r_i (minimum image), dv = u_j - u_i (image velocity included).

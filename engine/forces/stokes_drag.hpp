@@ -10,8 +10,8 @@ struct DragForce {
 };
 
 // F = 6 pi eta a (U - u), T = 8 pi eta a^3 (Omega - w).
-inline DragForce stokes_drag(double eta, double a, const Vec3& U, const Vec3& Omega,
-                             const Vec3& u, const Vec3& w) {
+inline DragForce stokes_drag(double eta, double a, const Vec3& U, const Vec3& Omega, const Vec3& u,
+                             const Vec3& w) {
   return {6 * pi * eta * a * (U - u), 8 * pi * eta * a * a * a * (Omega - w)};
 }
 

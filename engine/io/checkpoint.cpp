@@ -64,7 +64,8 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.write("species", sp.data(), {n});
     const auto np = static_cast<hsize_t>(c.pair_i.size());
     std::vector<std::int64_t> ij;
-    for (std::size_t k = 0; k < c.pair_i.size(); ++k) ij.insert(ij.end(), {c.pair_i[k], c.pair_j[k]});
+    for (std::size_t k = 0; k < c.pair_i.size(); ++k)
+      ij.insert(ij.end(), {c.pair_i[k], c.pair_j[k]});
     g.write("contact_pairs", ij.data(), {np, 2});
     g.write("contact_springs", np ? c.pair_xi.data()->data() : nullptr, {np, 3});
     if (!c.body_x.empty()) {
@@ -136,8 +137,8 @@ Checkpoint load_checkpoint(const std::string& filename) {
 void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
   Particles& p = scene.particles;
   if (static_cast<std::size_t>(p.size()) != c.x.size())
-    throw InputError("checkpoint has " + std::to_string(c.x.size()) +
-                     " particles, the scene has " + std::to_string(p.size()));
+    throw InputError("checkpoint has " + std::to_string(c.x.size()) + " particles, the scene has " +
+                     std::to_string(p.size()));
   for (std::size_t i = 0; i < c.x.size(); ++i)
     if (p.radius[i] != c.radius[i])
       throw InputError("checkpoint radius of particle " + std::to_string(i) +

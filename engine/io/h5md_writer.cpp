@@ -13,10 +13,9 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed dou
 static_assert(sizeof(Mat3) == 9 * sizeof(double), "Mat3 must be nine packed doubles");
 
 namespace {
-const char* observable_names[] = {"stress",        "stress_contact", "stress_lubrication",
-                                  "pressure",      "shear_stress",   "mu",
-                                  "viscous_number", "contact_number", "strain",
-                                  "max_stokes_number"};
+const char* observable_names[] = {
+    "stress", "stress_contact", "stress_lubrication", "pressure", "shear_stress",
+    "mu",     "viscous_number", "contact_number",     "strain",   "max_stokes_number"};
 }
 
 struct H5MDWriter::Impl {
@@ -31,8 +30,8 @@ struct H5MDWriter::Impl {
   std::vector<std::int32_t> ibuf;
   // Rigid bodies (only when the scene has some): /particles/bodies.
   bool has_bodies = false;
-  std::optional<h5::TimeSeries> b_position, b_image, b_orientation, b_velocity,
-      b_angular_velocity, b_stress;
+  std::optional<h5::TimeSeries> b_position, b_image, b_orientation, b_velocity, b_angular_velocity,
+      b_stress;
   std::vector<double> bbuf;
 
   static h5::TimeSeries series(const h5::Group& g, const std::string& name, const h5::Dims& d,
@@ -133,12 +132,12 @@ struct H5MDWriter::Impl {
       // Drop what was written after the checkpoint we resume from.
       const std::int64_t keep_upto = scene.step() - 1;
       for (auto& ts : obs) ts.truncate_after(keep_upto);
-      for (auto* ts : {&le_offset, &position, &image, &velocity, &angular_velocity, &stress,
-                       &stress_contact})
+      for (auto* ts :
+           {&le_offset, &position, &image, &velocity, &angular_velocity, &stress, &stress_contact})
         (*ts)->truncate_after(keep_upto);
       if (has_bodies)
-        for (auto* ts : {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity,
-                         &b_stress})
+        for (auto* ts :
+             {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
           (*ts)->truncate_after(keep_upto);
     }
     file.flush();
@@ -148,8 +147,7 @@ struct H5MDWriter::Impl {
 H5MDWriter::H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
                        Index observable_every, const RunParameters& parameters, Mode mode) {
   require(snapshot_every >= 1, "snapshot_every", static_cast<double>(snapshot_every), ">= 1");
-  require(observable_every >= 1, "observable_every", static_cast<double>(observable_every),
-          ">= 1");
+  require(observable_every >= 1, "observable_every", static_cast<double>(observable_every), ">= 1");
   if (scene.particles.size() == 0) throw InputError("H5MDWriter: the scene has no particles");
   impl_ = std::make_unique<Impl>(scene, filename, snapshot_every, observable_every, parameters,
                                  mode == Mode::create);
@@ -171,9 +169,8 @@ void H5MDWriter::apply(Scene& scene) {
   bool wrote = false;
   if (step % m.observable_every == 0) {
     const Observables o = scene.observables();
-    const double scalars[] = {o.pressure,       o.shear_stress, o.mu,
-                              o.viscous_number, o.contact_number, o.strain,
-                              o.max_stokes};
+    const double scalars[] = {o.pressure,       o.shear_stress, o.mu,        o.viscous_number,
+                              o.contact_number, o.strain,       o.max_stokes};
     m.obs[0].append(step, time, o.stress.data());
     m.obs[1].append(step, time, o.stress_contact.data());
     m.obs[2].append(step, time, o.stress_lubrication.data());

@@ -41,8 +41,8 @@ int fire_relax(Particles& p, const Box& box, NeighbourList& nl, double scale, do
       tol, budget);
   if (used >= 0) return used;
   std::ostringstream s;
-  s << "packing did not relax at phi = " << phi_stage << " within the iteration budget ("
-    << budget << "): the target is too close to jamming for this packer; use phi <= "
+  s << "packing did not relax at phi = " << phi_stage << " within the iteration budget (" << budget
+    << "): the target is too close to jamming for this packer; use phi <= "
     << PackingParams::max_phi();
   throw InputError(s.str());
 }

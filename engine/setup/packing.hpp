@@ -23,7 +23,7 @@ struct PackingParams {
   double radius_small = 1.0;  // a
   double size_ratio = 1.4;    // large / small radius; equal numbers of each
   std::uint64_t seed = 1;
-  double inflate = 1e-3;      // relative inflation while packing = minimum final gap / a'
+  double inflate = 1e-3;        // relative inflation while packing = minimum final gap / a'
   int max_iterations = 400000;  // FIRE iterations over all stages before giving up
 
   static constexpr double max_phi() { return 0.635; }

@@ -41,10 +41,10 @@ struct Packer {
   std::vector<Quat> q;
   std::vector<Vec3> offsets;  // body frame, unscaled
   double arm = 1;             // lever of the rotational coordinate (unscaled)
-  double scale = 1;         // of the radii (overlap test)
-  double offset_scale = 1;  // of the member offsets: min(scale, 1), so that the final
-                            // (inflated) stage has the true rod geometry and shrinking the
-                            // radii afterwards only opens the gaps
+  double scale = 1;           // of the radii (overlap test)
+  double offset_scale = 1;    // of the member offsets: min(scale, 1), so that the final
+                              // (inflated) stage has the true rod geometry and shrinking the
+                              // radii afterwards only opens the gaps
 
   void place(Index b) {
     const Eigen::Matrix3d Q = q[b].toRotationMatrix();
@@ -63,8 +63,7 @@ struct Packer {
   Index free_index(Index k) const { return n_rods * shape.n_s + k; }
 };
 
-int relax(Packer& pk, NeighbourList& nl, double scale, double tol, int budget,
-          double phi_stage) {
+int relax(Packer& pk, NeighbourList& nl, double scale, double tol, int budget, double phi_stage) {
   pk.scale = scale;
   pk.offset_scale = std::min(scale, 1.0);
   pk.place_all();
@@ -144,8 +143,8 @@ Index rods_for_phi(const Box& box, const RodPackingParams& params) {
 
 Box box_for_rods(Index n_rods, const RodPackingParams& params, const Vec3& aspect) {
   params.validate();
-  require(n_rods >= 0 && n_rods + params.n_spheres >= 1, "n_rods",
-          static_cast<double>(n_rods), ">= 0, with at least one body in all");
+  require(n_rods >= 0 && n_rods + params.n_spheres >= 1, "n_rods", static_cast<double>(n_rods),
+          ">= 0, with at least one body in all");
   for (int d = 0; d < 3; ++d) require_positive("box aspect", aspect[d]);
   const double volume = solid_volume(n_rods, params) / params.phi;
   const double unit = std::cbrt(volume / aspect.prod());
@@ -154,8 +153,8 @@ Box box_for_rods(Index n_rods, const RodPackingParams& params, const Vec3& aspec
 
 RodPacking rod_packing(const Box& box, Index n_rods, const RodPackingParams& params) {
   params.validate();
-  require(n_rods >= 0 && n_rods + params.n_spheres >= 1, "n_rods",
-          static_cast<double>(n_rods), ">= 0, with at least one body in all");
+  require(n_rods >= 0 && n_rods + params.n_spheres >= 1, "n_rods", static_cast<double>(n_rods),
+          ">= 0, with at least one body in all");
   RodPacking out;
   out.box = box;
   out.shape = params.shape;

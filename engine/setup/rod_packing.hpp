@@ -25,12 +25,12 @@ namespace densus {
 class Scene;
 
 struct RodPackingParams {
-  double phi = 0.5;        // target union-volume fraction of rods + spheres
-  RodShape shape;          // default AR 2 (n_s = 3, s = a)
-  Index n_spheres = 0;     // free spheres mixed in
+  double phi = 0.5;     // target union-volume fraction of rods + spheres
+  RodShape shape;       // default AR 2 (n_s = 3, s = a)
+  Index n_spheres = 0;  // free spheres mixed in
   double sphere_radius = 1.0;
   std::uint64_t seed = 1;
-  double inflate = 1e-3;   // minimum final gap / a
+  double inflate = 1e-3;         // minimum final gap / a
   int max_iterations = 1000000;  // FIRE iterations over all stages before giving up
 
   static constexpr double max_phi() { return 0.62; }

@@ -51,7 +51,7 @@ TEST(Contact, TangentialSpringAccumulatesThenSlidesAtCoulombCap) {
 
 TEST(Contact, SpringRotatesIntoTangentPlaneKeepingLength) {
   ContactParams p;
-  p.mu_p = 10;  // no cap
+  p.mu_p = 10;                // no cap
   Vec3 xi(0.001, 0.0005, 0);  // has a component along the new normal (+y)
   PairForce out;
   hookean_contact_force(p, pair(1, 1, -0.01, Vec3::Zero()), 1e-4, xi, out);
@@ -73,7 +73,7 @@ TEST(Contact, PairLoopKeepsHistoryAndDropsItOnSeparation) {
   Scene s = test::still_scene(20);
   s.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
   s.particles.add(Vec3(10, 11.99, 10), 1.0, 1.0);  // overlap 0.01
-  s.particles.v[1] = Vec3(0.5, 0, 0);               // j slides along x
+  s.particles.v[1] = Vec3(0.5, 0, 0);              // j slides along x
   ContactParams con;
   con.mu_p = 0.2;
   auto pairs = std::make_shared<PairForces>(std::nullopt, con, 0.3);

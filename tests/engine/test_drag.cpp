@@ -18,8 +18,8 @@ TEST_P(LoneSphere, RelaxesToShearFlowVelocityAndSpin) {
   s.choose_time_step();
   const double m = s.particles.mass[0], I = s.particles.inertia[0];
   const double tau = m / (6 * pi * a), tau_r = I / (8 * pi * a * a * a);
-  EXPECT_NEAR(tau, 2.0 * a * a / 9.0, 1e-12);      // rho = eta = 1: tau = 2 a^2 / 9
-  EXPECT_NEAR(tau_r, a * a / 15.0, 1e-12);         // tau_r = a^2 / 15
+  EXPECT_NEAR(tau, 2.0 * a * a / 9.0, 1e-12);  // rho = eta = 1: tau = 2 a^2 / 9
+  EXPECT_NEAR(tau_r, a * a / 15.0, 1e-12);     // tau_r = a^2 / 15
   const double U = rate * (y0 - ly / 2), Omega = -0.5 * rate;
   const double dt = s.dt();
   for (int checkpoint = 1; checkpoint <= 4; ++checkpoint) {

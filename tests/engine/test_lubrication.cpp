@@ -61,8 +61,8 @@ TEST(LubricationLog, ShearTermFormulaAndTorques) {
   const double ai = 1.0, aj = 1.4, h = 0.02;
   const double r = ai + aj + h;
   // j slides past i along +y with speed 0.1, no rotation: v_t = 0.1 y^, v_n = 0.
-  const PairGeometry g = make_pair_geometry(Vec3(r, 0, 0), r, Vec3(0, 0.1, 0), ai, aj,
-                                            Vec3::Zero(), Vec3::Zero());
+  const PairGeometry g =
+      make_pair_geometry(Vec3(r, 0, 0), r, Vec3(0, 0.1, 0), ai, aj, Vec3::Zero(), Vec3::Zero());
   PairForce out;
   lubrication_force(p, g, out);
   const double b = aj / ai;
@@ -75,8 +75,8 @@ TEST(LubricationLog, ShearTermFormulaAndTorques) {
   EXPECT_NEAR(out.torque_j.z(), aj * spec, 1e-12 * spec);
   // Swapping the roles of i and j gives exactly the opposite force (Newton's third law for
   // unequal radii, which LAMMPS lubricate/poly misses).
-  const PairGeometry g2 = make_pair_geometry(Vec3(-r, 0, 0), r, Vec3(0, -0.1, 0), aj, ai,
-                                             Vec3::Zero(), Vec3::Zero());
+  const PairGeometry g2 =
+      make_pair_geometry(Vec3(-r, 0, 0), r, Vec3(0, -0.1, 0), aj, ai, Vec3::Zero(), Vec3::Zero());
   PairForce out2;
   lubrication_force(p, g2, out2);
   EXPECT_NEAR(out2.f_i.y(), -out.f_i.y(), 1e-14 * spec);
@@ -92,8 +92,8 @@ TEST(LubricationLog, ShearTermFormulaAndTorques) {
 TEST(LubricationLog, SwitchOff) {
   LubricationParams p;
   p.log_term = false;
-  const PairGeometry g = make_pair_geometry(Vec3(2.05, 0, 0), 2.05, Vec3(0, 0.1, 0), 1, 1,
-                                            Vec3::Zero(), Vec3::Zero());
+  const PairGeometry g =
+      make_pair_geometry(Vec3(2.05, 0, 0), 2.05, Vec3(0, 0.1, 0), 1, 1, Vec3::Zero(), Vec3::Zero());
   PairForce out;
   lubrication_force(p, g, out);
   EXPECT_EQ(out.f_i.norm(), 0.0);

@@ -54,7 +54,8 @@ double shape_factor(const RodShape& s) {
 
 struct LoneRod {
   Scene scene;
-  explicit LoneRod(double rate) : scene(Box(20, 20, 20), std::make_shared<SimpleShear>(rate, 20.0)) {}
+  explicit LoneRod(double rate)
+      : scene(Box(20, 20, 20), std::make_shared<SimpleShear>(rate, 20.0)) {}
 };
 
 }  // namespace
@@ -77,8 +78,8 @@ TEST(RodDynamics, LoneRodInSimpleShearFollowsFreeDrainingModel) {
     for (const bool in_plane : {true, false}) {
       LoneRod lr(rate);
       Scene& s = lr.scene;
-      const Vec3 p0 = in_plane ? Vec3(std::cos(0.4), std::sin(0.4), 0)
-                               : Vec3(1, 0.5, 0.8).normalized();
+      const Vec3 p0 =
+          in_plane ? Vec3(std::cos(0.4), std::sin(0.4), 0) : Vec3(1, 0.5, 0.8).normalized();
       const Vec3 R(10, 10, 10);  // U(R) = 0 (SimpleShear is zero on the mid-plane)
       s.bodies.add_rod(s.particles, s.box, shape, R, Quat::FromTwoVectors(Vec3::UnitX(), p0), 1.0);
       s.bodies.set_velocity(0, Vec3::Zero(), model.w(p0));
@@ -98,7 +99,8 @@ TEST(RodDynamics, LoneRodInSimpleShearFollowsFreeDrainingModel) {
         worst_w = std::max(worst_w, (s.bodies.w[0] - model.w(p)).norm() / (0.5 * rate));
         if (in_plane) {
           EXPECT_NEAR(p.z(), 0, 1e-12);
-          const double psi = psi0 - 0.5 * rate * std::sqrt(1 - model.lambda * model.lambda) * s.time();
+          const double psi =
+              psi0 - 0.5 * rate * std::sqrt(1 - model.lambda * model.lambda) * s.time();
           const Vec3 p_pred(std::cos(psi), std::sin(psi) / c, 0);
           worst_theta = std::max(worst_theta, std::abs(p.cross(p_pred.normalized()).z()));
         }
@@ -111,10 +113,10 @@ TEST(RodDynamics, LoneRodInSimpleShearFollowsFreeDrainingModel) {
       EXPECT_LT(s.bodies.v[0].norm(), 1e-3 * rate);
       RecordProperty("worst_w_ar" + std::to_string(ar) + (in_plane ? "_in" : "_out"),
                      std::to_string(worst_w));
-      std::printf("AR %.1f %s: lambda %.4f, dt %.3g, max |W - W_model|/(gammadot/2) = %.2e, "
-                  "max axis angle error %.2e\n",
-                  ar, in_plane ? "in-plane" : "out-of-plane", model.lambda, dt, worst_w,
-                  worst_theta);
+      std::printf(
+          "AR %.1f %s: lambda %.4f, dt %.3g, max |W - W_model|/(gammadot/2) = %.2e, "
+          "max axis angle error %.2e\n",
+          ar, in_plane ? "in-plane" : "out-of-plane", model.lambda, dt, worst_w, worst_theta);
     }
   }
 }
@@ -233,9 +235,11 @@ TEST(RodDynamics, CentralPairForcesConserveMomentumAndAngularMomentum) {
     const Momenta m1 = momenta(s);
     EXPECT_LT((m1.P - m0.P).norm(), 1e-13 * m0.p_scale);
     EXPECT_LT((m1.J - m0.J).norm(), 1e-12 * m0.j_scale);
-    std::printf("central forces (lubrication %d): |dP|/scale %.1e, |dJ|/scale %.1e, max "
-                "contacts %lld\n", lubrication, (m1.P - m0.P).norm() / m0.p_scale,
-                (m1.J - m0.J).norm() / m0.j_scale, static_cast<long long>(max_contacts));
+    std::printf(
+        "central forces (lubrication %d): |dP|/scale %.1e, |dJ|/scale %.1e, max "
+        "contacts %lld\n",
+        lubrication, (m1.P - m0.P).norm() / m0.p_scale, (m1.J - m0.J).norm() / m0.j_scale,
+        static_cast<long long>(max_contacts));
   }
 }
 
@@ -246,37 +250,38 @@ TEST(RodDynamics, CentralPairForcesConserveMomentumAndAngularMomentum) {
 // the total torque: J(n+1) - J(n) = dt * sum_m (x_m x f_m + t_m) at every step.
 TEST(RodDynamics, TangentialPairForcesConserveMomentumAndBookAngularMomentum) {
   for (const bool lubrication : {true, false}) {
-  std::shared_ptr<PairForces> pairs;
-  Scene s = colliding_cluster(5, true, lubrication, pairs);
-  const Momenta m0 = momenta(s);
-  Momenta prev = m0;
-  double worst_book = 0, drift = 0;
-  Index max_contacts = 0;
-  // Long enough to collide (t ~ 3), short enough that nothing comes back through the
+    std::shared_ptr<PairForces> pairs;
+    Scene s = colliding_cluster(5, true, lubrication, pairs);
+    const Momenta m0 = momenta(s);
+    Momenta prev = m0;
+    double worst_book = 0, drift = 0;
+    Index max_contacts = 0;
+    // Long enough to collide (t ~ 3), short enough that nothing comes back through the
     // periodic boundary (angular momentum about the origin needs an isolated cluster).
     const auto steps = static_cast<int>(8.0 / s.dt());
     for (int k = 0; k < steps; ++k) {
-    const std::vector<Vec3> x = unwrapped_positions(s);
-    s.run(1);
-    max_contacts = std::max(max_contacts, s.sums.contacts);
-    const Vec3 torque = total_torque(s, x);  // forces of the step just taken
-    const Momenta now = momenta(s);
-    worst_book = std::max(worst_book, (now.J - prev.J - s.dt() * torque).norm());
-    drift = std::max(drift, (now.J - m0.J).norm());
-    prev = now;
-  }
-  if (!lubrication) {
-    EXPECT_GT(max_contacts, 3);
-  }
-  const Momenta m1 = momenta(s);
-  EXPECT_LT((m1.P - m0.P).norm(), 1e-13 * m0.p_scale);
-  EXPECT_LT(worst_book, 1e-13 * m0.j_scale);
-  EXPECT_GT(drift, 1e3 * worst_book);  // the lever-arm torque is really there...
-  EXPECT_LT(drift, 1e-2 * m0.j_scale);  // ...and small (h, delta << a)
-  std::printf("tangential forces (lubrication %d): |dP|/scale %.1e, J bookkeeping %.1e, "
-              "J drift/scale %.1e, max contacts %lld\n", lubrication,
-              (m1.P - m0.P).norm() / m0.p_scale, worst_book / m0.j_scale, drift / m0.j_scale,
-              static_cast<long long>(max_contacts));
+      const std::vector<Vec3> x = unwrapped_positions(s);
+      s.run(1);
+      max_contacts = std::max(max_contacts, s.sums.contacts);
+      const Vec3 torque = total_torque(s, x);  // forces of the step just taken
+      const Momenta now = momenta(s);
+      worst_book = std::max(worst_book, (now.J - prev.J - s.dt() * torque).norm());
+      drift = std::max(drift, (now.J - m0.J).norm());
+      prev = now;
+    }
+    if (!lubrication) {
+      EXPECT_GT(max_contacts, 3);
+    }
+    const Momenta m1 = momenta(s);
+    EXPECT_LT((m1.P - m0.P).norm(), 1e-13 * m0.p_scale);
+    EXPECT_LT(worst_book, 1e-13 * m0.j_scale);
+    EXPECT_GT(drift, 1e3 * worst_book);   // the lever-arm torque is really there...
+    EXPECT_LT(drift, 1e-2 * m0.j_scale);  // ...and small (h, delta << a)
+    std::printf(
+        "tangential forces (lubrication %d): |dP|/scale %.1e, J bookkeeping %.1e, "
+        "J drift/scale %.1e, max contacts %lld\n",
+        lubrication, (m1.P - m0.P).norm() / m0.p_scale, worst_book / m0.j_scale, drift / m0.j_scale,
+        static_cast<long long>(max_contacts));
   }
 }
 
@@ -304,9 +309,9 @@ TEST(RodDynamics, NetTorqueIsTheLeverArmMismatch) {
   for (Index i = 0; i < 3; ++i)
     for (Index j = 3; j < 6; ++j) {
       const Vec3 d = before.x[j] - before.x[i];
-      const PairGeometry g = make_pair_geometry(d, d.norm(), before.v[j] - before.v[i],
-                                                before.radius[i], before.radius[j],
-                                                before.w[i], before.w[j]);
+      const PairGeometry g =
+          make_pair_geometry(d, d.norm(), before.v[j] - before.v[i], before.radius[i],
+                             before.radius[j], before.w[i], before.w[j]);
       PairForce f;
       if (!lubrication_force(lub, g, f)) continue;
       ++active;
@@ -325,12 +330,13 @@ TEST(RodDynamics, NetTorqueIsTheLeverArmMismatch) {
 TEST(RodDynamics, MembersOfOneRodExertNothingOnEachOther) {
   Scene s = test::still_scene(30);
   for (const double ar : {1.5, 2.0, 3.0})
-    s.bodies.add_rod(s.particles, s.box, RodShape::preset(ar),
-                     Vec3(10, 10 * ar - 5, 10), Quat(Eigen::AngleAxisd(ar, Vec3(1, 2, 3).normalized())),
-                     1.0);
-  for (Index b = 0; b < 3; ++b) s.bodies.set_velocity(b, Vec3(0.1, 0.2, -0.1), Vec3(0.3, -0.5, 0.2));
+    s.bodies.add_rod(s.particles, s.box, RodShape::preset(ar), Vec3(10, 10 * ar - 5, 10),
+                     Quat(Eigen::AngleAxisd(ar, Vec3(1, 2, 3).normalized())), 1.0);
+  for (Index b = 0; b < 3; ++b)
+    s.bodies.set_velocity(b, Vec3(0.1, 0.2, -0.1), Vec3(0.3, -0.5, 0.2));
   s.bodies.place_all_members(s.particles, s.box);
-  auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.5}, 0.3);
+  auto pairs =
+      std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.5}, 0.3);
   s.engines = {pairs, std::make_shared<test::StressRequest>(), std::make_shared<VelocityVerlet>(),
                std::make_shared<RigidBodyIntegrator>()};
   s.set_dt(1e-4);
@@ -360,7 +366,8 @@ TEST(RodDynamics, MembersOfOneRodExertNothingOnEachOther) {
 
 TEST(RodDynamics, IntegratorMustFollowVelocityVerlet) {
   Scene s = test::still_scene(20);
-  s.bodies.add_rod(s.particles, s.box, RodShape::preset(2.0), Vec3(10, 10, 10), Quat::Identity(), 1.0);
+  s.bodies.add_rod(s.particles, s.box, RodShape::preset(2.0), Vec3(10, 10, 10), Quat::Identity(),
+                   1.0);
   s.engines = {std::make_shared<StokesDrag>(), std::make_shared<RigidBodyIntegrator>()};
   s.set_dt(1e-3);
   EXPECT_THROW(s.run(1), InputError);

@@ -74,8 +74,8 @@ TEST(RodGeometry, MatchesMonteCarlo) {
       bool inside = false;
       for (const Vec3& c : d) inside = inside || (r - c).squaredNorm() < a * a;
       if (!inside) continue;
-      const double q[5] = {1, r.y() * r.y() + r.z() * r.z(), r.x() * r.x() + r.z() * r.z(),
-                           r.x(), r.x() * r.y()};
+      const double q[5] = {1, r.y() * r.y() + r.z() * r.z(), r.x() * r.x() + r.z() * r.z(), r.x(),
+                           r.x() * r.y()};
       for (int j = 0; j < 5; ++j) {
         s[j] += q[j];
         s2[j] += q[j] * q[j];
@@ -86,8 +86,8 @@ TEST(RodGeometry, MatchesMonteCarlo) {
       const double mean = s[j] / n, var = s2[j] / n - mean * mean;
       mc[j] = {vbox * mean, vbox * std::sqrt(var / n)};
     }
-    const double want[5] = {exact.volume, exact.inertia_axial / rho,
-                            exact.inertia_transverse / rho, 0, 0};
+    const double want[5] = {exact.volume, exact.inertia_axial / rho, exact.inertia_transverse / rho,
+                            0, 0};
     const char* what[5] = {"volume", "I_axial/rho", "I_transverse/rho", "first moment x",
                            "product xy"};
     for (int j = 0; j < 5; ++j) {

@@ -41,7 +41,8 @@ TEST(RodPacking, DenseOverlapFreeAndReproducible) {
     const Box box = box_for_rods(n, pp, Vec3(1, 1, 1));
     const auto t0 = std::chrono::steady_clock::now();
     const RodPacking a = rod_packing(box, n, pp);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_NEAR(a.phi, 0.62, 1e-12);
     EXPECT_GE(a.min_gap, 0.999 * pp.inflate) << "AR " << ar;
     Scene s(a.box, std::make_shared<Sinusoidal>(0.0, a.box.edges().y()));
@@ -68,10 +69,11 @@ TEST(RodPacking, DenseOverlapFreeAndReproducible) {
     pp.seed = 8;
     const RodPacking c = rod_packing(box, n, pp);
     EXPECT_GT((a.centre[0] - c.centre[0]).norm(), 1e-3);
-    std::printf("AR %.1f: %lld rods, phi %.3f, min gap %.2e, %d FIRE iterations, %.2f s, "
-                "nematic S %.3f\n",
-                ar, static_cast<long long>(n), a.phi, a.min_gap, a.iterations, secs,
-                es.eigenvalues().maxCoeff());
+    std::printf(
+        "AR %.1f: %lld rods, phi %.3f, min gap %.2e, %d FIRE iterations, %.2f s, "
+        "nematic S %.3f\n",
+        ar, static_cast<long long>(n), a.phi, a.min_gap, a.iterations, secs,
+        es.eigenvalues().maxCoeff());
   }
 }
 
@@ -91,7 +93,8 @@ TEST(RodPacking, MixedRodsAndSpheres) {
   EXPECT_EQ(s.particles.size(), 60 * 3 + 60);
   EXPECT_GE(brute_min_gap(s), 0.999 * pp.inflate);
   // Runs, mixed, with friction: spheres by VelocityVerlet, rods by the rigid-body integrator.
-  auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.3}, 0.3);
+  auto pairs =
+      std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.3}, 0.3);
   s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
                std::make_shared<RigidBodyIntegrator>()};
   s.choose_time_step();
@@ -123,7 +126,8 @@ RodShear rod_shear(std::uint64_t seed) {
   const RodPacking pk = rod_packing(box_for_rods(40, pp, Vec3(1, 1, 1)), 40, pp);
   Scene s(pk.box, std::make_shared<SimpleShear>(0.05, pk.box.edges().y()));
   add_to_scene(pk, s);
-  auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.2}, 0.3);
+  auto pairs =
+      std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.2}, 0.3);
   s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
                std::make_shared<RigidBodyIntegrator>()};
   s.choose_time_step();

@@ -51,11 +51,36 @@ TEST(RunControl, BadInputIsRejectedWithItsName) {
   expect_message([] { Box(0, 1, 1); }, "box Lx");
   expect_message([] { Box(1, -2, 1); }, "box Ly");
   expect_message([] { SimpleShear(std::nan(""), 10); }, "shear_rate");
-  expect_message([] { Particles p; p.add(Vec3(1, 1, 1), -1.0, 1.0); }, "radius");
-  expect_message([] { Particles p; p.add(Vec3(1, 1, 1), 0.0, 1.0); }, "radius");
-  expect_message([] { Particles p; p.add(Vec3(INFINITY, 1, 1), 1.0, 1.0); }, "position");
-  expect_message([] { ContactParams c{7000, 7000, -0.1}; c.validate(); }, "mu_p");
-  expect_message([] { LubricationParams l{1, 0.6, 0.5, true}; l.validate(); }, "h_c");
+  expect_message(
+      [] {
+        Particles p;
+        p.add(Vec3(1, 1, 1), -1.0, 1.0);
+      },
+      "radius");
+  expect_message(
+      [] {
+        Particles p;
+        p.add(Vec3(1, 1, 1), 0.0, 1.0);
+      },
+      "radius");
+  expect_message(
+      [] {
+        Particles p;
+        p.add(Vec3(INFINITY, 1, 1), 1.0, 1.0);
+      },
+      "position");
+  expect_message(
+      [] {
+        ContactParams c{7000, 7000, -0.1};
+        c.validate();
+      },
+      "mu_p");
+  expect_message(
+      [] {
+        LubricationParams l{1, 0.6, 0.5, true};
+        l.validate();
+      },
+      "h_c");
   expect_message([] { Scene(Box(10, 10, 10), nullptr); }, "flow");
   expect_message(
       [] {
