@@ -25,8 +25,9 @@ struct LubricationParams {
 
 // Squeeze resistance 6 pi eta (a_i a_j / (a_i + a_j))^2 / h_eff: symmetric in i and j.
 inline double squeeze_coefficient(double eta, double ai, double aj, double h_eff) {
-  const double ared = ai * aj / (ai + aj);
-  return 6 * pi * eta * ared * ared / h_eff;
+  // (a_i a_j)^2 / ((a_i + a_j)^2 h_eff): one division on the pair loop's critical path.
+  const double prod = ai * aj, sum = ai + aj;
+  return 6 * pi * eta * prod * prod / (sum * sum * h_eff);
 }
 
 // Log shear resistance. SPEC: 6 pi eta a_i * 4 b (2 + b + 2 b^2) / (15 (1 + b)^3), b = a_j/a_i.
