@@ -24,5 +24,6 @@ target_compile_definitions(densus_engine PUBLIC DENSUS_VERSION="${DENSUS_VERSION
 # (portable binaries by default).
 option(DENSUS_NATIVE "Compile for the host CPU (-march=native)" OFF)
 if(DENSUS_NATIVE)
-  target_compile_options(densus_engine PUBLIC -march=native)
+  # GCC 12 reports a false maybe-uninitialized inside its own avx512fintrin.h (Eigen code).
+  target_compile_options(densus_engine PUBLIC -march=native -Wno-maybe-uninitialized)
 endif()
