@@ -7,23 +7,15 @@
 
 #include "bodies/rigid_body_integrator.hpp"
 #include "core/scene.hpp"
+#include "numpy_views.hpp"
 #include "setup/rod_packing.hpp"
 
 namespace py = pybind11;
 using namespace densus;
+using namespace densus::python;
 
 namespace {
 
-py::array vec3_view(std::vector<Vec3>& v, py::handle owner) {
-  return py::array_t<double>({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
-                             {py::ssize_t{sizeof(Vec3)}, py::ssize_t{sizeof(double)}},
-                             v.empty() ? nullptr : v.data()->data(), owner);
-}
-template <class T>
-py::array scalar_view(std::vector<T>& v, py::handle owner) {
-  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(T)}}, v.data(),
-                        owner);
-}
 // Quaternions as [B, 4] (w, x, y, z): a copy (Eigen stores x, y, z, w).
 py::array_t<double> quaternions(const std::vector<Quat>& q) {
   py::array_t<double> a({static_cast<py::ssize_t>(q.size()), py::ssize_t{4}});

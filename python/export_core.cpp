@@ -5,29 +5,14 @@
 #include <pybind11/stl.h>
 
 #include "core/scene.hpp"
+#include "numpy_views.hpp"
 
 namespace py = pybind11;
 using namespace densus;
+using namespace densus::python;
 
 namespace {
 
-// [N, 3] float64 view on a vector of Vec3, kept alive by `owner`.
-py::array vec3_view(std::vector<Vec3>& v, py::handle owner) {
-  return py::array_t<double>({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
-                             {py::ssize_t{sizeof(Vec3)}, py::ssize_t{sizeof(double)}},
-                             v.empty() ? nullptr : v.data()->data(), owner);
-}
-py::array mat3_view(std::vector<Mat3>& v, py::handle owner) {
-  return py::array_t<double>(
-      {static_cast<py::ssize_t>(v.size()), py::ssize_t{3}, py::ssize_t{3}},
-      {py::ssize_t{sizeof(Mat3)}, py::ssize_t{3 * sizeof(double)}, py::ssize_t{sizeof(double)}},
-      v.empty() ? nullptr : v.data()->data(), owner);
-}
-template <class T>
-py::array scalar_view(std::vector<T>& v, py::handle owner) {
-  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {py::ssize_t{sizeof(T)}}, v.data(),
-                        owner);
-}
 void assign_vec3(std::vector<Vec3>& dst,
                  const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                  const char* name) {
