@@ -55,8 +55,8 @@ def test_writes_h5md_layout(tmp_path):
 
 
 def test_resume_after_kill_matches_uninterrupted(tmp_path):
-    common = ["--n", "150", "--phi", "0.52", "--strain", "0.04", "--snapshot-every", "200",
-              "--checkpoint-every", "400", "--quiet"]
+    common = ["--n", "150", "--phi", "0.52", "--strain", "0.2", "--snapshot-every", "1000",
+              "--checkpoint-every", "2000", "--quiet"]
     ref = str(tmp_path / "ref.h5")
     run_script(*common, "--out", ref)
     # Kill -9 a run at a random moment after its first checkpoint, then resume it.
