@@ -32,14 +32,22 @@ PHI, RATE, MU_P, DT = 0.55, 0.01, 0.2, 2e-4
 WARM_RATE = 0.3  # warm-up shear rate (contacts form quickly), then relaxation at RATE
 
 
-def make_scene(box, radius, species, rate, mu_p=MU_P, integrate=True):
+def make_scene(box, radius, species, rate, mu_p=MU_P, integrate=True, integrator="explicit"):
+    """The benchmark's scene. integrator "explicit" runs at LAMMPS' dt (DT); "implicit" or
+    "shardlow" (LubricationSplitting) at densus' automatic, contact-limited step."""
     scene = densus.Scene(box, densus.SimpleShear(rate, box.edges[1]))
     for a, s in zip(radius, species):
         scene.particles.add([0.0, 0.0, 0.0], float(a), 1.0, int(s))
     pairs = densus.PairForces(densus.Lubrication(log_term=False),
                               densus.HookeanContact(mu_p=mu_p))
-    scene.engines = [pairs, densus.StokesDrag()] + ([densus.VelocityVerlet()] if integrate else [])
-    scene.dt = DT
+    forces = [pairs, densus.StokesDrag()]
+    if integrator != "explicit":
+        forces.append(densus.LubricationSplitting(pairs, scheme=integrator))
+    scene.engines = forces + ([densus.VelocityVerlet()] if integrate else [])
+    if integrator == "explicit":
+        scene.dt = DT
+    else:
+        scene.choose_time_step()
     return scene, pairs
 
 
@@ -77,11 +85,12 @@ def prepare(n, seed, warm_steps, relax_steps, workdir):
     return ck, npz, info, scene
 
 
-def load_scene(ck, npz, mu_p=MU_P, integrate=True):
+def load_scene(ck, npz, mu_p=MU_P, integrate=True, integrator="explicit"):
     """Scene in the saved state with fresh contact springs (as LAMMPS starts)."""
     d = np.load(npz)
     e = d["edges"]
-    scene, pairs = make_scene(densus.Box(*e), d["radius"], d["species"], RATE, mu_p, integrate)
+    scene, pairs = make_scene(densus.Box(*e), d["radius"], d["species"], RATE, mu_p, integrate,
+                              integrator)
     densus.restore_checkpoint(scene, None, ck)  # no pairs: springs start at zero
     return scene, pairs
 
@@ -128,26 +137,26 @@ def run_lammps(lmp, data, steps, workdir, mu_p=MU_P, dump=None):
                 builds=int(builds[-1]) if builds else -1)
 
 
-def run_densus(ck, npz, steps, threads):
+def run_densus(ck, npz, steps, threads, integrator="explicit"):
     """Times `steps` steps in a fresh process with OMP_NUM_THREADS = threads."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     out = subprocess.run([sys.executable, os.path.abspath(__file__), "--worker", ck, npz,
-                          str(steps)], env=env, capture_output=True, text=True)
+                          str(steps), integrator], env=env, capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(f"densus worker failed:\n{out.stdout}\n{out.stderr}")
-    loop_s, builds, z = (float(v) for v in out.stdout.split()[-3:])
-    return dict(loop_s=loop_s, builds=int(builds), contact_number=z)
+    loop_s, builds, z, dt = (float(v) for v in out.stdout.split()[-4:])
+    return dict(loop_s=loop_s, builds=int(builds), contact_number=z, dt=dt)
 
 
-def worker(ck, npz, steps):
-    scene, pairs = load_scene(ck, npz)
+def worker(ck, npz, steps, integrator="explicit"):
+    scene, pairs = load_scene(ck, npz, integrator=integrator)
     scene.run(1)  # list build + first forces, like LAMMPS' setup (outside its loop time)
     b0 = pairs.neighbour_builds
     t0 = time.perf_counter()
     if steps > 0:
         scene.run(steps)
     dt = time.perf_counter() - t0
-    print(dt, pairs.neighbour_builds - b0, scene.observables().contact_number)
+    print(dt, pairs.neighbour_builds - b0, scene.observables().contact_number, scene.dt)
 
 
 def count_instructions(cmd, toggle, env):
@@ -277,11 +286,26 @@ def main():
     ap.add_argument("--instructions", type=int, default=0, metavar="STEPS",
                     help="also count instructions per particle-step (callgrind, 1 thread) "
                          "for the first N over STEPS steps: independent of the machine's load")
-    ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--time-to-solution", action="store_true",
+                    help="wall seconds per strain unit (phi 0.56 by default, N 1000 and 4000): "
+                         "densus explicit (dt 2e-4), densus implicit and shardlow (automatic "
+                         "dt) and LAMMPS (dt 2e-4), side by side with ratios")
+    ap.add_argument("--phi", type=float, default=None,
+                    help=f"volume fraction (default {PHI}; 0.56 with --time-to-solution)")
+    ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
-        worker(a.worker[0], a.worker[1], int(a.worker[2]))
+        worker(a.worker[0], a.worker[1], int(a.worker[2]), *a.worker[3:])
         return
+    global PHI
+    if a.phi is not None:
+        PHI = a.phi
+    elif a.time_to_solution:
+        PHI = 0.56
+    if a.time_to_solution:
+        if a.sizes == [1000, 4000, 16000]:
+            a.sizes = [1000, 4000]
+        return time_to_solution(a)
     if a.quick:
         a.sizes, a.steps, a.warm_steps, a.relax_steps = [500], 200, 600, 100
     workdir = a.workdir or tempfile.mkdtemp(prefix="densus-bench-")
@@ -334,6 +358,48 @@ def main():
         print(f"{r['n']:>7} " + " ".join(f"{r[t]:>13.3f}" for t in a.threads) +
               f" {r['lammps']:>13.3f} {r['lammps'] / r[t1]:>19.2f} {sc:>13}")
     print("scaling: us/particle-step relative to the smallest N (1.00 = linear in N)")
+    load = os.getloadavg()
+    print(f"load average at the end {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
+
+
+def time_to_solution(a):
+    """Seconds of wall time per strain unit: (wall time per step) / (rate dt)."""
+    workdir = a.workdir or tempfile.mkdtemp(prefix="densus-tts-")
+    os.makedirs(workdir, exist_ok=True)
+    if a.quick:
+        a.sizes, a.steps, a.warm_steps, a.relax_steps = [500], 200, 600, 100
+    load = os.getloadavg()
+    print(f"time to solution: phi {PHI}, shear rate {RATE}, mu_p {MU_P}, log term off, "
+          f"{a.steps} timed steps per run; load average {load[0]:.2f} on {os.cpu_count()} CPUs",
+          flush=True)
+    codes = ["explicit", "implicit", "shardlow"]
+    rows = []
+    for n in a.sizes:
+        ck, npz, info, scene = prepare(n, a.seed, a.warm_steps, a.relax_steps, workdir)
+        data = os.path.join(workdir, f"state{n}.data")
+        write_lammps_data(data, scene)
+        lm = run_lammps(a.lmp, data, a.steps, workdir)
+        per_strain = lambda wall, steps, dt: wall / steps / (RATE * dt)  # noqa: E731
+        row = dict(n=n, lammps=per_strain(lm["loop_s"], lm["steps"], DT))
+        for code in codes:
+            for t in a.threads:
+                d = run_densus(ck, npz, a.steps, t, code)
+                row[(code, t)] = per_strain(d["loop_s"], a.steps, d["dt"])
+                row[("dt", code)] = d["dt"]
+                row[("us", code, t)] = 1e6 * d["loop_s"] / (a.steps * n)
+        rows.append(row)
+        print(f"N {n}: LAMMPS {row['lammps']:.1f} s/strain (dt {DT}); " + "; ".join(
+            f"{c} dt {row[('dt', c)]:.3g}: " + ", ".join(
+                f"{t} thr {row[(c, t)]:.1f} s ({row[('us', c, t)]:.3f} us/particle-step)"
+                for t in a.threads) for c in codes), flush=True)
+    print()
+    print("wall seconds per strain unit (LAMMPS on 1 process; ratio = LAMMPS / densus)")
+    cols = [(c, t) for c in codes for t in a.threads]
+    print(f"{'N':>6} {'LAMMPS':>8} " + " ".join(f"{f'{c} {t}thr':>13}" for c, t in cols) + "   "
+          + " ".join(f"{f'ratio {c} {t}thr':>18}" for c, t in cols))
+    for r in rows:
+        print(f"{r['n']:>6} {r['lammps']:>8.1f} " + " ".join(f"{r[k]:>13.1f}" for k in cols)
+              + "   " + " ".join(f"{r['lammps'] / r[k]:>18.2f}" for k in cols))
     load = os.getloadavg()
     print(f"load average at the end {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
 

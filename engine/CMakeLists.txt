@@ -7,6 +7,7 @@ add_library(densus_engine STATIC
   forces/pair_forces.cpp
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
+  integrate/lubrication_splitting.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
   bodies/rod_geometry.cpp

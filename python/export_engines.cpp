@@ -6,6 +6,7 @@
 #include "core/scene.hpp"
 #include "forces/drag_engine.hpp"
 #include "forces/pair_forces.hpp"
+#include "integrate/lubrication_splitting.hpp"
 #include "integrate/velocity_verlet.hpp"
 
 namespace py = pybind11;
@@ -19,17 +20,20 @@ void export_engines(py::module_& m) {
                                 "Regularised lubrication (SPEC §3.2): squeeze 6 pi eta "
                                 "(a_i a_j/(a_i+a_j))^2 v_n / max(h, h_c a') and the log shear "
                                 "term, zero beyond h_out a'.")
-      .def(py::init([](double eta, double h_c, double h_out, bool log_term) {
-             LubricationParams p{eta, h_c, h_out, log_term};
+      .def(py::init([](double eta, double h_c, double h_out, bool log_term, bool ambient_strain) {
+             LubricationParams p{eta, h_c, h_out, log_term, ambient_strain};
              p.validate();
              return p;
            }),
            py::arg("eta") = 1.0, py::arg("h_c") = 1e-3, py::arg("h_out") = 0.5,
-           py::arg("log_term") = true)
+           py::arg("log_term") = true, py::arg("ambient_strain") = false,
+           "ambient_strain: squeeze on v_n - h n.E.n (LAMMPS lubricate/poly's form, SPEC §3.2 "
+           "variant); off: the paper's v_n.")
       .def_readonly("eta", &LubricationParams::eta)
       .def_readonly("h_c", &LubricationParams::h_c)
       .def_readonly("h_out", &LubricationParams::h_out)
-      .def_readonly("log_term", &LubricationParams::log_term);
+      .def_readonly("log_term", &LubricationParams::log_term)
+      .def_readonly("ambient_strain", &LubricationParams::ambient_strain);
 
   py::class_<ContactParams>(m, "HookeanContact",
                             "Hookean contact (SPEC §3.3): -k_n delta n + k_t xi, Coulomb cap "
@@ -55,7 +59,28 @@ void export_engines(py::module_& m) {
       .def_property_readonly("neighbour_builds",
                              [](const PairForces& p) { return p.neighbours().builds(); })
       .def_property_readonly("neighbour_pairs",
-                             [](const PairForces& p) { return p.neighbours().pair_count(); });
+                             [](const PairForces& p) { return p.neighbours().pair_count(); })
+      .def_property_readonly("squeeze_split", &PairForces::squeeze_split);
+
+  py::class_<LubricationSplitting, Engine, std::shared_ptr<LubricationSplitting>>(
+      m, "LubricationSplitting",
+      "Stable squeeze lubrication (SPEC §4): the PairForces engine leaves its squeeze term to "
+      "this engine, which integrates it pair by pair: scheme 'implicit' (backward Euler, "
+      "symmetric Gauss-Seidel over the pairs, `sweeps` passes) or 'shardlow' (exact pairwise "
+      "relaxation, forward + backward sweep). Place it after every force engine and before "
+      "VelocityVerlet; the time step is then set by the contacts and the drag.")
+      .def(py::init([](std::shared_ptr<PairForces> pairs, const std::string& scheme, int sweeps) {
+             return std::make_shared<LubricationSplitting>(
+                 std::move(pairs), LubricationSplitting::scheme_from_name(scheme), sweeps);
+           }),
+           py::arg("pairs"), py::arg("scheme") = "implicit", py::arg("sweeps") = 2)
+      .def_property_readonly("scheme",
+                             [](const LubricationSplitting& e) {
+                               return LubricationSplitting::scheme_name(e.scheme());
+                             })
+      .def_property_readonly("sweeps", &LubricationSplitting::sweeps)
+      .def("residual", &LubricationSplitting::residual, py::arg("scene"),
+           "Relative residual of the backward-Euler squeeze system after the last step.");
 
   py::class_<StokesDrag, Engine, std::shared_ptr<StokesDrag>>(
       m, "StokesDrag", "F = 6 pi eta a (U - u), T = 8 pi eta a^3 (Omega - w).")

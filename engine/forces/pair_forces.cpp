@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.hpp"
 #include "core/scene.hpp"
 
 namespace densus {
@@ -91,16 +92,37 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
   if (lub_) {
     for (double ai : radii)
       for (double aj : radii) {
-        const double m_eff = mass(ai) * mass(aj) / (mass(ai) + mass(aj));
-        const double zeta = squeeze_coefficient(lub_->eta, ai, aj, lub_->h_c * std::min(ai, aj));
-        lim.lubrication =
-            std::min(lim.lubrication, TimeStepConstants::c_lubrication * m_eff / zeta);
+        const double h_c = lub_->h_c * std::min(ai, aj);
+        const double mi = mass(ai), mj = mass(aj);
+        if (!squeeze_split_) {
+          // Explicit squeeze: the relaxation of the normal relative velocity at h_c.
+          const double m_eff = mi * mj / (mi + mj);
+          const double zeta = squeeze_coefficient(lub_->eta, ai, aj, h_c);
+          lim.lubrication =
+              std::min(lim.lubrication, TimeStepConstants::c_lubrication * m_eff / zeta);
+        }
+        if (lub_->log_term) {
+          // The log shear term stays explicit in every scheme: relaxation of the tangential
+          // relative surface velocity, whose inverse effective mass counts the spins too
+          // (1/m + a^2/I = 3.5/m for a solid sphere). About 10x above the contact limit.
+          const double inv_m_t =
+              1 / mi + 1 / mj + ai * ai / (0.4 * mi * ai * ai) + aj * aj / (0.4 * mj * aj * aj);
+          const double zeta_t = shear_log_coefficient(lub_->eta, ai, aj, std::min(ai, aj), h_c);
+          lim.lubrication =
+              std::min(lim.lubrication, TimeStepConstants::c_lubrication / (inv_m_t * zeta_t));
+        }
       }
   }
 }
 
 void PairForces::apply(Scene& scene) {
   if (!lub_ && !contact_) return;
+  if (squeeze_split_ && !squeeze_taken_)
+    throw InputError(
+        "PairForces leaves the squeeze term to LubricationSplitting, but no "
+        "LubricationSplitting ran after it last step: add it to scene.engines after the force "
+        "engines and before VelocityVerlet");
+  squeeze_taken_ = !(squeeze_split_ && lub_);
   update_neighbours(scene);
   const bool stress = scene.particle_stress_requested();
   if (lub_ && contact_) {
@@ -130,6 +152,10 @@ void PairForces::loop(Scene& scene) {
     sc_buf_.resize(static_cast<std::size_t>(nthreads));
     sl_buf_.resize(static_cast<std::size_t>(nthreads));
   }
+  const bool split = Lub && squeeze_split_;
+  const bool ambient = Lub && lub_->ambient_strain;
+  const Flow& flow = scene.flow();
+  sq_buf_.resize(static_cast<std::size_t>(nthreads));
   // Interaction range of a pair: lubrication reaches h_out a', contact only touching pairs.
   const double gap_rel = Lub ? lub_->h_out : 0.0;
   const FastImage image(box);
@@ -162,6 +188,8 @@ void PairForces::loop(Scene& scene) {
         sl = slb.data();
       }
     }
+    auto& squeeze = sq_buf_[static_cast<std::size_t>(tid)];
+    squeeze.clear();
     // sum over pairs of d (x) f_i (= -W, W = r_ij (x) F_ij with F_ij = -f_i)
     double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     Index contacts = 0;
@@ -187,8 +215,19 @@ void PairForces::loop(Scene& scene) {
         const PairGeometry g = make_pair_geometry(d, std::sqrt(r2), dv, ai, aj, wi, p.w[j]);
         // Only the non-zero parts are accumulated.
         if constexpr (Lub) {
+          const double h_eff = effective_gap(*lub_, g);
+          // n.E.n of the imposed flow at the pair's mid-point (ambient-strain form only).
+          const double nEn =
+              ambient ? normal_strain_rate(g.n, flow.dux_dy(xi.y() + 0.5 * d.y())) : 0.0;
           PairForce lub;
-          lubrication_force(*lub_, g, lub);
+          if (split) {
+            const double zeta = squeeze_coefficient(lub_->eta, ai, aj, h_eff);
+            const double shift = -ky * le_velocity * g.n.x() - (ambient ? g.h * nEn : 0.0);
+            squeeze.push_back(SqueezePair{i, j, g.n, d, zeta, shift});
+          } else {
+            squeeze_force(*lub_, g, h_eff, nEn, lub);
+          }
+          if (lub_->log_term) log_shear_force(*lub_, g, h_eff, lub);
           fi_sum += lub.f_i;
           f[j] -= lub.f_i;
           add_outer(wl, d, lub.f_i);
@@ -247,6 +286,12 @@ void PairForces::loop(Scene& scene) {
         }
       }
     }
+  }
+  if (split) {
+    squeeze_pairs_.clear();
+    for (const auto& b : sq_buf_) squeeze_pairs_.insert(squeeze_pairs_.end(), b.begin(), b.end());
+  } else {
+    squeeze_pairs_.clear();
   }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;

@@ -9,6 +9,7 @@
 #include "core/neighbour_list.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/squeeze_pair.hpp"
 
 namespace densus {
 
@@ -27,6 +28,15 @@ class PairForces final : public Engine {
   // Ensures the list is current (used before restoring a checkpoint's contact history).
   void update_neighbours(const Scene& scene);
 
+  // Split squeeze: the loop does not apply the squeeze term but lists the lubricated pairs
+  // (squeeze_pairs()) for a splitting integrator, which must run later in the same step and
+  // call take_squeeze_pairs(). Set by LubricationSplitting; off = explicit squeeze force.
+  void set_squeeze_split(bool on) { squeeze_split_ = on; }
+  bool squeeze_split() const { return squeeze_split_; }
+  const std::vector<SqueezePair>& squeeze_pairs() const { return squeeze_pairs_; }
+  // Marks this step's squeeze pairs as integrated (checked at the next step).
+  void take_squeeze_pairs() { squeeze_taken_ = true; }
+
  private:
   template <bool Lub, bool Contact, bool Stress>
   void loop(Scene& scene);
@@ -36,6 +46,10 @@ class PairForces final : public Engine {
   // Per-thread force/torque/stress buffers (thread 0 writes straight into the particles).
   std::vector<std::vector<Vec3>> f_buf_, t_buf_;
   std::vector<std::vector<Mat3>> sc_buf_, sl_buf_;
+  bool squeeze_split_ = false;
+  bool squeeze_taken_ = true;
+  std::vector<SqueezePair> squeeze_pairs_;
+  std::vector<std::vector<SqueezePair>> sq_buf_;  // per thread, concatenated in thread order
 };
 
 }  // namespace densus

@@ -18,6 +18,11 @@ def add_common_arguments(ap, out_default):
                     help="rod aspect ratio with --rods: 1.5, 2, 3, ... (n_s = 2 AR - 1 spheres at spacing a)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--no-log-term", action="store_true", help="switch the log shear lubrication off")
+    ap.add_argument("--ambient-strain", action="store_true",
+                    help="squeeze on v_n - h n.E.n (LAMMPS lubricate/poly's form); default: v_n")
+    ap.add_argument("--integrator", default="implicit", choices=("implicit", "shardlow", "explicit"),
+                    help="squeeze lubrication: implicit (default; backward Euler pair by pair), "
+                         "shardlow (exact pairwise splitting) or explicit (dt ~6x smaller)")
     ap.add_argument("--dt", type=float, default=None, help="override the automatic time step")
     ap.add_argument("--snapshot-every", type=int, default=None, help="steps between particle snapshots")
     ap.add_argument("--observable-every", type=int, default=None, help="steps between observables")

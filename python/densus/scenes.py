@@ -35,10 +35,20 @@ def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
     raise ValueError(f"flow = {name!r} is invalid: must be one of {', '.join(FLOWS)}")
 
 
-def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt):
-    """Scene of the packing's spheres in `flow`, starting with the streaming velocity."""
+INTEGRATORS = ("implicit", "shardlow", "explicit")
+DEFAULT_INTEGRATOR = "implicit"
+
+
+def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
+                integrator=DEFAULT_INTEGRATOR, ambient_strain=False):
+    """Scene of the packing's spheres in `flow`, starting with the streaming velocity.
+
+    integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
+    (backward Euler by pairwise Gauss-Seidel, LubricationSplitting), "shardlow" (exact
+    pairwise splitting) or "explicit" (velocity Verlet on every force; dt ~6x smaller)."""
     _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
            "a finite number >= 0")
+    _check("integrator", integrator, integrator in INTEGRATORS, "one of " + ", ".join(INTEGRATORS))
     scene = core.Scene(packing.box, flow)
     rods = isinstance(packing, core.RodPacking)
     if rods:
@@ -55,9 +65,13 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt):
         y = p.x[:, 1]
         p.v[:, 0] = [flow.ux(yy) for yy in y]
         p.w[:, 2] = [-0.5 * flow.dux_dy(yy) for yy in y]
-    lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term)
+    lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term,
+                           ambient_strain=bool(ambient_strain))
     pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
-    scene.engines = [pairs, core.StokesDrag(), core.VelocityVerlet()]
+    forces = [pairs, core.StokesDrag()]
+    if integrator != "explicit":
+        forces.append(core.LubricationSplitting(pairs, scheme=integrator))
+    scene.engines = forces + [core.VelocityVerlet()]
     if rods:
         scene.engines = scene.engines + [core.RigidBodyIntegrator()]
     limits = scene.choose_time_step()
@@ -71,6 +85,7 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt):
         dt_limit_contact=limits.contact, dt_limit_lubrication=limits.lubrication,
         dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
         packing_min_gap=float(packing.min_gap), max_shear_rate=flow.max_shear_rate,
+        integrator=integrator, ambient_strain=bool(ambient_strain),
     )
     if rods:
         parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
@@ -81,7 +96,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt):
 
 def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
                 log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
-                dt=None, packing=None, rods=False, aspect_ratio=2.0):
+                dt=None, packing=None, rods=False, aspect_ratio=2.0,
+                integrator=DEFAULT_INTEGRATOR, ambient_strain=False):
     """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5); with
     rods=True, rigid rods of aspect_ratio (1.5, 2, 3, ...: n_s = 2 AR - 1 spheres of radius a
     at spacing a, SPEC §3.4; the paper's rods are frictionless, mu_p = 0).
@@ -99,7 +115,7 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
         packing = core.random_packing(phi=phi, n=n, box=box, aspect=list(aspect), seed=seed)
     flow = core.SimpleShear(shear_rate, packing.box.edges[1])
     scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
-                                           skin, dt)
+                                           skin, dt, integrator, ambient_strain)
     parameters.update(shear_rate=float(shear_rate), kappa=0.0, phi_target=float(phi),
                       seed=int(seed))
     return scene, pairs, parameters
@@ -107,7 +123,8 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
 
 def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k_t=7000.0,
                      h_c=1e-3, h_out=0.5, skin=0.3, dt=None, profile=None, packing=None,
-                     rods=False, aspect_ratio=2.0):
+                     rods=False, aspect_ratio=2.0, integrator=DEFAULT_INTEGRATOR,
+                     ambient_strain=False):
     """Spheres (or, rods=True, rigid rods of aspect_ratio) in the sinusoidal flow
     U_x = kappa sin(2 pi y / Ly) (fixed periodic box), or in a tabulated periodic profile
     (`profile`: U_x samples at y_k = k Ly / n)."""
@@ -120,7 +137,7 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     ly = packing.box.edges[1]
     flow = core.Sinusoidal(kappa, ly) if profile is None else core.TabulatedFlow(list(profile), ly)
     scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
-                                           skin, dt)
+                                           skin, dt, integrator, ambient_strain)
     parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
                       seed=int(seed))
     return scene, pairs, parameters
@@ -135,6 +152,9 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     total_steps = int(math.ceil(strain / (rate * scene.dt)))
     _check("total steps (strain / (rate dt))", total_steps, total_steps >= 1, ">= 1")
     _check("snapshot_every", snapshot_every, snapshot_every >= 1, ">= 1 step")
+    # End on a snapshot: the run goes on to the next multiple of snapshot_every (less than
+    # one snapshot interval past `strain`), so the file holds the state at its final strain.
+    total_steps = snapshot_every * int(math.ceil(total_steps / snapshot_every))
     observable_every = observable_every or max(1, snapshot_every // 10)
     checkpoint_every = checkpoint_every or snapshot_every * 10
     parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,

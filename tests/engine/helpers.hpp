@@ -2,10 +2,12 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "core/scene.hpp"
 #include "forces/drag_engine.hpp"
 #include "forces/pair_forces.hpp"
+#include "integrate/lubrication_splitting.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "setup/packing.hpp"
 
@@ -31,8 +33,10 @@ struct ShearSystem {
   Scene scene;
 };
 
+// integrator: "explicit", or a LubricationSplitting scheme ("implicit", "shardlow").
 inline ShearSystem sheared_packing(Index n, double phi, double mu_p, double rate,
-                                   std::uint64_t seed, bool log_term = false) {
+                                   std::uint64_t seed, bool log_term = false,
+                                   const std::string& integrator = "explicit") {
   PackingParams pp;
   pp.phi = phi;
   pp.seed = seed;
@@ -49,7 +53,11 @@ inline ShearSystem sheared_packing(Index n, double phi, double mu_p, double rate
   ContactParams con;
   con.mu_p = mu_p;
   auto pairs = std::make_shared<PairForces>(lub, con, 0.3);
-  s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+  s.engines = {pairs, std::make_shared<StokesDrag>()};
+  if (integrator != "explicit")
+    s.engines.push_back(std::make_shared<LubricationSplitting>(
+        pairs, LubricationSplitting::scheme_from_name(integrator)));
+  s.engines.push_back(std::make_shared<VelocityVerlet>());
   s.choose_time_step();
   return {pairs, std::move(s)};
 }

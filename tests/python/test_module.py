@@ -25,11 +25,18 @@ def test_arrays_are_views_without_copies():
     assert p.stress_contact.shape == (200, 3, 3)
 
 
-def test_run_gives_finite_rheology_and_reports_time_step():
-    scene, pairs, params = small_scene()
+@pytest.mark.parametrize("integrator, limiting, dt", [
+    ("explicit", "lubrication", 2e-4),  # SPEC §4: the h_c-saturated squeeze sets it
+    ("implicit", "contact", 1.22e-3),   # 0.05 sqrt(m_min / k_n)
+    ("shardlow", "contact", 1.22e-3),
+])
+def test_run_gives_finite_rheology_and_reports_time_step(integrator, limiting, dt):
+    scene, pairs, params = small_scene(integrator=integrator)
     lim = scene.time_step_limits()
-    assert lim.limiting == "lubrication"
-    assert scene.dt == pytest.approx(2e-4, rel=0.05)
+    assert lim.limiting == limiting
+    assert scene.dt == pytest.approx(dt, rel=0.05)
+    assert params["integrator"] == integrator
+    assert pairs.squeeze_split == (integrator != "explicit")
     scene.run(2000)
     o = scene.observables()
     assert np.isfinite(o.mu) and np.isfinite(o.pressure)
@@ -44,6 +51,7 @@ def test_run_gives_finite_rheology_and_reports_time_step():
     (dict(shear_rate=0.0), "shear_rate"),
     (dict(shear_rate=float("inf")), "shear_rate"),
     (dict(n=1), "n_particles"),
+    (dict(integrator="rk4"), "integrator"),
 ])
 def test_bad_input_names_parameter(kw, name):
     with pytest.raises(ValueError, match=name):

@@ -1,0 +1,18 @@
+// One lubricated pair whose squeeze term is left to a splitting integrator
+// (integrate/lubrication_splitting.hpp) instead of being applied as an explicit force.
+#pragma once
+
+#include "core/types.hpp"
+
+namespace densus {
+
+struct SqueezePair {
+  Index i, j;    // particles, i < j
+  Vec3 n;        // unit vector from i to j at the start of the step
+  Vec3 d;        // r_j - r_i (minimum image), for the stress
+  double zeta;   // squeeze resistance 6 pi eta (a_i a_j/(a_i+a_j))^2 / h_eff
+  double shift;  // the squeeze acts on (u_j - u_i).n + shift: the Lees-Edwards image
+                 // velocity of j, and -h n.E.n with the ambient-strain option
+};
+
+}  // namespace densus

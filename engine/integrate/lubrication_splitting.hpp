@@ -1,0 +1,76 @@
+// Stable integration of the stiff squeeze lubrication (SPEC §4), so that the time step is set
+// by the contacts and the drag alone.
+//
+// PairForces (in split mode) lists the lubricated pairs instead of applying their squeeze
+// force. This engine, run after every force engine and before the integrators, finds for
+// each listed pair the impulse J_k along n_k that the squeeze transmits over the step, from
+// the velocities that the other forces give at the end of the step:
+//   v* = v(n-1/2) + dt F_other / m            (rigid bodies: V*, L* = L + dt T_other)
+// and writes it back as the force J_k / dt on the pair, so the integrators (VelocityVerlet,
+// RigidBodyIntegrator) apply it unchanged and the squeeze stress is -(1/V) sum d_k (x) F_k,
+// the momentum actually transferred. Two schemes:
+//
+//  - Implicit (default): backward Euler for the squeeze, (M + dt R) v(n+1/2) = M v*, R the
+//    sum of the pairs' zeta_k n_k n_k^T blocks, solved pair by pair by symmetric Gauss-Seidel
+//    (forward then backward over the pairs; `sweeps` passes, alternating the direction):
+//      J_k = zeta_k dt (vn_k^other + s_k) / (1 + zeta_k dt k_k),
+//    vn_k^other the pair's normal relative velocity without its own impulse, k_k its inverse
+//    effective mass along n_k, s_k the shift of SqueezePair. One pass is exact for an isolated
+//    pair; in a network the passes converge to the implicit solution (residual()).
+//    Backward Euler keeps the terminal velocity F/zeta of a pair pushed by a steady force
+//    exact at any dt, which is what matters in the overdamped regime.
+//  - Shardlow: pairwise exact splitting (Shardlow 2003, as LAMMPS' fix shardlow for DPD):
+//    each pair's normal velocity relaxes as vn -> vn exp(-zeta_k k_k dt/2) in a forward
+//    and then a backward sweep. Exact for the free decay, but the kick-then-relax order
+//    lowers the terminal velocity of a pair under a steady force by
+//    x e^-x / (1 - e^-x), x = zeta k dt (0.2 at h_c and dt 1.2e-3): a stiffer squeeze.
+//
+// Both conserve momentum pair by pair and never raise the kinetic energy of the relative
+// normal motion, whatever zeta dt / m. The sweeps run on one thread (they are a small part of
+// the step; see bench/README.md).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/types.hpp"
+#include "forces/pair_forces.hpp"
+
+namespace densus {
+
+class LubricationSplitting final : public Engine {
+ public:
+  enum class Scheme { Implicit, Shardlow };
+
+  // Puts `pairs` in split mode (its squeeze term comes here). sweeps >= 1.
+  explicit LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme = Scheme::Implicit,
+                                int sweeps = 2);
+  ~LubricationSplitting() override;
+  std::string name() const override { return "LubricationSplitting"; }
+  void apply(Scene& scene) override;
+
+  Scheme scheme() const { return scheme_; }
+  int sweeps() const { return sweeps_; }
+  static std::string scheme_name(Scheme s);
+  static Scheme scheme_from_name(const std::string& name);
+
+  // Impulses J_k of the last step, in the order of PairForces::squeeze_pairs().
+  const std::vector<double>& impulses() const { return impulse_; }
+  // Implicit scheme: max_k |J_k - zeta_k dt (vn_k + s_k)| / max_k |J_k| after the last step,
+  // vn_k from the final velocities (0 when the backward-Euler system is solved exactly).
+  double residual(const Scene& scene) const;
+
+ private:
+  struct Mobility;
+  void check_order(const Scene& scene);
+  std::shared_ptr<PairForces> pairs_;
+  Scheme scheme_;
+  int sweeps_;
+  bool checked_ = false;
+  std::vector<double> impulse_, inv_mass_;
+  std::unique_ptr<Mobility> mob_;
+};
+
+}  // namespace densus
