@@ -66,19 +66,29 @@ void export_engines(py::module_& m) {
       m, "LubricationSplitting",
       "Stable squeeze lubrication (SPEC §4): the PairForces engine leaves its squeeze term to "
       "this engine, which integrates it pair by pair: scheme 'implicit' (backward Euler, "
-      "symmetric Gauss-Seidel over the pairs, `sweeps` passes) or 'shardlow' (exact pairwise "
+      "symmetric Gauss-Seidel over the pairs, warm-started, passes until the largest impulse "
+      "change "
+      "is below `tolerance` times the largest impulse) or 'shardlow' (exact pairwise "
       "relaxation, forward + backward sweep). Place it after every force engine and before "
       "VelocityVerlet; the time step is then set by the contacts and the drag.")
-      .def(py::init([](std::shared_ptr<PairForces> pairs, const std::string& scheme, int sweeps) {
+      .def(py::init([](std::shared_ptr<PairForces> pairs, const std::string& scheme,
+                       double tolerance, int max_sweeps) {
              return std::make_shared<LubricationSplitting>(
-                 std::move(pairs), LubricationSplitting::scheme_from_name(scheme), sweeps);
+                 std::move(pairs), LubricationSplitting::scheme_from_name(scheme), tolerance,
+                 max_sweeps);
            }),
-           py::arg("pairs"), py::arg("scheme") = "implicit", py::arg("sweeps") = 2)
+           py::arg("pairs"), py::arg("scheme") = "implicit", py::arg("tolerance") = 1e-3,
+           py::arg("max_sweeps") = 100)
       .def_property_readonly("scheme",
                              [](const LubricationSplitting& e) {
                                return LubricationSplitting::scheme_name(e.scheme());
                              })
-      .def_property_readonly("sweeps", &LubricationSplitting::sweeps)
+      .def_property_readonly("tolerance", &LubricationSplitting::tolerance)
+      .def_property_readonly("max_sweeps", &LubricationSplitting::max_sweeps)
+      .def_property_readonly("last_sweeps", &LubricationSplitting::last_sweeps,
+                             "Gauss-Seidel passes of the last step")
+      .def_property_readonly("mean_sweeps", &LubricationSplitting::mean_sweeps,
+                             "Gauss-Seidel passes per step so far")
       .def("residual", &LubricationSplitting::residual, py::arg("scene"),
            "Relative residual of the backward-Euler squeeze system after the last step.");
 

@@ -146,6 +146,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
 
   // Carry the per-pair state over: both lists are sorted by (i, j), so merge row by row.
   std::vector<Vec3> state(partners.size(), Vec3::Zero());
+  std::vector<double> impulse(partners.size(), 0.0);
   if (n_at_build_ == n) {
     for (Index i = 0; i < n; ++i) {
       std::int64_t a = offsets_[i], b = offsets[i];
@@ -155,6 +156,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
         } else if (partners_[a] > partners[b]) {
           ++b;
         } else {
+          impulse[b] = impulse_[a];
           state[b++] = state_[a++];
         }
       }
@@ -163,13 +165,14 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   offsets_ = std::move(offsets);
   partners_ = std::move(partners);
   state_ = std::move(state);
+  impulse_ = std::move(impulse);
   x_at_build_ = p.x;
   offset_at_build_ = box.unwrapped_offset();
   n_at_build_ = n;
   ++builds_;
 }
 
-void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s) {
+void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impulse) {
   if (i > j) std::swap(i, j);
   if (i < 0 || i >= n_at_build_)
     throw InputError("pair state: particle index " + std::to_string(i) + " out of range");
@@ -180,6 +183,7 @@ void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s) {
     throw InputError("pair state: pair (" + std::to_string(i) + ", " + std::to_string(j) +
                      ") is not within neighbour range");
   state_[static_cast<std::size_t>(it - partners_.begin())] = s;
+  impulse_[static_cast<std::size_t>(it - partners_.begin())] = impulse;
 }
 
 }  // namespace densus

@@ -34,15 +34,20 @@ class NeighbourList {
   const std::vector<std::int32_t>& partners() const { return partners_; }
   std::vector<Vec3>& pair_state() { return state_; }
   const std::vector<Vec3>& pair_state() const { return state_; }
+  // Second per-pair state, carried over rebuilds the same way: the squeeze impulse of the
+  // last step (warm start of LubricationSplitting's Gauss-Seidel passes).
+  std::vector<double>& pair_impulse() { return impulse_; }
+  const std::vector<double>& pair_impulse() const { return impulse_; }
 
   // Sets the state of pair (i, j), i != j; the pair must be listed (used by checkpoints).
-  void set_pair_state(Index i, Index j, const Vec3& s);
+  void set_pair_state(Index i, Index j, const Vec3& s, double impulse = 0.0);
 
  private:
   double skin_, gap_rel_;
   std::vector<std::int64_t> offsets_;
   std::vector<std::int32_t> partners_;
   std::vector<Vec3> state_;
+  std::vector<double> impulse_;
   std::vector<Vec3> x_at_build_;
   double offset_at_build_ = 0;
   std::int64_t builds_ = 0;

@@ -13,6 +13,13 @@ namespace densus {
 
 struct TimeStepConstants {
   static constexpr double c_contact = 0.05;
+  // With the squeeze integrated implicitly (LubricationSplitting, implicit scheme) a contact
+  // is overdamped (damping ratio zeta(h_c) / (2 sqrt(k_n m_eff)) ~ 20), and the start-up of a
+  // dense sheared suspension gives Z, P and mu within 0.3 % of the explicit integrator at
+  // 2e-4 up to 8x the explicit contact limit (tests/engine/test_lubrication_splitting.cpp).
+  // It uses 2x, the steady-state rheology checked in bench/integrators/README.md. Shardlow's
+  // splitting is off by 4 % in P at 1x and 15 % at 2x, so it keeps c_contact.
+  static constexpr double c_contact_implicit = 0.1;
   static constexpr double c_lubrication = 0.45;
   static constexpr double c_drag = 0.1;
 };

@@ -86,8 +86,9 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
   auto mass = [&](double a) { return rho * 4.0 / 3.0 * pi * a * a * a; };
   if (contact_) {
     const double m_min = mass(radii.front());
-    lim.contact =
-        std::min(lim.contact, TimeStepConstants::c_contact * std::sqrt(m_min / contact_->k_n));
+    const double factor = (squeeze_split_ && lub_) ? contact_dt_factor_ : 1.0;
+    lim.contact = std::min(
+        lim.contact, factor * TimeStepConstants::c_contact * std::sqrt(m_min / contact_->k_n));
   }
   if (lub_) {
     for (double ai : radii)
@@ -143,6 +144,7 @@ void PairForces::loop(Scene& scene) {
   const auto& offsets = list_.offsets();
   const auto& partners = list_.partners();
   auto& state = list_.pair_state();
+  auto& impulse = list_.pair_impulse();
   // Threads pay off only for larger systems; small ones run on one thread.
   const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
   const auto un = static_cast<std::size_t>(n);
@@ -208,6 +210,7 @@ void PairForces::loop(Scene& scene) {
         const double reach = ai + aj + gap_rel * std::min(ai, aj);
         if (r2 >= reach * reach) {
           if (Contact) state[k].setZero();
+          if (split) impulse[k] = 0;  // out of range: no warm start when it comes back
           continue;
         }
         Vec3 dv = p.v[j] - vi;
@@ -223,7 +226,7 @@ void PairForces::loop(Scene& scene) {
           if (split) {
             const double zeta = squeeze_coefficient(lub_->eta, ai, aj, h_eff);
             const double shift = -ky * le_velocity * g.n.x() - (ambient ? g.h * nEn : 0.0);
-            squeeze.push_back(SqueezePair{i, j, g.n, d, zeta, shift});
+            squeeze.push_back(SqueezePair{i, j, k, g.n, d, zeta, shift});
           } else {
             squeeze_force(*lub_, g, h_eff, nEn, lub);
           }

@@ -31,7 +31,12 @@ class PairForces final : public Engine {
   // Split squeeze: the loop does not apply the squeeze term but lists the lubricated pairs
   // (squeeze_pairs()) for a splitting integrator, which must run later in the same step and
   // call take_squeeze_pairs(). Set by LubricationSplitting; off = explicit squeeze force.
-  void set_squeeze_split(bool on) { squeeze_split_ = on; }
+  // contact_dt_factor scales the contact limit of the time step in split mode (see
+  // TimeStepConstants::c_contact_implicit).
+  void set_squeeze_split(bool on, double contact_dt_factor = 1.0) {
+    squeeze_split_ = on;
+    contact_dt_factor_ = contact_dt_factor;
+  }
   bool squeeze_split() const { return squeeze_split_; }
   const std::vector<SqueezePair>& squeeze_pairs() const { return squeeze_pairs_; }
   // Marks this step's squeeze pairs as integrated (checked at the next step).
@@ -47,6 +52,7 @@ class PairForces final : public Engine {
   std::vector<std::vector<Vec3>> f_buf_, t_buf_;
   std::vector<std::vector<Mat3>> sc_buf_, sl_buf_;
   bool squeeze_split_ = false;
+  double contact_dt_factor_ = 1.0;
   bool squeeze_taken_ = true;
   std::vector<SqueezePair> squeeze_pairs_;
   std::vector<std::vector<SqueezePair>> sq_buf_;  // per thread, concatenated in thread order

@@ -7,12 +7,13 @@
 namespace densus {
 
 struct SqueezePair {
-  Index i, j;    // particles, i < j
-  Vec3 n;        // unit vector from i to j at the start of the step
-  Vec3 d;        // r_j - r_i (minimum image), for the stress
-  double zeta;   // squeeze resistance 6 pi eta (a_i a_j/(a_i+a_j))^2 / h_eff
-  double shift;  // the squeeze acts on (u_j - u_i).n + shift: the Lees-Edwards image
-                 // velocity of j, and -h n.E.n with the ambient-strain option
+  Index i, j;         // particles, i < j
+  std::int64_t slot;  // the pair's index in the neighbour list (its warm-start impulse)
+  Vec3 n;             // unit vector from i to j at the start of the step
+  Vec3 d;             // r_j - r_i (minimum image), for the stress
+  double zeta;        // squeeze resistance 6 pi eta (a_i a_j/(a_i+a_j))^2 / h_eff
+  double shift;       // the squeeze acts on (u_j - u_i).n + shift: the Lees-Edwards image
+                      // velocity of j, and -h n.E.n with the ambient-strain option
 };
 
 }  // namespace densus

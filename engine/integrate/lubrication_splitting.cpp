@@ -48,16 +48,23 @@ struct LubricationSplitting::Mobility {
 };
 
 LubricationSplitting::LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme,
-                                           int sweeps)
+                                           double tolerance, int max_sweeps)
     : pairs_(std::move(pairs)),
       scheme_(scheme),
-      sweeps_(sweeps),
+      tolerance_(tolerance),
+      max_sweeps_(max_sweeps),
       mob_(std::make_unique<Mobility>()) {
   if (!pairs_) throw InputError("LubricationSplitting: pairs must be a PairForces engine");
   if (!pairs_->lubrication())
     throw InputError("LubricationSplitting: the PairForces engine has no lubrication to split");
-  require(sweeps >= 1 && sweeps <= 100, "LubricationSplitting sweeps", sweeps, "in [1, 100]");
-  pairs_->set_squeeze_split(true);
+  require(std::isfinite(tolerance) && tolerance > 0 && tolerance < 1,
+          "LubricationSplitting tolerance", tolerance, "in (0, 1)");
+  require(max_sweeps >= 2 && max_sweeps <= 10000, "LubricationSplitting max_sweeps", max_sweeps,
+          "in [2, 10000]");
+  pairs_->set_squeeze_split(
+      true, scheme == Scheme::Implicit
+                ? TimeStepConstants::c_contact_implicit / TimeStepConstants::c_contact
+                : 1.0);
 }
 
 LubricationSplitting::~LubricationSplitting() = default;
@@ -98,9 +105,11 @@ void LubricationSplitting::check_order(const Scene& scene) {
 namespace {
 // One pass over the pairs, forward or backward. `update` returns the new impulse of pair k
 // from its current normal velocity vn (shift included), its impulse so far and k's data.
+// Returns the largest |change of an impulse|.
 template <class Mob, class Update>
-void sweep(const std::vector<SqueezePair>& pairs, const std::vector<double>& kinv,
-           std::vector<double>& impulse, Mob& mob, bool forward, Update update) {
+double sweep(const std::vector<SqueezePair>& pairs, const std::vector<double>& kinv,
+             std::vector<double>& impulse, Mob& mob, bool forward, Update update) {
+  double largest = 0;
   const auto n = static_cast<std::ptrdiff_t>(pairs.size());
   for (std::ptrdiff_t s = 0; s < n; ++s) {
     const auto k = static_cast<std::size_t>(forward ? s : n - 1 - s);
@@ -111,7 +120,9 @@ void sweep(const std::vector<SqueezePair>& pairs, const std::vector<double>& kin
     impulse[k] = j_new;
     mob.push(q.i, dj * q.n);
     mob.push(q.j, -dj * q.n);
+    largest = std::max(largest, std::abs(dj));
   }
+  return largest;
 }
 
 // Free spheres only: the same pass without the body indirection (the common case).
@@ -169,14 +180,32 @@ void LubricationSplitting::apply(Scene& scene) {
     inv_mass_[k] =
         m.inverse_mass_along(pairs[k].i, pairs[k].n) + m.inverse_mass_along(pairs[k].j, pairs[k].n);
 
+  // Warm start (implicit scheme): last step's impulse of each pair still in range, applied
+  // to the velocities before the passes.
+  auto& warm = pairs_->neighbours().pair_impulse();
   auto run_sweeps = [&](auto& mob) {
     if (scheme_ == Scheme::Implicit) {
+      for (std::size_t k = 0; k < np; ++k) {
+        const double j0 = warm[static_cast<std::size_t>(pairs[k].slot)];
+        if (j0 == 0) continue;
+        impulse_[k] = j0;
+        mob.push(pairs[k].i, j0 * pairs[k].n);
+        mob.push(pairs[k].j, -j0 * pairs[k].n);
+      }
       auto be = [dt](double vn, double j_old, double kinv, double zeta) {
         const double zdt = zeta * dt;
         return zdt * (vn + kinv * j_old) / (1 + zdt * kinv);
       };
-      for (int s = 0; s < sweeps_; ++s)
-        sweep(pairs, inv_mass_, impulse_, mob, (s + parity) % 2 == 0, be);
+      int s = 0;
+      for (; s < max_sweeps_; ++s) {
+        const double change = sweep(pairs, inv_mass_, impulse_, mob, (s + parity) % 2 == 0, be);
+        double largest = 0;
+        for (const double j : impulse_) largest = std::max(largest, std::abs(j));
+        if (s >= 1 && change <= tolerance_ * largest) break;
+      }
+      last_sweeps_ = std::min(s + 1, max_sweeps_);
+      for (std::size_t k = 0; k < np; ++k)
+        warm[static_cast<std::size_t>(pairs[k].slot)] = impulse_[k];
     } else {
       // Exact relaxation over dt/2 per sweep, forward then backward (Strang-symmetric).
       auto exact = [dt](double vn, double j_old, double kinv, double zeta) {
@@ -185,6 +214,7 @@ void LubricationSplitting::apply(Scene& scene) {
       };
       sweep(pairs, inv_mass_, impulse_, mob, parity == 0, exact);
       sweep(pairs, inv_mass_, impulse_, mob, parity != 0, exact);
+      last_sweeps_ = 2;
     }
   };
   if (bodies) {
@@ -193,6 +223,8 @@ void LubricationSplitting::apply(Scene& scene) {
     SphereMobility sm{m.u.data(), p.inv_mass.data()};
     run_sweeps(sm);
   }
+  total_sweeps_ += last_sweeps_;
+  ++steps_;
 
   // The impulses as forces over the step, and their stress (SPEC §5).
   const bool stress = scene.particle_stress_requested();

@@ -16,7 +16,11 @@
 //      J_k = zeta_k dt (vn_k^other + s_k) / (1 + zeta_k dt k_k),
 //    vn_k^other the pair's normal relative velocity without its own impulse, k_k its inverse
 //    effective mass along n_k, s_k the shift of SqueezePair. One pass is exact for an isolated
-//    pair; in a network the passes converge to the implicit solution (residual()).
+//    pair; in a network of plateau pairs the passes converge slowly, and an unconverged
+//    solve is too soft a squeeze (measured: 2 passes from zero overestimate the contact number
+//    by 30 % at dt 1.2e-3). So the passes start from the last step's impulses (warm start,
+//    kept per listed pair and in checkpoints) and repeat until the largest change of an
+//    impulse in a pass is below `tolerance` times the largest impulse (or max_sweeps).
 //    Backward Euler keeps the terminal velocity F/zeta of a pair pushed by a steady force
 //    exact at any dt, which is what matters in the overdamped regime.
 //  - Shardlow: pairwise exact splitting (Shardlow 2003, as LAMMPS' fix shardlow for DPD):
@@ -44,15 +48,21 @@ class LubricationSplitting final : public Engine {
  public:
   enum class Scheme { Implicit, Shardlow };
 
-  // Puts `pairs` in split mode (its squeeze term comes here). sweeps >= 1.
+  // Puts `pairs` in split mode (its squeeze term comes here). Implicit scheme: Gauss-Seidel
+  // passes until max |dJ| <= tolerance max |J| (at least 2, at most max_sweeps).
   explicit LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme = Scheme::Implicit,
-                                int sweeps = 2);
+                                double tolerance = 1e-3, int max_sweeps = 100);
   ~LubricationSplitting() override;
   std::string name() const override { return "LubricationSplitting"; }
   void apply(Scene& scene) override;
 
   Scheme scheme() const { return scheme_; }
-  int sweeps() const { return sweeps_; }
+  double tolerance() const { return tolerance_; }
+  int max_sweeps() const { return max_sweeps_; }
+  int last_sweeps() const { return last_sweeps_; }  // passes of the last step
+  double mean_sweeps() const {                      // passes per step so far
+    return steps_ > 0 ? static_cast<double>(total_sweeps_) / static_cast<double>(steps_) : 0.0;
+  }
   static std::string scheme_name(Scheme s);
   static Scheme scheme_from_name(const std::string& name);
 
@@ -67,7 +77,10 @@ class LubricationSplitting final : public Engine {
   void check_order(const Scene& scene);
   std::shared_ptr<PairForces> pairs_;
   Scheme scheme_;
-  int sweeps_;
+  double tolerance_;
+  int max_sweeps_;
+  int last_sweeps_ = 0;
+  std::int64_t total_sweeps_ = 0, steps_ = 0;
   bool checked_ = false;
   std::vector<double> impulse_, inv_mass_;
   std::unique_ptr<Mobility> mob_;

@@ -47,7 +47,7 @@ struct PlateauPair {
     pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
     s.engines = {pairs};
     if (push != 0) s.engines.push_back(std::make_shared<PushTogether>(push));
-    s.engines.push_back(std::make_shared<LubricationSplitting>(pairs, scheme, 1));
+    s.engines.push_back(std::make_shared<LubricationSplitting>(pairs, scheme));
     s.engines.push_back(std::make_shared<VelocityVerlet>());
     zeta = squeeze_coefficient(1.0, 1.0, 1.0, 1e-3);
     kinv = 2 * s.particles.inv_mass[0];
@@ -156,16 +156,17 @@ TEST(LubricationSplitting, GaussSeidelPassesConvergeToTheBackwardEulerSolution) 
   // A dense sheared suspension has connected networks of plateau pairs: one pass is not the
   // implicit solution, more passes converge to it.
   double previous = INFINITY;
-  for (const int sweeps : {1, 4, 30}) {
+  for (const double tolerance : {0.3, 1e-3, 1e-9}) {
     auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, "explicit");
-    auto split = std::make_shared<LubricationSplitting>(sys.pairs, Scheme::Implicit, sweeps);
+    auto split =
+        std::make_shared<LubricationSplitting>(sys.pairs, Scheme::Implicit, tolerance, 10000);
     sys.scene.engines.insert(sys.scene.engines.end() - 1, split);
     sys.scene.choose_time_step();
     sys.scene.run(200);
     const double r = split->residual(sys.scene);
-    EXPECT_LT(r, previous) << sweeps << " sweeps";
+    EXPECT_LT(r, previous) << "tolerance " << tolerance;
     previous = r;
-    if (sweeps == 30) {
+    if (tolerance == 1e-9) {
       EXPECT_LT(r, 1e-6);
     }
   }
@@ -208,7 +209,7 @@ TEST(LubricationSplitting, RigidBodyPairRelaxesWithItsEffectiveMassIncludingRota
   LubricationParams lub = squeeze_only();
   lub.h_out = 0.1;
   auto pairs = std::make_shared<PairForces>(lub, std::nullopt);
-  s.engines = {pairs, std::make_shared<LubricationSplitting>(pairs, Scheme::Implicit, 1),
+  s.engines = {pairs, std::make_shared<LubricationSplitting>(pairs, Scheme::Implicit),
                std::make_shared<VelocityVerlet>(), std::make_shared<RigidBodyIntegrator>()};
   const double dt = 1.2e-3;
   s.set_dt(dt);
@@ -271,4 +272,30 @@ TEST(LubricationSplitting, TimeStepIsContactLimitedWithTheLogTermFarBelow) {
       EXPECT_TRUE(std::isinf(lim.lubrication));
     }
   }
+}
+
+TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedStep) {
+  // Start-up of a dense frictional suspension (N 300, phi 0.56, mu_p 0.2, shear rate 0.05) over
+  // 1.6 time units: contacts form and P builds up. The explicit integrator at 2e-4 and 5e-5
+  // agree (Z 1.11, P 0.875); the implicit one at its automatic step (2.45e-3) and at 4x that
+  // must too (measured: within 0.3 %). With an unconverged solve (2 passes from zero) it gave
+  // Z 1.43, P 0.98 at 1.22e-3: too soft a squeeze. Shardlow's splitting at its automatic step
+  // (1.22e-3) is 2 % off in Z and 4 % in P (and 15 % in P at 2.45e-3).
+  auto run = [](const std::string& integrator, double dt_multiple) {
+    auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, integrator);
+    sys.scene.set_dt(dt_multiple * sys.scene.dt());
+    sys.scene.run(static_cast<Index>(std::lround(1.6 / sys.scene.dt())));
+    return sys.scene.observables();
+  };
+  const Observables ex = run("explicit", 1.0);
+  EXPECT_GT(ex.contact_number, 0.8);
+  for (const double multiple : {1.0, 4.0}) {
+    const Observables im = run("implicit", multiple);
+    EXPECT_NEAR(im.contact_number / ex.contact_number, 1.0, 0.01) << multiple;
+    EXPECT_NEAR(im.pressure / ex.pressure, 1.0, 0.01) << multiple;
+    EXPECT_NEAR(im.mu / ex.mu, 1.0, 0.01) << multiple;
+  }
+  const Observables sh = run("shardlow", 1.0);
+  EXPECT_NEAR(sh.contact_number / ex.contact_number, 1.0, 0.04);
+  EXPECT_NEAR(sh.pressure / ex.pressure, 1.0, 0.06);
 }
