@@ -11,6 +11,7 @@ void export_core(py::module_& m);
 void export_engines(py::module_& m);
 void export_io(py::module_& m);
 void export_bodies(py::module_& m);
+void export_kernels(py::module_& m);
 
 PYBIND11_MODULE(_densus, m) {
   m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
@@ -30,4 +31,5 @@ PYBIND11_MODULE(_densus, m) {
   export_engines(m);
   export_io(m);
   export_bodies(m);
+  export_kernels(m);
 }

@@ -9,4 +9,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt AND TARGET densus_
 endif()
 if(DENSUS_PYTHON)
   add_subdirectory(python)
+  add_subdirectory(yade)
 endif()

@@ -1,0 +1,135 @@
+"""H5MD output of a YADE run in the densus layout (docs/FILE_FORMAT.md), written by the densus
+writer itself (densus.H5MDWriter) from a mirror densus Scene that is loaded with YADE's state
+on output steps, so densus-analyze reads the file unchanged.
+
+What goes in, per output step (the PyRunner runs after the densus engine, before Newton):
+- positions wrapped into the box (Lees-Edwards, as densus), image counters;
+- full-step velocities v + F dt / (2 m) (YADE's state.vel is a half-step value, as densus'),
+  in densus' frame (U = 0 at y = Ly/2 for shear); clump members keep their rigid-body velocity;
+- stresses: contact part from YADE's interactions (F = normalForce + shearForce, the force on
+  id2; branch r_12 = pos2 - pos1 + hSize . cellDist), lubrication part from the densus
+  engine's pair sums; per-sphere S_i = -(1/2) sum_j r_ij (x) F_ij on snapshot steps.
+"""
+import math
+
+import numpy as np
+
+from ._densus import densus, kernels
+from .yade_io import cell_of, omega
+
+_outputs = {}
+
+
+def _interaction_sums(O, index_of, n, per_sphere, H):
+    """Contact virial sum r_12 (x) F_12, count, and per-sphere contact stress."""
+    W = np.zeros((3, 3))
+    S = np.zeros((n, 3, 3)) if per_sphere else None
+    count = 0
+    Hm = np.array([[H[i, j] for j in range(3)] for i in range(3)])
+    for it in O.interactions:
+        if not it.isReal:
+            continue
+        i1, i2 = index_of.get(it.id1), index_of.get(it.id2)
+        if i1 is None or i2 is None:
+            continue
+        ph = it.phys
+        F = np.array(ph.normalForce) + np.array(ph.shearForce)
+        cd = it.cellDist
+        r = (np.array(O.bodies[it.id2].state.pos) - np.array(O.bodies[it.id1].state.pos)
+             + Hm @ np.array([cd[0], cd[1], cd[2]], float))
+        w = np.outer(r, F)
+        W += w
+        count += 1
+        if per_sphere:
+            S[i1] -= 0.5 * w
+            S[i2] -= 0.5 * w
+    return W, count, S
+
+
+class H5MDOutput:
+    """Writes the YADE scene every `observable_every` (rheology) and `snapshot_every`
+    (particles) steps. `forces` is the DensusForces object of the densus engine
+    (densus_yade.engine_of(runner)); flow: the densus flow of the run (for J and St)."""
+
+    def __init__(self, filename, forces, flow, snapshot_every, observable_every,
+                 parameters=None, O=None, eta=1.0):
+        self.O = O or omega()
+        self.forces = forces
+        forces.stress_every = snapshot_every
+        self.snapshot_every, self.observable_every = snapshot_every, observable_every
+        cell = cell_of(self.O)
+        if not cell.periodic:
+            raise ValueError("H5MDOutput: O.periodic is False: the densus layout is a periodic box")
+        sp = forces.spheres
+        sp.snapshot()  # builds the body list
+        self.index_of = {int(b): k for k, b in enumerate(sp.ids)}
+        radii = sorted({round(a, 12) for a in sp.radius})
+        self.mass = np.array([self.O.bodies[int(i)].state.mass for i in sp.ids])
+        for k, g in enumerate(sp.group):  # a clump member's mass is the clump's share
+            if g >= 0:
+                c = self.O.bodies[int(g)]
+                self.mass[k] = c.state.mass / len(c.shape.members)
+        lx, ly, lz = cell.edges
+        rho = float(np.median(self.mass / (4 / 3 * math.pi * sp.radius ** 3)))
+        self.scene = densus.Scene(densus.Box(lx, ly, lz), flow, eta, rho)
+        for a, m in zip(sp.radius, self.mass):
+            self.scene.particles.add([0.5 * lx, 0.5 * ly, 0.5 * lz], float(a),
+                                     float(m / (4 / 3 * math.pi * a ** 3)),
+                                     radii.index(round(a, 12)))
+        self.scene.dt = self.O.dt
+        # The mirror scene never steps; its engine list only names the physics in the file
+        # (/parameters@engines; the writer needs a non-empty list).
+        self.scene.engines = [densus.StokesDrag()]
+        params = dict(parameters or {})
+        params.setdefault("engine", "yade")
+        self.writer = densus.H5MDWriter(self.scene, filename, snapshot_every, observable_every,
+                                        params)
+
+    def __call__(self):
+        O = self.O
+        it = O.iter
+        snap = it % self.snapshot_every == 0
+        if it % self.observable_every != 0 and not snap:
+            return
+        cell = cell_of(O)
+        sp = self.forces.spheres
+        s = sp.snapshot()
+        lx, ly, lz = cell.edges
+        n = len(s.ids)
+        # Wrap into the box (Lees-Edwards), velocities to densus' frame.
+        x, v = s.x.copy(), s.v.copy()
+        image = np.zeros((n, 3), dtype=np.int32)
+        ky = np.floor(x[:, 1] / ly)
+        x[:, 1] -= ky * ly
+        x[:, 0] -= ky * cell.le_offset
+        v[:, 0] -= ky * cell.le_velocity + 0.5 * cell.le_velocity
+        image[:, 1] = ky
+        for d, L in ((0, lx), (2, lz)):
+            k = np.floor(x[:, d] / L)
+            x[:, d] -= k * L
+            image[:, d] = k
+        # Full-step velocities of free spheres: v + F dt / (2 m).
+        free = s.group < 0
+        F = np.array([list(O.forces.f(int(i))) for i in s.ids])
+        v[free] += F[free] * (0.5 * O.dt / self.mass[free, None])
+        Wc, contacts, Sc = _interaction_sums(O, self.index_of, n, snap, O.cell.hSize)
+        lub = self.forces.last.get("Lubrication")
+        Wl = lub["virial"] if lub is not None else np.zeros((3, 3))
+        Sl = lub.get("stress") if (lub is not None and snap) else None
+        kernels.load_state(self.scene, x, v, s.w, image, Sc, Sl, Wc, Wl, contacts, it, O.time,
+                           cell.le_offset)
+        kernels.apply(self.writer, self.scene)
+
+    def runner(self, label="densus_output"):
+        """A PyRunner(iterPeriod=1) calling this output; place it after the densus engine
+        and before NewtonIntegrator."""
+        import yade.wrapper as yw
+        key = len(_outputs)
+        _outputs[key] = self
+        a, b = self.snapshot_every, self.observable_every
+        period = min(a, b) if max(a, b) % min(a, b) == 0 else 1
+        return yw.PyRunner(command=f"import densus_yade.output as _o; _o._outputs[{key}]()",
+                           iterPeriod=period, initRun=True, label=label)
+
+    def flush(self):
+        self.writer.flush()
