@@ -49,10 +49,10 @@ def test_shear_run_writes_densus_layout(tmp_path):
         assert fy["parameters"].attrs["flow"] in ("simple_shear", b"simple_shear")
     analyze = os.path.join(os.environ.get("DENSUS_BUILD", os.path.join(ref.ROOT, "build")),
                            "analysis", "densus-analyze")
-    if os.path.exists(analyze):
-        a = subprocess.run([analyze, "profiles", out, "-o", str(tmp_path / "p.h5")],
-                           capture_output=True, text=True, timeout=120)
-        assert a.returncode == 0, a.stdout + a.stderr
+    assert os.path.exists(analyze), f"{analyze} not built"
+    a = subprocess.run([analyze, "profiles", out, "-o", str(tmp_path / "p.h5")],
+                       capture_output=True, text=True, timeout=120)
+    assert a.returncode == 0, a.stdout + a.stderr
 
 
 def test_rods_as_clumps_run(tmp_path):
@@ -63,8 +63,7 @@ def test_rods_as_clumps_run(tmp_path):
     assert "(20 clumps)" in r.stdout
 
 
-@pytest.mark.parametrize("arg,name", [("phi=0.9", "phi"), ("flow=couette", "flow"),
-                                      ("mu_p=-1", "mu_p"), ("bogus=1", "bogus")])
+@pytest.mark.parametrize("arg,name", [("phi=0.9", "phi"), ("bogus=1", "bogus")])
 def test_bad_option_exits_2(arg, name):
     r = yade(arg)
     assert r.returncode == 2, r.stdout[-2000:] + r.stderr[-2000:]

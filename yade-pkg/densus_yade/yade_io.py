@@ -3,7 +3,7 @@ plain arrays and adds forces back through O.forces. Everything YADE-specific is 
 
 YADE names -> densus names: b.shape.radius -> radius, b.state.pos/vel/angVel -> x/v/w,
 b.clumpId (for clump members) -> group, O.cell.hSize[0,1] -> Lees-Edwards offset,
-O.cell.velGrad[0,1] (as stored in O.cell.nextVelGrad) -> shear rate. Units are the scene's own; nothing is rescaled.
+O.cell.velGrad[0,1] (or the pending O.cell.nextVelGrad) -> shear rate. Units are the scene's own; nothing is rescaled.
 """
 import numpy as np
 
@@ -22,10 +22,11 @@ def cell_of(O):
     if not O.periodic:
         return Cell(periodic=False, edges=(0.0, 0.0, 0.0), source="O.cell (O.periodic False)")
     h = O.cell.hSize
-    # YADE stores an assignment to O.cell.velGrad in nextVelGrad; NewtonIntegrator makes it
-    # the current velGrad at its next step. The intended flow is nextVelGrad (the same as
-    # velGrad once Newton has run), so that also step 0 and a scene not stepped yet shear.
-    L = O.cell.nextVelGrad
+    # YADE stores an assignment to O.cell.velGrad in nextVelGrad (velGradChanged set);
+    # NewtonIntegrator makes it the current velGrad at its next step (and zeroes
+    # nextVelGrad). The intended flow is the pending one, so that step 0 and a scene not
+    # stepped yet shear too.
+    L = O.cell.nextVelGrad if O.cell.velGradChanged else O.cell.velGrad
     for (i, j) in [(1, 0), (2, 0), (0, 2), (1, 2), (2, 1)]:
         if h[i, j] != 0:
             raise ValueError(f"O.cell.hSize[{i},{j}] = {h[i, j]} is invalid: densus handles "
