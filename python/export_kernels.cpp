@@ -66,14 +66,23 @@ py::array_t<double> to_array(const Mat3& m) {
   return a;
 }
 
-LubricationParams make_params(double eta, double h_c, double h_out, bool log_term) {
+LubricationParams make_params(double eta, double h_c, double h_out, bool log_term,
+                              bool ambient_strain) {
   LubricationParams p;
   p.eta = eta;
   p.h_c = h_c;
   p.h_out = h_out;
   p.log_term = log_term;
+  p.ambient_strain = ambient_strain;
   p.validate();
   return p;
+}
+
+// The imposed flow whose strain rate the ambient-strain form needs (SPEC §3.2 variant).
+const Flow* strain_flow(const LubricationParams& p, const std::shared_ptr<Flow>& flow) {
+  if (p.ambient_strain && !flow)
+    throw InputError("lubrication ambient_strain needs the imposed flow (flow=...)");
+  return p.ambient_strain ? flow.get() : nullptr;
 }
 
 // A periodic box with Lees-Edwards images: the same lattice of images as YADE's sheared
@@ -96,8 +105,9 @@ struct PairResult {
 };
 
 // Lubrication of pair (i, j) from wrapped positions and lab-frame velocities; adds into r.
-void add_pair(const LubricationParams& lp, const Box& box, const Particles& p, Index i, Index j,
-              PairResult& r, bool stress) {
+// flow: the imposed flow for ambient_strain (n.E.n at the pair's mid-point), else null.
+void add_pair(const LubricationParams& lp, const Flow* flow, const Box& box, const Particles& p,
+              Index i, Index j, PairResult& r, bool stress) {
   const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
   Vec3 d = p.x[uj] - p.x[ui];
   const int ky = box.minimum_image(d);
@@ -109,8 +119,9 @@ void add_pair(const LubricationParams& lp, const Box& box, const Particles& p, I
                      std::to_string(j) + ")");
   const PairGeometry g =
       make_pair_geometry(d, dist, dv, p.radius[ui], p.radius[uj], p.w[ui], p.w[uj]);
+  const double nEn = flow ? normal_strain_rate(g.n, flow->dux_dy(p.x[ui].y() + 0.5 * d.y())) : 0.0;
   PairForce pf;
-  if (!lubrication_force(lp, g, pf)) return;
+  if (!lubrication_force(lp, g, pf, nEn)) return;
   ++r.pairs;
   r.f[ui] += pf.f_i;
   r.f[uj] -= pf.f_i;
@@ -148,14 +159,16 @@ py::dict result_dict(const PairResult& r, bool stress) {
 // members of one rigid body (a YADE clump): they are never paired.
 class LubricationBatch {
  public:
-  LubricationBatch(double eta, double h_c, double h_out, bool log_term, double skin)
-      : params_(make_params(eta, h_c, h_out, log_term)), list_(skin, h_out) {
+  LubricationBatch(double eta, double h_c, double h_out, bool log_term, bool ambient_strain,
+                   double skin)
+      : params_(make_params(eta, h_c, h_out, log_term, ambient_strain)), list_(skin, h_out) {
     require_non_negative("skin", skin);
   }
 
   py::dict compute(const std::vector<double>& edges, double le_offset, double le_velocity,
                    const CArray& x, const CArray& v, const CArray& w, const CArray& radius,
-                   std::optional<IArray> group, bool stress) {
+                   std::optional<IArray> group, bool stress, std::shared_ptr<Flow> flow) {
+    const Flow* sf = strain_flow(params_, flow);
     const Box box = make_box(edges, le_offset, le_velocity);
     load(box, x, v, w, radius, group);
     PairResult r;
@@ -171,7 +184,7 @@ class LubricationBatch {
       for (Index i = 0; i < p_.size(); ++i)
         for (auto k = off[static_cast<std::size_t>(i)]; k < off[static_cast<std::size_t>(i) + 1];
              ++k)
-          add_pair(params_, box, p_, i, partners[static_cast<std::size_t>(k)], r, stress);
+          add_pair(params_, sf, box, p_, i, partners[static_cast<std::size_t>(k)], r, stress);
     }
     return result_dict(r, stress);
   }
@@ -208,8 +221,9 @@ class LubricationBatch {
 py::dict lubrication_pairs(const std::vector<double>& edges, double le_offset, double le_velocity,
                            const CArray& x, const CArray& v, const CArray& w, const CArray& radius,
                            const IArray& pairs, double eta, double h_c, double h_out, bool log_term,
-                           bool stress) {
-  const LubricationParams lp = make_params(eta, h_c, h_out, log_term);
+                           bool stress, bool ambient_strain, std::shared_ptr<Flow> flow) {
+  const LubricationParams lp = make_params(eta, h_c, h_out, log_term, ambient_strain);
+  const Flow* sf = strain_flow(lp, flow);
   const Box box = make_box(edges, le_offset, le_velocity);
   Particles p;
   p.radius = read_radii(radius);
@@ -231,7 +245,7 @@ py::dict lubrication_pairs(const std::vector<double>& edges, double le_offset, d
       throw InputError("pairs[" + std::to_string(k) + "] = (" + std::to_string(i) + ", " +
                        std::to_string(j) + ") is invalid: must be two different indices in [0, " +
                        std::to_string(n) + ")");
-    add_pair(lp, box, p, i, j, r, stress);
+    add_pair(lp, sf, box, p, i, j, r, stress);
   }
   return result_dict(r, stress);
 }
@@ -356,7 +370,7 @@ void export_kernels(py::module_& parent) {
       "The densus force kernels over numpy arrays, for engines outside a densus Scene "
       "(yade-pkg/). Forces on each sphere; torques about its centre; virial = sum over pairs "
       "of r_ij (x) F_ij (F_ij the force on j), so that sigma = -virial / V.");
-  m.attr("HAS_AMBIENT_STRAIN") = false;  // SPEC §3.2 variant: not in this densus build yet
+  m.attr("HAS_AMBIENT_STRAIN") = true;  // SPEC §3.2 variant v_n - h n.E.n (needs flow=)
 
   m.def("stokes_drag", &stokes_drag_batch, py::arg("flow"), py::arg("x"), py::arg("v"),
         py::arg("w"), py::arg("radius"), py::arg("eta") = 1.0,
@@ -366,22 +380,24 @@ void export_kernels(py::module_& parent) {
   m.def("lubrication_pairs", &lubrication_pairs, py::arg("box"), py::arg("le_offset"),
         py::arg("le_velocity"), py::arg("x"), py::arg("v"), py::arg("w"), py::arg("radius"),
         py::arg("pairs"), py::arg("eta") = 1.0, py::arg("h_c") = 1e-3, py::arg("h_out") = 0.5,
-        py::arg("log_term") = true, py::arg("stress") = false,
+        py::arg("log_term") = true, py::arg("stress") = false, py::arg("ambient_strain") = false,
+        py::arg("flow") = py::none(),
         "Regularised lubrication (SPEC §3.2) of the listed pairs (M, 2) in a periodic box "
         "[Lx, Ly, Lz] with Lees-Edwards offset/velocity; returns a dict with force, torque "
-        "(N, 3), virial (3, 3), pairs (count within h_out) and, if stress, per-sphere S_i.");
+        "(N, 3), virial (3, 3), pairs (count within h_out) and, if stress, per-sphere S_i. "
+        "ambient_strain: squeeze on v_n - h n.E.n of `flow` at the pair's mid-point.");
 
   py::class_<LubricationBatch>(
       m, "LubricationBatch",
       "Regularised lubrication (SPEC §3.2) over every pair within h_out (densus cell list, "
       "kept between calls with a skin). compute() takes unwrapped positions, lab-frame "
       "velocities and spins; group >= 0 marks members of one rigid body (never paired).")
-      .def(py::init<double, double, double, bool, double>(), py::arg("eta") = 1.0,
+      .def(py::init<double, double, double, bool, bool, double>(), py::arg("eta") = 1.0,
            py::arg("h_c") = 1e-3, py::arg("h_out") = 0.5, py::arg("log_term") = true,
-           py::arg("skin") = 0.3)
+           py::arg("ambient_strain") = false, py::arg("skin") = 0.3)
       .def("compute", &LubricationBatch::compute, py::arg("box"), py::arg("le_offset"),
            py::arg("le_velocity"), py::arg("x"), py::arg("v"), py::arg("w"), py::arg("radius"),
-           py::arg("group") = py::none(), py::arg("stress") = false)
+           py::arg("group") = py::none(), py::arg("stress") = false, py::arg("flow") = py::none())
       .def_property_readonly("builds", &LubricationBatch::builds);
 
   m.def("gather_states", &gather_states, py::arg("states"),

@@ -101,9 +101,31 @@ def test_open_domain_pair():
 def test_bad_input_names_parameter():
     with pytest.raises(ValueError, match="h_c"):
         dy.Lubrication(h_c=-1)
-    with pytest.raises(ValueError, match="ambient_strain"):
-        dy.Lubrication(ambient_strain=True)
+    with pytest.raises(ValueError, match="flow"):
+        dy.Lubrication(ambient_strain=True, flow="couette")
     with pytest.raises(ValueError, match="flow"):
         dy.StokesDrag("couette")
     with pytest.raises(ValueError, match="eta"):
         dy.StokesDrag("shear", eta=0)
+
+
+def test_ambient_strain_squeeze_relative_to_the_imposed_strain():
+    """SPEC §3.2 variant: v_n -> v_n - h n.E.n, simple shear n.E.n = gammadot n_x n_y. A pair
+    that moves affinely with the shear (v_j - v_i = gammadot dy x^) feels a squeeze
+    proportional to (1 - h/r)-ish: exactly zeta (v_n - h gammadot n_x n_y)."""
+    g, ai, aj = 0.04, 1.0, 1.4
+    n = np.array([0.6, 0.8, 0.0])
+    h = 0.05
+    xi = np.array([3.0, 3.0, 3.0])
+    xj = xi + (ai + aj + h) * n
+    v = np.zeros((2, 3))
+    v[:, 0] = g * np.array([xi[1], xj[1]])  # affine: U = gammadot y
+    s = dy.Spheres(np.arange(2), np.array([ai, aj]), -np.ones(2, np.int64), np.array([xi, xj]),
+                   v, np.zeros((2, 3)))
+    cell = dy.Cell(True, (20.0, 20.0, 20.0), shear_rate=g)
+    plain = dy.Lubrication(log_term=False).compute(s, cell)["force"][0]
+    amb = dy.Lubrication(log_term=False, ambient_strain=True).compute(s, cell)["force"][0]
+    zeta = 6 * math.pi * (ai * aj / (ai + aj)) ** 2 / h
+    vn = g * (xj[1] - xi[1]) * n[0]
+    np.testing.assert_allclose(plain, zeta * vn * n, rtol=1e-12)
+    np.testing.assert_allclose(amb, zeta * (vn - h * g * n[0] * n[1]) * n, rtol=1e-12)

@@ -109,17 +109,21 @@ class Lubrication:
     with its torques; active in contact (h < 0 uses h_c). h_c and h_out in units of
     a' = min(a_i, a_j). Pairs across periodic and sheared (Lees-Edwards) boundaries are found
     by the densus cell list; members of one clump are never paired.
-    ambient_strain: the variant v_n -> v_n - h n.E.n (SPEC §3.2); not in this densus build.
+    ambient_strain: the variant v_n -> v_n - h n.E.n (SPEC §3.2, LAMMPS lubricate/poly's
+    form), E the strain rate of the imposed flow at the pair's mid-point; the flow is given as
+    for StokesDrag (flow='shear' from the cell's velGrad, 'sinusoidal' with kappa, ...).
     """
 
     def __init__(self, eta=1.0, h_c=1e-3, h_out=0.5, log_term=True, ambient_strain=False,
-                 skin=0.3):
+                 flow="shear", kappa=None, samples=None, skin=0.3):
         if ambient_strain and not kernels.HAS_AMBIENT_STRAIN:
             raise ValueError("Lubrication(ambient_strain=True) is not available in this densus "
                              "build (densus.kernels.HAS_AMBIENT_STRAIN is False)")
         self.params = dict(eta=float(eta), h_c=float(h_c), h_out=float(h_out),
-                           log_term=bool(log_term))
+                           log_term=bool(log_term), ambient_strain=bool(ambient_strain))
         self.skin = float(skin)
+        # The imposed flow, for its strain rate (ambient_strain only).
+        self._strain = StokesDrag(flow, kappa, samples) if ambient_strain else None
         # Validates the parameters (ValueError naming the one at fault).
         self._batch = kernels.LubricationBatch(skin=self.skin, **self.params)
 
@@ -135,8 +139,9 @@ class Lubrication:
 
     def compute(self, spheres, cell, stress=False):
         edges, off, vel, x = self._box(spheres, cell)
+        flow = self._strain.densus_flow(cell)[0] if self._strain is not None else None
         return self._batch.compute(edges, off, vel, x, spheres.v, spheres.w, spheres.radius,
-                                   spheres.group, stress)
+                                   spheres.group, stress, flow)
 
     @property
     def builds(self):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares the rheology of H5MD runs (densus layout): YADE + densus engines against native
 densus. Means of mu, J, P and the contact number over strain >= --from, with errors from
-block averaging (--blocks blocks), and the difference in units of the combined error.
+block averaging (--blocks blocks), optionally up to strain --to, and the difference in units of the combined error.
 
     /usr/bin/python3 yade-pkg/examples/compare_runs.py runs/yade.h5 runs/native.h5 --from 0.5
 """
@@ -11,16 +11,16 @@ import sys
 import numpy as np
 
 
-def stats(path, start, blocks):
+def stats(path, start, blocks, stop=float("inf")):
     import h5py
     with h5py.File(path, "r") as f:
         g = f["observables"]
         strain = g["strain/value"][:]
-        keep = strain >= start
+        keep = (strain >= start) & (strain <= stop)
         if keep.sum() < 2 * blocks:
             raise ValueError(f"{path}: only {keep.sum()} samples at strain >= {start} "
                              f"(last strain {strain[-1]:.3f}); need >= {2 * blocks}")
-        out = {"strain": (strain[keep][0], strain[-1])}
+        out = {"strain": (strain[keep][0], strain[keep][-1])}
         for name in ("mu", "viscous_number", "pressure", "contact_number"):
             v = g[name + "/value"][:][keep].ravel()
             b = np.array([c.mean() for c in np.array_split(v, blocks)])
@@ -33,12 +33,14 @@ def main():
     ap.add_argument("runs", nargs=2, help="two H5MD run files (e.g. YADE and native densus)")
     ap.add_argument("--from", dest="start", type=float, default=0.5,
                     help="first strain of the steady state (default 0.5)")
+    ap.add_argument("--to", dest="stop", type=float, default=float("inf"),
+                    help="last strain used (default: the end of each run)")
     ap.add_argument("--blocks", type=int, default=5, help="blocks for the error (default 5)")
     a = ap.parse_args()
     if a.blocks < 2:
         ap.error("--blocks must be >= 2")
     try:
-        s = [stats(p, a.start, a.blocks) for p in a.runs]
+        s = [stats(p, a.start, a.blocks, a.stop) for p in a.runs]
     except (OSError, ValueError, KeyError) as e:
         print(f"compare_runs.py: error: {e}", file=sys.stderr)
         sys.exit(2)
