@@ -18,6 +18,7 @@ add_library(densus_analysis STATIC
   lib/results_io.cpp
   lib/collapse.cpp
   lib/predict.cpp
+  lib/predict_bands.cpp
   lib/plot_gnuplot.cpp
   lib/figures.cpp
   lib/report.cpp)

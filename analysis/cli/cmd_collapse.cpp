@@ -13,9 +13,9 @@
 namespace {
 struct CollapseArgs {
   std::vector<std::string> inputs;
-  std::string output = "collapse", system = "spheres", phi = "centre";
+  std::string output = "collapse", system = "spheres", phi = "overlap";
   std::size_t bootstrap = 100;
-  double phi_JH = std::nan("");
+  double phi_JH = std::nan(""), phi_JIH = std::nan("");
 };
 
 void run_collapse(const CollapseArgs& a) {
@@ -34,7 +34,8 @@ void run_collapse(const CollapseArgs& a) {
     for (const auto& p : hom) w = w && p.J_err > 0 && p.mu_err > 0 && p.theta_err > 0;
     out.phi_JH = fit_homogeneous_laws(hom, w)[1].value[0];
   }
-  const auto spec = paper_spec(sys);
+  auto spec = paper_spec(sys);
+  spec.phi_JIH = a.phi_JIH;
   out.laws_paper = fit_master_curves(set.points, spec, out.phi_JH);
   auto opt_spec = spec;
   for (const auto& rel : relations(spec)) {
@@ -71,7 +72,9 @@ void setup_collapse(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "output prefix (default: collapse)");
   sub->add_option("--system", args->system, "spheres (frictional) or rods (frictionless)")
       ->check(CLI::IsMember({"spheres", "rods"}));
-  sub->add_option("--phi", args->phi, "phi estimator of profile files: centre or overlap")
+  sub->add_option("--phi", args->phi,
+                  "phi estimator of inhomogeneous profiles: overlap (default: exact slab-sphere "
+                  "overlap) or centre (the paper's; with bins of ~2a it layers: +-0.1 bin to bin)")
       ->check(CLI::IsMember({"centre", "overlap"}));
   sub->add_option("--bootstrap", args->bootstrap,
                   "bootstrap replicas over data sets for the weight uncertainty (default 100; "
@@ -79,5 +82,8 @@ void setup_collapse(CLI::App& app) {
   sub->add_option("--phi-JH", args->phi_JH,
                   "homogeneous jamming fraction splitting F1a (default: fitted from the H "
                   "points, phi = phi_J^H - B J^beta)");
+  sub->add_option("--phi-JIH", args->phi_JIH,
+                  "fix phi_J^IH of F1b and F3 at this value (default: fitted; the paper finds it "
+                  "close to random close packing, ~0.64)");
   sub->callback([args] { run_collapse(*args); });
 }

@@ -7,6 +7,7 @@
 
 #include "error.hpp"
 #include "predict.hpp"
+#include "predict_bands.hpp"
 #include "profile_io.hpp"
 #include "results_io.hpp"
 #include "text_io.hpp"
@@ -14,11 +15,29 @@
 namespace {
 struct PredictArgs {
   std::string relations, output = "prediction", weights = "paper", closure = "auto";
-  std::string measured, table, phi = "centre";
+  std::string measured, table, phi = "overlap", start = "uniform";
   double kappa = std::nan(""), ly = std::nan(""), phi_bar = std::nan(""), drag_length = 1.0;
   double blend = 0.005;
-  std::size_t nbins = 0;
+  std::size_t nbins = 0, bands = 40;
+  bool allow_unconstrained = false;
 };
+
+double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) {
+      s += (a[i] - b[i]) * (a[i] - b[i]);
+      ++n;
+    }
+  return n ? std::sqrt(s / static_cast<double>(n)) : std::nan("");
+}
+
+std::string lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& l : v) s += "\n  " + l;
+  return s;
+}
 
 double periodic_interp(const std::vector<double>& y, const std::vector<double>& U, double ly,
                        double x) {
@@ -44,7 +63,28 @@ void run_predict(const PredictArgs& a) {
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
-  const Closure cl(laws, sys, mode, col.phi_JH, a.blend);
+  // master curves the data do not constrain would make the closure an extrapolation
+  std::vector<std::string> bad;
+  for (const auto& l : laws) {
+    const bool used = l.name == "F2" || l.name == "F3" ||
+                      (l.name == "F1b" && mode != ClosureMode::f1a) ||
+                      (l.name == "F1a_IH" && mode != ClosureMode::f1b);
+    if (!used) continue;
+    for (const auto& w : unconstrained_parameters(l, col.points, col.phi_JH)) bad.push_back(w);
+  }
+  if (!bad.empty()) {
+    if (!a.allow_unconstrained)
+      throw InputError("predict: the " + a.weights +
+                       " master curves have parameters the data do not constrain:" + lines(bad) +
+                       "\n  add data there, fix the jamming point (collapse --phi-JIH), or pass "
+                       "--allow-unconstrained to predict anyway");
+    std::cerr << "warning: unconstrained master-curve parameters (--allow-unconstrained):"
+              << lines(bad) << "\n";
+  }
+  Closure cl(laws, sys, mode, col.phi_JH, a.blend);
+  std::size_t n_cons = 0;
+  const double cons = choose_root_rule(cl, col.points);
+  closure_lnJ_rms(cl, col.points, &n_cons);
 
   PredictionOutput out;
   out.relations_source = a.relations;
@@ -116,7 +156,49 @@ void run_predict(const PredictArgs& a) {
   in.ly = ly;
   out.phi_bar = phi_bar;
   out.kappa = kappa;
+  cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
+  {  // a closure that misses its own IH data by more than kRangeSlack cannot predict them
+    const auto cf = closure_fit(cl, col.points);
+    std::vector<std::string> miss;
+    auto chk = [&](const char* q, const char* rel, double r) {
+      if (r > std::log(kRangeSlack))
+        miss.push_back(std::string(q) + " (relation " + rel + "): typical factor " +
+                       format_number(std::exp(r)) + " off");
+    };
+    chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
+    chk("mu", "F2/F3", cf.rms_lnmu);
+    chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
+    if (!miss.empty())
+      throw InputError("predict: the " + a.closure + " closure with the " + a.weights +
+                       " master curves does not reproduce the " + std::to_string(cf.n) +
+                       " inhomogeneous points it was fitted on (RMS of ln(closure/data) above "
+                       "ln " +
+                       format_number(kRangeSlack) + "):" + lines(miss) +
+                       "\n  try another --closure or --weights");
+  }
+  out.start = a.start;
+  out.closure_rms_lnJ = cons;
+  out.closure_n = n_cons;
+  out.root_rule = cl.largest_root() ? "largest" : "smallest";
+  if (a.start == "lorentzian") {  // the paper's guess, refined by LM, then the full solve
+    const auto lz = lorentzian_fit(in, cl);
+    in.phi_start = lz.phi;
+    in.P_start = lz.P;
+    in.c_start = lz.c;
+  }
   out.result = predict_profiles(in, cl);
+  {  // a solution that leaves the data behind the relations is refused, not returned
+    const auto viol = physical_violations(out.result, data_range(col.points), cl.phi_max(),
+                                          a.measured.empty() ? std::nan("") : meas.box.P);
+    if (!viol.empty())
+      throw InputError("predict: the solution of the momentum balance is not physical:" +
+                       lines(viol) + "\n  (closure " + a.closure + ", " + a.weights +
+                       " weights; try another --closure or --weights, or add data where the "
+                       "relations extrapolate)");
+  }
+  in.phi_start.clear();
+  out.bands =
+      prediction_bands(col.points, laws, sys, mode, col.phi_JH, a.blend, in, out.result, a.bands);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
@@ -136,14 +218,23 @@ void run_predict(const PredictArgs& a) {
     out.m_theta = meas.theta.value;
     out.m_theta_err = meas.theta.error;
     out.rms_phi = rms_relative_error(out.result.phi, out.m_phi);
+    out.rms_abs_phi = rms_abs(out.result.phi, out.m_phi);
     out.rms_J = rms_relative_error(out.result.J, out.m_J);
     out.rms_mu = rms_relative_error(out.result.mu, out.m_mu);
     out.rms_theta = rms_relative_error(out.result.theta, out.m_theta);
   }
   write_prediction_h5(a.output + ".h5", out);
   const auto& r = out.result;
-  write_csv(a.output + ".csv", {"y", "U", "phi", "J", "mu", "Theta_s"},
-            {r.y, r.U, r.phi, r.J, r.mu, r.theta});
+  const auto& bd = out.bands;
+  if (bd.n_ok >= 2)
+    write_csv(a.output + ".csv",
+              {"y", "U", "phi", "J", "mu", "Theta_s", "phi_lo", "phi_hi", "J_lo", "J_hi", "mu_lo",
+               "mu_hi", "Theta_s_lo", "Theta_s_hi"},
+              {r.y, r.U, r.phi, r.J, r.mu, r.theta, bd.phi_lo, bd.phi_hi, bd.J_lo, bd.J_hi,
+               bd.mu_lo, bd.mu_hi, bd.theta_lo, bd.theta_hi});
+  else
+    write_csv(a.output + ".csv", {"y", "U", "phi", "J", "mu", "Theta_s"},
+              {r.y, r.U, r.phi, r.J, r.mu, r.theta});
   const auto text = prediction_text(out);
   write_text(a.output + ".txt", text);
   std::cout << text << "wrote " << a.output << ".{h5,csv,txt}\n";
@@ -170,7 +261,8 @@ void setup_predict(CLI::App& app) {
   sub->add_option("--phi-bar", args->phi_bar, "mean volume fraction (default: from --measured)");
   sub->add_option("--measured", args->measured,
                   "inhomogeneous profile file to compare with (RMS relative errors)");
-  sub->add_option("--phi", args->phi, "phi estimator of --measured: centre or overlap")
+  sub->add_option("--phi", args->phi,
+                  "phi estimator of --measured: overlap (default, as collapse) or centre")
       ->check(CLI::IsMember({"centre", "overlap"}));
   sub->add_option("--drag-length", args->drag_length,
                   "l_d = <a^3>/<a> in units of a in the (2 l_d/(9 phi)) dmu/dy term (default 1 "
@@ -179,6 +271,14 @@ void setup_predict(CLI::App& app) {
   sub->add_option("--blend-width", args->blend,
                   "width in phi of the F1a/F1b blend at phi_J^H (auto closure, default 0.005)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--start", args->start,
+                  "solver start: uniform phi_bar (default) or lorentzian (the paper's bumps at "
+                  "the stagnation points of U, fitted first)")
+      ->check(CLI::IsMember({"uniform", "lorentzian"}));
+  sub->add_option("--bands", args->bands,
+                  "bootstrap replicas of the relations for the 68 % bands (default 40; 0: none)");
+  sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
+                "predict even when master-curve parameters are not constrained by the data");
   sub->add_option("-o,--output", args->output, "output prefix (default: prediction)");
   sub->callback([args] { run_predict(*args); });
 }

@@ -11,6 +11,7 @@
 
 #include "error.hpp"
 #include "levmar.hpp"
+#include "text_io.hpp"
 
 namespace densus::analysis {
 
@@ -217,6 +218,33 @@ double minimise(const Relation& rel, const std::vector<Point>& pts, std::size_t 
 }
 }  // namespace
 
+std::vector<Point> resample_sets(const std::vector<Point>& pts, const std::vector<int>& set_ids,
+                                 std::mt19937& gen) {
+  std::uniform_int_distribution<std::size_t> pick(0, set_ids.size() - 1);
+  std::vector<Point> sample;
+  for (std::size_t k = 0; k < set_ids.size(); ++k) {
+    const int s = set_ids[pick(gen)];
+    for (auto p : pts)
+      if (p.set == s) {
+        p.set = static_cast<int>(k);  // a set drawn twice counts as two sets
+        sample.push_back(p);
+      }
+  }
+  return sample;
+}
+
+std::vector<Point> resample_within_sets(const std::vector<Point>& pts, std::mt19937& gen) {
+  std::map<int, std::vector<std::size_t>> by_set;
+  for (std::size_t i = 0; i < pts.size(); ++i) by_set[pts[i].set].push_back(i);
+  std::vector<Point> sample;
+  sample.reserve(pts.size());
+  for (const auto& [s, idx] : by_set) {
+    std::uniform_int_distribution<std::size_t> pick(0, idx.size() - 1);
+    for (std::size_t k = 0; k < idx.size(); ++k) sample.push_back(pts[idx[pick(gen)]]);
+  }
+  return sample;
+}
+
 OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& pts,
                                 std::size_t n_boot, unsigned seed) {
   if (pts.size() < 4) throw InputError("collapse: need at least 4 state points");
@@ -240,30 +268,36 @@ OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& p
   };
   r.lo_S1 = edge(rel.lo);
   r.hi_S1 = edge(rel.hi);
-  // bootstrap over data sets
+  // Bootstrap. Resampling whole data sets is the honest replica when there are enough of
+  // them (runs are the independent units); with fewer than kMinSetsForSetBootstrap a set
+  // replica mostly repeats one set, so the state points are resampled within each set instead
+  // (stratified: every replica keeps every set, hence every H/IH comparison the quality needs).
   std::vector<int> set_ids;
   for (const auto& p : pts)
     if (std::find(set_ids.begin(), set_ids.end(), p.set) == set_ids.end()) set_ids.push_back(p.set);
-  if (n_boot > 0 && set_ids.size() >= 3) {
+  if (n_boot == 0) {
+    r.bootstrap_method = "none (--bootstrap 0)";
+  } else if (pts.size() < 8) {
+    r.bootstrap_method =
+        "none: " + std::to_string(pts.size()) + " state points are too few to resample (need >= 8)";
+  } else {
     std::mt19937 gen(seed);
-    std::uniform_int_distribution<std::size_t> pick(0, set_ids.size() - 1);
+    const bool by_set = set_ids.size() >= kMinSetsForSetBootstrap;
+    r.bootstrap_method =
+        by_set ? "data sets resampled (" + std::to_string(set_ids.size()) + " sets)"
+               : "state points resampled within each of the " + std::to_string(set_ids.size()) +
+                     " data sets (fewer than " + std::to_string(kMinSetsForSetBootstrap) +
+                     " sets: too few to resample whole sets)";
     std::vector<double> opt;
     for (std::size_t b = 0; b < n_boot; ++b) {
-      std::vector<Point> sample;
-      for (std::size_t k = 0; k < set_ids.size(); ++k) {
-        const int s = set_ids[pick(gen)];
-        for (auto p : pts)
-          if (p.set == s) {
-            p.set = static_cast<int>(k);  // a set drawn twice counts as two sets
-            sample.push_back(p);
-          }
-      }
+      const auto sample =
+          by_set ? resample_sets(pts, set_ids, gen) : resample_within_sets(pts, gen);
       opt.push_back(minimise(rel, sample, 40, nullptr, nullptr, nullptr));
     }
     const double m = std::accumulate(opt.begin(), opt.end(), 0.0) / static_cast<double>(opt.size());
     double v = 0;
     for (double o : opt) v += (o - m) * (o - m);
-    r.bootstrap_sd = std::sqrt(v / static_cast<double>(opt.size() - 1));
+    r.bootstrap_sd = opt.size() > 1 ? std::sqrt(v / static_cast<double>(opt.size() - 1)) : 0.0;
     r.n_boot = n_boot;
   }
   return r;
@@ -276,6 +310,8 @@ namespace {
 struct XY {
   std::vector<double> x, y, sx, sy;  // y is a logarithm; sx error of x, sy error of y
 };
+
+constexpr double kMaxXErrRatio = 3.0;
 
 // phi_J reparametrised as max(x) + exp(theta) so that phi_J - phi > 0 throughout the fit.
 LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
@@ -295,7 +331,12 @@ LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
       if (weighted) {
         const double h = 1e-6 * std::max(1.0, std::abs(d.x[i]));
         const double df = (model(p, d.x[i] + h) - model(p, d.x[i] - h)) / (2 * h);
-        s = std::sqrt(d.sy[i] * d.sy[i] + df * df * d.sx[i] * d.sx[i]);
+        // Effective variance, with the x-error part capped at kMaxXErrRatio times the y error:
+        // the linearisation behind it fails where f diverges within +-sx, and uncapped it lets
+        // a fit park phi_J on the densest point, whose residual then vanishes as
+        // 1/f'(x) -> 0 although its J is finite (a jamming point the data do not support).
+        const double ex = std::min(std::abs(df) * d.sx[i], kMaxXErrRatio * d.sy[i]);
+        s = std::sqrt(d.sy[i] * d.sy[i] + ex * ex);
         if (!(s > 0)) s = 1;
       }
       r[i] = (d.y[i] - f) / s;
@@ -331,9 +372,72 @@ LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
   return out;
 }
 
+// fit_log_model with the jamming parameter (index 2, phi_J = xmax + exp(theta)) free, or fixed
+// at phi_fixed (> xmax) when phi_fixed is finite: then it is dropped from the fit and reported
+// with zero error and a note.
+LawFit fit_jam_model(const XY& d, const std::vector<std::vector<double>>& starts, bool weighted,
+                     const std::function<double(const double*, double)>& model, double xmax,
+                     double phi_fixed, const std::string& law) {
+  if (!std::isfinite(phi_fixed))
+    return fit_log_model(d, starts[0], weighted, model, 2, xmax, starts);
+  if (!(phi_fixed > xmax))
+    throw InputError("--phi-JIH = " + format_number(phi_fixed) + " is out of range for " + law +
+                     "; allowed: above the densest data point, phi > " + format_number(xmax));
+  const double th = std::log(phi_fixed - xmax);
+  auto m2 = [&model, th](const double* q, double x) {
+    const double qq[3] = {q[0], q[1], th};
+    return model(qq, x);
+  };
+  std::vector<std::vector<double>> s2;
+  for (const auto& s : starts) s2.push_back({s[0], s[1]});
+  LawFit f = fit_log_model(d, s2[0], weighted, m2, 99, xmax, s2);
+  f.value.push_back(phi_fixed);
+  f.error.push_back(0.0);
+  f.message += "; phi_J^IH fixed at " + format_number(phi_fixed);
+  return f;
+}
+
 double xmax_of(const XY& d) { return *std::max_element(d.x.begin(), d.x.end()); }
 
 }  // namespace
+
+std::vector<std::string> unconstrained_parameters(const LawFit& law, const std::vector<Point>& pts,
+                                                  double phi_JH) {
+  std::vector<std::string> out;
+  double xmax = -std::numeric_limits<double>::infinity();
+  for (const auto& p : pts) {
+    if (law.name == "F1a_H" && !p.homogeneous) continue;
+    if (law.name == "F1a_IH" && (p.homogeneous || (std::isfinite(phi_JH) && p.phi >= phi_JH)))
+      continue;
+    xmax = std::max(xmax, p.phi);
+  }
+  for (std::size_t k = 0; k < law.value.size() && k < law.names.size(); ++k) {
+    const std::string& n = law.names[k];
+    const double v = law.value[k], e = law.error[k];
+    const std::string pe = n + " = " + format_number(v) + " +- " + format_number(e);
+    if (!std::isfinite(v) || !std::isfinite(e)) {
+      out.push_back(law.name + ": " + pe + " is not determined by the data");
+    } else if (n.rfind("phi_J", 0) == 0 && e == 0) {
+      continue;  // fixed by the user (collapse --phi-JIH), not fitted
+    } else if (n.rfind("phi_J", 0) == 0) {
+      const double dist = v - xmax;
+      if (v > kPhiCloseMax)
+        out.push_back(law.name + ": " + pe + " lies above close packing (" +
+                      format_number(kPhiCloseMax) + ")");
+      else if (e > std::max(dist, 1e-3))
+        out.push_back(law.name + ": " + pe + " has an error larger than its distance " +
+                      format_number(dist) +
+                      " from the densest data point (phi = " + format_number(xmax) + ")");
+    } else if (n.rfind("ln_", 0) == 0) {
+      if (e > 1)
+        out.push_back(law.name + ": " + pe + " (" + n.substr(3) +
+                      " uncertain by more than a factor e)");
+    } else if (e > std::abs(v)) {
+      out.push_back(law.name + ": " + pe + " (relative error above 1)");
+    }
+  }
+  return out;
+}
 
 double eval_master(const LawFit& law, double x) {
   const auto& v = law.value;
@@ -426,7 +530,7 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
     std::vector<std::vector<double>> starts;
     for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
       for (double lA1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 0.5, lA1, th});
-    LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+    LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F1b");
     f.name = "F1b";
     f.formula = "J/Theta_s^s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)";
     f.names = {"ln_A0", "ln_A1", "phi_J^IH"};
@@ -445,15 +549,51 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
           std::hypot(spec.f2_p * le(p.mu_err, p.mu), spec.f2_q * le(p.theta_err, p.theta)));
     }
     const double lhi = std::log(spec.break_hi), llo = std::log(spec.break_lo);
-    auto model = [lhi, llo](const double* q, double x) {
+    // A branch with fewer than kMinBranchPoints points has no slope of its own: it is tied
+    // to its neighbour's (one power law across the break) instead of being left free, where
+    // it would be set by one or two noisy points, or by none, and the closure would take its
+    // roots from an unconstrained extrapolation.
+    std::size_t n_br[3] = {0, 0, 0};
+    for (double J : d.x) ++n_br[std::log(J) > lhi ? 0 : (std::log(J) > llo ? 1 : 2)];
+    const bool tie_hi = n_br[0] < kMinBranchPoints, tie_lo = n_br[2] < kMinBranchPoints;
+    // q: {ln F2(J_hi), alpha_2, [alpha_1], [alpha_3]}
+    auto slopes = [tie_hi, tie_lo](const double* q, double& a1, double& a2, double& a3) {
+      a2 = q[1];
+      std::size_t k = 2;
+      a1 = tie_hi ? a2 : q[k++];
+      a3 = tie_lo ? a2 : q[k];
+    };
+    auto model = [lhi, llo, slopes](const double* q, double x) {
+      double a1, a2, a3;
+      slopes(q, a1, a2, a3);
       const double l = std::log(x);
-      if (l > lhi) return q[0] + q[1] * (l - lhi);
-      if (l > llo) return q[0] + q[2] * (l - lhi);
-      return q[0] + q[2] * (llo - lhi) + q[3] * (l - llo);
+      if (l > lhi) return q[0] + a1 * (l - lhi);
+      if (l > llo) return q[0] + a2 * (l - lhi);
+      return q[0] + a2 * (llo - lhi) + a3 * (l - llo);
     };
     double ymid = 0;
     for (double v : d.y) ymid += v / static_cast<double>(d.y.size());
-    LawFit f = fit_log_model(d, {ymid, 1.0, 0.8, 0.6}, weighted, model, 99, 0.0);
+    std::vector<double> start = {ymid, 0.8};
+    if (!tie_hi) start.push_back(1.0);
+    if (!tie_lo) start.push_back(0.6);
+    LawFit f = fit_log_model(d, start, weighted, model, 99, 0.0);
+    // back to {ln F2(J_hi), alpha_1, alpha_2, alpha_3}; a tied slope carries its partner's error
+    {
+      const auto v = f.value, e = f.error;
+      std::size_t k = 2;
+      const double a2 = v[1], e2 = e[1];
+      const double a1 = tie_hi ? a2 : v[k], e1 = tie_hi ? e2 : e[k];
+      if (!tie_hi) ++k;
+      const double a3 = tie_lo ? a2 : v[k], e3 = tie_lo ? e2 : e[k];
+      f.value = {v[0], a1, a2, a3};
+      f.error = {e[0], e1, e2, e3};
+      auto note = [&](const char* which, const char* side, std::size_t n) {
+        f.message += std::string("; ") + which + " tied to alpha_2 (" + std::to_string(n) +
+                     " points " + side + ")";
+      };
+      if (tie_hi) note("alpha_1", "above J_hi", n_br[0]);
+      if (tie_lo) note("alpha_3", "below J_lo", n_br[2]);
+    }
     f.name = "F2";
     f.formula = "mu^p Theta_s^q = F2(J) (continuous piecewise power law)";
     f.names = {"ln_F2(J_hi)", "alpha_1", "alpha_2", "alpha_3"};
@@ -481,7 +621,7 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
     std::vector<std::vector<double>> starts;
     for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
       for (double lD1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 1.0, lD1, th});
-    LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+    LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F3");
     f.name = "F3";
     f.formula = "J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)";
     f.names = {"ln_D0", "ln_D1", "phi_J^IH"};

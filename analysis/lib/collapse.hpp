@@ -16,7 +16,9 @@
 //     Uncertainty: the S_min + 1 interval (HH) and a bootstrap over data sets.
 #pragma once
 
+#include <cmath>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,9 @@ struct CollapseSpec {
   double f3_r = 1.1, f3_phi_power = 3.0;
   double f1b_s = 1.0;
   double break_hi = 1e-2, break_lo = 5e-4;
+  // phi_J^IH of F1b and F3 fixed at this value (NaN: fitted). The paper finds it close to
+  // random close packing; with data that stop well below it the fit cannot place it.
+  double phi_JIH = std::nan("");
 };
 CollapseSpec paper_spec(System s);
 
@@ -60,11 +65,21 @@ struct OptimumResult {
   double lo_S1 = 0, hi_S1 = 0;  // S <= S_min + 1 interval
   double bootstrap_sd = 0;      // std. dev. of the optimum over bootstrap replicas
   std::size_t n_used = 0, n_boot = 0;
+  std::string bootstrap_method;  // how replicas were drawn, or why there are none
   std::vector<double> scan_w, scan_S;
 };
 
+// Below this many data sets the bootstrap resamples state points within each set.
+inline constexpr std::size_t kMinSetsForSetBootstrap = 5;
+
+// Bootstrap replicas of a point set (seeded by `gen`): whole data sets drawn with replacement
+// (a set drawn twice becomes two sets), or points drawn with replacement within each set.
+std::vector<Point> resample_sets(const std::vector<Point>& pts, const std::vector<int>& set_ids,
+                                 std::mt19937& gen);
+std::vector<Point> resample_within_sets(const std::vector<Point>& pts, std::mt19937& gen);
+
 // Grid scan over [lo, hi] then Nelder–Mead (GSL nmsimplex2) refinement; `n_boot` bootstrap
-// replicas resample data sets with replacement (seeded, reproducible).
+// replicas resample data sets, or with few sets the points within each set (seeded).
 OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& pts,
                                 std::size_t n_boot, unsigned seed = 12345);
 
@@ -72,6 +87,18 @@ OptimumResult optimise_relation(const Relation& rel, const std::vector<Point>& p
 // on IH data uses all points). Each LawFit's `fixed` holds the weights used.
 std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const CollapseSpec& spec,
                                       double phi_JH);
+
+// Parameters of a master curve that its data do not constrain, one line each (empty: all
+// constrained): a parameter with relative error above 1 (for amplitudes fitted as ln X, an
+// error of ln X above 1: X uncertain by more than a factor e), a jamming point with an error
+// larger than its distance from the densest data point (the data cannot tell it from the
+// edge of the data), or one above close packing.
+// `pts`: the points the collapse used; F1a_IH counts only IH points below phi_JH.
+std::vector<std::string> unconstrained_parameters(const LawFit& law, const std::vector<Point>& pts,
+                                                  double phi_JH);
+// F2: a branch of the piecewise power law needs this many points to get a slope of its own.
+inline constexpr std::size_t kMinBranchPoints = 3;
+inline constexpr double kPhiCloseMax = 0.74;  // above any packing of spheres or rods
 
 // Master-curve evaluation (law names F1a_H, F1a_IH, F1b, F2, F3): the right-hand side.
 double eval_master(const LawFit& law, double x);

@@ -300,9 +300,11 @@ Figure figure_prediction(const PredictionOutput& pr) {
   f.columns = 2;
   const auto& r = pr.result;
   f.title = "Prediction from the imposed flow (" + pr.flow + ", φ̄ = " + fmt(pr.phi_bar) + ")";
+  const auto& bd = pr.bands;
+  const bool bands = bd.n_ok >= 2 && bd.phi_lo.size() == r.y.size();
   auto panel = [&](const std::string& t, const std::string& yl, const std::vector<double>& pred,
                    const std::vector<double>& meas, const std::vector<double>& err, bool logy,
-                   double rms) {
+                   double rms, const std::vector<double>& lo, const std::vector<double>& hi) {
     Panel p;
     p.title = t + (pr.has_measured ? " (RMS rel. error " + fmt(rms, 2) + ")" : "");
     p.xlabel = "y / a";
@@ -311,13 +313,20 @@ Figure figure_prediction(const PredictionOutput& pr) {
     if (pr.has_measured)
       p.series.push_back(series("simulation", pr.m_y, meas, SeriesStyle::measured, 0, err));
     p.series.push_back(series("prediction", r.y, pred, SeriesStyle::prediction));
+    if (bands) {  // 68 % band from bootstrap replicas of the relations
+      p.series.push_back(series("68 % band", r.y, lo, SeriesStyle::line, 1));
+      p.series.push_back(series("", r.y, hi, SeriesStyle::line, 1));
+    }
     return p;
   };
-  f.panels.push_back(panel("(a) φ", "φ", r.phi, pr.m_phi, pr.m_phi_err, false, pr.rms_phi));
-  f.panels.push_back(panel("(b) J", "J", r.J, pr.m_J, pr.m_J_err, true, pr.rms_J));
-  f.panels.push_back(panel("(c) μ", "|μ|", r.mu, pr.m_mu, pr.m_mu_err, false, pr.rms_mu));
   f.panels.push_back(
-      panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true, pr.rms_theta));
+      panel("(a) φ", "φ", r.phi, pr.m_phi, pr.m_phi_err, false, pr.rms_phi, bd.phi_lo, bd.phi_hi));
+  f.panels.push_back(
+      panel("(b) J", "J", r.J, pr.m_J, pr.m_J_err, true, pr.rms_J, bd.J_lo, bd.J_hi));
+  f.panels.push_back(
+      panel("(c) μ", "|μ|", r.mu, pr.m_mu, pr.m_mu_err, false, pr.rms_mu, bd.mu_lo, bd.mu_hi));
+  f.panels.push_back(panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true,
+                           pr.rms_theta, bd.theta_lo, bd.theta_hi));
   return f;
 }
 

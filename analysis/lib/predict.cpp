@@ -83,7 +83,12 @@ bool Closure::solve(bool use_f1a, double phi, double& j, double& m, double& t) c
     const double den = p * am + q * at - slope[k];
     if (std::abs(den) < 1e-12) continue;
     const double jj = (L0[k] - p * bm - q * bt) / den;
-    if (jj > lo[k] - 1e-12 && jj <= hi[k] + 1e-12) best = std::min(best, jj);
+    if (jj > lo[k] - 1e-12 && jj <= hi[k] + 1e-12) {
+      if (!std::isfinite(best))
+        best = jj;
+      else
+        best = largest_root_ ? std::max(best, jj) : std::min(best, jj);
+    }
   }
   if (!std::isfinite(best)) {  // no root: closest approach, at one of the two kinks
     best = std::abs(g(lhi)) < std::abs(g(llo)) ? lhi : llo;
@@ -92,6 +97,78 @@ bool Closure::solve(bool use_f1a, double phi, double& j, double& m, double& t) c
   m = am * j + bm;
   t = at * j + bt;
   return std::isfinite(j + m + t);
+}
+
+std::string Closure::fold_note() const {
+  // In j = ln J the F2 equation is g(j) = (p am + q at - alpha_k) j - const_k = 0 on branch k,
+  // with am, at independent of phi. Where the coefficient changes sign across a break, g has
+  // an extremum there: the two roots approach the break as phi changes, merge and vanish, so
+  // J(phi) cannot pass the break.
+  const double r = f3_.get("r"), p = f2_.get("p"), q = f2_.get("q");
+  std::string out;
+  auto one = [&](bool f1a, const char* name) {
+    const double s = f1b_.get("s");
+    const double am = f1a ? 1.0 : (1 - 1 / s) / r, at = f1a ? 1 - r : 1 / s;
+    const double base = p * am + q * at;
+    const double c[3] = {base - f2_.value[1], base - f2_.value[2], base - f2_.value[3]};
+    const char* brk[2] = {"J_hi", "J_lo"};
+    const double bj[2] = {f2_.get("J_hi"), f2_.get("J_lo")};
+    for (int k = 0; k < 2; ++k)
+      if (c[k] * c[k + 1] < 0)
+        out += std::string("; the ") + name + " closure folds at the F2 break " + brk[k] + " = " +
+               format_number(bj[k]) + " (p am + q at = " + format_number(base) +
+               " lies between alpha_" + std::to_string(k + 1) + " = " +
+               format_number(f2_.value[1 + k]) + " and alpha_" + std::to_string(k + 2) + " = " +
+               format_number(f2_.value[2 + k]) +
+               "), so its J cannot cross that break: the F2 slopes on either side of it need "
+               "more data";
+  };
+  if (mode_ != ClosureMode::f1b && has_f1a_) one(true, "F1a");
+  if (mode_ != ClosureMode::f1a) one(false, "F1b");
+  return out;
+}
+
+double Closure::z_of(double phi) const {
+  const double f = std::clamp((phi - phi_min_) / (phi_max_ - phi_min_), 1e-9, 1 - 1e-9);
+  return -std::log(1 / f - 1);
+}
+
+double Closure::restrict_to_data(double phi_data_min, double phi_bar) {
+  // J must fall as phi rises. Fitted curves extrapolated past their data can give a maximum
+  // of J at low phi, and the F1b closure folds below its jamming point (its two roots of the
+  // F2 equation merge and vanish); at either the balance is singular. The solver's phi is
+  // therefore kept to the stretch around phi_bar where J(phi) falls strictly, starting at
+  // most kPhiBelowData below the loosest data point.
+  const double lo = std::max(1e-3, phi_data_min - kPhiBelowData);
+  if (!(phi_max_ > lo)) return phi_min_;
+  const int n = 600;
+  std::vector<double> ph(n + 1), J(n + 1);
+  std::vector<bool> ok(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    ph[k] = lo + (phi_max_ - lo) * k / n;
+    double mu, th;
+    ok[k] = eval(ph[k], J[k], mu, th);
+  }
+  int a = 0, b = 0;  // current strictly falling run [a, b]
+  int best_a = -1, best_b = -1;
+  for (int k = 0; k <= n; ++k) {
+    if (!ok[k]) {
+      a = b = k + 1;
+      continue;
+    }
+    if (k > a && ok[k - 1] && J[k] < J[k - 1])
+      b = k;
+    else
+      a = b = k;
+    if (ph[a] <= phi_bar && ph[b] >= phi_bar && (best_a < 0 || b - a > best_b - best_a)) {
+      best_a = a;
+      best_b = b;
+    }
+  }
+  if (best_a < 0 || best_b == best_a) return phi_min_;  // nothing usable: leave as is
+  phi_min_ = ph[best_a];
+  if (best_b < n) phi_max_ = ph[best_b];
+  return phi_min_;
 }
 
 bool Closure::eval(double phi, double& J, double& mu, double& theta) const {
@@ -120,6 +197,45 @@ bool Closure::eval(double phi, double& J, double& mu, double& theta) const {
   mu = std::exp(m);
   theta = std::exp(t);
   return std::isfinite(J + mu + theta);
+}
+
+ClosureFit closure_fit(const Closure& cl, const std::vector<Point>& pts) {
+  ClosureFit f;
+  double sj = 0, sm = 0, st = 0;
+  for (const auto& p : pts) {
+    double J, mu, th;
+    if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0) || !cl.eval(p.phi, J, mu, th))
+      continue;
+    sj += std::pow(std::log(J / p.J), 2);
+    sm += std::pow(std::log(mu / p.mu), 2);
+    st += std::pow(std::log(th / p.theta), 2);
+    ++f.n;
+  }
+  if (f.n) {
+    const double n = static_cast<double>(f.n);
+    f.rms_lnJ = std::sqrt(sj / n);
+    f.rms_lnmu = std::sqrt(sm / n);
+    f.rms_lntheta = std::sqrt(st / n);
+  }
+  return f;
+}
+
+double closure_lnJ_rms(const Closure& cl, const std::vector<Point>& pts, std::size_t* used) {
+  const auto f = closure_fit(cl, pts);
+  if (used) *used = f.n;
+  return f.rms_lnJ;
+}
+
+double choose_root_rule(Closure& cl, const std::vector<Point>& pts) {
+  cl.set_largest_root(false);
+  const double rs = closure_lnJ_rms(cl, pts);
+  cl.set_largest_root(true);
+  const double rl = closure_lnJ_rms(cl, pts);
+  if (!(rl < rs)) {
+    cl.set_largest_root(false);
+    return rs;
+  }
+  return rl;
 }
 
 namespace {
@@ -154,7 +270,7 @@ bool residuals(const System_& s, const double* x, double* R,
   std::vector<double> phi(n), Js(n), ms(n);
   bool ok = true;
   for (std::size_t l = 0; l < n; ++l) {
-    phi[l] = s.cl->phi_max() / (1 + std::exp(-x[l]));
+    phi[l] = s.cl->phi_min() + (s.cl->phi_max() - s.cl->phi_min()) / (1 + std::exp(-x[l]));
     double J, mu, th;
     if (!s.cl->eval(phi[l], J, mu, th)) {
       ok = false;
@@ -271,8 +387,9 @@ int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& 
 PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
   require(n >= 4, "number of bins", static_cast<double>(n), ">= 4");
-  require(in.phi_bar > 0 && in.phi_bar < cl.phi_max(), "phi_bar", in.phi_bar,
-          "0 < phi_bar < phi_J of the relations = " + format_number(cl.phi_max()));
+  require(in.phi_bar > cl.phi_min() && in.phi_bar < cl.phi_max(), "phi_bar", in.phi_bar,
+          format_number(cl.phi_min()) + " < phi_bar < phi_J of the relations = " +
+              format_number(cl.phi_max()) + " (the range of phi where the closure holds)");
   require(in.ly > 0, "Ly", in.ly, "> 0");
   double umax = 0;
   for (double u : in.U) umax = std::max(umax, std::abs(u));
@@ -281,7 +398,7 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
 
   // start: uniform phi; P and c from the amplitude of U against the uniform-phi velocity
   std::vector<double> x(n + 2);
-  const double z0 = -std::log(cl.phi_max() / in.phi_bar - 1);
+  const double z0 = cl.z_of(in.phi_bar);
   for (std::size_t l = 0; l < n; ++l) x[l] = z0;
   double J0, mu0, th0;
   if (!cl.eval(in.phi_bar, J0, mu0, th0))
@@ -303,6 +420,15 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
       c0 += (sys.U_face[l] * in.eta / (in.a * P0) - I[l]) / static_cast<double>(n);
     x[n] = std::log(P0);
     x[n + 1] = c0 + 1;
+  }
+  if (!in.phi_start.empty()) {  // warm start (bands, a Lorentzian guess): phi clipped into range
+    require(in.phi_start.size() == n, "phi_start size", static_cast<double>(in.phi_start.size()),
+            "== number of bins");
+    for (std::size_t l = 0; l < n; ++l) {
+      x[l] = cl.z_of(in.phi_start[l]);
+    }
+    if (in.P_start > 0) x[n] = std::log(in.P_start);
+    if (std::isfinite(in.c_start)) x[n + 1] = in.c_start + 1;
   }
 
   gsl_quiet();
@@ -346,21 +472,56 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   double jlo = std::numeric_limits<double>::infinity(), jhi = 0;
   for (int k = 0; k <= 200; ++k) {
     double J, mu, th;
-    if (cl.eval(0.3 + (cl.phi_max() - 0.3) * k / 200.0, J, mu, th)) {
+    if (cl.eval(cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0, J, mu, th)) {
       jlo = std::min(jlo, J);
       jhi = std::max(jhi, J);
     }
   }
-  if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10))
+  if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10)) {
+    // Feasibility of the local balance (lambda = 0): a bin needs J_l = |dU_l| eta/(P dy), so
+    // the smallest admissible P puts the fastest bin at the closure's largest J; every larger P
+    // only raises phi. If even that P gives mean(phi) > phi_bar, mass conservation cannot hold.
+    std::string why;
+    const double jmax = cl.eval(cl.phi_min(), J0, mu0, th0) ? J0 : std::nan("");
+    if (std::isfinite(jmax)) {
+      const double dyb = in.ly / static_cast<double>(n);
+      double dumax = 0;
+      std::vector<double> du(n);
+      for (std::size_t l = 0; l < n; ++l) {
+        du[l] = std::abs(sys.U_face[l] - sys.U_face[(l + n - 1) % n]);
+        dumax = std::max(dumax, du[l]);
+      }
+      const double Pmin = in.eta * dumax / (dyb * jmax);
+      double mean = 0;
+      for (std::size_t l = 0; l < n; ++l) {
+        const double Jl = in.eta * du[l] / (Pmin * dyb);
+        double a = cl.phi_min(), b = cl.phi_max();  // J falls with phi on [a, b]
+        for (int k = 0; k < 60; ++k) {
+          const double m = 0.5 * (a + b);
+          double Jm, mm, tm;
+          (cl.eval(m, Jm, mm, tm) && Jm > Jl ? a : b) = m;
+        }
+        mean += 0.5 * (a + b) / static_cast<double>(n);
+      }
+      if (mean > in.phi_bar)
+        why = "; the closure cannot carry the flow: its largest J is " + format_number(jmax) +
+              " (at phi = " + format_number(cl.phi_min()) +
+              "), and with the fastest bin there the local balance already needs mean(phi) = " +
+              format_number(mean) + " > phi_bar = " + format_number(in.phi_bar) +
+              " (the closure underestimates J at low phi: compare its J with the data, or use "
+              "another --closure)";
+    }
     throw InputError(
         "predict: the momentum balance did not converge (" +
         std::string(status == GSL_CONTINUE ? "iteration limit" : gsl_strerror(status)) + " after " +
         std::to_string(it) + " iterations and " + std::to_string(steps) +
         " continuation steps, max |residual| = " + format_number(rmax) +
         "); the closure gives J in [" + format_number(jlo) + ", " + format_number(jhi) +
-        "] for phi in [0.3, " + format_number(cl.phi_max()) +
+        "] for phi in [" + format_number(cl.phi_min()) + ", " + format_number(cl.phi_max()) +
         ") (the stagnation planes of U need J -> 0, so min J must be small); try "
-        "another --closure, or check phi_bar and that U is periodic on the bins");
+        "another --closure, or check phi_bar and that U is periodic on the bins" +
+        why + cl.fold_note());
+  }
   PredictResult out;
   const double dy = in.ly / static_cast<double>(n);
   out.P = std::exp(xs[n]);
@@ -390,6 +551,101 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     drag += -2 * in.drag_length / 9 * (out.sign[u] * out.mu[u] - out.sign[l] * out.mu[l]) / dy;
   }
   out.net_drag = drag;
+  return out;
+}
+
+LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl) {
+  const std::size_t n = in.U.size();
+  require(n >= 4, "number of bins", static_cast<double>(n), ">= 4");
+  require(in.phi_bar > cl.phi_min() && in.phi_bar < cl.phi_max(), "phi_bar", in.phi_bar,
+          format_number(cl.phi_min()) + " < phi_bar < phi_J of the relations = " +
+              format_number(cl.phi_max()) + " (the range of phi where the closure holds)");
+  System_ sys{&in, &cl, signs_of(in), faces_of(in), n};
+  const double dy = in.ly / static_cast<double>(n);
+  // stagnation points of U (where sgn(dU/dy) changes between bins l and l+1: face l + 1/2)
+  std::vector<double> y0;
+  for (std::size_t l = 0; l < n; ++l)
+    if (sys.sign[l] * sys.sign[(l + 1) % n] < 0) y0.push_back((static_cast<double>(l) + 1) * dy);
+  if (y0.empty()) throw InputError("predict --start lorentzian: U has no stagnation point");
+  const std::size_t np = y0.size();
+  // parameters: ln a_k, ln b_k (k < np), ln P, c + 1 ; phi_0 from mean(phi) = phi_bar
+  auto profile = [&](const double* q, std::vector<double>& phi) {
+    phi.assign(n, 0.0);
+    for (std::size_t l = 0; l < n; ++l) {
+      const double y = (static_cast<double>(l) + 0.5) * dy;
+      for (std::size_t k = 0; k < np; ++k) {
+        const double a = std::exp(q[k]), b = std::exp(q[np + k]);
+        for (int m = -2; m <= 2; ++m) {  // periodic images
+          const double d = y - y0[k] - m * in.ly;
+          phi[l] += a / (d * d + b * b);
+        }
+      }
+    }
+    double mean = 0;
+    for (double v : phi) mean += v / static_cast<double>(n);
+    for (double& v : phi) v += in.phi_bar - mean;
+  };
+  // start: bumps of height 0.02 and width Ly/(8 np); P and c as the uniform start
+  PredictInput uin = in;
+  std::vector<double> q(2 * np + 2);
+  const double b0 = in.ly / (8.0 * static_cast<double>(np));
+  for (std::size_t k = 0; k < np; ++k) {
+    q[np + k] = std::log(b0);
+    q[k] = std::log(0.02 * b0 * b0);
+  }
+  {
+    double J0, mu0, th0;
+    if (!cl.eval(in.phi_bar, J0, mu0, th0))
+      throw InputError("predict: the relations give no J at phi_bar = " +
+                       format_number(in.phi_bar));
+    std::vector<double> I(n);
+    double cum = 0, Imean = 0, umax = 0;
+    for (std::size_t l = 0; l < n; ++l) {
+      cum += sys.sign[l] * J0;
+      I[l] = dy / in.a * cum;
+      Imean += I[l] / static_cast<double>(n);
+      umax = std::max(umax, std::abs(in.U[l]));
+    }
+    double imax = 0;
+    for (double v : I) imax = std::max(imax, std::abs(v - Imean));
+    const double P0 = in.eta * umax / (in.a * std::max(imax, 1e-300));
+    double c0 = 0;
+    for (std::size_t l = 0; l < n; ++l)
+      c0 += (sys.U_face[l] * in.eta / (in.a * P0) - I[l]) / static_cast<double>(n);
+    q[2 * np] = std::log(P0);
+    q[2 * np + 1] = c0 + 1;
+  }
+  LmProblem prob;
+  prob.n_residuals = n + 1;
+  prob.max_iterations = in.max_iterations;
+  prob.start = q;
+  prob.residuals = [&](const double* p, double* r) {
+    std::vector<double> phi, x(n + 2), R(n + 2);
+    profile(p, phi);
+    bool inside = true;
+    for (std::size_t l = 0; l < n; ++l) {
+      if (!(phi[l] > cl.phi_min() && phi[l] < cl.phi_max())) inside = false;
+      x[l] = cl.z_of(phi[l]);
+    }
+    x[n] = p[2 * np];
+    x[n + 1] = p[2 * np + 1];
+    const bool ok = residuals(sys, x.data(), R.data()) && inside;
+    for (std::size_t l = 0; l < n; ++l) r[l] = ok && std::isfinite(R[l]) ? R[l] : 1e3;
+    r[n] = ok && std::isfinite(R[n + 1]) ? R[n + 1] : 1e3;
+  };
+  gsl_quiet();
+  const auto res = levmar(prob, false);
+  LorentzianResult out;
+  std::vector<double> phi;
+  profile(res.p.data(), phi);
+  out.phi = phi;
+  out.P = std::exp(res.p[2 * np]);
+  out.c = res.p[2 * np + 1] - 1;
+  out.iterations = res.iterations;
+  std::vector<double> r(n + 1);
+  prob.residuals(res.p.data(), r.data());
+  for (double v : r) out.residual = std::max(out.residual, std::abs(v));
+  out.converged = out.residual <= in.tolerance * 10;
   return out;
 }
 

@@ -5,8 +5,12 @@
 //   F1a: m - j = ln F1a(phi)      F1b: j - s t = ln F1b(phi)      F3: j - r m - t = ln F3(phi)
 // and F2 is piecewise linear, p m + q t = ln F2(J). With F3 and one of F1a/F1b, m and t are
 // linear in j and F2 leaves one piecewise-linear equation for j, solved exactly branch by
-// branch. Of several roots the smallest J is taken: with the paper's exponents (alpha_3 < q <
-// alpha_1,2) the F1b closure has two roots, and only the lower one goes to J -> 0 at jamming.
+// branch. F2's kinks can give several roots: with the paper's exponents (alpha_3 < q <
+// alpha_1,2) the F1b closure has two, and on fitted curves whose slopes straddle q (alpha_1 >
+// q > alpha_2, as small data sets give) the smallest root lies a decade or two below every
+// data point (measured on a 300-particle Kolmogorov run: 0.002 against 0.07 at phi 0.53).
+// Which root is physical is therefore decided by the data: choose_root_rule() takes the
+// smallest or the largest root, whichever reproduces the inhomogeneous points' J better.
 // With no root, the J of closest approach (a kink of F2) is used. Modes: f1b (rods; spheres above
 // phi_J^H), f1a, or auto = F1a below phi_J^H and F1b above, blended smoothly in log space over
 // `blend_width` (spheres).
@@ -21,22 +25,26 @@
 // with * = times sgn(gammadot_inf(y_l)), phi_{l+1/2} the mean of its two bins, and
 // l_d = <a^3>/<a> in units of a (1 for the paper's Eq. 22). Zero net drag then holds
 // identically (it is the phi-weighted sum of the R_l) and is reported as a check.
-// phi_l = phi_max / (1 + exp(-z_l)) keeps phi in (0, phi_max); the system is solved by GSL's
-// hybrid (Powell dogleg) root finder with a finite-difference Jacobian, from uniform
-// phi = phi_bar and P, c matched to the amplitude of U. If that fails, by continuation: the
-// stress-gradient term is multiplied by lambda = 0 (a local balance, J* following dU/dy) and
-// lambda is raised to 1 in adaptive steps, each solved from the previous solution.
+// phi_l = phi_min + (phi_max - phi_min) / (1 + exp(-z_l)) keeps phi in (phi_min, phi_max); the
+// system is solved by GSL's hybrid (Powell dogleg) root finder with a finite-difference Jacobian,
+// from uniform phi = phi_bar and P, c matched to the amplitude of U. If that fails, by
+// continuation: the stress-gradient term is multiplied by lambda = 0 (a local balance, J* following
+// dU/dy) and lambda is raised to 1 in adaptive steps, each solved from the previous solution.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "collapse.hpp"
 #include "fit_laws.hpp"
+#include "points.hpp"
 
 namespace densus::analysis {
 
 enum class ClosureMode { automatic, f1a, f1b };
+
+inline constexpr double kPhiBelowData = 0.03;
 
 class Closure {
  public:
@@ -45,20 +53,47 @@ class Closure {
   // J, mu, Theta_s at phi; false when the relations give no finite answer.
   bool eval(double phi, double& J, double& mu, double& theta) const;
   double phi_max() const { return phi_max_; }
+  // Lower end of the phi the solver may use (default 0): see restrict_to_data.
+  double phi_min() const { return phi_min_; }
+  // Narrows [phi_min, phi_max] to the stretch around phi_bar where J(phi) falls strictly,
+  // starting at most kPhiBelowData below the loosest data point; returns phi_min.
+  double restrict_to_data(double phi_data_min, double phi_bar);
+  // Non-empty when F2's slopes straddle the closure's coefficient at a break, so that J(phi)
+  // folds there and cannot cross it (the reason a balance needing smaller J fails).
+  std::string fold_note() const;
+  // Solver coordinate: phi = phi_min + (phi_max - phi_min) / (1 + exp(-z)).
+  double z_of(double phi) const;
+  void set_largest_root(bool largest) { largest_root_ = largest; }
+  bool largest_root() const { return largest_root_; }
 
  private:
   bool solve(bool use_f1a, double phi, double& j, double& m, double& t) const;
   LawFit f1a_copy_, f1b_, f2_, f3_;
-  bool has_f1a_ = false;
+  bool has_f1a_ = false, largest_root_ = false;
   ClosureMode mode_;
-  double phi_JH_, width_, phi_max_;
+  double phi_JH_, width_, phi_max_, phi_min_ = 0;
 };
+
+// RMS of ln(J_closure(phi_i) / J_i) over the inhomogeneous points the closure covers (how well
+// the closure reproduces the data it was built from); `used` receives their number.
+double closure_lnJ_rms(const Closure& cl, const std::vector<Point>& pts,
+                       std::size_t* used = nullptr);
+// The same for J, mu and Theta_s together.
+struct ClosureFit {
+  double rms_lnJ = std::nan(""), rms_lnmu = std::nan(""), rms_lntheta = std::nan("");
+  std::size_t n = 0;
+};
+ClosureFit closure_fit(const Closure& cl, const std::vector<Point>& pts);
+// Sets the root rule (smallest or largest J) that reproduces the points better; returns its RMS.
+double choose_root_rule(Closure& cl, const std::vector<Point>& pts);
 
 struct PredictInput {
   std::vector<double> U;       // imposed U_x at the bin centres
   std::vector<double> U_face;  // U_x at the faces y_{l+1/2}; empty: means of the centres
   std::vector<double> sign;    // sgn(gammadot_inf) per bin; empty: from centred differences of U
   double ly = 100, phi_bar = 0.55, eta = 1, a = 1, drag_length = 1;
+  std::vector<double> phi_start;  // optional start for phi_l (default: uniform phi_bar)
+  double P_start = std::nan(""), c_start = std::nan("");  // with phi_start; NaN: from U
   std::size_t max_iterations = 2000;
   double tolerance = 1e-10;  // on max |residual|
 };
@@ -70,6 +105,19 @@ struct PredictResult {
 };
 
 PredictResult predict_profiles(const PredictInput& in, const Closure& closure);
+
+// The paper's method (Sec. 4): phi(y) = phi_0 + sum_k a_k/((y - y_k)^2 + b_k^2) with a bump at
+// each stagnation point y_k of U (periodic images included), phi_0 set by mean(phi) = phi_bar,
+// and a_k, b_k, P, c adjusted (Levenberg-Marquardt on the momentum-balance residuals) until the
+// balance holds as well as this family allows. `residual` is the max |residual| reached; it
+// is a start for predict_profiles (PredictInput::phi_start) or a result in its own right.
+struct LorentzianResult {
+  std::vector<double> phi;
+  double P = 0, c = 0, residual = 0;
+  std::size_t iterations = 0;
+  bool converged = false;  // residual within 10x the tolerance of predict_profiles
+};
+LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl);
 
 // Forward model for given phi_l (tests, manufactured solutions): returns U at the faces.
 std::vector<double> forward_U(const std::vector<double>& phi, const std::vector<double>& sign,

@@ -1,5 +1,6 @@
 #include "results_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -210,6 +211,7 @@ void write_collapse_h5(const std::string& filename, const CollapseOutput& c) {
     g.set_attr("S1_high", o.hi_S1);
     g.set_attr("bootstrap_sd", o.bootstrap_sd);
     g.set_attr("n_bootstrap", static_cast<std::int64_t>(o.n_boot));
+    g.set_attr("bootstrap_method", o.bootstrap_method);
     g.set_attr("n_used", static_cast<std::int64_t>(o.n_used));
     g.write("scan_weight", o.scan_w.data(), {o.scan_w.size()});
     g.write("scan_S", o.scan_S.data(), {o.scan_S.size()});
@@ -241,6 +243,7 @@ CollapseOutput read_collapse_h5(const std::string& filename) {
     o.hi_S1 = g.attr_double("S1_high");
     o.bootstrap_sd = g.attr_double("bootstrap_sd");
     o.n_boot = static_cast<std::size_t>(g.attr_int("n_bootstrap"));
+    if (g.has_attr("bootstrap_method")) o.bootstrap_method = g.attr_string("bootstrap_method");
     o.n_used = static_cast<std::size_t>(g.attr_int("n_used"));
     o.scan_w = g.open_dataset("scan_weight").read_all<double>();
     o.scan_S = g.open_dataset("scan_S").read_all<double>();
@@ -264,6 +267,7 @@ std::string collapse_text(const CollapseOutput& c) {
                   o.bootstrap_sd, o.n_boot, o.S_min, o.weight_name.c_str(), o.paper_value,
                   o.S_paper, o.S_paper / o.S_min);
     s << buf;
+    if (!o.bootstrap_method.empty()) s << "       bootstrap: " << o.bootstrap_method << "\n";
     const double tol = 1e-3 * (o.scan_w.empty() ? 1.0 : o.scan_w.back() - o.scan_w.front());
     if (!o.scan_w.empty() &&
         (o.optimum - o.scan_w.front() < tol || o.scan_w.back() - o.optimum < tol))
@@ -272,6 +276,15 @@ std::string collapse_text(const CollapseOutput& c) {
         << "\n";
   }
   s << "\nmaster curves with the optimised weights:\n" << laws_text(c.laws_optimum);
+  bool any = false;
+  for (const auto* laws : {&c.laws_paper, &c.laws_optimum})
+    for (const auto& l : *laws)
+      for (const auto& w : unconstrained_parameters(l, c.points, c.phi_JH)) {
+        if (!any) s << "\nwarning: parameters the data do not constrain (predict refuses them):\n";
+        any = true;
+        s << "  " << (laws == &c.laws_paper ? "paper weights:   " : "optimum weights: ") << w
+          << "\n";
+      }
   return s.str();
 }
 
@@ -290,6 +303,7 @@ std::string collapse_json(const CollapseOutput& c) {
         .num("optimum", o.optimum)
         .nums("S_plus_1_interval", {o.lo_S1, o.hi_S1})
         .num("bootstrap_sd", o.bootstrap_sd)
+        .str("bootstrap_method", o.bootstrap_method)
         .num("S_min", o.S_min)
         .num("paper_value", o.paper_value)
         .num("S_at_paper_value", o.S_paper)
@@ -331,6 +345,27 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   g.write("mu", r.mu.data(), {n});
   g.write("Theta_s", r.theta.data(), {n});
   g.write("sign", r.sign.data(), {n});
+  root.set_attr("start", p.start);
+  root.set_attr("closure_rms_lnJ", p.closure_rms_lnJ);
+  root.set_attr("closure_n", static_cast<std::int64_t>(p.closure_n));
+  root.set_attr("root_rule", p.root_rule);
+  const auto& b = p.bands;
+  if (b.n_ok >= 2 && b.phi_lo.size() == n) {  // 68 % bands, /bands/<quantity>_{lo,hi}
+    const auto bg = root.create_group("bands");
+    bg.set_attr("n_requested", static_cast<std::int64_t>(b.n_requested));
+    bg.set_attr("n_ok", static_cast<std::int64_t>(b.n_ok));
+    bg.set_attr("P_lo", b.P_lo);
+    bg.set_attr("P_hi", b.P_hi);
+    bg.set_attr("note", b.note);
+    bg.write("phi_lo", b.phi_lo.data(), {n});
+    bg.write("phi_hi", b.phi_hi.data(), {n});
+    bg.write("J_lo", b.J_lo.data(), {n});
+    bg.write("J_hi", b.J_hi.data(), {n});
+    bg.write("mu_lo", b.mu_lo.data(), {n});
+    bg.write("mu_hi", b.mu_hi.data(), {n});
+    bg.write("Theta_s_lo", b.theta_lo.data(), {n});
+    bg.write("Theta_s_hi", b.theta_hi.data(), {n});
+  }
   root.set_attr("has_measured", p.has_measured);
   if (p.has_measured) {
     const auto m = root.create_group("measured");
@@ -340,6 +375,7 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
     m.set_attr("rms_rel_J", p.rms_J);
     m.set_attr("rms_rel_mu", p.rms_mu);
     m.set_attr("rms_rel_Theta_s", p.rms_theta);
+    m.set_attr("rms_abs_phi", p.rms_abs_phi);
     const hsize_t k = p.m_y.size();
     m.write("y", p.m_y.data(), {k});
     m.write("phi", p.m_phi.data(), {k});
@@ -382,6 +418,29 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
   r.mu = get(g, "mu");
   r.theta = get(g, "Theta_s");
   r.sign = get(g, "sign");
+  if (root.has_attr("start")) p.start = root.attr_string("start");
+  if (root.has_attr("closure_rms_lnJ")) {
+    p.closure_rms_lnJ = root.attr_double("closure_rms_lnJ");
+    p.closure_n = static_cast<std::size_t>(root.attr_int("closure_n"));
+    p.root_rule = root.attr_string("root_rule");
+  }
+  if (root.exists("bands")) {
+    const auto bg = root.open_group("bands");
+    auto& b = p.bands;
+    b.n_requested = static_cast<std::size_t>(bg.attr_int("n_requested"));
+    b.n_ok = static_cast<std::size_t>(bg.attr_int("n_ok"));
+    b.P_lo = bg.attr_double("P_lo");
+    b.P_hi = bg.attr_double("P_hi");
+    b.note = bg.attr_string("note");
+    b.phi_lo = get(bg, "phi_lo");
+    b.phi_hi = get(bg, "phi_hi");
+    b.J_lo = get(bg, "J_lo");
+    b.J_hi = get(bg, "J_hi");
+    b.mu_lo = get(bg, "mu_lo");
+    b.mu_hi = get(bg, "mu_hi");
+    b.theta_lo = get(bg, "Theta_s_lo");
+    b.theta_hi = get(bg, "Theta_s_hi");
+  }
   p.has_measured = root.attr_int("has_measured") != 0;
   if (p.has_measured) {
     const auto m = root.open_group("measured");
@@ -391,6 +450,7 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
     p.rms_J = m.attr_double("rms_rel_J");
     p.rms_mu = m.attr_double("rms_rel_mu");
     p.rms_theta = m.attr_double("rms_rel_Theta_s");
+    if (m.has_attr("rms_abs_phi")) p.rms_abs_phi = m.attr_double("rms_abs_phi");
     p.m_y = get(m, "y");
     p.m_phi = get(m, "phi");
     p.m_J = get(m, "J");
@@ -404,6 +464,22 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
   return p;
 }
 
+namespace {
+// Fraction of measured bins inside [lo, hi] (the measured error bar widens the test: a point
+// counts as inside when its error bar overlaps the band).
+std::string inside(const std::vector<double>& lo, const std::vector<double>& hi,
+                   const std::vector<double>& m, const std::vector<double>& e) {
+  std::size_t in = 0, n = 0;
+  for (std::size_t l = 0; l < std::min({lo.size(), hi.size(), m.size()}); ++l) {
+    if (!std::isfinite(m[l])) continue;
+    const double err = l < e.size() && std::isfinite(e[l]) ? e[l] : 0.0;
+    ++n;
+    if (m[l] + err >= lo[l] && m[l] - err <= hi[l]) ++in;
+  }
+  return std::to_string(in) + "/" + std::to_string(n);
+}
+}  // namespace
+
 std::string prediction_text(const PredictionOutput& p) {
   std::ostringstream s;
   const auto& r = p.result;
@@ -411,13 +487,33 @@ std::string prediction_text(const PredictionOutput& p) {
     << r.y.size() << " bins, closure " << p.closure << " (" << p.weights << " weights, "
     << p.relations_source << ")\n"
     << "  P = " << format_number(r.P) << ", max |residual| = " << format_number(r.residual)
-    << " after " << r.iterations << " iterations (" << r.restarts
-    << " restarts), net drag = " << format_number(r.net_drag) << "\n";
+    << " after " << r.iterations << " iterations (" << r.restarts << " restarts, "
+    << r.continuation_steps << " continuation steps, start " << p.start
+    << "), net drag = " << format_number(r.net_drag) << "\n";
+  if (p.closure_n > 0)
+    s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
+      << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";
+  const auto& b = p.bands;
+  if (b.n_ok >= 2)
+    s << "  68 % band from " << b.n_ok << " of " << b.n_requested
+      << " bootstrap replicas of the relations: P in [" << format_number(b.P_lo) << ", "
+      << format_number(b.P_hi) << "]" << (b.note.empty() ? "" : "; " + b.note) << "\n";
+  else if (b.n_requested > 0)
+    s << "  no band: " << b.n_ok << " of " << b.n_requested << " replicas solved"
+      << (b.note.empty() ? "" : "; " + b.note) << "\n";
   if (p.has_measured) {
     s << "  against " << p.measured_source << " (measured P = " << format_number(p.measured_P)
-      << "): RMS relative error phi " << format_number(p.rms_phi) << ", J "
-      << format_number(p.rms_J) << ", mu " << format_number(p.rms_mu) << ", Theta_s "
-      << format_number(p.rms_theta) << "\n";
+      << ", P error " << format_number(100 * (r.P / p.measured_P - 1))
+      << " %): RMS absolute error phi " << format_number(p.rms_abs_phi)
+      << "; RMS relative error phi " << format_number(p.rms_phi) << ", J " << format_number(p.rms_J)
+      << ", mu " << format_number(p.rms_mu) << ", Theta_s " << format_number(p.rms_theta) << "\n";
+    if (b.n_ok >= 2)
+      s << "  measured bins inside the band (within their error bars): phi "
+        << inside(b.phi_lo, b.phi_hi, p.m_phi, p.m_phi_err) << ", J "
+        << inside(b.J_lo, b.J_hi, p.m_J, p.m_J_err) << ", mu "
+        << inside(b.mu_lo, b.mu_hi, p.m_mu, p.m_mu_err) << ", Theta_s "
+        << inside(b.theta_lo, b.theta_hi, p.m_theta, p.m_theta_err) << "; P "
+        << (p.measured_P >= b.P_lo && p.measured_P <= b.P_hi ? "inside" : "outside") << "\n";
   }
   return s.str();
 }

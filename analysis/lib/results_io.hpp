@@ -2,6 +2,7 @@
 // `report`), JSON and text for people. Layouts in docs/ANALYSIS.md.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,7 @@ std::string collapse_json(const CollapseOutput& c);
 }  // namespace densus::analysis
 
 #include "predict.hpp"
+#include "predict_bands.hpp"
 
 namespace densus::analysis {
 
@@ -60,6 +62,13 @@ struct PredictionOutput {
   std::string measured_source;
   std::vector<double> m_y, m_phi, m_J, m_mu, m_theta, m_phi_err, m_J_err, m_mu_err, m_theta_err;
   double rms_phi = 0, rms_J = 0, rms_mu = 0, rms_theta = 0, measured_P = 0;
+  double rms_abs_phi = std::nan("");  // RMS of (phi_pred - phi_meas), the issue-11 measure
+  PredictBands bands;                 // 68 % bands from bootstrap replicas of the relations
+  std::string start = "uniform";      // start of the solver: uniform or lorentzian
+  // how well the closure reproduces the IH points it was built from: RMS of ln(J_cl/J) over n
+  double closure_rms_lnJ = std::nan("");
+  std::size_t closure_n = 0;
+  std::string root_rule;  // smallest or largest root of the F2 equation
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);

@@ -1,11 +1,13 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_errors)
+    test_predict test_predict_runs test_errors)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${t} PRIVATE densus_analysis GTest::gtest_main densus_warnings)
+    target_compile_definitions(${t} PRIVATE
+      DENSUS_ISSUE11_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/issue11")
     gtest_discover_tests(${t})
   endif()
 endforeach()
@@ -49,7 +51,7 @@ macro(cli_result_test name regex)
   cli_test(${name} "${regex}" ${ARGN})
   set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED "analysis_cli;analysis_results")
 endmacro()
-cli_result_test(predict "max \\|residual\\| = " predict --relations ${CLI_DIR}/collapse.h5
+cli_result_test(predict "prediction: sinusoidal flow.*max \\|residual\\| = " predict --relations ${CLI_DIR}/collapse.h5
   --kappa 0.05 --Ly 100 --phi-bar 0.58 --closure f1a -o ${CLI_DIR}/prediction)
 set_tests_properties(analysis_cli_predict PROPERTIES FIXTURES_SETUP analysis_prediction)
 cli_result_test(predict_bad_phi "phi_bar = 0.7 is out of range" predict --relations

@@ -1,0 +1,155 @@
+#include "predict_bands.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "error.hpp"
+#include "text_io.hpp"
+
+namespace densus::analysis {
+
+DataRange data_range(const std::vector<Point>& pts) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  DataRange d{inf, -inf, inf, -inf, inf, -inf, inf, -inf};
+  for (const auto& p : pts) {
+    d.J_lo = std::min(d.J_lo, p.J);
+    d.J_hi = std::max(d.J_hi, p.J);
+    d.mu_lo = std::min(d.mu_lo, p.mu);
+    d.mu_hi = std::max(d.mu_hi, p.mu);
+    d.theta_lo = std::min(d.theta_lo, p.theta);
+    d.theta_hi = std::max(d.theta_hi, p.theta);
+    d.phi_lo = std::min(d.phi_lo, p.phi);
+    d.phi_hi = std::max(d.phi_hi, p.phi);
+  }
+  return d;
+}
+
+std::vector<std::string> physical_violations(const PredictResult& r, const DataRange& d,
+                                             double phi_jam, double measured_P) {
+  std::vector<std::string> out;
+  // J and mu vanish at the stagnation planes (sigma_xy = 0 there by symmetry), so fine bins
+  // legitimately go below the data: only their upper ends are checked; Theta_s both ways
+  auto check = [&](const char* name, const std::vector<double>& v, double lo, double hi) {
+    if (v.empty() || !(hi >= lo)) return;
+    const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
+    if ((lo > 0 && *mn < lo / kRangeSlack) || *mx > hi * kRangeSlack)
+      out.push_back(std::string(name) + " of the prediction spans [" + format_number(*mn) + ", " +
+                    format_number(*mx) + "], outside the range the relations were fitted on [" +
+                    format_number(lo) + ", " + format_number(hi) + "] by more than a factor " +
+                    format_number(kRangeSlack));
+  };
+  check("J", r.J, 0.0, d.J_hi);
+  check("mu", r.mu, 0.0, d.mu_hi);
+  check("Theta_s", r.theta, d.theta_lo, d.theta_hi);
+  if (!r.phi.empty()) {
+    const double pm = *std::max_element(r.phi.begin(), r.phi.end());
+    if (pm >= phi_jam - 1e-6)
+      out.push_back("phi of the prediction reaches " + format_number(pm) +
+                    ", the jamming point of the closure (" + format_number(phi_jam) + ")");
+  }
+  if (measured_P > 0 && std::isfinite(measured_P) &&
+      (r.P > kPressureFactor * measured_P || r.P < measured_P / kPressureFactor))
+    out.push_back("P = " + format_number(r.P) +
+                  " differs from the measured P = " + format_number(measured_P) +
+                  " by more than a factor " + format_number(kPressureFactor));
+  return out;
+}
+
+CollapseSpec spec_of_laws(const std::vector<LawFit>& laws, System system) {
+  CollapseSpec s = paper_spec(system);
+  for (const auto& l : laws) {
+    if (l.name == "F1b") {
+      s.f1b_exponent = l.get("e");
+      s.f1b_s = l.get("s");
+      if (l.error.size() > 2 && l.error[2] == 0) s.phi_JIH = l.value[2];  // fixed in collapse
+    } else if (l.name == "F2") {
+      s.f2_p = l.get("p");
+      s.f2_q = l.get("q");
+      s.break_hi = l.get("J_hi");
+      s.break_lo = l.get("J_lo");
+    } else if (l.name == "F3") {
+      s.f3_r = l.get("r");
+      s.f3_phi_power = l.get("k");
+    }
+  }
+  return s;
+}
+
+namespace {
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto k = static_cast<std::size_t>(pos);
+  const double t = pos - static_cast<double>(k);
+  return k + 1 < v.size() ? v[k] * (1 - t) + v[k + 1] * t : v[k];
+}
+}  // namespace
+
+PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<LawFit>& laws,
+                              System system, ClosureMode mode, double phi_JH, double blend_width,
+                              const PredictInput& in, const PredictResult& central,
+                              std::size_t n_replicas, unsigned seed) {
+  PredictBands b;
+  b.n_requested = n_replicas;
+  if (n_replicas == 0) return b;
+  const CollapseSpec spec = spec_of_laws(laws, system);
+  std::mt19937 gen(seed);
+  const std::size_t n = central.phi.size();
+  std::vector<std::vector<double>> phi(n), J(n), mu(n), th(n);
+  std::vector<double> P;
+  std::size_t fit_fail = 0, solve_fail = 0;
+  std::string last;
+  PredictInput rin = in;
+  rin.phi_start = central.phi;
+  rin.P_start = central.P;
+  rin.c_start = central.c;
+  for (std::size_t k = 0; k < n_replicas; ++k) {
+    const auto sample = resample_within_sets(pts, gen);
+    std::vector<LawFit> rl;
+    try {
+      rl = fit_master_curves(sample, spec, phi_JH);
+    } catch (const InputError& e) {
+      ++fit_fail;
+      last = e.what();
+      continue;
+    }
+    try {
+      Closure cl(rl, system, mode, phi_JH, blend_width);
+      choose_root_rule(cl, sample);
+      cl.restrict_to_data(data_range(sample).phi_lo, in.phi_bar);
+      const auto r = predict_profiles(rin, cl);
+      for (std::size_t l = 0; l < n; ++l) {
+        phi[l].push_back(r.phi[l]);
+        J[l].push_back(r.J[l]);
+        mu[l].push_back(r.mu[l]);
+        th[l].push_back(r.theta[l]);
+      }
+      P.push_back(r.P);
+    } catch (const InputError& e) {
+      ++solve_fail;
+      last = e.what();
+    }
+  }
+  b.n_ok = P.size();
+  if (fit_fail + solve_fail > 0)
+    b.note = std::to_string(fit_fail) + " replicas failed to fit, " + std::to_string(solve_fail) +
+             " to solve (last: " + last.substr(0, 160) + ")";
+  if (b.n_ok < 2) return b;
+  for (std::size_t l = 0; l < n; ++l) {
+    b.phi_lo.push_back(quantile(phi[l], 0.16));
+    b.phi_hi.push_back(quantile(phi[l], 0.84));
+    b.J_lo.push_back(quantile(J[l], 0.16));
+    b.J_hi.push_back(quantile(J[l], 0.84));
+    b.mu_lo.push_back(quantile(mu[l], 0.16));
+    b.mu_hi.push_back(quantile(mu[l], 0.84));
+    b.theta_lo.push_back(quantile(th[l], 0.16));
+    b.theta_hi.push_back(quantile(th[l], 0.84));
+  }
+  b.P_lo = quantile(P, 0.16);
+  b.P_hi = quantile(P, 0.84);
+  return b;
+}
+
+}  // namespace densus::analysis

@@ -1,0 +1,54 @@
+// Uncertainty of a prediction and checks that it respects the data behind it.
+//
+// Bands: the collapse's master curves are refitted on bootstrap replicas of its state points
+// (points resampled within each data set, weights and exponents kept as they were), each
+// replica's closure is solved for the same imposed flow (started from the central solution),
+// and the 16th/84th percentiles per bin (and of P) give a 68 % band. Replicas whose fit or
+// solve fails are counted, not hidden.
+//
+// Physicality: J, mu, Theta_s of a prediction must stay within the ranges the relations were
+// fitted on, up to a factor kRangeSlack (J and mu only above: both vanish at the stagnation
+// planes, Theta_s both ways), phi below every jamming point the closure uses, and P within
+// kPressureFactor of the measured P when one is given.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "collapse.hpp"
+#include "points.hpp"
+#include "predict.hpp"
+
+namespace densus::analysis {
+
+inline constexpr double kRangeSlack = 3.0;
+inline constexpr double kPressureFactor = 3.0;
+
+struct DataRange {
+  double J_lo = 0, J_hi = 0, mu_lo = 0, mu_hi = 0, theta_lo = 0, theta_hi = 0;
+  double phi_lo = 0, phi_hi = 0;
+};
+DataRange data_range(const std::vector<Point>& pts);
+
+// One line per way the prediction violates the data (empty: physical). measured_P <= 0 or NaN:
+// no pressure check.
+std::vector<std::string> physical_violations(const PredictResult& r, const DataRange& d,
+                                             double phi_jam, double measured_P);
+
+// The weights and exponents a set of master curves was fitted with.
+CollapseSpec spec_of_laws(const std::vector<LawFit>& laws, System system);
+
+struct PredictBands {
+  std::size_t n_requested = 0, n_ok = 0;
+  std::vector<double> phi_lo, phi_hi, J_lo, J_hi, mu_lo, mu_hi, theta_lo, theta_hi;
+  double P_lo = 0, P_hi = 0;
+  std::string note;  // why replicas failed, if any did
+};
+
+// `central`: the prediction with the collapse's own master curves (its phi start the replicas).
+PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<LawFit>& laws,
+                              System system, ClosureMode mode, double phi_JH, double blend_width,
+                              const PredictInput& in, const PredictResult& central,
+                              std::size_t n_replicas, unsigned seed = 4242);
+
+}  // namespace densus::analysis
