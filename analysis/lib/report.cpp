@@ -47,7 +47,7 @@ std::string figure(const Figure& f, const std::string& dir, const std::string& n
 }  // namespace
 
 std::string write_report(const ReportInputs& in) {
-  if (in.fit.empty() && in.collapse.empty() && in.prediction.empty() && in.profiles.empty())
+  if (in.fit.empty() && in.collapse.empty() && in.predictions.empty() && in.profiles.empty())
     throw InputError("report: give at least one of --fit, --collapse, --prediction, --profiles");
   std::filesystem::create_directories(in.output_dir);
   const std::string dir = in.output_dir;
@@ -106,12 +106,29 @@ std::string write_report(const ReportInputs& in) {
     s << "\n" << figure(figure_quality(c), dir, "collapse_quality");
     s << figure(figure_collapse(c, true), dir, "collapse_optimum");
   }
-  if (!in.prediction.empty()) {
-    const auto p = read_prediction_h5(in.prediction);
-    s << "## 4. Prediction from the imposed flow\n\n"
-      << "```\n"
-      << prediction_text(p) << "```\n\n";
-    s << figure(figure_prediction(p), dir, "prediction");
+  if (!in.predictions.empty()) {
+    s << "## 4. Predictions from the imposed flow\n\n"
+         "RMS relative error sqrt(mean(((pred - meas)/meas)^2)) over the bins, mu as |mu|.\n\n"
+         "| run | flow | phi_bar | P predicted | P measured | max residual | phi | J | mu | "
+         "Theta_s |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::vector<PredictionOutput> ps;
+    for (const auto& f : in.predictions) ps.push_back(read_prediction_h5(f));
+    for (const auto& p : ps) {
+      s << "| " << (p.has_measured ? p.measured_source : std::string("(none)")) << " | " << p.flow
+        << " | " << num(p.phi_bar) << " | " << num(p.result.P) << " | "
+        << (p.has_measured ? num(p.measured_P) : "") << " | " << num(p.result.residual) << " | ";
+      if (p.has_measured)
+        s << num(p.rms_phi) << " | " << num(p.rms_J) << " | " << num(p.rms_mu) << " | "
+          << num(p.rms_theta) << " |\n";
+      else
+        s << " | | | |\n";
+    }
+    s << "\n";
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      s << "```\n" << prediction_text(ps[k]) << "```\n\n";
+      s << figure(figure_prediction(ps[k]), dir,
+                  ps.size() == 1 ? "prediction" : "prediction_" + std::to_string(k + 1));
+    }
   }
   const std::string path = (std::filesystem::path(dir) / "report.md").string();
   write_text(path, s.str());

@@ -1,0 +1,35 @@
+# The study workflow (workflow/): dry runs of every config, the helper scripts, and the tiny
+# config end to end (every rule on minute-sized runs, then a partial rerun).
+find_program(SNAKEMAKE snakemake)
+if(NOT SNAKEMAKE)
+  message(STATUS "snakemake not found: workflow tests skipped (apt-get install snakemake)")
+  return()
+endif()
+set(WF ${CMAKE_SOURCE_DIR}/workflow)
+set(WF_BIN ${CMAKE_CURRENT_BINARY_DIR})
+set(WF_PATHS analyze=${CMAKE_BINARY_DIR}/analysis/densus-analyze pythonpath=${CMAKE_BINARY_DIR}/python)
+foreach(cfg tiny small paper)
+  add_test(NAME workflow_dry_run_${cfg}
+    COMMAND ${SNAKEMAKE} --dry-run --cores 2 --snakefile ${WF}/Snakefile
+      --configfile ${WF}/config/${cfg}.yaml --config ${WF_PATHS}
+      --directory ${WF_BIN}/dry_${cfg})
+  set_tests_properties(workflow_dry_run_${cfg} PROPERTIES LABELS workflow
+    PASS_REGULAR_EXPRESSION "simulate +[0-9]+.*report +1")
+endforeach()
+add_test(NAME workflow_bad_config
+  COMMAND ${SNAKEMAKE} --dry-run --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${WF}/config/tiny.yaml --config name=bad/name ${WF_PATHS}
+    --directory ${WF_BIN}/dry_bad)
+set_tests_properties(workflow_bad_config PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "Error validating config file.*'bad/name' does not match")
+add_test(NAME workflow_scripts
+  COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(workflow_scripts PROPERTIES LABELS workflow
+  ENVIRONMENT "DENSUS_WORKFLOW=${WF}")
+add_test(NAME workflow_tiny
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_tiny.sh ${SNAKEMAKE} ${WF} ${WF_BIN}/tiny
+    ${CMAKE_BINARY_DIR}
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(workflow_tiny PROPERTIES LABELS workflow TIMEOUT 900
+  ENVIRONMENT "OMP_NUM_THREADS=1" RUN_SERIAL TRUE)

@@ -1,0 +1,49 @@
+# The paper's study (Bhowmik & Ness, J. Rheol. 69, 423 (2025)), meant for a cluster:
+#   snakemake --profile workflow/profiles/slurm --configfile workflow/config/paper.yaml
+# Spheres: box 20 x 100 x 20, phi_bar 0.48-0.62, mu_p 0.1-0.4 and 0.5; homogeneous series in
+# boxes of the same shape (1:5:1) over the matching phi range. Rods AR 1.5, 2, 3 in
+# 25 x 80 x 25, phi_bar 0.49-0.65. kappa keeps the largest shear rate 2 pi kappa / Ly at 0.01
+# (St <= 0.01). Strains: one snapshot per 0.01 strain (scripts' default), so the second half of
+# a strain-100 run holds ~5000 configurations, the paper's average.
+name: paper
+description: The paper's study at full scale (spheres 20 x 100 x 20, rods 25 x 80 x 25).
+engine:
+  integrator: split
+  log_term: false
+  threads_per_run: 4
+  seed: 1
+analysis:
+  bin_width: 1.0
+  delta: 0.1
+  bootstrap: 200
+  weights: paper
+  closure: auto
+sphere_series: &spheres
+  particles: spheres
+  homogeneous: {phi: [0.48, 0.50, 0.52, 0.54, 0.55, 0.56, 0.57, 0.58, 0.59], n: 2500, aspect: [1, 5, 1], shear_rate: 0.01, strain: 20}
+  inhomogeneous: {phi_bar: [0.48, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62], box: [20, 100, 20], kappa: 0.159, strain: 100}
+rod_series: &rods
+  particles: rods
+  mu_p: 0.0
+  homogeneous: {phi: [0.49, 0.52, 0.55, 0.57, 0.59, 0.60, 0.61, 0.62], n: 2000, aspect: [1, 3.2, 1], shear_rate: 0.01, strain: 20}
+  # The paper's rod series reaches phi_bar 0.65; the engine's rod packer starts runs up to 0.62
+  # only (engine/setup/rod_packing.hpp), so the densest two are left out until it reaches further.
+  inhomogeneous: {phi_bar: [0.49, 0.52, 0.55, 0.58, 0.60, 0.62], box: [25, 80, 25], kappa: 0.127, strain: 100}
+systems:
+  spheres_mup0.1:
+    <<: *spheres
+    mu_p: 0.1
+    unseen:
+      kolmogorov: [{phi_bar: 0.595, kappa: 0.159}]
+      two_harmonic: [{phi_bar: 0.58, kappa1: 0.1, kappa2: 0.025}]
+  spheres_mup0.2: {<<: *spheres, mu_p: 0.2}
+  spheres_mup0.3: {<<: *spheres, mu_p: 0.3}
+  spheres_mup0.4: {<<: *spheres, mu_p: 0.4}
+  spheres_mup0.5: {<<: *spheres, mu_p: 0.5}
+  rods_ar1.5:
+    <<: *rods
+    aspect_ratio: 1.5
+    unseen:
+      kolmogorov: [{phi_bar: 0.615, kappa: 0.127}]
+  rods_ar2:   {<<: *rods, aspect_ratio: 2.0}
+  rods_ar3:   {<<: *rods, aspect_ratio: 3.0}

@@ -1,0 +1,82 @@
+# profiles -> fit -> collapse -> predict, all through `densus-analyze`. Steady-state windows
+# come from the analysis (MSER on P and mu, docs/ANALYSIS.md §1) and are recorded in each
+# profile file (t_start, t_end, t_start_method) and in the state-point table.
+
+
+rule profiles:
+    input:
+        OUT + "/runs/{system}/{run}.h5",
+    output:
+        h5=OUT + "/profiles/{system}/{run}.h5",
+        csv=OUT + "/profiles/{system}/{run}.csv",
+    log:
+        OUT + "/logs/profiles/{system}/{run}.log",
+    benchmark:
+        OUT + "/benchmarks/profiles/{system}/{run}.tsv"
+    resources:
+        runtime=30,
+    shell:
+        "{ANALYZE} profiles {input} -o {output.h5} --csv {output.csv} "
+        "--bin-width {ANALYSIS[bin_width]} --delta {ANALYSIS[delta]} > {log} 2>&1"
+
+
+rule fit:
+    input:
+        lambda wc: profiles_of(wc.system, "homogeneous"),
+    output:
+        status=OUT + "/fit/{system}.status",
+    log:
+        OUT + "/logs/fit/{system}.log",
+    params:
+        prefix=OUT + "/fit/{system}",
+    shell:
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} fit {input} -o {params.prefix}"
+
+
+rule collapse:
+    input:
+        lambda wc: profiles_of(wc.system, "homogeneous", "inhomogeneous"),
+    output:
+        status=OUT + "/collapse/{system}.status",
+    log:
+        OUT + "/logs/collapse/{system}.log",
+    benchmark:
+        OUT + "/benchmarks/collapse/{system}.tsv"
+    params:
+        prefix=OUT + "/collapse/{system}",
+        kind=lambda wc: config["systems"][wc.system]["particles"],
+    shell:
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} collapse {input} -o {params.prefix} --system {params.kind} "
+        "--bootstrap {ANALYSIS[bootstrap]}"
+
+
+def _table(wc):
+    r = RUNS[f"{wc.system}/{wc.run}"]
+    return [OUT + f"/flows/{wc.system}/{wc.run}.csv"] if "two_harmonic" in r else []
+
+
+rule predict:
+    """Prediction of a run's profiles from its imposed U(y) alone; compared with the run."""
+    input:
+        collapse=OUT + "/collapse/{system}.status",
+        measured=OUT + "/profiles/{system}/{run}.h5",
+        table=_table,
+    output:
+        status=OUT + "/predict/{system}/{run}.status",
+    log:
+        OUT + "/logs/predict/{system}/{run}.log",
+    params:
+        prefix=OUT + "/predict/{system}/{run}",
+        relations=OUT + "/collapse/{system}.h5",
+        table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
+        ly=lambda wc: RUNS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+    shell:
+        "if grep -q '^ok' {input.collapse}; then "
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
+        "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
+        "--weights {ANALYSIS[weights]} --closure {ANALYSIS[closure]} -o {params.prefix}; "
+        "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
+        "echo 'collapse failed, see its status' > {log}; fi"

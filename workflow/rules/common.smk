@@ -1,0 +1,109 @@
+# Run table built from the config: every simulation is one entry, keyed "<system>/<run>".
+# Run names carry their parameters so that result files are self-describing:
+#   H_phi0.560            homogeneous simple shear (fit + collapse)
+#   IH_phi0.560           sinusoidal driving (collapse)
+#   KOL_phi0.580_k0.040   held-out sinusoidal run (prediction only)
+#   TH_phi0.560_k0.030_0.008  held-out two-harmonic run (prediction only)
+import math
+from pathlib import Path
+
+from snakemake.utils import validate
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+REPO = Path(workflow.basedir).parent
+ANALYZE = str(REPO / config.get("analyze", "build/analysis/densus-analyze"))
+PYTHON = config.get("python", "/usr/bin/python3")
+PYTHONPATH = str(REPO / config.get("pythonpath", "build/python"))
+SCRIPTS = Path(workflow.basedir) / "scripts"
+OUT = config.get("results", "results") + "/" + config["name"]
+ENGINE = config["engine"]
+ANALYSIS = config["analysis"]
+
+SPHERE_VOLUME = 4.0 / 3.0 * math.pi
+# Mean particle volume of the bidisperse spheres (radii 1 and 1.4, equal numbers), and the
+# union volume of a rod of n_s spheres at spacing a (each extra sphere adds a sphere minus
+# its lens with the neighbour, 5 pi / 12): only used for run-time estimates.
+MEAN_SPHERE_VOLUME = SPHERE_VOLUME * (1 + 1.4**3) / 2
+
+
+def _n_s(aspect_ratio):
+    return int(round(2 * aspect_ratio - 1))
+
+
+def _members(system, phi, volume):
+    """Number of member spheres (the engine's unit of work) in a box of `volume`."""
+    if system["particles"] == "rods":
+        n_s = _n_s(system["aspect_ratio"])
+        body = SPHERE_VOLUME + (n_s - 1) * (SPHERE_VOLUME - 5 * math.pi / 12)
+        return phi * volume / body * n_s
+    return phi * volume / MEAN_SPHERE_VOLUME
+
+
+def _runs():
+    runs = {}
+    for sname, s in config["systems"].items():
+        h = s["homogeneous"]
+        for phi in h["phi"]:
+            n_s = _n_s(s["aspect_ratio"]) if s["particles"] == "rods" else 1
+            runs[f"{sname}/H_phi{phi:.3f}"] = dict(
+                system=sname, role="homogeneous", script="shear.py", phi=phi,
+                args=f"--shear-rate {h['shear_rate']} --n {h['n']} --aspect {' '.join(map(str, h['aspect']))}",
+                strain=h["strain"], rate=h["shear_rate"], members=h["n"] * n_s)
+        ih = s["inhomogeneous"]
+        box = " ".join(map(str, ih["box"]))
+        vol = ih["box"][0] * ih["box"][1] * ih["box"][2]
+        rate = 2 * math.pi * ih["kappa"] / ih["box"][1]
+        for phi in ih["phi_bar"]:
+            runs[f"{sname}/IH_phi{phi:.3f}"] = dict(
+                system=sname, role="inhomogeneous", script="kolmogorov.py", phi=phi,
+                args=f"--kappa {ih['kappa']} --box {box}", strain=ih["strain"], rate=rate,
+                members=_members(s, phi, vol))
+        unseen = s.get("unseen", {})
+        for u in unseen.get("kolmogorov", []):
+            k = u.get("kappa", ih["kappa"])
+            runs[f"{sname}/KOL_phi{u['phi_bar']:.3f}_k{k:.3f}"] = dict(
+                system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
+                args=f"--kappa {k} --box {box}", strain=u.get("strain", ih["strain"]),
+                rate=2 * math.pi * k / ih["box"][1], members=_members(s, u["phi_bar"], vol))
+        for u in unseen.get("two_harmonic", []):
+            k1, k2 = u["kappa1"], u["kappa2"]
+            name = f"TH_phi{u['phi_bar']:.3f}_k{k1:.3f}_{k2:.3f}"
+            runs[f"{sname}/{name}"] = dict(
+                system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
+                args=f"--profile {OUT}/flows/{sname}/{name}.txt --box {box}",
+                strain=u.get("strain", ih["strain"]),
+                rate=2 * math.pi * (abs(k1) + 2 * abs(k2)) / ih["box"][1],
+                members=_members(s, u["phi_bar"], vol),
+                two_harmonic=dict(kappa1=k1, kappa2=k2, ly=ih["box"][1]))
+    for r in runs.values():
+        s = config["systems"][r["system"]]
+        material = f"--phi {r['phi']} --mu-p {s['mu_p']} --seed {ENGINE['seed']}"
+        if s["particles"] == "rods":
+            material += f" --rods --aspect-ratio {s['aspect_ratio']}"
+        if not ENGINE.get("log_term", True):
+            material += " --no-log-term"
+        if ENGINE.get("integrator"):
+            material += f" --integrator {ENGINE['integrator']}"
+        r["args"] = f"{material} {r['args']} --strain {r['strain']} --threads {ENGINE['threads_per_run']}"
+    return runs
+
+
+RUNS = _runs()
+
+
+def runs_of(system, *roles):
+    return [k for k, r in RUNS.items() if r["system"] == system and r["role"] in roles]
+
+
+def minutes(run):
+    """Run-time estimate for schedulers: member spheres x steps x cost per particle-step."""
+    r = RUNS[run]
+    dt = ENGINE.get("dt_estimate", {}).get(ENGINE.get("integrator") or "explicit", 2.0e-4)
+    steps = r["strain"] / (r["rate"] * dt)
+    cost = ENGINE.get("seconds_per_particle_step", 3.0e-7)
+    return int(math.ceil(1.5 * r["members"] * steps * cost / ENGINE["threads_per_run"] / 60)) + 5
+
+
+def profiles_of(system, *roles):
+    return [f"{OUT}/profiles/{k}.h5" for k in runs_of(system, *roles)]

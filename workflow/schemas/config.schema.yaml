@@ -1,0 +1,72 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: Configuration of the densus study workflow (workflow/Snakefile).
+type: object
+required: [name, engine, analysis, systems]
+properties:
+  name: {type: string, pattern: "^[A-Za-z0-9_.-]+$", description: "results go to results/<name>"}
+  description: {type: string}
+  results: {type: string, default: results}
+  analyze: {type: string, description: "densus-analyze, relative to the repository root"}
+  python: {type: string}
+  pythonpath: {type: string, description: "densus Python module, relative to the repository root"}
+  engine:
+    type: object
+    properties:
+      integrator: {type: ["string", "null"], enum: [explicit, split, null],
+                   description: "--integrator of the scene scripts (null: leave it out)"}
+      log_term: {type: boolean, default: false}
+      threads_per_run: {type: integer, minimum: 1, default: 1}
+      seed: {type: integer, default: 1}
+      dt_estimate:
+        type: object
+        description: time step per integrator, only for run-time estimates (the engine picks dt)
+        default: {explicit: 2.0e-4, split: 1.2e-3}
+      seconds_per_particle_step: {type: number, exclusiveMinimum: 0, default: 3.0e-7}
+    required: [threads_per_run]
+  analysis:
+    type: object
+    properties:
+      bin_width: {type: number, exclusiveMinimum: 0, default: 1.0}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.1}
+      bootstrap: {type: integer, minimum: 0, default: 100}
+      weights: {type: string, enum: [paper, optimum], default: paper}
+      closure: {type: string, enum: [auto, f1a, f1b], default: auto}
+  systems:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [particles, mu_p, homogeneous, inhomogeneous]
+      properties:
+        particles: {type: string, enum: [spheres, rods]}
+        mu_p: {type: number, minimum: 0}
+        aspect_ratio: {type: number, minimum: 1}
+        homogeneous:
+          type: object
+          required: [phi, n, aspect, shear_rate, strain]
+          properties:
+            phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+            n: {type: integer, minimum: 2}
+            aspect: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
+            shear_rate: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+            strain: {type: number, exclusiveMinimum: 0}
+        inhomogeneous:
+          type: object
+          required: [phi_bar, box, kappa, strain]
+          properties:
+            phi_bar: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+            box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
+            kappa: {type: number, exclusiveMinimum: 0}
+            strain: {type: number, exclusiveMinimum: 0}
+        unseen:
+          type: object
+          properties:
+            kolmogorov:
+              type: array
+              items: {type: object, required: [phi_bar],
+                      properties: {phi_bar: {type: number}, kappa: {type: number}, strain: {type: number}}}
+            two_harmonic:
+              type: array
+              items: {type: object, required: [phi_bar, kappa1, kappa2],
+                      properties: {phi_bar: {type: number}, kappa1: {type: number},
+                                   kappa2: {type: number}, strain: {type: number}}}

@@ -1,0 +1,216 @@
+"""The study's report (last rule of the workflow, run by Snakemake's `script:`).
+
+Writes <out>/report/report.md around the per-system reports of `densus-analyze report`:
+what was run, steady-state windows, every fitted parameter next to the paper's value, the
+optimised weights with their intervals, the prediction errors on held-out flows, and the
+run times (Snakemake benchmarks). Numbers only; the reading of them is the reader's (the
+committed reproduction adds it in docs/reproduction/README.md).
+"""
+import csv
+import glob
+import json
+import math
+import os
+import re
+
+# Paper values (Bhowmik & Ness 2025; SPEC §7). Keys: (system kind, law, parameter).
+# Where the paper gives a value for other mu_p / AR only, the text says which.
+PHI_RCP = "≈ 0.64 (φ_RCP)"
+PAPER = {
+    ("spheres", "F1a_H", "nu"): "≈ 2",
+    ("spheres", "F1a_IH", "nu"): "≈ 2",
+    ("spheres", "F1a_H", "phi_J"): "φ_J^H(μ_p) < φ_RCP, falls with μ_p",
+    ("spheres", "F1a_IH", "phi_J"): PHI_RCP + ", independent of μ_p",
+    ("spheres", "F1b", "phi_J^IH"): PHI_RCP,
+    ("spheres", "F3", "phi_J^IH"): PHI_RCP,
+    ("spheres", "F2", "alpha_1"): "1 (μ_p 0.1), 0.9 (μ_p 0.5)",
+    ("spheres", "F2", "alpha_2"): "0.85 (μ_p 0.1), 0.75 (μ_p 0.5)",
+    ("spheres", "F2", "alpha_3"): "0.55 (μ_p 0.1 and 0.5)",
+    ("rods", "F1b", "phi_J^IH"): "AR-dependent, can differ from φ_RCP",
+    ("rods", "F3", "phi_J^IH"): "AR-dependent",
+    ("rods", "F2", "alpha_1"): "1.06 (AR 1.5), 0.94 (AR 3)",
+    ("rods", "F2", "alpha_2"): "0.83 (AR 1.5), 0.78 (AR 3)",
+    ("rods", "F2", "alpha_3"): "0.59 (AR 1.5), 0.48 (AR 3)",
+    ("any", "mu_J", "mu_J"): "falls with μ_p (Fig. 3b inset); AR-dependent, max near AR 1.5",
+    ("any", "phi_J", "phi_J^H"): "falls with μ_p from φ_RCP (Fig. 3b inset)",
+    ("any", "mu_J", "alpha"): "independent of μ_p",
+}
+PAPER_RATIO = {"spheres": "≈ 2 (μ_p 0.1), ≈ 3 (μ_p 0.5)"}
+
+
+def fmt(v, e=None):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    if e is not None and isinstance(e, (int, float)) and math.isfinite(e) and e > 0:
+        d = max(0, 1 - int(math.floor(math.log10(e))))
+        return f"{v:.{d}f} ± {e:.{d}f}"
+    return f"{v:.4g}"
+
+
+def status(path):
+    try:
+        with open(path) as f:
+            return f.read().strip()
+    except OSError:
+        return "missing"
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def param_rows(kind, system, laws, source):
+    rows = []
+    for law, d in laws.items():
+        for name, v in d.items():
+            if not isinstance(v, dict) or "value" not in v:
+                continue
+            paper = PAPER.get((kind, law, name)) or PAPER.get(("any", law, name)) or "—"
+            rows.append(f"| {system} | {source} | `{law}` | {name} | {fmt(v['value'], v['error'])} "
+                        f"| {paper} |")
+    return rows
+
+
+def bench_rows(out, rule):
+    rows = []
+    for p in sorted(glob.glob(f"{out}/benchmarks/{rule}/*/*.tsv")):
+        with open(p) as f:
+            r = list(csv.DictReader(f, delimiter="\t"))
+        if r:
+            key = os.path.relpath(p, f"{out}/benchmarks/{rule}")[: -len(".tsv")]
+            rows.append((key, float(r[-1]["s"]), float(r[-1].get("cpu_time", "nan") or "nan")))
+    return rows
+
+
+def main(sm):
+    out = sm.params.out
+    runs = sm.params.runs
+    systems = sm.params.systems
+    lines = [f"# densus study `{sm.params.name}`", "",
+             sm.params.description.strip(), "",
+             "Made by the Snakemake workflow in `workflow/` "
+             f"(`snakemake --cores N --configfile {sm.params.configfile}`); every number below "
+             "is read from the result files of this run. Methods: docs/ANALYSIS.md; physics: "
+             "SPEC §6–8; paper: Bhowmik & Ness, J. Rheol. 69, 423 (2025).", "",
+             "Files next to this report: `state_points.csv` (every state point: homogeneous runs "
+             "one row, inhomogeneous runs one row per bin, values and errors), "
+             "`steady_state.csv` (the averaging window of every run, chosen by MSER), one folder "
+             "per system with its figures (PNG, SVG, gnuplot data and scripts).", ""]
+
+    lines += ["## Runs and steady-state windows", "",
+              "| system | run | role | t_start | t_end | chosen by | reliable | snapshots averaged |",
+              "|---|---|---|---|---|---|---|---|"]
+    with open(sm.input.windows) as f:
+        for r in csv.DictReader(f):
+            lines.append(f"| {r['system']} | {r['run']} | {r['role']} | {fmt(float(r['t_start']))} | "
+                         f"{fmt(float(r['t_end']))} | {r['t_start_method']} | "
+                         f"{'yes' if r['steady_state_reliable'] in ('1', 'True') else 'no'} | "
+                         f"{r['n_frames']} |")
+    lines.append("")
+
+    lines += ["## Fitted parameters next to the paper's", "",
+              "Homogeneous laws (`fit`, Eqs. 5–8) and master curves with the paper's weights "
+              "(`collapse`, Eqs. 9–20). Errors are one standard deviation (fit covariance, "
+              "scaled by sqrt(χ²/dof) where that exceeds 1). Amplitudes are logarithms.", "",
+              "| system | from | law | parameter | value | paper |", "|---|---|---|---|---|---|"]
+    ratio_rows, weight_rows, notes = [], [], []
+    for s in systems:
+        kind = sm.params.kinds[s]
+        fs = status(f"{out}/fit/{s}.status")
+        fit = load_json(f"{out}/fit/{s}.json") if fs == "ok" else None
+        if fit:
+            lines += param_rows(kind, s, fit["laws"], "fit (H)")
+        else:
+            notes.append(f"- {s}: fit {fs}")
+        cs = status(f"{out}/collapse/{s}.status")
+        col = load_json(f"{out}/collapse/{s}.json") if cs == "ok" else None
+        if not col:
+            notes.append(f"- {s}: collapse {cs}")
+            continue
+        lines += param_rows(kind, s, col["master_curves_paper_weights"], "collapse")
+        laws = col["master_curves_paper_weights"]
+        if "F1a_H" in laws and "F1a_IH" in laws:
+            h, ih = laws["F1a_H"]["ln_eta_0"], laws["F1a_IH"]["ln_eta_0"]
+            d = ih["value"] - h["value"]
+            e = math.hypot(ih["error"], h["error"])
+            ratio_rows.append(f"| {s} | {fmt(math.exp(d), math.exp(d) * e)} | "
+                              f"{PAPER_RATIO.get(kind, '—')} |")
+        for rel, o in col.get("optimised_weights", {}).items():
+            lo, hi = o["S_plus_1_interval"]
+            weight_rows.append(
+                f"| {s} | {rel} | {o['weight']} | {fmt(o['optimum'])} | [{fmt(lo)}, {fmt(hi)}] | "
+                f"{fmt(o['bootstrap_sd'])} | {fmt(o['S_min'])} | {fmt(o['paper_value'])} | "
+                f"{fmt(o['S_at_paper_value'])} |")
+    lines.append("")
+    if notes:
+        lines += ["Steps that did not succeed:", ""] + notes + [""]
+    if ratio_rows:
+        lines += ["η_0^IH / η_0^H (F1a, exp of the difference of the fitted ln η_0):", "",
+                  "| system | η_0^IH/η_0^H | paper |", "|---|---|---|"] + ratio_rows + [""]
+    if weight_rows:
+        lines += ["## Optimised weights", "",
+                  "Weight of each relation that minimises the Houdayer–Hartmann collapse measure "
+                  "S (docs/ANALYSIS.md §4b): F2 `μ^p Θ_s^(2-p)`, F3 `J/(μ^r Θ_s)`, F1b "
+                  "`J/Θ_s^s`. Interval: S ≤ S_min + 1; sd: bootstrap over runs.", "",
+                  "| system | relation | weight | optimum | S+1 interval | bootstrap sd | S_min | "
+                  "paper | S(paper) |", "|---|---|---|---|---|---|---|---|---|"] + weight_rows + [""]
+
+    lines += ["## Predictions from U(y) alone", "",
+              "`densus-analyze predict --measured`: RMS relative error over the bins. "
+              "*unseen*: runs never used in fit or collapse (Kolmogorov at a new φ̄ or κ, and the "
+              "two-harmonic flow `κ1 sin(2πy/Ly) + κ2 sin(4πy/Ly)`); *inhomogeneous*: runs of the "
+              "collapse, for reference.", "",
+              "| system | run | role | status | P pred / meas | φ | J | μ | Θ_s |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for key, r in runs.items():
+        if r["role"] not in ("unseen", "inhomogeneous"):
+            continue
+        st = status(f"{out}/predict/{key}.status")
+        txt = ""
+        if st == "ok":
+            try:
+                with open(f"{out}/predict/{key}.txt") as f:
+                    txt = f.read()
+            except OSError:
+                pass
+        m = re.search(r"RMS relative error phi (\S+), J (\S+), mu (\S+), Theta_s (\S+)", txt)
+        p = re.search(r"P = (\S+),", txt)
+        pm = re.search(r"measured P = (\S+)\)", txt)
+        sys_, run = key.split("/", 1)
+        if m:
+            ratio = f"{float(p.group(1)) / float(pm.group(1)):.3g}" if p and pm else "—"
+            lines.append(f"| {sys_} | {run} | {r['role']} | ok | {ratio} | " +
+                         " | ".join(f"{float(x):.3g}" for x in m.groups()) + " |")
+        else:
+            lines.append(f"| {sys_} | {run} | {r['role']} | {st.replace('|', '/')} | | | | | |")
+    lines.append("")
+
+    lines += ["## Run times", "",
+              "Snakemake benchmarks (`benchmarks/`): wall time and CPU time of each simulation. "
+              "The machine may be shared: CPU time is the load-independent measure.", "",
+              "| run | wall s | CPU s |", "|---|---|---|"]
+    sim = bench_rows(out, "simulate")
+    for k, w, c in sim:
+        lines.append(f"| {k} | {w:.0f} | {c:.0f} |")
+    if sim:
+        lines.append(f"| **all simulations** | {sum(x[1] for x in sim):.0f} (sum) | "
+                     f"{sum(x[2] for x in sim if math.isfinite(x[2])):.0f} |")
+    lines.append("")
+
+    for s in systems:
+        path = f"{out}/report/{s}/report.md"
+        with open(path) as f:
+            body = f.read()
+        # the per-system report's figures live in its folder
+        body = re.sub(r"\]\(([^)/]+\.(?:png|svg))\)", rf"]({s}/\1)", body)
+        body = re.sub(r"^(#+) ", r"#\1 ", body, flags=re.M)
+        lines += [f"## System {s}", "", body, ""]
+    with open(sm.output[0], "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+main(snakemake)  # noqa: F821 (provided by Snakemake's script: directive)
