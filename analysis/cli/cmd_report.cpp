@@ -12,8 +12,7 @@ void setup_report(CLI::App& app) {
                                  "profiles, fits, collapses and predictions");
   sub->add_option("--fit", args->fit, "result of `fit` (.h5)");
   sub->add_option("--collapse", args->collapse, "result of `collapse` (.h5)");
-  sub->add_option("--prediction", args->predictions,
-                  "results of `predict` (.h5), one or more");
+  sub->add_option("--prediction", args->predictions, "results of `predict` (.h5), one or more");
   sub->add_option("--profiles", args->profiles, "profile files (the first three are drawn)");
   sub->add_option("--title", args->title, "report title");
   sub->add_option("-o,--output", args->output_dir, "output directory (default: report)");

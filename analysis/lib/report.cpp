@@ -124,10 +124,10 @@ std::string write_report(const ReportInputs& in) {
         s << " | | | |\n";
     }
     s << "\n";
-    for (std::size_t k = 0; k < ps.size(); ++k) {
-      s << "```\n" << prediction_text(ps[k]) << "```\n\n";
-      s << figure(figure_prediction(ps[k]), dir,
-                  ps.size() == 1 ? "prediction" : "prediction_" + std::to_string(k + 1));
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      s << "```\n" << prediction_text(ps[i]) << "```\n\n";
+      s << figure(figure_prediction(ps[i]), dir,
+                  ps.size() == 1 ? "prediction" : "prediction_" + std::to_string(i + 1));
     }
   }
   const std::string path = (std::filesystem::path(dir) / "report.md").string();

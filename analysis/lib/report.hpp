@@ -8,7 +8,7 @@
 namespace densus::analysis {
 
 struct ReportInputs {
-  std::string fit, collapse;            // result files; empty: section left out
+  std::string fit, collapse;             // result files; empty: section left out
   std::vector<std::string> predictions;  // predict results, one figure and table row each
   std::vector<std::string> profiles;     // profile files (figures of the first 3)
   std::string output_dir = "report";

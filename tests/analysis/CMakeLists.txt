@@ -1,6 +1,6 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_errors)
+    test_predict test_errors test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)

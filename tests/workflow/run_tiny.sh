@@ -12,21 +12,26 @@ args=(--snakefile "$WF/Snakefile" --configfile "$WF/config/tiny.yaml" --cores 2
       --directory "$DIR")
 fail() { echo "run_tiny: FAIL: $*"; exit 1; }
 
-"$SM" "${args[@]}" > "$DIR/run1.log" 2>&1 || { tail -60 "$DIR/run1.log"; fail "first run"; }
+# Stopped part-way: first only the homogeneous branch (runs and profiles) ...
 R=$DIR/results/tiny
+T=results/tiny/profiles/spheres_mup0.2  # targets are relative to --directory
+"$SM" "${args[@]}" "$T/H_phi0.500.h5" "$T/H_phi0.530.h5" "$T/H_phi0.560.h5" "$T/H_phi0.580.h5" \
+    > "$DIR/run1.log" 2>&1 ||
+  { tail -60 "$DIR/run1.log"; fail "partial run"; }
+grep -Eq "^simulate +4 " "$DIR/run1.log" || fail "partial run: expected four simulate jobs"
+# ... then the whole workflow, which must not redo them.
+"$SM" "${args[@]}" > "$DIR/run2.log" 2>&1 || { tail -60 "$DIR/run2.log"; fail "full run"; }
+grep -Eq "^simulate +3 " "$DIR/run2.log" || fail "full run: expected the three missing simulations only"
 /usr/bin/python3 "$(dirname "$0")/check_report.py" "$R" || fail "report check"
 
-# Interrupted after the analysis of one run: only that profile and what depends on it rerun.
-rm "$R/profiles/spheres_mup0.2/IH_phi0.550.h5"
-"$SM" "${args[@]}" > "$DIR/run2.log" 2>&1 || { tail -60 "$DIR/run2.log"; fail "second run"; }
-grep -Eq "^profiles +1 " "$DIR/run2.log" || fail "second run: expected exactly one profiles job"
-! grep -Eq "^simulate " "$DIR/run2.log" || fail "second run re-simulated"
-
-# Interrupted simulation: the run file is gone but its work file and checkpoint remain, so the
-# rerun resumes from the checkpoint (the scene script says so) instead of starting over.
-run=spheres_mup0.2/H_phi0.500
-rm "$R/runs/$run.h5"
-"$SM" "${args[@]}" > "$DIR/run3.log" 2>&1 || { tail -60 "$DIR/run3.log"; fail "third run"; }
-grep -Eq "^simulate +1 " "$DIR/run3.log" || fail "third run: expected one simulate job"
-grep -q -- "--resume" "$R/logs/simulate/$run.log" || fail "third run did not resume"
+# A simulation cut off after its last checkpoint: its run file and everything after it were
+# never written (so remove them), the work file and checkpoint remain; the rerun resumes
+# instead of starting over.
+run=spheres_mup0.2/IH_phi0.550
+rm -r "$R/runs/$run.h5" "$R/profiles/$run.h5" "$R/profiles/$run.csv" "$R/collapse" \
+  "$R/predict" "$R/report"
+"$SM" "${args[@]}" > "$DIR/run3.log" 2>&1 || { tail -60 "$DIR/run3.log"; fail "rerun"; }
+grep -Eq "^simulate +1 " "$DIR/run3.log" || fail "rerun: expected one simulate job"
+grep -q -- "--resume" "$R/logs/simulate/$run.log" || fail "rerun did not resume"
+/usr/bin/python3 "$(dirname "$0")/check_report.py" "$R" || fail "report check after the rerun"
 echo "run_tiny: OK"

@@ -9,7 +9,7 @@ description: >-
   0.5, frictionless rods AR 1.5; homogeneous and sinusoidal runs, held-out Kolmogorov and
   two-harmonic runs for the predictions.
 engine:
-  integrator: explicit   # explicit | split (passed to the scene scripts as --integrator)
+  integrator: null       # explicit | split (passed to the scene scripts as --integrator); null: engine default
   log_term: false        # the paper's lubrication is squeeze-dominated; as in the README runs
   threads_per_run: 1     # one run per core: --cores N runs N simulations at once
   seed: 1

@@ -4,7 +4,7 @@
 name: tiny
 description: Smoke test of every rule on minute-sized runs (numbers are not physics).
 engine:
-  integrator: explicit
+  integrator: null   # the engine default
   log_term: false
   threads_per_run: 1
   seed: 1
@@ -18,8 +18,8 @@ systems:
   spheres_mup0.2:
     particles: spheres
     mu_p: 0.2
-    homogeneous: {phi: [0.50, 0.56], n: 60, aspect: [1, 5, 1], shear_rate: 0.01, strain: 0.2}
-    inhomogeneous: {phi_bar: [0.55], box: [5, 20, 5], kappa: 0.03, strain: 0.3}
+    homogeneous: {phi: [0.50, 0.53, 0.56, 0.58], n: 100, aspect: [1, 2, 1], shear_rate: 0.01, strain: 0.2}
+    inhomogeneous: {phi_bar: [0.55], box: [8, 16, 8], kappa: 0.024, strain: 0.3}
     unseen:
-      kolmogorov: [{phi_bar: 0.57, kappa: 0.025}]
-      two_harmonic: [{phi_bar: 0.55, kappa1: 0.02, kappa2: 0.005}]
+      kolmogorov: [{phi_bar: 0.57, kappa: 0.02}]
+      two_harmonic: [{phi_bar: 0.55, kappa1: 0.016, kappa2: 0.004}]

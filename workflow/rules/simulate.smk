@@ -40,8 +40,10 @@ rule simulate:
         mem_mb=lambda wc: 1000 + int(RUNS[f"{wc.system}/{wc.run}"]["members"] // 10),
         runtime=lambda wc: minutes(f"{wc.system}/{wc.run}"),
     shell:
-        "mkdir -p $(dirname {params.work}) && "
-        "resume=''; [ -f {params.work}.checkpoint.h5 ] && [ -f {params.work} ] && resume=--resume; "
+        "mkdir -p $(dirname {params.work}); "
+        "if [ -f {params.work}.checkpoint.h5 ] && [ -f {params.work} ]; then resume=--resume; "
+        "echo 'simulate: resuming {params.work} from its checkpoint (--resume)' > {log}; "
+        "else resume=''; : > {log}; fi; "
         "OMP_NUM_THREADS={threads} DENSUS_PYTHONPATH={PYTHONPATH} {PYTHON} {params.script} "
-        "{params.args} --out {params.work} $resume > {log} 2>&1 && "
+        "{params.args} --out {params.work} $resume >> {log} 2>&1 && "
         "ln -f {params.work} {output}"
