@@ -139,7 +139,8 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
       // constant on fixed linear axes instead, so that one empty panel (a quantity that is
       // NaN in every bin of a real run) does not cost the whole figure.
       gp << "set label 1 'no data' at graph 0.5, graph 0.5 center\nunset logscale\n"
-         << "set xrange [0:1]\nset yrange [0:1]\nplot -1 notitle\n";
+         << "set format x '%g'\nset format y '%g'\nset xrange [0:1]\nset yrange [0:1]\n"
+         << "plot -1 notitle\n";
     } else {
       gp << plot.str() << "\n";
     }

@@ -1,41 +1,43 @@
-# Reduced-scale study: finishes on a 2-core workstation in about an hour of wall time
-# (measured times in docs/reproduction/README.md). Boxes keep the paper's 1:5:1 shape for
-# spheres and 1:3.2:1 for rods at a quarter of the paper's Ly; strains are long enough for the
-# MSER test to find a steady state in every run.
+# Reduced-scale study for a 2-core workstation (measured times in docs/reproduction/README.md):
 #   snakemake --cores 2 --configfile workflow/config/small.yaml
+# Frictional spheres at mu_p = 0.2 and 0.5, frictionless rods AR 1.5. Sinusoidal boxes keep
+# Ly/Lx = 4 at a third of the paper's Ly; homogeneous boxes 1:2:1 (the smallest box whose
+# edges exceed twice the neighbour range at these N). kappa keeps the largest shear rate
+# 2 pi kappa / Ly at 0.0094 (St < 0.01). Strains: the MSER test finds the steady window.
 name: small
 description: >-
   Reduced-scale reproduction of Bhowmik & Ness (2025): frictional spheres at mu_p = 0.2 and
-  0.5, frictionless rods AR 1.5; homogeneous and sinusoidal runs, held-out Kolmogorov and
-  two-harmonic runs for the predictions.
+  0.5, frictionless rods of AR 1.5; homogeneous and sinusoidal runs for the laws and
+  collapses, and held-out runs (a Kolmogorov run at a new phi_bar and kappa, a two-harmonic
+  flow) for the predictions.
 engine:
-  integrator: null       # explicit | split (passed to the scene scripts as --integrator); null: engine default
-  log_term: false        # the paper's lubrication is squeeze-dominated; as in the README runs
+  integrator: null       # --integrator of the scene scripts; null: the engine's default
+  log_term: false        # squeeze-only lubrication, as in the README's validation runs
   threads_per_run: 1     # one run per core: --cores N runs N simulations at once
   seed: 1
 analysis:
   bin_width: 1.0
   delta: 0.1
-  bootstrap: 30
+  bootstrap: 50
   weights: paper         # master curves used by the predictions: paper | optimum
   closure: auto
 systems:
   spheres_mup0.2:
     particles: spheres
     mu_p: 0.2
-    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59], n: 250, aspect: [1, 5, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [6, 30, 6], kappa: 0.045, strain: 12}
+    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59], n: 120, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
+    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [8, 32, 8], kappa: 0.048, strain: 12}
     unseen:
       kolmogorov: [{phi_bar: 0.58, kappa: 0.04}]
-      two_harmonic: [{phi_bar: 0.56, kappa1: 0.03, kappa2: 0.008}]
+      two_harmonic: [{phi_bar: 0.56, kappa1: 0.035, kappa2: 0.008}]
   spheres_mup0.5:
     particles: spheres
     mu_p: 0.5
-    homogeneous: {phi: [0.50, 0.53, 0.555, 0.57], n: 250, aspect: [1, 5, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [6, 30, 6], kappa: 0.045, strain: 12}
+    homogeneous: {phi: [0.50, 0.53, 0.555, 0.57], n: 120, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
+    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [8, 32, 8], kappa: 0.048, strain: 12}
   rods_ar1.5:
     particles: rods
     aspect_ratio: 1.5
     mu_p: 0.0
-    homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 150, aspect: [1, 3.2, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.55, 0.58, 0.61], box: [7, 22.4, 7], kappa: 0.033, strain: 12}
+    homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
+    inhomogeneous: {phi_bar: [0.55, 0.58, 0.61], box: [8, 24, 8], kappa: 0.036, strain: 10}

@@ -12,15 +12,15 @@ properties:
   engine:
     type: object
     properties:
-      integrator: {type: ["string", "null"], enum: [explicit, split, null],
-                   description: "--integrator of the scene scripts (null: leave it out)"}
+      integrator: {type: ["string", "null"],
+                   description: "--integrator of the scene scripts, which check the name (null: leave it out, engine default)"}
       log_term: {type: boolean, default: false}
       threads_per_run: {type: integer, minimum: 1, default: 1}
       seed: {type: integer, default: 1}
       dt_estimate:
         type: object
         description: time step per integrator, only for run-time estimates (the engine picks dt)
-        default: {explicit: 2.0e-4, split: 1.2e-3}
+        default: {explicit: 2.0e-4, split: 1.2e-3, implicit: 1.2e-3, shardlow: 1.2e-3}
       seconds_per_particle_step: {type: number, exclusiveMinimum: 0, default: 3.0e-7}
     required: [threads_per_run]
   analysis:

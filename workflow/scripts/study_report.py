@@ -205,6 +205,8 @@ def main(sm):
         path = f"{out}/report/{s}/report.md"
         with open(path) as f:
             body = f.read()
+        if body.startswith("# "):  # its title: the section heading below says it
+            body = body.partition("\n")[2]
         # the per-system report's figures live in its folder
         body = re.sub(r"\]\(([^)/]+\.(?:png|svg))\)", rf"]({s}/\1)", body)
         body = re.sub(r"^(#+) ", r"#\1 ", body, flags=re.M)
