@@ -86,6 +86,77 @@ def bench_rows(out, rule):
     return rows
 
 
+def _get(col, law, name, optimum=False):
+    key = "master_curves_optimised_weights" if optimum else "master_curves_paper_weights"
+    v = (col or {}).get(key, {}).get(law, {}).get(name)
+    return (v["value"], v["error"]) if isinstance(v, dict) and "value" in v else None
+
+
+def findings(out, systems, kinds):
+    """The paper's headline findings, each with this study's numbers and a stated test."""
+    rows = []
+    cols = {s: (load_json(f"{out}/collapse/{s}.json")
+                if status(f"{out}/collapse/{s}.status") == "ok" else None) for s in systems}
+    spheres = [s for s in systems if kinds[s] == "spheres"]
+    # 1. phi_J^IH close to random close packing and independent of mu_p (spheres)
+    for law, name in (("F1a_IH", "phi_J"), ("F1b", "phi_J^IH"), ("F3", "phi_J^IH")):
+        vals = {s: _get(cols[s], law, name) for s in spheres}
+        vals = {s: v for s, v in vals.items() if v}
+        if not vals:
+            continue
+        resolved = all(0 < v[1] <= 0.03 for v in vals.values())
+        near = all(abs(v[0] - 0.64) <= max(0.02, 2 * v[1]) for v in vals.values())
+        text = ", ".join(f"{s}: {fmt(*v)}" for s, v in vals.items())
+        same = ""
+        if len(vals) >= 2:
+            (a, ea), (b, eb) = list(vals.values())[:2]
+            z = abs(a - b) / math.hypot(ea, eb) if ea > 0 or eb > 0 else float("inf")
+            same = f"; difference between the first two {abs(a - b):.3g} = {z:.1f} σ"
+        rows.append(f"| φ_J^IH from `{law}` ≈ φ_RCP ≈ 0.64, independent of μ_p | {text}{same} | "
+                    f"within max(0.02, 2σ) of 0.64 (σ ≤ 0.03 to count): "
+                    f"{('yes' if near else 'no') if resolved else 'not resolved'} |")
+    # 2. eta_0^IH / eta_0^H about 2-3
+    for s in spheres:
+        h, ih = _get(cols[s], "F1a_H", "ln_eta_0"), _get(cols[s], "F1a_IH", "ln_eta_0")
+        if h and ih:
+            r = math.exp(ih[0] - h[0])
+            e = r * math.hypot(ih[1], h[1])
+            ok = 1.5 <= r <= 3.5
+            rows.append(f"| η_0^IH/η_0^H ≈ 2–3 ({s}) | {fmt(r, e)} | in [1.5, 3.5] (error ≤ 50% to "
+                        f"count): {('yes' if ok else 'no') if e <= 0.5 * r else 'not resolved'} |")
+        nu = _get(cols[s], "F1a_IH", "nu")
+        if nu:
+            ok = abs(nu[0] - 2) <= max(0.3, 2 * nu[1])
+            rows.append(f"| ν ≈ 2 in F1a ({s}, inhomogeneous) | {fmt(*nu)} | within max(0.3, 2σ) of 2 "
+                        f"(σ ≤ 0.5 to count): {('yes' if ok else 'no') if 0 < nu[1] <= 0.5 else 'not resolved'} |")
+    # 3. the paper's weights are (close to) optimal; exponents of F2
+    for s in systems:
+        col = cols[s]
+        if not col:
+            continue
+        for rel, o in col.get("optimised_weights", {}).items():
+            lo, hi = o["S_plus_1_interval"]
+            inside = lo <= o["paper_value"] <= hi
+            rows.append(f"| paper's weight {o['weight']} = {fmt(o['paper_value'])} of {rel} is optimal "
+                        f"({s}) | optimum {fmt(o['optimum'])}, S+1 interval [{fmt(lo)}, {fmt(hi)}], "
+                        f"S(paper)/S_min = {fmt(o['S_at_paper_value'] / o['S_min'])} | paper value "
+                        f"inside the interval: {'yes' if inside else 'no'} |")
+        a = [_get(col, "F2", f"alpha_{k}") for k in (1, 2, 3)]
+        if all(a):
+            paper = "1, 0.85, 0.55 (μ_p 0.1); 0.9, 0.75, 0.55 (μ_p 0.5)" if kinds[s] == "spheres" \
+                else "1.06, 0.83, 0.59 (AR 1.5); 0.94, 0.78, 0.48 (AR 3)"
+            dec = a[0][0] > a[1][0] > a[2][0]
+            rows.append(f"| F2 exponents fall with decreasing J: {paper} ({s}) | "
+                        f"{', '.join(fmt(*x) for x in a)} | α_1 > α_2 > α_3: {'yes' if dec else 'no'} |")
+    if not rows:
+        return []
+    return ["## The paper's findings at this scale", "",
+            "Each row states the test applied; 'no' means the finding is not reproduced by "
+            "these data at this scale (or the data cannot resolve it), not that the paper is "
+            "wrong. Predictions: next section.", "",
+            "| finding (paper) | this study | test |", "|---|---|---|"] + rows + [""]
+
+
 def main(sm):
     out = sm.params.out
     runs = sm.params.runs
@@ -158,6 +229,8 @@ def main(sm):
                   "`J/Θ_s^s`. Interval: S ≤ S_min + 1; sd: bootstrap over runs.", "",
                   "| system | relation | weight | optimum | S+1 interval | bootstrap sd | S_min | "
                   "paper | S(paper) |", "|---|---|---|---|---|---|---|---|---|"] + weight_rows + [""]
+
+    lines += findings(out, systems, sm.params.kinds)
 
     lines += ["## Predictions from U(y) alone", "",
               "`densus-analyze predict --measured`: RMS relative error over the bins. "
