@@ -16,6 +16,13 @@ foreach(cfg tiny small paper)
   set_tests_properties(workflow_dry_run_${cfg} PROPERTIES LABELS workflow
     PASS_REGULAR_EXPRESSION "simulate +[0-9]+.*report +1")
 endforeach()
+# The SLURM profile: per-rule resources resolve (threads, memory, run time from N and strain).
+add_test(NAME workflow_dry_run_paper_slurm
+  COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --profile ${WF}/profiles/slurm
+    --snakefile ${WF}/Snakefile --configfile ${WF}/config/paper.yaml --config ${WF_PATHS}
+    --directory ${WF_BIN}/dry_slurm)
+set_tests_properties(workflow_dry_run_paper_slurm PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "rule simulate:.*mem_mb=[0-9]+.*runtime=[0-9]+")
 add_test(NAME workflow_bad_config
   COMMAND ${SNAKEMAKE} --dry-run --cores 1 --snakefile ${WF}/Snakefile
     --configfile ${WF}/config/tiny.yaml --config name=bad/name ${WF_PATHS}
