@@ -8,7 +8,7 @@
 name: paper
 description: The paper's study at full scale (spheres 20 x 100 x 20, rods 25 x 80 x 25).
 engine:
-  integrator: split
+  integrator: implicit
   log_term: false
   threads_per_run: 4
   seed: 1
