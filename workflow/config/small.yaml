@@ -19,7 +19,10 @@ engine:
   seed: 1
 analysis:
   bin_width: 1.0
-  delta: 0.1
+  # du window +-delta (SPEC §6): the paper's 0.1a in a 20a x 20a cross-section holds as many
+  # neighbours as +-0.6a in our 8a x 8a one (+-0.8a in the rods' 7a x 7a); with 0.1a over a
+  # third of the particles had no neighbour at all (du = 0, a biased Theta_s).
+  delta: 0.6
   bootstrap: 50
   weights: paper         # master curves used by the predictions: paper | optimum
   closure: auto
@@ -41,5 +44,6 @@ systems:
     particles: rods
     aspect_ratio: 1.5
     mu_p: 0.0
+    delta: 0.8
     homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
     inhomogeneous: {phi_bar: [0.55, 0.58, 0.61], box: [7, 21, 7], kappa: 0.0315, strain: 8}

@@ -13,11 +13,15 @@ rule profiles:
         OUT + "/logs/profiles/{system}/{run}.log",
     benchmark:
         OUT + "/benchmarks/profiles/{system}/{run}.tsv"
+    params:
+        # the du window +-delta (SPEC §6) may be set per system: in a small cross-section
+        # the paper's 0.1a holds too few neighbours (profiles warns when many have none)
+        delta=lambda wc: config["systems"][wc.system].get("delta", ANALYSIS["delta"]),
     resources:
         runtime=30,
     shell:
         "{ANALYZE} profiles {input} -o {output.h5} --csv {output.csv} "
-        "--bin-width {ANALYSIS[bin_width]} --delta {ANALYSIS[delta]} > {log} 2>&1"
+        "--bin-width {ANALYSIS[bin_width]} --delta {params.delta} > {log} 2>&1"
 
 
 rule fit:

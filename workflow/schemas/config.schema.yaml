@@ -41,6 +41,8 @@ properties:
         particles: {type: string, enum: [spheres, rods]}
         mu_p: {type: number, minimum: 0}
         aspect_ratio: {type: number, minimum: 1}
+        delta: {type: number, exclusiveMinimum: 0,
+                description: "du window +-delta for this system (default analysis.delta)"}
         homogeneous:
           type: object
           required: [phi, n, aspect, shear_rate, strain]
