@@ -19,6 +19,7 @@ engine:
   seed: 1
 analysis:
   bin_width: 1.0
+  phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer
   # du window +-delta (SPEC §6): the paper's 0.1a in a 20a x 20a cross-section holds as many
   # neighbours as +-0.6a in our 8a x 8a one (+-0.8a in the rods' 7a x 7a); with 0.1a over a
   # third of the particles had no neighbour at all (du = 0, a biased Theta_s).

@@ -10,6 +10,7 @@ engine:
   seed: 1
 analysis:
   bin_width: 1.0
+  phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer
   delta: 0.1
   bootstrap: 5
   weights: paper

@@ -35,7 +35,7 @@ rule fit:
         prefix=OUT + "/fit/{system}",
     shell:
         "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
-        "{ANALYZE} fit {input} -o {params.prefix}"
+        "{ANALYZE} fit {input} -o {params.prefix} --phi {ANALYSIS[phi]}"
 
 
 rule collapse:
@@ -53,7 +53,7 @@ rule collapse:
     shell:
         "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
         "{ANALYZE} collapse {input} -o {params.prefix} --system {params.kind} "
-        "--bootstrap {ANALYSIS[bootstrap]}"
+        "--bootstrap {ANALYSIS[bootstrap]} --phi {ANALYSIS[phi]}"
 
 
 def _table(wc):
@@ -81,6 +81,7 @@ rule predict:
         "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
         "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
         "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
-        "--weights {ANALYSIS[weights]} --closure {ANALYSIS[closure]} -o {params.prefix}; "
+        "--weights {ANALYSIS[weights]} --closure {ANALYSIS[closure]} --phi {ANALYSIS[phi]} "
+        "-o {params.prefix}; "
         "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
         "echo 'collapse failed, see its status' > {log}; fi"

@@ -27,6 +27,8 @@ properties:
     type: object
     properties:
       bin_width: {type: number, exclusiveMinimum: 0, default: 1.0}
+      phi: {type: string, enum: [centre, overlap], default: overlap,
+            description: "local phi of the inhomogeneous points: by centre (the paper) or exact slab overlap (smooth in bins of width ~a)"}
       delta: {type: number, exclusiveMinimum: 0, default: 0.1}
       bootstrap: {type: integer, minimum: 0, default: 100}
       weights: {type: string, enum: [paper, optimum], default: paper}
