@@ -14,6 +14,7 @@ add_library(densus_engine STATIC
   bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
   io/checkpoint.cpp
+  core/sanity_check.cpp
 )
 target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(GSL REQUIRED)

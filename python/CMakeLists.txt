@@ -13,3 +13,5 @@ configure_file(densus/__init__.py ${CMAKE_BINARY_DIR}/python/densus/__init__.py 
 configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py COPYONLY)
 configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)
 configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
+configure_file(densus/resume_check.py ${CMAKE_BINARY_DIR}/python/densus/resume_check.py COPYONLY)
+configure_file(densus/xdmf.py ${CMAKE_BINARY_DIR}/python/densus/xdmf.py COPYONLY)

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "core/sanity_check.hpp"
 #include "core/scene.hpp"
 #include "forces/pair_forces.hpp"
 #include "io/checkpoint.hpp"
@@ -36,18 +37,37 @@ void export_io(py::module_& m) {
       m, "H5MDWriter",
       "Writes the run as H5MD (docs/FILE_FORMAT.md). Place after the force engines, before "
       "the integrator. resume=True reopens the file and drops samples at or after the "
-      "scene's current step.")
+      "scene's current step. compress=True: lossless shuffle + deflate of the per-particle "
+      "series. The file is written in SWMR mode: h5py.File(name, 'r', swmr=True) reads it "
+      "while the run goes on.")
       .def(py::init([](const Scene& scene, const std::string& filename, Index snapshot_every,
-                       Index observable_every, const py::dict& parameters, bool resume) {
+                       Index observable_every, const py::dict& parameters, bool resume,
+                       bool compress) {
+             H5MDWriter::Options opt;
+             opt.compress = compress;
              return std::make_shared<H5MDWriter>(
                  scene, filename, snapshot_every, observable_every, to_parameters(parameters),
-                 resume ? H5MDWriter::Mode::resume : H5MDWriter::Mode::create);
+                 resume ? H5MDWriter::Mode::resume : H5MDWriter::Mode::create, opt);
            }),
            py::arg("scene"), py::arg("filename"), py::arg("snapshot_every"),
            py::arg("observable_every"), py::arg("parameters") = py::dict(),
-           py::arg("resume") = false)
+           py::arg("resume") = false, py::arg("compress") = false)
       .def_property_readonly("filename", &H5MDWriter::filename)
-      .def("flush", &H5MDWriter::flush);
+      .def_property_readonly("live_readable", &H5MDWriter::live_readable,
+                             "True when the file is written in SWMR mode (readable while running)")
+      .def("flush", &H5MDWriter::flush)
+      .def("close", &H5MDWriter::close, "Closes the run file; the writer cannot write afterwards.");
+
+  py::register_exception<BlowUp>(m, "BlowUpError", PyExc_RuntimeError);
+  py::class_<SanityCheck, Engine, std::shared_ptr<SanityCheck>>(
+      m, "SanityCheck",
+      "Stops the run (BlowUpError naming the step, particle or pair and the likely cause) "
+      "when a position, velocity, force or torque is not finite, a pair of `pairs` overlaps "
+      "by more than max_overlap a', or a particle Stokes number exceeds stokes_factor x the "
+      "nominal one. Place it after the force engines.")
+      .def(py::init<std::shared_ptr<const PairForces>, double, double>(),
+           py::arg("pairs") = nullptr, py::arg("max_overlap") = 0.1,
+           py::arg("stokes_factor") = 100.0);
 
   m.def(
       "save_checkpoint",

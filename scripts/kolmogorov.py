@@ -13,9 +13,29 @@ import argparse
 import os
 import sys
 
-sys.path.insert(0, os.environ.get("DENSUS_PYTHONPATH",
-                                  os.path.join(os.path.dirname(__file__), "..", "build", "python")))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # also under python3 -I
+import _bootstrap  # noqa: E402
+
+_bootstrap.ensure_densus()  # before numpy: may re-execute with the module's interpreter
 from densus import cli, scenes  # noqa: E402
+
+
+def read_profile(path):
+    """U_x samples, one number a line ('#' comments); errors name the file and line."""
+    try:
+        with open(path) as f:
+            lines = f.readlines()
+    except OSError as e:
+        raise ValueError(f"--profile {path}: cannot read it ({e.strerror or e})") from None
+    values = []
+    for k, line in enumerate(lines, 1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        try:
+            values.append(float(line))
+        except ValueError:
+            raise ValueError(f"--profile {path}, line {k}: {line.strip()!r} is not a number") from None
+    return values
 
 
 def main(argv=None):
@@ -30,16 +50,22 @@ def main(argv=None):
         cli.apply_common_arguments(a)
         profile = None
         if a.profile:
-            with open(a.profile) as f:
-                profile = [float(line) for line in f if line.strip() and not line.startswith("#")]
+            profile = read_profile(a.profile)
         scene, pairs, params = scenes.kolmogorov_scene(
             phi=a.phi, mu_p=a.mu_p, kappa=a.kappa, box=a.box, seed=a.seed,
             log_term=not a.no_log_term, dt=a.dt, profile=profile, rods=a.rods,
             aspect_ratio=a.aspect_ratio)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
-                   a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet)
+                   a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
+                   compress=a.compress)
     except ValueError as e:
         print(f"kolmogorov.py: error: {e}", file=sys.stderr)
+        return 2
+    except scenes.core.BlowUpError as e:
+        print(f"kolmogorov.py: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # disk full, output folder gone read-only, damaged checkpoint
+        print(f"kolmogorov.py: error: {cli.io_error_message(a.out, e)}", file=sys.stderr)
         return 2
     cli.summarize(a.out)
     return 0

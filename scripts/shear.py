@@ -12,8 +12,10 @@ import argparse
 import os
 import sys
 
-sys.path.insert(0, os.environ.get("DENSUS_PYTHONPATH",
-                                  os.path.join(os.path.dirname(__file__), "..", "build", "python")))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # also under python3 -I
+import _bootstrap  # noqa: E402
+
+_bootstrap.ensure_densus()  # before numpy: may re-execute with the module's interpreter
 from densus import cli, scenes  # noqa: E402
 
 
@@ -41,9 +43,16 @@ def main(argv=None):
             seed=a.seed, log_term=not a.no_log_term, dt=a.dt, rods=a.rods,
             aspect_ratio=a.aspect_ratio)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
-                   a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet)
+                   a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
+                   compress=a.compress)
     except ValueError as e:
         print(f"shear.py: error: {e}", file=sys.stderr)
+        return 2
+    except scenes.core.BlowUpError as e:
+        print(f"shear.py: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # disk full, output folder gone read-only, damaged checkpoint
+        print(f"shear.py: error: {cli.io_error_message(a.out, e)}", file=sys.stderr)
         return 2
     cli.summarize(a.out)
     return 0

@@ -23,7 +23,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0 as CLI11 does; a bad command line is one line and exit
+    // status 2, as for every other bad input (docs/ERRORS.md).
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "densus-analyze: error: " << e.what() << " (see densus-analyze --help)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "densus-analyze: error: " << e.what() << "\n";
     return 2;

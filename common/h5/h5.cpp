@@ -58,12 +58,31 @@ hid_t check_id(hid_t id, const std::string& what) {
 
 // ---- File ------------------------------------------------------------------------------
 
+namespace {
+Handle file_access(bool latest_format, bool clear_write_mark) {
+  Handle fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), "file access list"), H5Pclose);
+  if (latest_format)
+    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST),
+          "select the HDF5 1.10 file format");
+  if (clear_write_mark) {
+    // A 1.10-format file records "open for (SWMR) writing" in its superblock; a writer
+    // killed by SIGKILL never removes the mark and HDF5 then refuses to reopen the file.
+    // "clear_status_flags" is the library's own file-access property that h5clear -s sets;
+    // setting it here lets --resume reopen such a file without a separate tool.
+    hbool_t clear = true;
+    if (H5Pexist(fapl.id(), "clear_status_flags") > 0)
+      check(H5Pset(fapl.id(), "clear_status_flags", &clear), "clear the open-for-writing mark");
+  }
+  return fapl;
+}
+}  // namespace
+
 File::File(const std::string& filename, Mode mode) : name_(filename) {
-  if (mode == Mode::create) {
-    // Default (earliest) file format on purpose: the 1.10+ format marks a file "open for
-    // writing" in its superblock, so a run killed mid-way leaves a file that cannot be
-    // reopened for --resume without h5clear. The writer flushes after every sample instead.
-    h_ = Handle(check_id(H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+  if (mode == Mode::create || mode == Mode::create_live) {
+    // Mode::create keeps the earliest format: a file written at once and closed needs
+    // nothing newer, and old readers open it. create_live needs the 1.10 format for SWMR.
+    Handle fapl = file_access(mode == Mode::create_live, false);
+    h_ = Handle(check_id(H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()),
                          "create file " + filename),
                 H5Fclose);
     return;
@@ -71,10 +90,40 @@ File::File(const std::string& filename, Mode mode) : name_(filename) {
   if (!std::filesystem::exists(filename)) throw Error("file not found: " + filename);
   if (H5Fis_hdf5(filename.c_str()) <= 0)
     throw Error(filename + " is not an HDF5 file (or is truncated)");
-  const unsigned flags = mode == Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR;
-  h_ = Handle(check_id(H5Fopen(filename.c_str(), flags, H5P_DEFAULT),
-                       "open " + filename + " (damaged or locked file?)"),
+  if (mode == Mode::read) {
+    // SWMR read first: it opens a file while its writer runs (or after it was killed);
+    // an earliest-format file refuses it and opens as before.
+    Handle fapl = file_access(false, false);
+    hid_t id = H5Fopen(filename.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl.id());
+    if (id < 0) id = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, fapl.id());
+    h_ = Handle(check_id(id, "open " + filename + " (truncated or damaged file?)"), H5Fclose);
+    return;
+  }
+  Handle fapl = file_access(false, true);
+  h_ = Handle(check_id(H5Fopen(filename.c_str(), H5F_ACC_RDWR, fapl.id()),
+                       "open " + filename +
+                           " for writing (damaged file, or open in another "
+                           "writer?)"),
               H5Fclose);
+}
+
+bool File::start_swmr() {
+  if (swmr_) return true;
+  H5F_libver_t low{}, high{};
+  Handle fapl(check_id(H5Fget_access_plist(h_.id()), "access list of " + name_), H5Pclose);
+  check(H5Pget_libver_bounds(fapl.id(), &low, &high), "format of " + name_);
+  H5F_info2_t info{};
+  check(H5Fget_info2(h_.id(), &info), "info of " + name_);
+  if (info.super.version < 3)
+    return false;  // earliest format: no SWMR, the file is flushed as before
+  if (low != H5F_LIBVER_LATEST) {
+    // Reopened (resume): SWMR writing needs the latest-format bounds on the open file.
+    check(H5Fset_libver_bounds(h_.id(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST),
+          "select the HDF5 1.10 format for " + name_);
+  }
+  check(H5Fstart_swmr_write(h_.id()), "start SWMR writing of " + name_);
+  swmr_ = true;
+  return true;
 }
 
 Group File::root() const {
@@ -213,25 +262,44 @@ std::vector<std::string> Group::attr_names() const {
   return out;
 }
 
+Dims chunk_shape(const Dims& row_dims, hsize_t element_bytes, hsize_t max_frames) {
+  Dims chunk{1};
+  hsize_t row = element_bytes;
+  for (hsize_t d : row_dims) {
+    chunk.push_back(std::max<hsize_t>(d, 1));
+    row *= std::max<hsize_t>(d, 1);
+  }
+  if (row <= kChunkBytes) {
+    chunk[0] = std::clamp<hsize_t>(kChunkBytes / row, 1, std::max<hsize_t>(max_frames, 1));
+  } else if (chunk.size() > 1) {
+    // One frame exceeds the target: split it along the particle dimension.
+    const hsize_t inner = row / chunk[1];
+    chunk[1] = std::max<hsize_t>(kChunkBytes / inner, 1);
+  }
+  return chunk;
+}
+
 hid_t make_extendible(hid_t loc, const std::string& name, hid_t type, const Dims& row_dims,
-                      const std::string& full) {
-  Dims dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
-  hsize_t row = 1;
+                      const Storage& storage, const std::string& full) {
+  Dims dims{0}, maxdims{H5S_UNLIMITED};
   for (hsize_t d : row_dims) {
     dims.push_back(d);
     maxdims.push_back(d);
-    chunk.push_back(d);
-    row *= d;
   }
-  // Small rows (scalars, 3x3 tensors) are grouped 1024 to a chunk; large rows (per-particle
-  // arrays) get one row per chunk so a snapshot is one contiguous read.
-  if (row < 4096) chunk[0] = 1024;
+  const Dims chunk = chunk_shape(row_dims, H5Tget_size(type), storage.max_frames);
   Handle space(
       check_id(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
                "dataspace for " + full),
       H5Sclose);
   Handle dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
   check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + full);
+  if (storage.compress) {
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0)
+      throw Error("compression requested but this HDF5 has no deflate filter: " + full);
+    check(H5Pset_shuffle(dcpl.id()), "shuffle filter for " + full);
+    check(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(storage.deflate_level)),
+          "deflate filter for " + full);
+  }
   return check_id(
       H5Dcreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
       "create dataset " + full);
@@ -256,6 +324,22 @@ Dims Dataset::dims() const {
   return d;
 }
 
+Dims Dataset::chunk() const {
+  Handle dcpl(check_id(H5Dget_create_plist(h_.id()), "creation list of " + path_), H5Pclose);
+  if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return {};
+  Dims c(dims().size());
+  check(H5Pget_chunk(dcpl.id(), static_cast<int>(c.size()), c.data()), "chunk of " + path_);
+  return c;
+}
+
+bool Dataset::compressed() const {
+  Handle dcpl(check_id(H5Dget_create_plist(h_.id()), "creation list of " + path_), H5Pclose);
+  return H5Pget_filter_by_id2(dcpl.id(), H5Z_FILTER_DEFLATE, nullptr, nullptr, nullptr, 0, nullptr,
+                              nullptr) >= 0;
+}
+
+void Dataset::flush() const { check(H5Dflush(h_.id()), "flush " + path_); }
+
 void Dataset::resize_rows(hsize_t rows) const {
   Dims d = dims();
   d.at(0) = rows;
@@ -269,15 +353,16 @@ TimeSeries TimeSeries::open(const Group& parent, const std::string& name) {
   Dataset s = g.open_dataset("step");
   Dataset t = g.open_dataset("time");
   Dataset v = g.open_dataset("value");
-  if (s.rows() != t.rows() || s.rows() != v.rows())
-    throw Error("time series " + g.path() + " has step/time/value of different lengths (" +
-                std::to_string(s.rows()) + ", " + std::to_string(t.rows()) + ", " +
-                std::to_string(v.rows()) + "): truncated file?");
+  // Unequal lengths are an interrupted append (see samples()), not an error.
   return TimeSeries(std::move(g), std::move(s), std::move(t), std::move(v));
 }
 
+hsize_t TimeSeries::samples() const {
+  return std::min({step_.rows(), time_.rows(), value_.rows()});
+}
+
 void TimeSeries::truncate_after(std::int64_t last_step) const {
-  const auto steps = step_.read_all<std::int64_t>();
+  const auto steps = step_.read_rows<std::int64_t>(0, samples());
   hsize_t keep = 0;
   while (keep < steps.size() && steps[keep] <= last_step) ++keep;
   step_.resize_rows(keep);

@@ -51,6 +51,19 @@ class Handle {
 
 using Dims = std::vector<hsize_t>;
 
+// How an extendible (time-series) dataset is stored. Chunks are sized in bytes, not rows:
+// about kChunkBytes each, never deeper than `max_frames` rows, and split along the second
+// dimension when one row alone is larger (N >= ~44000 particles for positions).
+struct Storage {
+  hsize_t max_frames = 256;  // 2 KiB of scalars; per-particle series: kParticleFrames
+  bool compress = false;     // lossless: byte shuffle + deflate
+  int deflate_level = 4;
+};
+constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
+constexpr hsize_t kParticleFrames = 4;
+// Chunk shape (frames first) for rows of `row_dims` elements of `element_bytes` each.
+Dims chunk_shape(const Dims& row_dims, hsize_t element_bytes, hsize_t max_frames);
+
 // Maps C++ element types to HDF5 native types.
 template <class T>
 hid_t native_type();
@@ -106,9 +119,10 @@ class Group {
   template <class T>
   void write(const std::string& name, const T* data, const Dims& dims) const;
   // Dataset whose first dimension is unlimited and starts at 0 rows; rows have shape
-  // `row_dims`. Chunked (one row per chunk unless rows are tiny) so appends are cheap.
+  // `row_dims`; chunked after `storage` (see chunk_shape) so appends are cheap.
   template <class T>
-  Dataset create_extendible(const std::string& name, const Dims& row_dims) const;
+  Dataset create_extendible(const std::string& name, const Dims& row_dims,
+                            const Storage& storage = {}) const;
   Dataset open_dataset(const std::string& name) const;
 
  private:
@@ -127,6 +141,11 @@ class Dataset {
   void append(const T* data, hsize_t n_rows = 1) const;
   // Shrinks (or grows) the first dimension, used when resuming from a checkpoint.
   void resize_rows(hsize_t rows) const;
+  // Chunk shape ([] for a contiguous dataset) and whether it is deflate-compressed.
+  Dims chunk() const;
+  bool compressed() const;
+  // Writes buffered data and metadata of this dataset (SWMR readers see it afterwards).
+  void flush() const;
   // Reads rows [first, first+count) into a flat vector.
   template <class T>
   std::vector<T> read_rows(hsize_t first, hsize_t count) const;
@@ -143,15 +162,26 @@ class Dataset {
 
 class File {
  public:
-  enum class Mode { read, read_write, create };
+  // create: earliest file format (results, checkpoints: written at once, then closed).
+  // create_live: HDF5 1.10 format, for files that grow while others read them: call
+  // start_swmr() once every group, dataset and attribute exists (SWMR: single writer,
+  // multiple readers). read opens SWMR-readable when the file allows it, so a file that is
+  // being written (or whose writer was killed) opens read-only; read_write clears the "open
+  // for writing" mark a killed writer leaves, as `h5clear -s` does.
+  enum class Mode { read, read_write, create, create_live };
   File(const std::string& filename, Mode mode);
   Group root() const;
   void flush() const;
+  // Switches a create_live (or read_write on a 1.10-format) file to SWMR writing. Returns
+  // false, doing nothing, for an earliest-format file (runs written before densus 0.3).
+  bool start_swmr();
+  bool swmr() const { return swmr_; }
   const std::string& name() const { return name_; }
 
  private:
   Handle h_;
   std::string name_;
+  bool swmr_ = false;
 };
 
 // H5MD time-series element: a group holding `step` (int64, T), `time` (double, T) and
@@ -159,11 +189,14 @@ class File {
 class TimeSeries {
  public:
   template <class T = double>
-  static TimeSeries create(const Group& parent, const std::string& name, const Dims& row_dims);
+  static TimeSeries create(const Group& parent, const std::string& name, const Dims& row_dims,
+                           const Storage& value_storage = {});
   static TimeSeries open(const Group& parent, const std::string& name);
   template <class T = double>
   void append(std::int64_t step, double time, const T* data) const;
-  hsize_t samples() const { return step_.rows(); }
+  // Complete samples: a writer killed inside append() leaves value, time and step of
+  // unequal lengths; only the rows present in all three count.
+  hsize_t samples() const;
   // Drops every sample with step > last_step (used when resuming).
   void truncate_after(std::int64_t last_step) const;
   const Dataset& step() const { return step_; }
@@ -196,13 +229,15 @@ void Group::write(const std::string& name, const T* data, const Dims& dims) cons
 }
 
 hid_t make_extendible(hid_t loc, const std::string& name, hid_t type, const Dims& row_dims,
-                      const std::string& full);
+                      const Storage& storage, const std::string& full);
 
 template <class T>
-Dataset Group::create_extendible(const std::string& name, const Dims& row_dims) const {
+Dataset Group::create_extendible(const std::string& name, const Dims& row_dims,
+                                 const Storage& storage) const {
   const std::string full = path_ + "/" + name;
-  return Dataset(Handle(make_extendible(id(), name, native_type<T>(), row_dims, full), H5Dclose),
-                 full);
+  return Dataset(
+      Handle(make_extendible(id(), name, native_type<T>(), row_dims, storage, full), H5Dclose),
+      full);
 }
 
 template <class T>
@@ -258,19 +293,21 @@ std::vector<T> Dataset::read_rows(hsize_t first, hsize_t count) const {
 }
 
 template <class T>
-TimeSeries TimeSeries::create(const Group& parent, const std::string& name, const Dims& row_dims) {
+TimeSeries TimeSeries::create(const Group& parent, const std::string& name, const Dims& row_dims,
+                              const Storage& value_storage) {
   Group g = parent.create_group(name);
   Dataset s = g.create_extendible<std::int64_t>("step", {});
   Dataset t = g.create_extendible<double>("time", {});
-  Dataset v = g.create_extendible<T>("value", row_dims);
+  Dataset v = g.create_extendible<T>("value", row_dims, value_storage);
   return TimeSeries(std::move(g), std::move(s), std::move(t), std::move(v));
 }
 
 template <class T>
 void TimeSeries::append(std::int64_t step, double time, const T* data) const {
-  step_.append(&step);
-  time_.append(&time);
+  // Value first, step last: a reader (or a resume) that sees a step sees its whole sample.
   value_.append(data);
+  time_.append(&time);
+  step_.append(&step);
 }
 
 }  // namespace densus::h5

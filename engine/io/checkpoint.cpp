@@ -1,13 +1,53 @@
 #include "io/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 #include "forces/pair_forces.hpp"
 #include "h5/h5.hpp"
+#include "io/kill_point.hpp"
 
 namespace densus {
+
+namespace {
+// Data and directory entry on stable storage before and after the rename, so that a crash
+// of the node (not only of the process) leaves the old or the new checkpoint, never a
+// renamed but empty one.
+void sync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return;  // best effort: some file systems refuse to open directories
+  ::fsync(fd);
+  ::close(fd);
+}
+
+// The checkpoint being replaced stays as <name>.prev.h5 (GROMACS keeps state_prev.cpt): if
+// the newest is ever damaged on disk, --resume falls back to it. A hard link and a rename,
+// so at every moment both names hold a whole checkpoint (or prev does not exist yet).
+void keep_previous(const std::string& filename) {
+  std::error_code ec;
+  if (!std::filesystem::exists(filename, ec)) return;
+  const std::string prev = previous_checkpoint_name(filename);
+  const std::string link = prev + ".tmp";
+  std::filesystem::remove(link, ec);
+  std::filesystem::create_hard_link(filename, link, ec);
+  if (!ec) std::filesystem::rename(link, prev, ec);
+  if (ec) std::filesystem::remove(link, ec);  // no hard links here: keep only the newest
+}
+}  // namespace
+
+std::string previous_checkpoint_name(const std::string& filename) {
+  const std::string ext = ".h5";
+  if (filename.size() > ext.size() &&
+      filename.compare(filename.size() - ext.size(), ext.size(), ext) == 0)
+    return filename.substr(0, filename.size() - ext.size()) + ".prev.h5";
+  return filename + ".prev";
+}
 
 Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
   Checkpoint c;
@@ -44,7 +84,7 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
 
 void save_checkpoint(const Checkpoint& c, const std::string& filename) {
   const std::string tmp = filename + ".tmp";
-  {
+  try {
     h5::File f(tmp, h5::File::Mode::create);
     auto g = f.root().create_group("checkpoint");
     g.set_attr("step", static_cast<std::int64_t>(c.step));
@@ -55,6 +95,8 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     const auto n = static_cast<hsize_t>(c.x.size());
     g.write("position", c.x.data()->data(), {n, 3});
     g.write("velocity_half_step", c.v.data()->data(), {n, 3});
+    f.flush();
+    kill_point("checkpoint");  // test hook: half a checkpoint on disk
     g.write("angular_velocity_half_step", c.w.data()->data(), {n, 3});
     std::vector<std::int32_t> img;
     for (const auto& im : c.image) img.insert(img.end(), {im.x(), im.y(), im.z()});
@@ -80,8 +122,22 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
       bg.write("orientation", c.body_q.data()->data(), {nb, 4});
     }
     f.flush();
+  } catch (const h5::Error& e) {
+    // Disk full, read-only or vanished folder: the previous checkpoint is untouched.
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw h5::Error(std::string("checkpoint not written (") + e.what() + "); the previous " +
+                    "checkpoint " + filename + " is intact");
   }
-  std::filesystem::rename(tmp, filename);  // atomic on POSIX: never a half-written checkpoint
+  sync_path(tmp, false);
+  std::error_code ec;
+  keep_previous(filename);
+  std::filesystem::rename(tmp, filename, ec);  // atomic on POSIX: old or new, never half
+  if (ec)
+    throw h5::Error("checkpoint not written (rename " + tmp + ": " + ec.message() +
+                    "); the previous checkpoint " + filename + " is intact");
+  const auto dir = std::filesystem::path(filename).parent_path();
+  sync_path(dir.empty() ? std::string(".") : dir.string(), true);
 }
 
 Checkpoint load_checkpoint(const std::string& filename) {

@@ -30,7 +30,10 @@ struct Checkpoint {
 };
 
 Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs);
+// Replaces `filename` atomically; the checkpoint it replaces stays as
+// previous_checkpoint_name(filename) (x.checkpoint.h5 -> x.checkpoint.prev.h5).
 void save_checkpoint(const Checkpoint& c, const std::string& filename);
+std::string previous_checkpoint_name(const std::string& filename);
 Checkpoint load_checkpoint(const std::string& filename);
 // Puts the state back into a scene built with the same particles (same radii, same order)
 // and, if given, restores the contact springs into its pair loop.

@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "core/scene.hpp"
 #include "h5/h5.hpp"
+#include "io/kill_point.hpp"
 
 namespace densus {
 
@@ -19,7 +20,13 @@ const char* observable_names[] = {
 }
 
 struct H5MDWriter::Impl {
-  h5::File file;
+  std::string filename;
+  std::optional<h5::File> file_;
+  h5::File& file() {
+    if (!file_) throw InputError("H5MDWriter: the run file was closed");
+    return *file_;
+  }
+  h5::Storage particle_storage;
   Index snapshot_every, observable_every;
   std::vector<h5::TimeSeries> obs;  // in observable_names order
   // Filled in the constructor body (TimeSeries has no empty state).
@@ -35,19 +42,31 @@ struct H5MDWriter::Impl {
   std::vector<double> bbuf;
 
   static h5::TimeSeries series(const h5::Group& g, const std::string& name, const h5::Dims& d,
-                               bool create, bool integer = false) {
+                               bool create, bool integer = false, const h5::Storage& st = {}) {
     if (!create) return h5::TimeSeries::open(g, name);
-    return integer ? h5::TimeSeries::create<std::int32_t>(g, name, d)
-                   : h5::TimeSeries::create<double>(g, name, d);
+    return integer ? h5::TimeSeries::create<std::int32_t>(g, name, d, st)
+                   : h5::TimeSeries::create<double>(g, name, d, st);
+  }
+  h5::TimeSeries particle_series(const h5::Group& g, const std::string& name, const h5::Dims& d,
+                                 bool create, bool integer = false) const {
+    return series(g, name, d, create, integer, particle_storage);
   }
 
   Impl(const Scene& scene, const std::string& fn, Index snap, Index obs_every,
-       const RunParameters& params, bool create)
-      : file(fn, create ? h5::File::Mode::create : h5::File::Mode::read_write),
+       const RunParameters& params, bool create, const Options& options)
+      : filename(fn),
+        file_(std::in_place, fn, create ? h5::File::Mode::create_live : h5::File::Mode::read_write),
         snapshot_every(snap),
         observable_every(obs_every) {
+    // Per-particle series: a few frames per chunk, so a short run is not padded to 1024
+    // frames (25 MB per dataset at N = 1000) and a snapshot read decompresses little.
+    // Compressed: one frame per chunk, since a chunk appended to frame by frame would be
+    // recompressed and reallocated at every append (HDF5 does not reuse the old space of a
+    // SWMR file), costing more than compression saves.
+    particle_storage.max_frames = options.compress ? 1 : h5::kParticleFrames;
+    particle_storage.compress = options.compress;
     const auto n = static_cast<hsize_t>(scene.particles.size());
-    const h5::Group root = file.root();
+    const h5::Group root = file().root();
     if (create) {
       auto h5md = root.create_group("h5md");
       h5md.set_attr("version", std::vector<std::int64_t>{1, 1});
@@ -107,12 +126,12 @@ struct H5MDWriter::Impl {
     if (has_bodies) {
       const auto bg = root.open_group("particles/bodies");
       const auto nb = static_cast<hsize_t>(scene.bodies.size());
-      b_position = series(bg, "position", {nb, 3}, create);
-      b_image = series(bg, "image", {nb, 3}, create, true);
-      b_orientation = series(bg, "orientation", {nb, 4}, create);
-      b_velocity = series(bg, "velocity", {nb, 3}, create);
-      b_angular_velocity = series(bg, "angular_velocity", {nb, 3}, create);
-      b_stress = series(bg, "stress", {nb, 3, 3}, create);
+      b_position = particle_series(bg, "position", {nb, 3}, create);
+      b_image = particle_series(bg, "image", {nb, 3}, create, true);
+      b_orientation = particle_series(bg, "orientation", {nb, 4}, create);
+      b_velocity = particle_series(bg, "velocity", {nb, 3}, create);
+      b_angular_velocity = particle_series(bg, "angular_velocity", {nb, 3}, create);
+      b_stress = particle_series(bg, "stress", {nb, 3, 3}, create);
     }
     const auto all = root.open_group("particles/all");
     const auto box = all.open_group("box");
@@ -122,12 +141,12 @@ struct H5MDWriter::Impl {
       obs.push_back(series(og, name, tensor ? h5::Dims{3, 3} : h5::Dims{}, create));
     }
     le_offset = series(box, "lees_edwards_offset", {}, create);
-    position = series(all, "position", {n, 3}, create);
-    image = series(all, "image", {n, 3}, create, true);
-    velocity = series(all, "velocity", {n, 3}, create);
-    angular_velocity = series(all, "angular_velocity", {n, 3}, create);
-    stress = series(all, "stress", {n, 3, 3}, create);
-    stress_contact = series(all, "stress_contact", {n, 3, 3}, create);
+    position = particle_series(all, "position", {n, 3}, create);
+    image = particle_series(all, "image", {n, 3}, create, true);
+    velocity = particle_series(all, "velocity", {n, 3}, create);
+    angular_velocity = particle_series(all, "angular_velocity", {n, 3}, create);
+    stress = particle_series(all, "stress", {n, 3, 3}, create);
+    stress_contact = particle_series(all, "stress_contact", {n, 3, 3}, create);
     if (!create) {
       // Drop what was written after the checkpoint we resume from.
       const std::int64_t keep_upto = scene.step() - 1;
@@ -140,23 +159,43 @@ struct H5MDWriter::Impl {
              {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
           (*ts)->truncate_after(keep_upto);
     }
-    file.flush();
+    // "running" until close() after the last step: a killed or failed run never looks
+    // complete (SWMR allows no attribute changes, so close() sets it after reopening).
+    root.set_attr("run_status", "running");
+    file().flush();
+    // From here on only appends: readers may open the file while the run goes on.
+    file().start_swmr();
   }
 };
 
 H5MDWriter::H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
-                       Index observable_every, const RunParameters& parameters, Mode mode) {
+                       Index observable_every, const RunParameters& parameters, Mode mode,
+                       const Options& options) {
   require(snapshot_every >= 1, "snapshot_every", static_cast<double>(snapshot_every), ">= 1");
   require(observable_every >= 1, "observable_every", static_cast<double>(observable_every), ">= 1");
   if (scene.particles.size() == 0) throw InputError("H5MDWriter: the scene has no particles");
   impl_ = std::make_unique<Impl>(scene, filename, snapshot_every, observable_every, parameters,
-                                 mode == Mode::create);
+                                 mode == Mode::create, options);
 }
 
 H5MDWriter::~H5MDWriter() = default;
 
-const std::string& H5MDWriter::filename() const { return impl_->file.name(); }
-void H5MDWriter::flush() { impl_->file.flush(); }
+const std::string& H5MDWriter::filename() const { return impl_->filename; }
+void H5MDWriter::flush() { impl_->file().flush(); }
+bool H5MDWriter::live_readable() const { return impl_->file().swmr(); }
+
+void H5MDWriter::close() {
+  Impl& m = *impl_;
+  if (!m.file_) return;
+  m.obs.clear();
+  for (auto* ts : {&m.le_offset, &m.position, &m.image, &m.velocity, &m.angular_velocity, &m.stress,
+                   &m.stress_contact, &m.b_position, &m.b_image, &m.b_orientation, &m.b_velocity,
+                   &m.b_angular_velocity, &m.b_stress})
+    ts->reset();
+  m.file_->flush();
+  m.file_.reset();
+  h5::File(m.filename, h5::File::Mode::read_write).root().set_attr("run_status", "complete");
+}
 
 bool H5MDWriter::wants_particle_stress(const Scene& scene) const {
   return scene.step() % impl_->snapshot_every == 0;
@@ -164,6 +203,7 @@ bool H5MDWriter::wants_particle_stress(const Scene& scene) const {
 
 void H5MDWriter::apply(Scene& scene) {
   Impl& m = *impl_;
+  m.file();  // throws if closed
   const Index step = scene.step();
   const double time = scene.time();
   bool wrote = false;
@@ -183,6 +223,10 @@ void H5MDWriter::apply(Scene& scene) {
     const std::size_t n = p.x.size();
     m.le_offset->append(step, time, std::vector<double>{scene.box.le_offset()}.data());
     m.position->append(step, time, p.x.data()->data());
+    if (std::getenv("DENSUS_KILL_AT")) {  // test hook: a snapshot half on disk
+      m.file().flush();
+      kill_point("snapshot");
+    }
     m.ibuf.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i)
       for (int d = 0; d < 3; ++d) m.ibuf[3 * i + d] = p.image[i][d];
@@ -240,7 +284,7 @@ void H5MDWriter::apply(Scene& scene) {
     m.stress_contact->append(step, time, p.stress_contact.data()->data());
     wrote = true;
   }
-  if (wrote) m.file.flush();
+  if (wrote) m.file().flush();
 }
 
 }  // namespace densus

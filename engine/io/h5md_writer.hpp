@@ -1,7 +1,8 @@
 // Writes a run as H5MD (layout: docs/FILE_FORMAT.md). Place it after the force engines and
 // before the integrator, so that a snapshot holds positions, forces, stresses and the
 // full-step velocities of one and the same step. The file is flushed after every write, so
-// an interrupted run keeps every completed sample.
+// an interrupted run keeps every completed sample; it is written in SWMR mode (HDF5 1.10),
+// so h5py (swmr=True) and densus-analyze can read it while the run goes on.
 #pragma once
 
 #include <memory>
@@ -13,20 +14,29 @@
 
 namespace densus {
 
+struct H5MDWriterOptions {
+  bool compress = false;  // lossless shuffle + deflate on the per-particle series
+};
+
 class H5MDWriter final : public Engine {
  public:
   // mode create: new file (replaces an old one). mode resume: reopen an existing file and drop
   // every sample at or after the scene's current step (they were written after the checkpoint
   // the scene was restored from).
   enum class Mode { create, resume };
+  using Options = H5MDWriterOptions;
   H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
-             Index observable_every, const RunParameters& parameters, Mode mode = Mode::create);
+             Index observable_every, const RunParameters& parameters, Mode mode = Mode::create,
+             const Options& options = {});
   ~H5MDWriter() override;
   std::string name() const override { return "H5MDWriter"; }
   void apply(Scene& scene) override;
   bool wants_particle_stress(const Scene& scene) const override;
   const std::string& filename() const;
   void flush();
+  // Closes the file (clearing its open-for-writing mark); apply() afterwards is an error.
+  void close();
+  bool live_readable() const;  // SWMR writing (false for a file of the earliest format)
 
  private:
   struct Impl;

@@ -25,6 +25,8 @@ def add_common_arguments(ap, out_default):
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
     ap.add_argument("--out", default=out_default)
     ap.add_argument("--resume", action="store_true", help="continue from <out>.checkpoint.h5")
+    ap.add_argument("--compress", action="store_true",
+                    help="lossless compression (shuffle + deflate) of the per-particle series")
     ap.add_argument("--quiet", action="store_true")
 
 
@@ -34,7 +36,43 @@ def apply_common_arguments(a):
         core.set_num_threads(a.threads)
     if a.mu_p is None:
         a.mu_p = 0.0 if a.rods else 0.2
-    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    for name in ("snapshot_every", "observable_every", "checkpoint_every"):
+        v = getattr(a, name)
+        if v is not None and v < 1:
+            raise ValueError(f"--{name.replace('_', '-')} = {v} is invalid: must be >= 1 (steps)")
+    check_output_path(a.out)
+
+
+def check_output_path(out):
+    """Fails at once, before the packing is built, if `out` cannot be written."""
+    import tempfile
+    folder = os.path.dirname(out) or "."
+    if os.path.isdir(out):
+        raise ValueError(f"--out {out} is a directory: give a file name, e.g. {out}/run.h5")
+    try:
+        if os.path.exists(folder) and not os.path.isdir(folder):
+            raise NotADirectoryError(20, "Not a directory")
+        os.makedirs(folder, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as e:
+        raise ValueError(f"--out {out}: cannot write in {folder} ({e.strerror or e})") from None
+
+
+def io_error_message(out, error):
+    """One line for a failed write (disk full, folder gone read-only) that says what to do."""
+    import shutil
+    folder = os.path.dirname(os.path.abspath(out))
+    text = f"writing {out} failed: {error}"
+    try:
+        free = shutil.disk_usage(folder).free
+        if free < 4 << 20:
+            text += f" (the file system of {folder} is full: {free} bytes free)"
+    except OSError:
+        pass
+    if os.path.exists(out + ".checkpoint.h5"):
+        text += f"; the last checkpoint {out}.checkpoint.h5 is intact: free space and rerun with --resume"
+    return text
 
 
 def default_snapshot_every(a, scene):
@@ -43,17 +81,32 @@ def default_snapshot_every(a, scene):
     return a.snapshot_every or max(1, int(round(0.01 * steps_per_strain)))
 
 
+# Whole-box averages that mean something for every flow; sigma_xy, mu and J only for
+# homogeneous shear (in the sinusoidal flow the shear rate changes sign across the box, so
+# the box-averaged sigma_xy is ~0 by symmetry, not a rheological result).
+_ALWAYS = ["pressure", "contact_number", "max_stokes_number"]
+_HOMOGENEOUS = ["pressure", "shear_stress", "mu", "viscous_number", "contact_number",
+                "max_stokes_number"]
+
+
 def summarize(path, stream=sys.stdout):
-    """Prints the time-averaged rheology of the second half of the run."""
+    """Prints the time-averaged observables of the second half of the run that are meaningful
+    for its flow."""
     import h5py
     import numpy as np
     with h5py.File(path, "r") as f:
         obs = f["observables"]
+        flow = f["parameters"].attrs.get("flow", "simple_shear")
+        flow = flow.decode() if isinstance(flow, bytes) else str(flow)
         n = len(obs["mu/value"])
         half = slice(n // 2, n)
-        print(f"{path}: {n} observable samples, strain {obs['strain/value'][-1]:.4f}", file=stream)
-        for name in ["pressure", "shear_stress", "mu", "viscous_number", "contact_number",
-                     "max_stokes_number"]:
+        print(f"{path}: {flow}, {n} observable samples, strain {obs['strain/value'][-1]:.4f}",
+              file=stream)
+        names = _HOMOGENEOUS if flow == "simple_shear" else _ALWAYS
+        for name in names:
             v = obs[name + "/value"][half]
             print(f"  {name:18s} mean {np.mean(v): .5g}  (second half of the run, {len(v)} samples)",
                   file=stream)
+        if flow != "simple_shear":
+            print(f"  inhomogeneous flow: profiles of phi, stress, mu and J across y with\n"
+                  f"    build/analysis/densus-analyze profiles {path} -o PROFILES.h5", file=stream)

@@ -1,4 +1,5 @@
-"""Progress display for long runs: step, strain, steps/s, time left, current mu and P."""
+"""Progress display for long runs: step, strain, steps/s, time left, current P (and mu, J in
+homogeneous shear), contact number."""
 import sys
 import time
 
@@ -24,9 +25,13 @@ class Progress:
         done = scene.step - self.first
         rate = done / max(now - self.t0, 1e-9)
         left = (self.total - scene.step) / rate if rate > 0 else float("inf")
+        # Box-averaged mu and J mean something only in homogeneous shear (in the sinusoidal
+        # flow the shear rate changes sign across the box).
+        homogeneous = scene.flow.name == "simple_shear"
+        rheology = (f"mu {obs.mu:.4f}  P {obs.pressure:.4g}  J {obs.viscous_number:.3g}"
+                    if homogeneous else f"P {obs.pressure:.4g}")
         line = (f"step {scene.step}/{self.total}  strain {obs.strain:.4f}  "
-                f"{rate:,.0f} steps/s  left {_fmt(left)}  mu {obs.mu:.4f}  P {obs.pressure:.4g}  "
-                f"J {obs.viscous_number:.3g}  "
+                f"{rate:,.0f} steps/s  left {_fmt(left)}  {rheology}  "
                 f"Z {obs.contact_number:.2f}")
         if self.tty:
             self.stream.write("\r" + line + "\033[K")

@@ -21,6 +21,12 @@ def _finite_positive(name, value):
            "a finite number > 0")
 
 
+def _number(name, value):
+    # The engine checks the range; a string or None would end in pybind's overload dump.
+    _check(name, value, isinstance(value, (int, float)) and not isinstance(value, bool),
+           "a number")
+
+
 FLOWS = ("simple_shear", "sinusoidal", "tabulated")
 
 
@@ -92,6 +98,7 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
     parameters every run parameter, for the output file.
     """
     _finite_positive("shear_rate", shear_rate)
+    _number("phi", phi)
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, n_rods=n, box=box, aspect_ratio=aspect_ratio,
                                    aspect=list(aspect), seed=seed)
@@ -113,6 +120,7 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     (`profile`: U_x samples at y_k = k Ly / n)."""
     if profile is None:
         _finite_positive("kappa", kappa)
+    _number("phi", phi)
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, box=list(box), aspect_ratio=aspect_ratio, seed=seed)
     if packing is None:
@@ -127,8 +135,9 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
 
 
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
-        checkpoint_every=None, resume=False, quiet=False):
-    """Runs to total `strain` (max shear rate x time), writing `out` as H5MD."""
+        checkpoint_every=None, resume=False, quiet=False, compress=False):
+    """Runs to total `strain` (max shear rate x time), writing `out` as H5MD (closed at the
+    end; compress: lossless deflate of the per-particle series)."""
     _finite_positive("strain", strain)
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
@@ -140,16 +149,24 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,
                       checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv))
     ckpt = out + ".checkpoint.h5"
+    if resume and not os.path.exists(ckpt):
+        # Killed before its first checkpoint: nothing to continue, so start over (a job
+        # script can always add --resume).
+        print(f"--resume: no checkpoint {ckpt} yet: starting the run from step 0",
+              file=sys.stderr)
+        resume = False
     if resume:
-        if not os.path.exists(ckpt):
-            raise FileNotFoundError(f"--resume: no checkpoint {ckpt}")
-        core.restore_checkpoint(scene, pairs, ckpt)
+        from .resume_check import check_same_run, restore_newest
+        check_same_run(out, dict(parameters, dt=scene.dt, snapshot_every=int(snapshot_every),
+                                 observable_every=int(observable_every)))
+        restore_newest(scene, pairs, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
-                             resume=resume)
+                             resume=resume, compress=compress)
     engines = scene.engines
     # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
     k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
-    scene.engines = engines[:k] + [writer] + engines[k:]
+    # The blow-up check sees this step's forces before anything is written.
+    scene.engines = engines[:k] + [core.SanityCheck(pairs), writer] + engines[k:]
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
@@ -164,14 +181,25 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
               file=sys.stderr)
     # Steps 0..total_steps are all evaluated (and written where due), so the file ends with
     # the state at the full strain.
-    while scene.step <= total_steps:
-        chunk = min(snapshot_every - scene.step % snapshot_every, total_steps + 1 - scene.step)
-        scene.run(chunk)
-        if scene.step % checkpoint_every == 0 or scene.step > total_steps:
-            core.save_checkpoint(scene, pairs, ckpt)
-        if not quiet:
-            progress.update(scene)
+    try:
+        while scene.step <= total_steps:
+            chunk = min(snapshot_every - scene.step % snapshot_every, total_steps + 1 - scene.step)
+            scene.run(chunk)
+            if scene.step % checkpoint_every == 0 or scene.step > total_steps:
+                core.save_checkpoint(scene, pairs, ckpt)
+            if not quiet:
+                progress.update(scene)
+    except core.BlowUpError as e:
+        # The bad state, for a look at it; the last checkpoint (good) is left alone.
+        diag = out + ".blowup.h5"
+        core.save_checkpoint(scene, pairs, diag)
+        kept = f"the last good checkpoint {ckpt} is kept" if os.path.exists(ckpt) else \
+            "there is no checkpoint yet"
+        raise core.BlowUpError(f"{e}. State of that step written to {diag}; {kept}") from None
     if not quiet:
         progress.close(scene)
-    writer.flush()
+    scene.engines = engines  # the writer leaves with its closed file
+    writer.close()
+    from .xdmf import write_xdmf
+    write_xdmf(out)  # ParaView / VisIt sidecar: <out minus .h5>.xdmf
     return writer

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Writes docs/ERRORS.md: runs every bad-input case of tests/python/error_cases.py and records
+the exact message each gets (tests/python/test_errors_table.py checks the table stays true).
+
+    /usr/bin/python3 tools/errors_table.py      # after a build (bash tools/setup.sh)
+"""
+import os
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tests", "python"))
+import error_cases as ec  # noqa: E402
+
+HEADER = """# Bad input: what densus says
+
+Every row was run by `tools/errors_table.py` (which wrote this file) and is run again by
+`tests/python/test_errors_table.py`: the command exits with status 2 (the Python API rows
+raise the exception shown), stderr ends with exactly the message shown, there is no Python
+traceback, and no output file is left looking complete (a run file carries
+`run_status = "complete"` only after its last step). The commands run in a folder holding
+`good.h5` (a finished 40-particle run: `scripts/shear.py {good}`), its checkpoint,
+`cut.h5` (a copy whose checkpoint is cut in half), `foreign.h5` (an HDF5 file of another
+program, with a densus checkpoint beside it), `truncated.h5` (the first half of good.h5),
+`words.txt` (`0.1`, `fast`) and a folder `adir`.
+
+Scripts run as `/usr/bin/python3 scripts/NAME ARGS`; `@good` stands for the options of
+good.h5. Python rows run after `import densus; from densus import scenes`.
+
+| # | where | input | message (last line of stderr) |
+|---|---|---|---|
+"""
+
+
+def main():
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="densus_errors_") as folder:
+        ec.make_fixtures(folder)
+        for k, case in enumerate(ec.CASES, 1):
+            cid, where, args, expected = case
+            rc, last, err = ec.run_case(case, folder)
+            bad = []
+            if rc != 2:
+                bad.append(f"exit {rc}")
+            if "Traceback" in err:
+                bad.append("traceback")
+            if expected is not None and last != expected:
+                bad.append(f"expected {expected!r}")
+            if bad:
+                print(f"{cid}: {', '.join(bad)}: {err.strip()}", file=sys.stderr)
+            shown = args if isinstance(args, str) else " ".join(args)
+            rows.append(f"| {k} | `{where}` | `{shown}` | `{last}` |  <!-- {cid} -->")
+    good = " ".join(ec.GOOD_RUN[:-2])
+    with open(os.path.join(ROOT, "docs", "ERRORS.md"), "w") as f:
+        f.write(HEADER.format(good=good) + "\n".join(rows) + "\n")
+    print(f"docs/ERRORS.md: {len(rows)} rows")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
