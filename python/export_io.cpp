@@ -67,7 +67,9 @@ void export_io(py::module_& m) {
       "nominal one. Place it after the force engines.")
       .def(py::init<std::shared_ptr<const PairForces>, double, double>(),
            py::arg("pairs") = nullptr, py::arg("max_overlap") = 0.1,
-           py::arg("stokes_factor") = 100.0);
+           py::arg("stokes_factor") = 100.0)
+      .def_property_readonly("scans", &SanityCheck::scans,
+                             "full scans of the pair list so far (the rest skipped by a bound)");
 
   m.def(
       "save_checkpoint",

@@ -47,13 +47,17 @@ def tiled_scene(src, n):
     box = densus.Box(*(L * k))
     scene = densus.Scene(box, densus.SimpleShear(0.01, box.edges[1]))
     q = scene.particles
+    # Each copy is jiggled (1e-3 a, 1e-3 relative in velocity), or deflate would find the
+    # copies repeated within its 32 kB window and compress unrealistically well.
+    rng = np.random.default_rng(1)
     for cell in np.ndindex(k, k, k):
         for i in range(len(p)):
             if len(q) < n:
-                q.add(p.x[i] + L * np.asarray(cell), p.radius[i], 1.0, int(p.species[i]))
+                x = p.x[i] + L * np.asarray(cell) + 1e-3 * rng.standard_normal(3)
+                q.add(x, p.radius[i], 1.0, int(p.species[i]))
     reps = -(-n // len(p))
-    q.v[:] = np.tile(p.v, (reps, 1))[:n]
-    q.w[:] = np.tile(p.w, (reps, 1))[:n]
+    q.v[:] = np.tile(p.v, (reps, 1))[:n] * (1 + 1e-3 * rng.standard_normal((n, 3)))
+    q.w[:] = np.tile(p.w, (reps, 1))[:n] * (1 + 1e-3 * rng.standard_normal((n, 3)))
     scene.dt = src.dt
     return scene
 

@@ -107,6 +107,13 @@ File::File(const std::string& filename, Mode mode) : name_(filename) {
               H5Fclose);
 }
 
+void File::rename(const std::string& filename) {
+  std::error_code ec;
+  std::filesystem::rename(name_, filename, ec);
+  if (ec) throw Error("cannot rename " + name_ + " to " + filename + ": " + ec.message());
+  name_ = filename;
+}
+
 bool File::start_swmr() {
   if (swmr_) return true;
   H5F_libver_t low{}, high{};
@@ -272,9 +279,12 @@ Dims chunk_shape(const Dims& row_dims, hsize_t element_bytes, hsize_t max_frames
   if (row <= kChunkBytes) {
     chunk[0] = std::clamp<hsize_t>(kChunkBytes / row, 1, std::max<hsize_t>(max_frames, 1));
   } else if (chunk.size() > 1) {
-    // One frame exceeds the target: split it along the particle dimension.
+    // One frame exceeds the target: split it along the particle dimension into equal
+    // pieces (a fixed 1 MiB piece would leave a mostly empty last chunk per frame).
     const hsize_t inner = row / chunk[1];
-    chunk[1] = std::max<hsize_t>(kChunkBytes / inner, 1);
+    const hsize_t pieces = (row + kChunkBytes - 1) / kChunkBytes;
+    chunk[1] = std::max<hsize_t>((chunk[1] + pieces - 1) / pieces, 1);
+    if (chunk[1] * inner > kChunkBytes) chunk[1] = std::max<hsize_t>(kChunkBytes / inner, 1);
   }
   return chunk;
 }

@@ -57,7 +57,7 @@ using Dims = std::vector<hsize_t>;
 struct Storage {
   hsize_t max_frames = 256;  // 2 KiB of scalars; per-particle series: kParticleFrames
   bool compress = false;     // lossless: byte shuffle + deflate
-  int deflate_level = 4;
+  int deflate_level = 1;     // with shuffle, higher levels gain little and cost much
 };
 constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
 constexpr hsize_t kParticleFrames = 4;
@@ -177,6 +177,8 @@ class File {
   bool start_swmr();
   bool swmr() const { return swmr_; }
   const std::string& name() const { return name_; }
+  // Moves the open file to `filename` (POSIX rename: readers see the old name or the new).
+  void rename(const std::string& filename);
 
  private:
   Handle h_;

@@ -1,6 +1,8 @@
 #include "core/sanity_check.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -44,66 +46,92 @@ void SanityCheck::apply(Scene& scene) {
   const std::string dt_cause =
       "a time step above the stability limit (leave --dt to the automatic choice) or "
       "parameters outside the model's range";
-  // Finite state: the first bad particle is reported.
-  for (Index i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const char* bad = !finite(p.f[k])   ? "force"
-                      : !finite(p.t[k]) ? "torque"
-                      : !finite(p.x[k]) ? "position"
-                      : !finite(p.v[k]) ? "velocity"
-                      : !finite(p.w[k]) ? "angular velocity"
-                                        : nullptr;
-    if (bad)
-      fail(scene,
-           std::string("non-finite ") + bad + " on particle " + std::to_string(i) + " (position " +
-               vec(p.x[k]) + ", force " + vec(p.f[k]) + ")",
-           dt_cause);
-  }
-  // Overlaps, over the pair loop's own list (pairs within the cut-off plus skin).
-  if (pairs_) {
-    const auto& nl = pairs_->neighbours();
-    const auto& off = nl.offsets();
-    const auto& partners = nl.partners();
-    for (Index i = 0; i + 1 < static_cast<Index>(off.size()); ++i)
-      for (std::int64_t k = off[static_cast<std::size_t>(i)];
-           k < off[static_cast<std::size_t>(i) + 1]; ++k) {
-        const auto j = static_cast<std::size_t>(partners[static_cast<std::size_t>(k)]);
-        const auto ii = static_cast<std::size_t>(i);
-        Vec3 d = p.x[j] - p.x[ii];
-        scene.box.minimum_image(d);
-        const double ap = std::min(p.radius[ii], p.radius[j]);
-        const double overlap = p.radius[ii] + p.radius[j] - d.norm();
-        if (overlap > max_overlap_ * ap) {
-          std::ostringstream s;
-          s << "pair (" << i << ", " << j << ") overlaps by " << overlap / ap << " a' (limit "
-            << max_overlap_ << " a')";
-          fail(scene, s.str(),
-               dt_cause +
-                   ", or contacts too soft for the stress (raise k_n or lower the "
-                   "shear rate)");
-        }
-      }
-  }
-  // Particle Stokes number against the nominal one of the flow.
-  const double rate = scene.flow().max_shear_rate();
-  const double nominal = scene.rho() * rate / scene.eta();  // a = 1
-  if (nominal > 0) {
-    const double limit = stokes_factor_ * nominal;
+  // Finite state. A NaN or infinity anywhere makes the sum non-finite, so the common case
+  // is one vectorised pass; only then look for the first bad particle to report it.
+  double sum = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
+    sum += p.f[k].sum() + p.t[k].sum() + p.x[k].sum() + p.v[k].sum() + p.w[k].sum();
+  if (!std::isfinite(sum))
     for (Index i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      const double slip = (p.v[k] - scene.flow().velocity(p.x[k])).norm();
-      const double st = scene.rho() * p.radius[k] * slip / scene.eta();
-      if (st > limit) {
-        std::ostringstream s;
-        s << "particle " << i << " has Stokes number " << st << " = " << st / nominal
-          << " x the run's St = " << nominal << " (limit " << stokes_factor_ << " x)";
-        fail(scene, s.str(),
-             "an inertial blow-up: " + dt_cause +
-                 "; or a shear rate too high for the "
-                 "rate-independent regime (St < 0.01)");
-      }
+      const char* bad = !finite(p.f[k])   ? "force"
+                        : !finite(p.t[k]) ? "torque"
+                        : !finite(p.x[k]) ? "position"
+                        : !finite(p.v[k]) ? "velocity"
+                        : !finite(p.w[k]) ? "angular velocity"
+                                          : nullptr;
+      if (bad)
+        fail(scene,
+             std::string("non-finite ") + bad + " on particle " + std::to_string(i) +
+                 " (position " + vec(p.x[k]) + ", force " + vec(p.f[k]) + ")",
+             dt_cause);
+    }
+  // Particle Stokes number rho a |u - U| / eta against the nominal one of the flow; the
+  // largest slip also bounds how fast any overlap can have grown since the last step.
+  const double rate = scene.flow().max_shear_rate();
+  const double nominal = scene.rho() * rate / scene.eta();  // a = 1
+  const double c = nominal > 0 ? scene.eta() * stokes_factor_ * nominal / scene.rho()
+                               : std::numeric_limits<double>::infinity();  // slip x a limit
+  double max_slip2 = 0, a_max = 0;
+  for (Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double slip2 = (p.v[k] - scene.flow().velocity(p.x[k])).squaredNorm();
+    max_slip2 = std::max(max_slip2, slip2);
+    a_max = std::max(a_max, p.radius[k]);
+    if (slip2 * p.radius[k] * p.radius[k] <= c * c) continue;
+    const double st = scene.rho() * p.radius[k] * std::sqrt(slip2) / scene.eta();
+    std::ostringstream s;
+    s << "particle " << i << " has Stokes number " << st << " = " << st / nominal
+      << " x the run's St = " << nominal << " (limit " << stokes_factor_ << " x)";
+    fail(scene, s.str(),
+         "an inertial blow-up: " + dt_cause +
+             "; or a shear rate too high for the rate-independent regime (St < 0.01)");
+  }
+  // Overlaps. The last drift moved two particles apart or together by at most
+  // dt (|u_i - U_i| + |u_j - U_j| + |U_i - U_j|) <= dt (2 max slip + 2 a_max max shear rate)
+  // (p.v holds the drift velocity): the pair loop's list is scanned only once that bound,
+  // summed since the last scan (x2 for rigid bodies' rotation), may have used up the
+  // smallest distance to the limit then. Exact detection within the step, at a fraction of
+  // the cost of a scan every step.
+  if (pairs_) {
+    budget_ -= 2 * scene.dt() * (2 * std::sqrt(max_slip2) + 2 * a_max * rate);
+    if (budget_ <= 0) scan_overlaps(scene, dt_cause);
+  }
+}
+
+void SanityCheck::scan_overlaps(const Scene& scene, const std::string& dt_cause) {
+  const Particles& p = scene.particles;
+  const auto& nl = pairs_->neighbours();
+  const auto& off = nl.offsets();
+  const auto& partners = nl.partners();
+  double a_min = std::numeric_limits<double>::infinity();
+  for (double a : p.radius) a_min = std::min(a_min, a);
+  // Pairs outside the list are farther than the cut-off: their budget exceeds max_overlap a'.
+  double budget = max_overlap_ * a_min;
+  for (Index i = 0; i + 1 < static_cast<Index>(off.size()); ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    const double ai = p.radius[ii];
+    for (std::int64_t k = off[ii]; k < off[ii + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(partners[static_cast<std::size_t>(k)]);
+      Vec3 d = p.x[j] - p.x[ii];
+      scene.box.minimum_image(d);
+      const double aj = p.radius[j];
+      const double ap = std::min(ai, aj);
+      const double closest = ai + aj - max_overlap_ * ap;  // > 0: max_overlap < 1
+      const double r = d.norm();
+      budget = std::min(budget, r - closest);
+      if (r >= closest) continue;
+      std::ostringstream s;
+      s << "pair (" << i << ", " << j << ") overlaps by " << (ai + aj - r) / ap << " a' (limit "
+        << max_overlap_ << " a')";
+      fail(scene, s.str(),
+           dt_cause +
+               ", or contacts too soft for the stress (raise k_n or lower the "
+               "shear rate)");
     }
   }
+  budget_ = budget;
+  ++scans_;
 }
 
 }  // namespace densus

@@ -37,12 +37,17 @@ class SanityCheck final : public Engine {
                        double stokes_factor = 100.0);
   std::string name() const override { return "SanityCheck"; }
   void apply(Scene& scene) override;
+  // Full scans of the pair list so far (the rest were skipped by the displacement bound).
+  long scans() const { return scans_; }
 
  private:
   [[noreturn]] void fail(const Scene& scene, const std::string& what,
                          const std::string& cause) const;
+  void scan_overlaps(const Scene& scene, const std::string& dt_cause);
   std::shared_ptr<const PairForces> pairs_;
   double max_overlap_, stokes_factor_;
+  double budget_ = 0;  // lower bound of the distance of every pair to the overlap limit
+  long scans_ = 0;
 };
 
 }  // namespace densus

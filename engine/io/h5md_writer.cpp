@@ -55,7 +55,10 @@ struct H5MDWriter::Impl {
   Impl(const Scene& scene, const std::string& fn, Index snap, Index obs_every,
        const RunParameters& params, bool create, const Options& options)
       : filename(fn),
-        file_(std::in_place, fn, create ? h5::File::Mode::create_live : h5::File::Mode::read_write),
+        // A new file is built under a temporary name and moved into place once it is
+        // readable (SWMR): a reader never finds a half-built, locked file.
+        file_(std::in_place, create ? fn + ".new" : fn,
+              create ? h5::File::Mode::create_live : h5::File::Mode::read_write),
         snapshot_every(snap),
         observable_every(obs_every) {
     // Per-particle series: a few frames per chunk, so a short run is not padded to 1024
@@ -165,6 +168,7 @@ struct H5MDWriter::Impl {
     file().flush();
     // From here on only appends: readers may open the file while the run goes on.
     file().start_swmr();
+    if (create) file().rename(fn);
   }
 };
 

@@ -91,6 +91,7 @@ TEST(H5, ChunkShapeBySize) {
   EXPECT_EQ(c[0], 1u);
   EXPECT_LE(c[1] * 3 * 8, mib);
   EXPECT_GT(c[1] * 3 * 8, mib / 2);
+  EXPECT_LT((100000 + c[1] - 1) / c[1] * c[1] - 100000, 10u);  // equal pieces, no empty tail
   // Every chunk of every N is at most 1 MiB (or one 3x3 row when that is larger).
   for (hsize_t n : {1, 10, 100, 1000, 1365, 1366, 5000, 43690, 43691, 200000, 1000000})
     for (const Dims& row : {Dims{n, 3}, Dims{n, 3, 3}}) {

@@ -34,7 +34,7 @@ def test_live_run_is_readable_while_running(tmp_path):
             time.sleep(0.5)
             if not os.path.exists(out):
                 continue
-            with h5py.File(out, "r", swmr=True) as f:
+            with h5py.File(out, "r", swmr=True) as f:  # never a half-built, locked file
                 if f.attrs.get("run_status") != "running":
                     continue
                 pos = f["particles/all/position"]
