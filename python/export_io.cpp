@@ -56,7 +56,9 @@ void export_io(py::module_& m) {
       .def_property_readonly("live_readable", &H5MDWriter::live_readable,
                              "True when the file is written in SWMR mode (readable while running)")
       .def("flush", &H5MDWriter::flush)
-      .def("close", &H5MDWriter::close, "Closes the run file; the writer cannot write afterwards.");
+      .def("close", &H5MDWriter::close, py::arg("complete") = true,
+           "Closes the run file (marked complete unless complete=False, after a failure); "
+           "the writer cannot write afterwards.");
 
   py::register_exception<BlowUp>(m, "BlowUpError", PyExc_RuntimeError);
   py::class_<SanityCheck, Engine, std::shared_ptr<SanityCheck>>(

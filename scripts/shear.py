@@ -54,7 +54,11 @@ def main(argv=None):
         return 2
     except OSError as e:  # disk full, output folder gone read-only, damaged checkpoint
         print(f"shear.py: error: {cli.io_error_message(a.out, e)}", file=sys.stderr)
-        return 2
+        # Exit at once: HDF5's own exit handler would retry flushing the file whose write
+        # failed (on the full disk) and can crash; everything worth keeping is closed.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(2)
     cli.summarize(a.out)
     return 0
 

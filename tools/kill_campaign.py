@@ -185,7 +185,9 @@ def disk_checks(a, args, ref, work):
     ref_size = os.path.getsize(ref) + os.path.getsize(ref + ".checkpoint.h5")
     # Full disk: room for the checkpoints and part of the run file only.
     mnt = os.path.join(work, "small")
-    mount_tmpfs(mnt, max(64 * 1024, (ref_size * 3) // 4))
+    # The reference run and its checkpoint just fit; a second copy of the checkpoint (the
+    # .tmp written before the rename) does not: the disk fills after the first checkpoints.
+    mount_tmpfs(mnt, max(64 * 1024, ref_size))
     try:
         out = os.path.join(mnt, "full.h5")
         r = script(args, out)
@@ -250,9 +252,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--n", type=int, default=100, help="particles per run")
-    ap.add_argument("--strain", type=float, default=0.02)
+    ap.add_argument("--strain", type=float, default=0.04)
     ap.add_argument("--snapshot-every", type=int, default=500)
-    ap.add_argument("--checkpoint-every", type=int, default=1500)
+    ap.add_argument("--checkpoint-every", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1, help="of the kill moments")
     ap.add_argument("--disk", action="store_true", help="also full-disk and read-only checks")
     ap.add_argument("--workdir", default=None)

@@ -126,8 +126,10 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     // Disk full, read-only or vanished folder: the previous checkpoint is untouched.
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw h5::Error(std::string("checkpoint not written (") + e.what() + "); the previous " +
-                    "checkpoint " + filename + " is intact");
+    throw h5::Error(std::string("checkpoint not written (") + e.what() + "); " +
+                    (std::filesystem::exists(filename, ec)
+                         ? "the previous checkpoint " + filename + " is intact"
+                         : std::string("no earlier checkpoint exists")));
   }
   sync_path(tmp, false);
   std::error_code ec;

@@ -188,7 +188,7 @@ const std::string& H5MDWriter::filename() const { return impl_->filename; }
 void H5MDWriter::flush() { impl_->file().flush(); }
 bool H5MDWriter::live_readable() const { return impl_->file().swmr(); }
 
-void H5MDWriter::close() {
+void H5MDWriter::close(bool complete) {
   Impl& m = *impl_;
   if (!m.file_) return;
   m.obs.clear();
@@ -196,6 +196,17 @@ void H5MDWriter::close() {
                    &m.stress_contact, &m.b_position, &m.b_image, &m.b_orientation, &m.b_velocity,
                    &m.b_angular_velocity, &m.b_stress})
     ts->reset();
+  if (!complete) {
+    // After a failure (disk full, blow-up): close what can be closed, never throw, and
+    // leave run_status "running"; HDF5 would otherwise close the file at exit, on a full
+    // disk, after the interpreter has torn down half of the objects.
+    try {
+      m.file_->flush();
+    } catch (const h5::Error&) {
+    }
+    m.file_.reset();
+    return;
+  }
   m.file_->flush();
   m.file_.reset();
   h5::File(m.filename, h5::File::Mode::read_write).root().set_attr("run_status", "complete");

@@ -34,8 +34,10 @@ class H5MDWriter final : public Engine {
   bool wants_particle_stress(const Scene& scene) const override;
   const std::string& filename() const;
   void flush();
-  // Closes the file (clearing its open-for-writing mark); apply() afterwards is an error.
-  void close();
+  // Closes the file (clearing its open-for-writing mark) and marks it complete; with
+  // complete = false (after a failure) it never throws and leaves run_status "running".
+  // apply() afterwards is an error.
+  void close(bool complete = true);
   bool live_readable() const;  // SWMR writing (false for a file of the earliest format)
 
  private:

@@ -186,7 +186,10 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
     k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
     # The blow-up check sees this step's forces before anything is written.
-    scene.engines = engines[:k] + [core.SanityCheck(pairs), writer] + engines[k:]
+    # Above St = 0.01 (warned below) inertia legitimately drives overlaps past 0.1 a'.
+    st_nominal = scene.rho * rate / scene.eta
+    check = core.SanityCheck(pairs, max_overlap=0.1 if st_nominal <= 0.01 else 0.2)
+    scene.engines = engines[:k] + [check, writer] + engines[k:]
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
@@ -209,7 +212,11 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                 core.save_checkpoint(scene, pairs, ckpt)
             if not quiet:
                 progress.update(scene)
-    except core.BlowUpError as e:
+    except BaseException as e:
+        scene.engines = engines
+        writer.close(complete=False)  # still "running": never mistaken for a result
+        if not isinstance(e, core.BlowUpError):
+            raise
         # The bad state, for a look at it; the last checkpoint (good) is left alone.
         diag = out + ".blowup.h5"
         core.save_checkpoint(scene, pairs, diag)

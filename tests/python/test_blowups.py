@@ -63,7 +63,8 @@ def test_stokes_number_far_above_the_chosen_one():
 def test_script_with_unstable_time_step_stops_with_diagnostics(tmp_path):
     out = str(tmp_path / "bad.h5")
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "shear.py"), "--n", "60",
-                        "--phi", "0.55", "--strain", "0.5", "--dt", "0.004", "--snapshot-every",
+                        "--phi", "0.55", "--strain", "0.5", "--integrator", "explicit", "--dt", "0.004",
+                        "--snapshot-every",
                         "20", "--checkpoint-every", "20", "--quiet", "--out", out],
                        capture_output=True, text=True)
     assert r.returncode == 2, r.stderr

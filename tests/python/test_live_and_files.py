@@ -24,7 +24,7 @@ def test_live_run_is_readable_while_running(tmp_path):
     and densus-analyze profiles), several times while it grows."""
     out = str(tmp_path / "live.h5")
     proc = subprocess.Popen([sys.executable, SHEAR, "--n", "100", "--phi", "0.5", "--strain",
-                             "0.2", "--shear-rate", "0.05", "--snapshot-every", "200",
+                             "3", "--shear-rate", "0.05", "--snapshot-every", "200",
                              "--quiet", "--threads", "1", "--out", out],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
