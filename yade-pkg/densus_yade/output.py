@@ -133,3 +133,8 @@ class H5MDOutput:
 
     def flush(self):
         self.writer.flush()
+
+    def close(self):
+        """Closes the run file and marks it complete (a yade script ends with os._exit, which
+        skips the destructors: close before reading the file or leaving)."""
+        self.writer.close()

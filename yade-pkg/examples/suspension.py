@@ -133,7 +133,7 @@ def main():
               f"{cpu / O.iter * 1e6 / n:.2f} us/particle-step (CPU), "
               f"left {el * (steps - done) / done:.0f} s", flush=True)
     out()  # final sample if due
-    out.flush()
+    out.close()
     tm = forces.timers
     tot = time.process_time() - c0
     print(f"densus engine share of the run: gather {tm['gather'] / tot:.1%}, compute "
