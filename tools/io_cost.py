@@ -77,7 +77,7 @@ def measure(scene, compress, snapshots, folder):
     t0 = time.perf_counter()
     scene.run(snapshots)
     t_base = time.perf_counter() - t0
-    w = densus.H5MDWriter(scene, out, 1, 1, {}, compress=compress)
+    w = densus.H5MDWriter(scene, out, 1, 1, {}, compress=compress, live=True)
     scene.engines = forces + [w]
     scene.run(1)  # first snapshot: creates the first chunks
     size0 = os.path.getsize(out)

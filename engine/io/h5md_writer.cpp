@@ -58,7 +58,8 @@ struct H5MDWriter::Impl {
         // A new file is built under a temporary name and moved into place once it is
         // readable (SWMR): a reader never finds a half-built, locked file.
         file_(std::in_place, create ? fn + ".new" : fn,
-              create ? h5::File::Mode::create_live : h5::File::Mode::read_write),
+              create ? (options.live ? h5::File::Mode::create_live : h5::File::Mode::create)
+                     : h5::File::Mode::read_write),
         snapshot_every(snap),
         observable_every(obs_every) {
     // Per-particle series: a few frames per chunk, so a short run is not padded to 1024
@@ -167,7 +168,7 @@ struct H5MDWriter::Impl {
     root.set_attr("run_status", "running");
     file().flush();
     // From here on only appends: readers may open the file while the run goes on.
-    file().start_swmr();
+    if (options.live) file().start_swmr();
     if (create) file().rename(fn);
   }
 };

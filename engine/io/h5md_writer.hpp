@@ -16,6 +16,10 @@ namespace densus {
 
 struct H5MDWriterOptions {
   bool compress = false;  // lossless shuffle + deflate on the per-particle series
+  // HDF5 1.10 format in SWMR mode: readable while running, but a writer that is never closed
+  // (killed, or a host that exits without destructors) leaves the file marked open until
+  // --resume or `h5clear -s`; false: earliest format, flushed, as before.
+  bool live = true;
 };
 
 class H5MDWriter final : public Engine {

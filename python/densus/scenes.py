@@ -181,7 +181,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                                  observable_every=int(observable_every)))
         restore_newest(scene, pairs, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
-                             resume=resume, compress=compress)
+                             resume=resume, compress=compress, live=True)
     engines = scene.engines
     # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
     k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
