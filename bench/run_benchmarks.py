@@ -92,6 +92,8 @@ def load_scene(ck, npz, mu_p=MU_P, integrate=True, integrator="explicit"):
     scene, pairs = make_scene(densus.Box(*e), d["radius"], d["species"], RATE, mu_p, integrate,
                               integrator)
     densus.restore_checkpoint(scene, None, ck)  # no pairs: springs start at zero
+    if integrator != "explicit":
+        scene.choose_time_step()  # the checkpoint carries the explicit warm-up's dt
     return scene, pairs
 
 
@@ -270,6 +272,7 @@ def compare_forces(ck, npz, lmp, workdir, mu_p):
 
 
 def main():
+    global PHI
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="N = 500, 200 steps (CI-sized)")
@@ -297,7 +300,6 @@ def main():
     if a.worker:
         worker(a.worker[0], a.worker[1], int(a.worker[2]), *a.worker[3:])
         return
-    global PHI
     if a.phi is not None:
         PHI = a.phi
     elif a.time_to_solution:
