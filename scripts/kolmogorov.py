@@ -59,19 +59,8 @@ def main(argv=None):
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
                    compress=a.compress)
-    except ValueError as e:
-        print(f"kolmogorov.py: error: {e}", file=sys.stderr)
-        return 2
-    except scenes.core.BlowUpError as e:
-        print(f"kolmogorov.py: error: {e}", file=sys.stderr)
-        return 2
-    except OSError as e:  # disk full, output folder gone read-only, damaged checkpoint
-        print(f"kolmogorov.py: error: {cli.io_error_message(a.out, e)}", file=sys.stderr)
-        # Exit at once: HDF5's own exit handler would retry flushing the file whose write
-        # failed (on the full disk) and can crash; everything worth keeping is closed.
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(2)
+    except (ValueError, scenes.core.BlowUpError, OSError) as e:
+        return cli.report_run_errors("kolmogorov.py", a.out, e)
     cli.summarize(a.out)
     return 0
 

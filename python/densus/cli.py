@@ -115,3 +115,17 @@ def summarize(path, stream=sys.stdout):
         if flow != "simple_shear":
             print(f"  inhomogeneous flow: profiles of phi, stress, mu and J across y with\n"
                   f"    build/analysis/densus-analyze profiles {path} -o PROFILES.h5", file=stream)
+
+
+def report_run_errors(prog, out, error):
+    """Exit status of a scene script whose run raised `error`: prints one line and returns 2
+    for bad input and blow-ups; for I/O errors (disk full, read-only folder, damaged
+    checkpoint) prints the cause and exits at once, since HDF5's own exit handler would retry
+    flushing the file whose write failed and can crash (everything worth keeping is closed)."""
+    if isinstance(error, OSError):
+        print(f"{prog}: error: {io_error_message(out, error)}", file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(2)
+    print(f"{prog}: error: {error}", file=sys.stderr)
+    return 2
