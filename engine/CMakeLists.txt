@@ -8,6 +8,7 @@ add_library(densus_engine STATIC
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
   integrate/lubrication_splitting.cpp
+  integrate/pair_blocks.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
   bodies/rod_geometry.cpp

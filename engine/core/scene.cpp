@@ -1,6 +1,7 @@
 #include "core/scene.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -61,7 +62,15 @@ void Scene::step_once() {
               Mat3::Zero());
   }
   sums.clear();
-  for (const auto& e : engines) e->apply(*this);
+  if (engine_seconds_.size() != engines.size()) reset_timing();
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+  for (std::size_t k = 0; k < engines.size(); ++k) {
+    engines[k]->apply(*this);
+    const auto t1 = clock::now();
+    engine_seconds_[k] += std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
+  }
   ++step_;
   time_ += dt_;
 }

@@ -63,6 +63,12 @@ class Scene {
   void run(Index steps);
   Observables observables() const;
 
+  // Wall seconds spent in each engine (same order as `engines`) since the last
+  // reset_timing(), as LAMMPS' timing breakdown: where a run's time goes. An engine list
+  // changed since gets fresh zeros.
+  const std::vector<double>& engine_seconds() const { return engine_seconds_; }
+  void reset_timing() { engine_seconds_.assign(engines.size(), 0.0); }
+
  private:
   void step_once();
   std::shared_ptr<Flow> flow_;
@@ -71,6 +77,7 @@ class Scene {
   double time_ = 0;
   Index step_ = 0;
   bool want_stress_ = false;
+  std::vector<double> engine_seconds_;
 };
 
 }  // namespace densus

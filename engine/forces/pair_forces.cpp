@@ -105,7 +105,7 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
         if (lub_->log_term) {
           // The log shear term stays explicit in every scheme: relaxation of the tangential
           // relative surface velocity, whose inverse effective mass counts the spins too
-          // (1/m + a^2/I = 3.5/m for a solid sphere). About 10x above the contact limit.
+          // (1/m + a^2/I = 3.5/m for a solid sphere). About 2.5x above the implicit contact limit.
           const double inv_m_t =
               1 / mi + 1 / mj + ai * ai / (0.4 * mi * ai * ai) + aj * aj / (0.4 * mj * aj * aj);
           const double zeta_t = shear_log_coefficient(lub_->eta, ai, aj, std::min(ai, aj), h_c);
@@ -213,39 +213,47 @@ void PairForces::loop(Scene& scene) {
           if (split) impulse[k] = 0;  // out of range: no warm start when it comes back
           continue;
         }
-        Vec3 dv = p.v[j] - vi;
-        dv.x() -= ky * le_velocity;
-        const PairGeometry g = make_pair_geometry(d, std::sqrt(r2), dv, ai, aj, wi, p.w[j]);
-        // Only the non-zero parts are accumulated.
+        PairGeometry g = pair_shape(d, std::sqrt(r2), ai, aj);
+        // The velocities are needed by every kernel but the split squeeze: a lubricated pair
+        // that is not in contact costs only its shape when the squeeze is split and the log
+        // term is off (the common case of the implicit integrator).
+        const bool touching = Contact && g.h < 0;
+        if (!split || (Lub && lub_->log_term) || touching) {
+          Vec3 dv = p.v[j] - vi;
+          dv.x() -= ky * le_velocity;
+          add_pair_velocity(g, dv, wi, p.w[j]);
+        }
         if constexpr (Lub) {
           const double h_eff = effective_gap(*lub_, g);
           // n.E.n of the imposed flow at the pair's mid-point (ambient-strain form only).
           const double nEn =
               ambient ? normal_strain_rate(g.n, flow.dux_dy(xi.y() + 0.5 * d.y())) : 0.0;
-          PairForce lub;
           if (split) {
             const double zeta = squeeze_coefficient(lub_->eta, ai, aj, h_eff);
             const double shift = -ky * le_velocity * g.n.x() - (ambient ? g.h * nEn : 0.0);
-            squeeze.push_back(SqueezePair{i, j, k, g.n, d, zeta, shift});
-          } else {
-            squeeze_force(*lub_, g, h_eff, nEn, lub);
+            squeeze.push_back(SqueezePair{static_cast<std::int32_t>(i),
+                                          static_cast<std::int32_t>(j), k, g.n, g.r, zeta, shift});
           }
-          if (lub_->log_term) log_shear_force(*lub_, g, h_eff, lub);
-          fi_sum += lub.f_i;
-          f[j] -= lub.f_i;
-          add_outer(wl, d, lub.f_i);
-          if (lub_->log_term) {
-            ti_sum += lub.torque_i;
-            t[j] += lub.torque_j;
-          }
-          if constexpr (Stress) {
-            const Mat3 half = 0.5 * d * lub.f_i.transpose();
-            sl[i] += half;
-            sl[j] += half;
+          if (!split || lub_->log_term) {
+            PairForce lub;
+            if (!split) squeeze_force(*lub_, g, h_eff, nEn, lub);
+            if (lub_->log_term) log_shear_force(*lub_, g, h_eff, lub);
+            fi_sum += lub.f_i;
+            f[j] -= lub.f_i;
+            add_outer(wl, d, lub.f_i);
+            if (lub_->log_term) {
+              ti_sum += lub.torque_i;
+              t[j] += lub.torque_j;
+            }
+            if constexpr (Stress) {
+              const Mat3 half = 0.5 * d * lub.f_i.transpose();
+              sl[i] += half;
+              sl[j] += half;
+            }
           }
         }
         if constexpr (Contact) {
-          if (g.h < 0) {
+          if (touching) {
             PairForce con;
             hookean_contact_force(*contact_, g, dt, state[k], con);
             ++contacts;
@@ -290,11 +298,13 @@ void PairForces::loop(Scene& scene) {
       }
     }
   }
+  squeeze_pairs_.clear();
   if (split) {
-    squeeze_pairs_.clear();
-    for (const auto& b : sq_buf_) squeeze_pairs_.insert(squeeze_pairs_.end(), b.begin(), b.end());
-  } else {
-    squeeze_pairs_.clear();
+    if (nthreads == 1) {
+      squeeze_pairs_.swap(sq_buf_[0]);  // no copy; the buffers keep their capacity
+    } else {
+      for (const auto& b : sq_buf_) squeeze_pairs_.insert(squeeze_pairs_.end(), b.begin(), b.end());
+    }
   }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;

@@ -30,8 +30,8 @@
 //    x e^-x / (1 - e^-x), x = zeta k dt (0.2 at h_c and dt 1.2e-3): a stiffer squeeze.
 //
 // Both conserve momentum pair by pair and never raise the kinetic energy of the relative
-// normal motion, whatever zeta dt / m. The sweeps run on one thread (they are a small part of
-// the step; see bench/README.md).
+// normal motion, whatever zeta dt / m. The passes run on several threads, block by block
+// (integrate/pair_blocks.hpp), with the same result on any number of threads.
 #pragma once
 
 #include <memory>
@@ -41,6 +41,7 @@
 #include "core/engine.hpp"
 #include "core/types.hpp"
 #include "forces/pair_forces.hpp"
+#include "integrate/pair_blocks.hpp"
 
 namespace densus {
 
@@ -66,8 +67,11 @@ class LubricationSplitting final : public Engine {
   static std::string scheme_name(Scheme s);
   static Scheme scheme_from_name(const std::string& name);
 
-  // Impulses J_k of the last step, in the order of PairForces::squeeze_pairs().
+  // Impulses J_k of the last step, in the order of ordered_pairs() (the squeeze pairs of
+  // PairForces, reordered block by block: integrate/pair_blocks.hpp).
   const std::vector<double>& impulses() const { return impulse_; }
+  const std::vector<SqueezePair>& ordered_pairs() const { return pairs_ordered_; }
+  const PairBlocks& blocks() const { return blocks_; }
   // Implicit scheme: max_k |J_k - zeta_k dt (vn_k + s_k)| / max_k |J_k| after the last step,
   // vn_k from the final velocities (0 when the backward-Euler system is solved exactly).
   double residual(const Scene& scene) const;
@@ -82,7 +86,9 @@ class LubricationSplitting final : public Engine {
   int last_sweeps_ = 0;
   std::int64_t total_sweeps_ = 0, steps_ = 0;
   bool checked_ = false;
-  std::vector<double> impulse_, inv_mass_;
+  std::vector<double> impulse_, coef_v_, coef_j_;
+  PairBlocks blocks_;
+  std::vector<SqueezePair> pairs_ordered_;
   std::unique_ptr<Mobility> mob_;
 };
 

@@ -114,9 +114,26 @@ Packing random_packing(const Box& box, Index n, const PackingParams& params) {
   used += fire_relax(p, box, nl, final_scale, 0.5 * params.inflate / final_scale,
                      params.max_iterations - used, out.phi);
   out.iterations = used;
-  out.x = p.x;
-  out.radius = p.radius;
-  out.species = p.species;
+  // Particles in spatial order (slabs in y, then z, then x): neighbours then sit close in
+  // memory, which keeps the pair loop's scattered reads in cache for large N. Simple shear
+  // only moves particles along x within their slabs, so the order stays good through a run.
+  const double slab = 2 * params.radius_small * params.size_ratio;
+  auto cell = [&](double v) { return static_cast<long>(std::floor(v / slab)); };
+  std::vector<Index> order(static_cast<std::size_t>(p.size()));
+  for (Index i = 0; i < p.size(); ++i) order[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) {
+    const Vec3 &xa = p.x[a], &xb = p.x[b];
+    const long ya = cell(xa.y()), yb = cell(xb.y());
+    if (ya != yb) return ya < yb;
+    const long za = cell(xa.z()), zb = cell(xb.z());
+    if (za != zb) return za < zb;
+    return xa.x() < xb.x();
+  });
+  for (const Index i : order) {
+    out.x.push_back(p.x[i]);
+    out.radius.push_back(p.radius[i]);
+    out.species.push_back(p.species[i]);
+  }
   // Check the claim on the true radii.
   nl.build(p, box);
   out.min_gap = std::numeric_limits<double>::infinity();

@@ -1,6 +1,9 @@
 // Small scene builders shared by the engine tests.
 #pragma once
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -12,6 +15,13 @@
 #include "setup/packing.hpp"
 
 namespace densus::test {
+
+// A file name in the temporary directory that no other test process uses (ctest -j and
+// several checkouts testing at once on one machine).
+inline std::string unique_temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name))
+      .string();
+}
 
 // Scene with a still fluid (simple shear at rate 0 would be degenerate for J; use a tiny
 // sinusoid amplitude 0 instead: U = 0 everywhere, no Lees-Edwards).

@@ -267,7 +267,7 @@ TEST(LubricationSplitting, TimeStepIsContactLimitedWithTheLogTermFarBelow) {
     EXPECT_EQ(lim.limiting(), "contact");
     EXPECT_NEAR(lim.chosen(), lim.contact, 0);
     if (log_term) {
-      EXPECT_GT(lim.lubrication, 5 * lim.contact);  // explicit log term: 0.45 m_t / zeta_t
+      EXPECT_GT(lim.lubrication, 2 * lim.contact);  // explicit log term: 0.45 m_t / zeta_t = 2.5x
     } else {
       EXPECT_TRUE(std::isinf(lim.lubrication));
     }
@@ -277,10 +277,10 @@ TEST(LubricationSplitting, TimeStepIsContactLimitedWithTheLogTermFarBelow) {
 TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedStep) {
   // Start-up of a dense frictional suspension (N 300, phi 0.56, mu_p 0.2, shear rate 0.05) over
   // 1.6 time units: contacts form and P builds up. The explicit integrator at 2e-4 and 5e-5
-  // agree (Z 1.11, P 0.875); the implicit one at its automatic step (2.45e-3) and at 4x that
-  // must too (measured: within 0.3 %). With an unconverged solve (2 passes from zero) it gave
-  // Z 1.43, P 0.98 at 1.22e-3: too soft a squeeze. Shardlow's splitting at its automatic step
-  // (1.22e-3) is 2 % off in Z and 4 % in P (and 15 % in P at 2.45e-3).
+  // agree (Z 1.11, P 0.875); the implicit one at its automatic step (4.89e-3) and at 2x that
+  // must too (measured: within 0.3 % from 1.22e-3 to 9.8e-3). With an unconverged solve (2 passes
+  // from zero) it gave Z 1.43, P 0.98 at 1.22e-3: too soft a squeeze. Shardlow's splitting at its
+  // automatic step (1.22e-3) is 2 % off in Z and 4 % in P (and 15 % in P at 2.45e-3).
   auto run = [](const std::string& integrator, double dt_multiple) {
     auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, integrator);
     sys.scene.set_dt(dt_multiple * sys.scene.dt());
@@ -289,7 +289,7 @@ TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedSt
   };
   const Observables ex = run("explicit", 1.0);
   EXPECT_GT(ex.contact_number, 0.8);
-  for (const double multiple : {1.0, 4.0}) {
+  for (const double multiple : {0.5, 1.0, 2.0}) {
     const Observables im = run("implicit", multiple);
     EXPECT_NEAR(im.contact_number / ex.contact_number, 1.0, 0.01) << multiple;
     EXPECT_NEAR(im.pressure / ex.pressure, 1.0, 0.01) << multiple;

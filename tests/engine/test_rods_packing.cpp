@@ -141,7 +141,7 @@ TEST(RodPacking, CheckpointRestoreContinuesExactlyWithRods) {
   ref.scene.run(3000);
   auto first = rod_shear(3);
   first.scene.run(1500);
-  const auto fn = (std::filesystem::temp_directory_path() / "densus_rod_ckpt_test.h5").string();
+  const auto fn = test::unique_temp_path("densus_rod_ckpt_test.h5");
   save_checkpoint(capture_checkpoint(first.scene, first.pairs.get()), fn);
   auto second = rod_shear(3);
   restore_checkpoint(load_checkpoint(fn), second.scene, second.pairs.get());

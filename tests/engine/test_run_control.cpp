@@ -25,7 +25,7 @@ TEST(RunControl, CheckpointRestoreContinuesExactly) {
   ref.scene.run(4000);
   auto first = test::sheared_packing(150, 0.58, 0.3, 0.05, 4);
   first.scene.run(2000);
-  const auto fn = (std::filesystem::temp_directory_path() / "densus_ckpt_test.h5").string();
+  const auto fn = test::unique_temp_path("densus_ckpt_test.h5");
   save_checkpoint(capture_checkpoint(first.scene, first.pairs.get()), fn);
   const Checkpoint loaded = load_checkpoint(fn);
   EXPECT_GT(loaded.pair_i.size(), 0u);  // springs of touching pairs are saved

@@ -83,18 +83,18 @@ TEST(Stability, DenseSuspensionBoundedAtAutomaticStepHotAtFiveTimesIt) {
 
 // The splitting integrators (LubricationSplitting) remove the squeeze limit: the plateau pair
 // contracts at any dt (test_lubrication_splitting.cpp), the automatic step is the contact one
-// (implicit: 0.1 sqrt(m/k_n) = 2.45e-3, 12x the explicit step; Shardlow: 0.05 sqrt(m/k_n)),
+// (implicit: 0.2 sqrt(m/k_n) = 4.89e-3, 24x the explicit step; Shardlow: 0.05 sqrt(m/k_n)),
 // and the dense suspension stays bounded there and far beyond: with the implicit squeeze the
 // contacts are overdamped, so nothing blows up even at 64x the explicit contact limit. The
 // real limit is accuracy: over the start-up of this suspension P is within 1 % of the
-// explicit integrator's up to 4x the automatic step and 6 % low at 16x it (measured:
-// 0.8746, 0.8696, 0.818; explicit at 2e-4: 0.8746).
+// explicit integrator's from half to twice the automatic step and 6 % low at 8x it
+// (measured at 2.45e-3, 9.8e-3, 3.9e-2: 0.8746, 0.8696, 0.818; explicit at 2e-4: 0.8746).
 TEST(Stability, SplitSqueezeIsContactLimitedAndBoundedThere) {
   for (const std::string scheme : {"implicit", "shardlow"}) {
     auto stable = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, scheme);
     const TimeStepLimits lim = stable.scene.time_step_limits();
     EXPECT_EQ(lim.limiting(), "contact") << scheme;
-    EXPECT_NEAR(stable.scene.dt(), scheme == "implicit" ? 2.45e-3 : 1.22e-3, 2e-5) << scheme;
+    EXPECT_NEAR(stable.scene.dt(), scheme == "implicit" ? 4.89e-3 : 1.22e-3, 2e-5) << scheme;
     EXPECT_LT(max_peculiar_speed(stable.scene, 1000), 0.5) << scheme;
     EXPECT_GT(stable.scene.sums.contacts, 50) << scheme;
   }
@@ -111,10 +111,10 @@ TEST(Stability, SplitSqueezeIsContactLimitedAndBoundedThere) {
     }
     return sys.scene.observables().pressure;
   };
-  double u1 = 0, u4 = 0, u16 = 0, u32 = 0;
-  const double p1 = start_up(1, u1), p4 = start_up(4, u4), p16 = start_up(16, u16);
-  start_up(32, u32);
-  EXPECT_NEAR(p4 / p1, 1.0, 0.01);
-  EXPECT_LT(p16 / p1, 0.97);  // accuracy, not stability, is what ends the range
-  for (const double u : {u1, u4, u16, u32}) EXPECT_LT(u, 0.5);  // bounded even at 32x
+  double u_half = 0, u2 = 0, u8 = 0, u16 = 0;
+  const double p_half = start_up(0.5, u_half), p2 = start_up(2, u2), p8 = start_up(8, u8);
+  start_up(16, u16);
+  EXPECT_NEAR(p2 / p_half, 1.0, 0.01);
+  EXPECT_LT(p8 / p_half, 0.97);  // accuracy, not stability, is what ends the range
+  for (const double u : {u_half, u2, u8, u16}) EXPECT_LT(u, 0.5);  // bounded even at 16x
 }

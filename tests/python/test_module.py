@@ -27,7 +27,7 @@ def test_arrays_are_views_without_copies():
 
 @pytest.mark.parametrize("integrator, limiting, dt", [
     ("explicit", "lubrication", 2e-4),  # SPEC §4: the h_c-saturated squeeze sets it
-    ("implicit", "contact", 2.45e-3),   # 0.1 sqrt(m_min / k_n): contacts overdamped
+    ("implicit", "contact", 4.89e-3),   # 0.2 sqrt(m_min / k_n): contacts overdamped
     ("shardlow", "contact", 1.22e-3),   # 0.05 sqrt(m_min / k_n)
 ])
 def test_run_gives_finite_rheology_and_reports_time_step(integrator, limiting, dt):

@@ -1,0 +1,56 @@
+// Instruction counts of the shear step, for before/after comparisons of optimisations that
+// wall time on a shared machine cannot resolve (bench/README.md). Run under callgrind with
+// instrumentation off until the prepared state is ready:
+//   valgrind --tool=callgrind --instr-atstart=no build/bench/engine/count_instructions
+//       [N=1000] [implicit=1] [steps=200]
+//   callgrind_annotate callgrind.out.<pid>
+// Natively it prints the wall time of the same steps.
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else  // without valgrind's header (Debian package valgrind) only the wall time is printed
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+
+#include "sheared_state.hpp"
+
+int main(int argc, char** argv) {
+  using namespace densus;
+  const Index n = argc > 1 ? std::atol(argv[1]) : 1000;
+  const bool implicit = argc > 2 ? std::atoi(argv[2]) != 0 : true;
+  const Index steps = argc > 3 ? std::atol(argv[3]) : 200;
+  if (n < 100 || steps < 1) {
+    std::fprintf(stderr, "usage: count_instructions [N >= 100] [implicit 0|1] [steps >= 1]\n");
+    return 2;
+  }
+  bench::Copy c = bench::copy_of(bench::prepared(n), implicit);
+  c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
+  c.scene->reset_timing();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  CALLGRIND_START_INSTRUMENTATION;
+  c.scene->run(steps);
+  CALLGRIND_STOP_INSTRUMENTATION;
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double per = static_cast<double>(steps * n);
+  // CPU time (all threads) next to wall time: on a shared machine the CPU time of a
+  // one-thread run is the steadier number.
+  std::printf(
+      "N %ld implicit %d steps %ld dt %.4g: %.3f us per particle-step wall, %.3f CPU; "
+      "%.2f s per strain unit wall\n",
+      static_cast<long>(n), implicit ? 1 : 0, static_cast<long>(steps), c.scene->dt(),
+      1e6 * s / per, 1e6 * cpu / per,
+      s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
+  if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());
+  const auto& sec = c.scene->engine_seconds();
+  for (std::size_t k = 0; k < sec.size(); ++k)
+    std::printf("  %-22s %.3f us per particle-step\n", c.scene->engines[k]->name().c_str(),
+                1e6 * sec[k] / static_cast<double>(steps * n));
+  return 0;
+}
