@@ -2,9 +2,11 @@
 // wall time on a shared machine cannot resolve (bench/README.md). Run under callgrind with
 // instrumentation off until the prepared state is ready:
 //   valgrind --tool=callgrind --instr-atstart=no build/bench/engine/count_instructions
-//       [N=1000] [implicit=1] [steps=200]
+//       [N=1000] [implicit=1] [steps=200] [threads]
 //   callgrind_annotate callgrind.out.<pid>
-// Natively it prints the wall time of the same steps.
+// Natively it prints the wall and CPU time of the same steps. With DENSUS_BENCH_WAIT=FILE it
+// writes FILE.ready once the state is prepared and waits for FILE to exist before timing, so
+// that several sizes prepared in parallel can be timed one after another on an idle machine.
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
 #else  // without valgrind's header (Debian package valgrind) only the wall time is printed
@@ -12,10 +14,15 @@
 #define CALLGRIND_STOP_INSTRUMENTATION
 #endif
 
+#include <omp.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <thread>
 
 #include "sheared_state.hpp"
 
@@ -24,13 +31,25 @@ int main(int argc, char** argv) {
   const Index n = argc > 1 ? std::atol(argv[1]) : 1000;
   const bool implicit = argc > 2 ? std::atoi(argv[2]) != 0 : true;
   const Index steps = argc > 3 ? std::atol(argv[3]) : 200;
-  if (n < 100 || steps < 1) {
-    std::fprintf(stderr, "usage: count_instructions [N >= 100] [implicit 0|1] [steps >= 1]\n");
+  const int threads = argc > 4 ? std::atoi(argv[4]) : omp_get_max_threads();
+  if (n < 100 || steps < 1 || threads < 1) {
+    std::fprintf(stderr,
+                 "usage: count_instructions [N >= 100] [implicit 0|1] [steps >= 1] "
+                 "[threads >= 1]\n");
     return 2;
   }
+  // The state is prepared on one thread (cheap to run many preparations side by side), the
+  // timed steps run on `threads`.
+  omp_set_num_threads(1);
   bench::Copy c = bench::copy_of(bench::prepared(n), implicit);
   c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
+  omp_set_num_threads(threads);
   c.scene->reset_timing();
+  if (const char* wait = std::getenv("DENSUS_BENCH_WAIT")) {
+    std::ofstream(std::string(wait) + ".ready") << n << "\n";
+    while (!std::filesystem::exists(wait))
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   CALLGRIND_START_INSTRUMENTATION;
@@ -42,9 +61,9 @@ int main(int argc, char** argv) {
   // CPU time (all threads) next to wall time: on a shared machine the CPU time of a
   // one-thread run is the steadier number.
   std::printf(
-      "N %ld implicit %d steps %ld dt %.4g: %.3f us per particle-step wall, %.3f CPU; "
-      "%.2f s per strain unit wall\n",
-      static_cast<long>(n), implicit ? 1 : 0, static_cast<long>(steps), c.scene->dt(),
+      "N %ld implicit %d threads %d steps %ld dt %.4g: %.3f us per particle-step wall, %.3f "
+      "CPU; %.2f s per strain unit wall\n",
+      static_cast<long>(n), implicit ? 1 : 0, threads, static_cast<long>(steps), c.scene->dt(),
       1e6 * s / per, 1e6 * cpu / per,
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
   if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());
