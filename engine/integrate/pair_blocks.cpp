@@ -14,15 +14,11 @@ int blocks_along(double length, double width) {
   return even >= 4 ? even : 1;
 }
 
-int block_of(double x, double length, int nb) {
-  if (nb == 1) return 0;
-  return std::clamp(static_cast<int>(x / length * nb), 0, nb - 1);
-}
-
 // The lower of two adjacent blocks (periodic): bj is bi - 1, bi or bi + 1 modulo nb.
 int lower_block(int bi, int bj, int nb) {
-  if (nb == 1) return 0;
-  return (bj - bi + nb) % nb == nb - 1 ? bj : bi;
+  const int d = bj - bi;
+  if (d == 0 || d == 1 || d == 1 - nb) return bi;
+  return bj;  // d == -1 or d == nb - 1
 }
 }  // namespace
 
@@ -35,16 +31,31 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
   const int cy = nb_[0] / py, cz = nb_[1] / pz;                  // blocks per parity
   colours_ = py * pz;
   blocks_per_colour_ = cy * cz;
+  // Block of every particle in y and z, and the number of each (y, z) block in the
+  // colour-major order, looked up rather than recomputed per pair.
+  const auto n = static_cast<std::size_t>(p.size());
+  cell_y_.resize(n);
+  cell_z_.resize(n);
+  const double sy = nb_[0] / ly, sz = nb_[1] / lz;
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_y_[i] = std::clamp(static_cast<int>(p.x[i].y() * sy), 0, nb_[0] - 1);
+    cell_z_[i] = std::clamp(static_cast<int>(p.x[i].z() * sz), 0, nb_[1] - 1);
+  }
+  number_.resize(static_cast<std::size_t>(nb_[0] * nb_[1]));
+  for (int by = 0; by < nb_[0]; ++by)
+    for (int bz = 0; bz < nb_[1]; ++bz) {
+      const int colour = (by % py) * pz + bz % pz;
+      number_[static_cast<std::size_t>(by * nb_[1] + bz)] =
+          colour * blocks_per_colour_ + (by / py) * cz + bz / pz;
+    }
   const std::size_t np = pairs.size();
   key_.resize(np);
   start_.assign(static_cast<std::size_t>(blocks()) + 1, 0);
   for (std::size_t k = 0; k < np; ++k) {
-    const Vec3& xi = p.x[pairs[k].i];
-    const Vec3& xj = p.x[pairs[k].j];
-    const int by = lower_block(block_of(xi.y(), ly, nb_[0]), block_of(xj.y(), ly, nb_[0]), nb_[0]);
-    const int bz = lower_block(block_of(xi.z(), lz, nb_[1]), block_of(xj.z(), lz, nb_[1]), nb_[1]);
-    const int colour = (by % py) * pz + bz % pz;
-    const int b = colour * blocks_per_colour_ + (by / py) * cz + bz / pz;
+    const auto i = static_cast<std::size_t>(pairs[k].i), j = static_cast<std::size_t>(pairs[k].j);
+    const int by = lower_block(cell_y_[i], cell_y_[j], nb_[0]);
+    const int bz = lower_block(cell_z_[i], cell_z_[j], nb_[1]);
+    const int b = number_[static_cast<std::size_t>(by * nb_[1] + bz)];
     key_[k] = b;
     ++start_[static_cast<std::size_t>(b) + 1];
   }
