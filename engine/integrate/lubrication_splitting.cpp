@@ -21,13 +21,19 @@ struct LubricationSplitting::Mobility {
   std::vector<Eigen::Matrix3d> inv_inertia;  // lab frame, at the current orientation
   std::vector<double> inv_body_mass;
   std::vector<Vec3> arm;  // members: r_m - R, lab frame
+  // Members wrapped across the sheared (y) boundary apart from their body's centre carry
+  // velocities in their image's frame, shifted by -k u_LE in x (Box::wrap, k the extra y
+  // wraps); the pairs' shifts assume those velocities, so the members' are shifted alike.
+  std::vector<double> le_shift;
   const std::int32_t* body = nullptr;
   const double* inv_mass = nullptr;
 
   Vec3 velocity(Index i) const {
     const auto b = body[i];
     if (b < 0) return u[i];
-    return V[b] + W[b].cross(arm[i]);
+    Vec3 v = V[b] + W[b].cross(arm[i]);
+    v.x() += le_shift[i];
+    return v;
   }
   void push(Index i, const Vec3& P) {
     const auto b = body[i];
@@ -220,6 +226,7 @@ void LubricationSplitting::apply(Scene& scene) {
     m.inv_inertia.resize(nb);
     m.inv_body_mass.resize(nb);
     m.arm.assign(static_cast<std::size_t>(n), Vec3::Zero());
+    m.le_shift.assign(static_cast<std::size_t>(n), 0.0);
     for (Index b = 0; b < B.size(); ++b) {
       Vec3 F, T;
       B.loads(p, b, F, T);
@@ -229,8 +236,11 @@ void LubricationSplitting::apply(Scene& scene) {
       m.V[b] = B.v[b] + F * (dt / B.mass[b]);
       m.L[b] = B.L[b] + T * dt;
       m.W[b] = m.inv_inertia[b] * m.L[b];
-      for (Index k = 0; k < B.count[b]; ++k)
-        m.arm[B.first[b] + k] = Q * B.offset[B.first_offset[b] + k];
+      for (Index k = 0; k < B.count[b]; ++k) {
+        const Index i = B.first[b] + k;
+        m.arm[i] = Q * B.offset[B.first_offset[b] + k];
+        m.le_shift[i] = -(p.image[i].y() - B.image[b].y()) * scene.box.le_velocity();
+      }
     }
   }
   // Update coefficients of every pair (see sweep()), from its inverse effective mass along n;

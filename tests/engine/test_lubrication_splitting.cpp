@@ -299,3 +299,44 @@ TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedSt
   EXPECT_NEAR(sh.contact_number / ex.contact_number, 1.0, 0.04);
   EXPECT_NEAR(sh.pressure / ex.pressure, 1.0, 0.06);
 }
+
+TEST(LubricationSplitting, RodMemberWrappedAcrossTheShearedBoundaryUsesItsImageVelocity) {
+  // A rod along y whose centre sits just below the sheared boundary (y = Ly) and whose end
+  // member is wrapped to y ~ 0.6, so that member's stored velocity is in its image's frame
+  // (shifted by -u_LE = -rate Ly); a free sphere next to that member, 0.01 away along
+  // (1, 1, 0)/sqrt(2). At a tiny dt the implicit impulse must be the explicit squeeze force
+  // times dt: with the body's own velocity for the member (the bug this test keeps fixed)
+  // the pair saw a normal velocity off by u_LE n_x and blew up rod simple-shear runs.
+  const double rate = 0.1, l = 20;
+  auto make = [&](bool split) {
+    Scene s(Box(l, l, l), std::make_shared<SimpleShear>(rate, l));
+    const RodShape shape = RodShape::preset(2.0);
+    const Quat along_y(Eigen::AngleAxisd(0.5 * pi, Vec3::UnitZ()));
+    s.bodies.add_rod(s.particles, s.box, shape, Vec3(10, 19.6, 10), along_y, 1.0);
+    s.bodies.set_velocity(0, Vec3(s.flow().ux(19.6), 0, 0), Vec3::Zero());
+    s.bodies.place_all_members(s.particles, s.box);
+    Index wrapped = -1;
+    for (Index i = 0; i < s.particles.size(); ++i)
+      if (s.particles.x[i].y() < 5) wrapped = i;
+    EXPECT_GE(wrapped, 0);
+    const Vec3 n = Vec3(1, 1, 0).normalized();
+    const Vec3 at = s.particles.x[wrapped] + 2.01 * n;
+    const Index sphere = s.particles.add(at, 1.0, 1.0);
+    s.particles.v[sphere].x() = s.flow().ux(at.y());
+    auto pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
+    s.engines = {pairs};
+    if (split) s.engines.push_back(std::make_shared<LubricationSplitting>(pairs));
+    s.set_dt(1e-7);
+    s.run(1);
+    if (split) {
+      EXPECT_EQ(pairs->squeeze_pairs().size(), 1u);
+    }
+    return std::make_pair(s.particles.f[sphere], s.particles.v[wrapped].x());
+  };
+  const auto [f_explicit, v_member] = make(false);
+  const auto [f_split, v_member2] = make(true);
+  // The member's stored velocity is in the image frame: body velocity - rate Ly.
+  EXPECT_NEAR(v_member, rate * (19.6 - 0.5 * l) - rate * l, 1e-12);
+  EXPECT_GT(f_explicit.norm(), 1.0);
+  EXPECT_NEAR((f_split - f_explicit).norm() / f_explicit.norm(), 0, 1e-3);
+}
