@@ -1,5 +1,6 @@
 // Bad, truncated or foreign files, missing groups and bad options give clear errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -16,7 +17,8 @@ using densus::testing::SyntheticWriter;
 
 namespace {
 std::string tmp(const std::string& n) {
-  return (std::filesystem::temp_directory_path() / n).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n))
+      .string();  // unique per process: checkouts test side by side
 }
 std::string message_of(const std::function<void()>& f) {
   try {

@@ -1,6 +1,7 @@
 // Coarse-graining on synthetic runs with known fields: phi (both estimators), u_x, gammadot,
 // du, stress, P, mu, J, Theta_s; homogeneous whole-box values; rods by body and by member.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -21,7 +22,8 @@ using densus::testing::SyntheticWriter;
 
 namespace {
 std::string tmp(const std::string& n) {
-  return (std::filesystem::temp_directory_path() / n).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n))
+      .string();  // unique per process: checkouts test side by side
 }
 
 // Layered configuration: in bin b (width 1, Ly = 10) there are 2*(1 + b % 3) particles of

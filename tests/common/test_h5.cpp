@@ -1,6 +1,7 @@
 // Round trip of the HDF5 helpers: attributes, extendible time series, truncation on resume,
 // and clear errors for missing, foreign and truncated files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -12,7 +13,8 @@ using namespace densus::h5;
 
 namespace {
 std::string tmp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / name).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name))
+      .string();  // unique per process: checkouts test side by side
 }
 }  // namespace
 
