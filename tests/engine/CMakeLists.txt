@@ -1,6 +1,6 @@
 set(ENGINE_TESTS test_lubrication test_contact test_drag test_lees_edwards test_stress
   test_stability test_neighbour_list test_packing test_run_control
-  test_flows test_lubrication_splitting
+  test_flows test_lubrication_splitting test_ambient_strain
   test_rods_geometry test_rods_dynamics test_rods_packing)
 foreach(t ${ENGINE_TESTS})
   add_executable(${t} ${t}.cpp)
