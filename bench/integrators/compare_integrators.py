@@ -129,7 +129,7 @@ def main():
                 cell = f"{label} {m:.4g} ± {e:.2g}"
                 if integ != ref:
                     m0, e0 = rows[(phi, log, ref)][q]
-                    cell += f" [{abs(m - m0) / np.hypot(e, e0):.1f}]"
+                    cell += f" [{abs(m - m0) / np.hypot(e, e0):.2f}]"
                 cells.append(cell)
             print(f"phi {phi:.2f} log {'on ' if log else 'off'} {integ:9s} dt {r['dt']:.3g}: "
                   + "; ".join(cells))
