@@ -32,13 +32,15 @@ PHI, RATE, MU_P, DT = 0.55, 0.01, 0.2, 2e-4
 WARM_RATE = 0.3  # warm-up shear rate (contacts form quickly), then relaxation at RATE
 
 
-def make_scene(box, radius, species, rate, mu_p=MU_P, integrate=True, integrator="explicit"):
+def make_scene(box, radius, species, rate, mu_p=MU_P, integrate=True, integrator="explicit",
+               ambient_strain=False):
     """The benchmark's scene. integrator "explicit" runs at LAMMPS' dt (DT); "implicit" or
-    "shardlow" (LubricationSplitting) at densus' automatic, contact-limited step."""
+    "shardlow" (LubricationSplitting) at densus' automatic, contact-limited step.
+    ambient_strain: LAMMPS' squeeze form v_n - h n.E.n (bench/README.md difference 1)."""
     scene = densus.Scene(box, densus.SimpleShear(rate, box.edges[1]))
     for a, s in zip(radius, species):
         scene.particles.add([0.0, 0.0, 0.0], float(a), 1.0, int(s))
-    pairs = densus.PairForces(densus.Lubrication(log_term=False),
+    pairs = densus.PairForces(densus.Lubrication(log_term=False, ambient_strain=ambient_strain),
                               densus.HookeanContact(mu_p=mu_p))
     forces = [pairs, densus.StokesDrag()]
     if integrator != "explicit":
@@ -85,12 +87,12 @@ def prepare(n, seed, warm_steps, relax_steps, workdir):
     return ck, npz, info, scene
 
 
-def load_scene(ck, npz, mu_p=MU_P, integrate=True, integrator="explicit"):
+def load_scene(ck, npz, mu_p=MU_P, integrate=True, integrator="explicit", ambient_strain=False):
     """Scene in the saved state with fresh contact springs (as LAMMPS starts)."""
     d = np.load(npz)
     e = d["edges"]
     scene, pairs = make_scene(densus.Box(*e), d["radius"], d["species"], RATE, mu_p, integrate,
-                              integrator)
+                              integrator, ambient_strain)
     densus.restore_checkpoint(scene, None, ck)  # no pairs: springs start at zero
     if integrator != "explicit":
         scene.choose_time_step()  # the checkpoint carries the explicit warm-up's dt
@@ -262,12 +264,18 @@ def compare_forces(ck, npz, lmp, workdir, mu_p):
 
     raw = rel(fl, fd)
     fixed = rel(fl, fd + corr)
+    # The same state with densus' own ambient-strain form (Lubrication(ambient_strain=True)):
+    # LAMMPS' squeeze law without any add-on.
+    amb, _ = load_scene(ck, npz, mu_p=mu_p, integrate=False, ambient_strain=True)
+    amb.dt = 2e-9
+    amb.run(1)
+    ambient = rel(fl, np.array(amb.particles.f))
     # LAMMPS' one-body torque is taken relative to -rate Ly/2 instead of -rate/2 (SPEC §9).
     a = np.array(scene.particles.radius)
     t_bug = np.zeros_like(td)
     t_bug[:, 2] = -8 * math.pi * a ** 3 * 0.5 * RATE * (scene.box.edges[1] - 1.0)
     trq = rel(tl, td + t_bug)
-    return dict(mu_p=mu_p, raw=raw, with_strain_term=fixed, torque_with_bug=trq,
+    return dict(mu_p=mu_p, raw=raw, with_strain_term=fixed, ambient=ambient, torque_with_bug=trq,
                 contacts=scene.observables().contact_number)
 
 
@@ -330,7 +338,8 @@ def main():
                 print(f"  force check mu_p {mu}: max per-particle |dF|/|F| raw {c['raw'][0]:.2e} "
                       f"(global {c['raw'][1]:.2e}); with LAMMPS' strain term added to densus "
                       f"{c['with_strain_term'][0]:.2e} (global {c['with_strain_term'][1]:.2e}); "
-                      f"torque with LAMMPS' drag-torque offset {c['torque_with_bug'][0]:.2e} "
+                      f"densus ambient_strain=True (no add-on) {c['ambient'][0]:.2e} "
+                      f"(global {c['ambient'][1]:.2e}); torque with LAMMPS' drag-torque offset {c['torque_with_bug'][0]:.2e} "
                       f"(global {c['torque_with_bug'][1]:.2e})", flush=True)
         if k == 0 and a.instructions:
             li, di = instructions_per_particle_step(ck, npz, data, a.lmp, n, a.instructions)
