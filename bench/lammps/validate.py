@@ -127,9 +127,9 @@ def prepare_state(phi, seed, n, d):
     return ck, npz, data
 
 
-def densus_scene(ck, npz, mu_p, integrator="implicit"):
+def densus_scene(ck, npz, mu_p, integrator="implicit", ambient=True):
     scene, pairs = rb.load_scene(ck, npz, mu_p=mu_p, integrate=integrator is not None,
-                                 integrator=integrator or "explicit", ambient_strain=True)
+                                 integrator=integrator or "explicit", ambient_strain=ambient)
     return scene, pairs
 
 
@@ -184,22 +184,23 @@ def run_lammps(lmp, data, d, mu_p, strain):
     return log, time.time() - t0
 
 
-def run_densus(ck, npz, d, mu_p, strain):
-    out = os.path.join(d, "densus.csv")
+def run_densus(ck, npz, d, mu_p, strain, form="ambient"):
+    """densus run in its own process; form "default": the paper's squeeze form, for contrast."""
+    out = os.path.join(d, "densus.csv" if form == "ambient" else "densus_default.csv")
     if os.path.exists(out):
         return out, 0.0
     t0 = time.time()
     r = subprocess.run(["nice", "-n", "10", sys.executable, os.path.abspath(__file__), "--worker",
-                        ck, npz, out, repr(mu_p), repr(strain)],
+                        ck, npz, out, repr(mu_p), repr(strain), form],
                        env=dict(os.environ, OMP_NUM_THREADS="1"))
     if r.returncode != 0:
         sys.exit(f"densus run failed ({d})")
     return out, time.time() - t0
 
 
-def worker(ck, npz, out, mu_p, strain):
+def worker(ck, npz, out, mu_p, strain, form="ambient"):
     """densus run from the state, sampling every SAMPLE_STRAIN; writes out (CSV) at the end."""
-    scene, _ = densus_scene(ck, npz, mu_p)
+    scene, _ = densus_scene(ck, npz, mu_p, ambient=form == "ambient")
     every = max(1, int(round(SAMPLE_STRAIN / (RATE * scene.dt))))
     total = int(math.ceil(strain / (RATE * scene.dt)))
     t_start = scene.observables().strain
@@ -212,7 +213,7 @@ def worker(ck, npz, out, mu_p, strain):
         o = scene.observables()
         rows.append((o.strain - t_start, o.mu, o.viscous_number, o.pressure, o.contact_number))
     with open(out + ".part", "w") as f:
-        f.write(f"# densus {densus.__version__}, ambient_strain, implicit, dt {scene.dt!r}\n")
+        f.write(f"# densus {densus.__version__}, {form} squeeze form, implicit, dt {scene.dt!r}\n")
         f.write("strain,mu,J,P,Z\n")
         for r in rows:
             f.write(",".join(repr(float(v)) for v in r) + "\n")
@@ -248,11 +249,16 @@ def main():
     ap.add_argument("--partial", action="store_true",
                     help="with --table-only: also LAMMPS runs still going (lammps.out.part), "
                          "the window cut at the strain they reached")
-    ap.add_argument("--worker", nargs=5, help=argparse.SUPPRESS)
+    ap.add_argument("--default-form", action="store_true",
+                    help="also densus with its default (paper's) squeeze form from the same "
+                         "states, for contrast (rows 'densus-def')")
+    ap.add_argument("--no-lammps", action="store_true",
+                    help="only the densus runs (e.g. beside a LAMMPS campaign already running)")
+    ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
-        ck, npz, out, mu_p, strain = a.worker
-        return worker(ck, npz, out, float(mu_p), float(strain))
+        ck, npz, out, mu_p, strain = a.worker[:5]
+        return worker(ck, npz, out, float(mu_p), float(strain), *a.worker[5:])
     root = os.path.abspath(a.out)
     cases = list(itertools.product(a.phis, a.seeds))
     dirs = {c: os.path.join(root, f"phi{c[0]:.2f}_seed{c[1]}") for c in cases}
@@ -275,10 +281,13 @@ def main():
     # Seed by seed (every phi of seed 1 first), LAMMPS runs `--jobs` at a time, the (much
     # cheaper) densus runs one at a time beside them.
     order = sorted(cases, key=lambda c: (c[1], c[0]))
-    lam = [(c, lambda c=c: run_lammps(a.lmp, states[c][2], dirs[c], a.mu_p, a.strain))
-           for c in order]
+    lam = [] if a.no_lammps else [
+        (c, lambda c=c: run_lammps(a.lmp, states[c][2], dirs[c], a.mu_p, a.strain)) for c in order]
     den = [(c, lambda c=c: run_densus(states[c][0], states[c][1], dirs[c], a.mu_p, a.strain))
            for c in order]
+    if a.default_form:
+        den += [(c, lambda c=c: run_densus(states[c][0], states[c][1], dirs[c], a.mu_p,
+                                           a.strain, "default")) for c in order]
     with ThreadPoolExecutor(a.jobs) as lpool, ThreadPoolExecutor(1) as dpool:
         futures = [("densus", c, dpool.submit(f)) for c, f in den] + \
                   [("lammps", c, lpool.submit(f)) for c, f in lam]
@@ -293,8 +302,9 @@ def main():
 def table(a, cases, dirs):
     qs = ("mu", "J", "P", "Z")
     print(f"\nN {a.n}, mu_p {a.mu_p}, rate {RATE}, log term off; block averages over strain "
-          f"{a.window[0]}-{a.window[1]} (10 blocks); [|densus - LAMMPS| / combined error]")
-    print(f"{'phi':>5} {'seed':>5} {'code':>7} " + " ".join(f"{q:>19}" for q in qs))
+          f"{a.window[0]}-{a.window[1]} (10 blocks); [|densus - LAMMPS| / combined error]; "
+          "densus: ambient-strain form; densus-def: default (paper's) form")
+    print(f"{'phi':>5} {'seed':>5} {'code':>10} " + " ".join(f"{q:>19}" for q in qs))
     per_phi = {}
     for c in cases:
         d = dirs[c]
@@ -316,33 +326,48 @@ def table(a, cases, dirs):
         if window[1] < a.window[1]:
             print(f"{c[0]:>5.2f} {c[1]:>5}  LAMMPS still running: window {window[0]:g}-"
                   f"{window[1]:.2f} for both codes")
+        series = [("LAMMPS", lam), ("densus", den)]
+        default = os.path.join(d, "densus_default.csv")
+        if os.path.exists(default):
+            series.append(("densus-def", read_densus(default)))
         stats = {}
-        for code, s in (("LAMMPS", lam), ("densus", den)):
+        for code, s in series:
             stats[code] = {q: block_stats(s["strain"], s[q], window) for q in qs}
             per_phi.setdefault((c[0], code), []).append(stats[code])
         print_rows(c[0], str(c[1]), stats, qs)
+        # Same start, same physics: how far apart the two instantaneous series get (densus'
+        # samples interpolated to LAMMPS' strains), relative to the window mean.
+        sel = (lam["strain"] >= window[0]) & (lam["strain"] <= window[1])
+        for code, s in series[1:]:
+            dev = {q: float(np.abs(np.interp(lam["strain"][sel], s["strain"], s[q])
+                                   - lam[q][sel]).max() / abs(lam[q][sel].mean())) for q in qs}
+            print(f"{'':>5} {'':>5} {code:>10}  max |instantaneous - LAMMPS| / mean: "
+                  + ", ".join(f"{q} {v:.2g}" for q, v in dev.items()))
+    # Seed means: mean of the runs' means, error from their block errors combined.
     for phi in sorted({c[0] for c in cases}):
         if len(per_phi.get((phi, "LAMMPS"), [])) < 2:
             continue
         stats = {}
-        for code in ("LAMMPS", "densus"):
-            runs = per_phi[(phi, code)]
+        for code in ("LAMMPS", "densus", "densus-def"):
+            runs = per_phi.get((phi, code), [])
+            if len(runs) != len(per_phi[(phi, "LAMMPS")]):
+                continue
             stats[code] = {q: (np.mean([r[q][0] for r in runs]),
                                np.sqrt(sum(r[q][1] ** 2 for r in runs)) / len(runs)) for q in qs}
         print_rows(phi, "mean", stats, qs)
 
 
 def print_rows(phi, seed, stats, qs):
-    for code in ("LAMMPS", "densus"):
+    for code in stats:
         cells = []
         for q in qs:
             m, e = stats[code][q]
             cell = f"{m:.4g} ± {e:.2g}"
-            if code == "densus":
+            if code != "LAMMPS":
                 m0, e0 = stats["LAMMPS"][q]
                 cell += f" [{abs(m - m0) / math.hypot(e, e0):.1f}]"
             cells.append(f"{cell:>19}")
-        print(f"{phi:>5.2f} {seed:>5} {code:>7} " + " ".join(cells))
+        print(f"{phi:>5.2f} {seed:>5} {code:>10} " + " ".join(cells))
 
 
 if __name__ == "__main__":
