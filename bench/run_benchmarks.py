@@ -339,7 +339,8 @@ def main():
                       f"(global {c['raw'][1]:.2e}); with LAMMPS' strain term added to densus "
                       f"{c['with_strain_term'][0]:.2e} (global {c['with_strain_term'][1]:.2e}); "
                       f"densus ambient_strain=True (no add-on) {c['ambient'][0]:.2e} "
-                      f"(global {c['ambient'][1]:.2e}); torque with LAMMPS' drag-torque offset {c['torque_with_bug'][0]:.2e} "
+                      f"(global {c['ambient'][1]:.2e}); torque with LAMMPS' drag-torque offset "
+                      f"{c['torque_with_bug'][0]:.2e} "
                       f"(global {c['torque_with_bug'][1]:.2e})", flush=True)
         if k == 0 and a.instructions:
             li, di = instructions_per_particle_step(ck, npz, data, a.lmp, n, a.instructions)

@@ -13,13 +13,16 @@ from that one state
     v_n - h n.E.n, difference 1), HookeanContact(mu_p), StokesDrag, the default implicit
     integrator at its automatic step,
 both with fresh tangential springs. First a one-step check on each state: forces, torques and
-the pair stress of the two codes particle by particle (they must agree to ~1e-5, the rounding
-of fix deform's rate). Then both run to `--strain`, sampling mu, J, P and the contact number Z
-every 0.01 strain (instantaneous, pair stress only: LAMMPS' flagfld stresslet is removed), and
-the table gives block averages over the strain window (10 blocks; error = sd of the block
-means / sqrt(10)) with |difference| / combined error in brackets.
+the pair stress of the two codes particle by particle (measured: ~1e-7 globally, 1e-8 in the
+stress, 1e-9 in the torques; in.validate's set-up steps avoid the rounding of fix deform's
+rate that limits run_benchmarks.py's check to ~1e-5). Then both run to `--strain`, sampling
+mu, J, P and the contact number Z every 0.01 strain (instantaneous, pair stress only: LAMMPS'
+flagfld stresslet is removed), and the table gives block averages over the strain window
+(10 blocks; error = sd of the block means / sqrt(10)) with |difference| / combined error in
+brackets, and how far the instantaneous series of each run get from LAMMPS'.
 
-    /usr/bin/python3 bench/lammps/validate.py --out runs/lmp_validate [--jobs 2]
+    PYTHONPATH=build/python /usr/bin/python3 bench/lammps/validate.py \
+        --out runs/lmp_validate [--jobs 2] [--default-form]
 
 Finished runs under --out are reused (delete them to rerun); --check-only stops after the
 one-step checks.
@@ -81,7 +84,8 @@ def write_data(path, scene):
 def lammps_cmd(lmp, data, steps, mu_p, ly, every, dump=None):
     return [lmp, "-in", INPUT, "-log", "none", "-var", "data", data, "-var", "steps", str(steps),
             "-var", "mu_p", repr(mu_p), "-var", "rate", repr(RATE), "-var", "dt", repr(DT),
-            "-var", "dtpre", repr(DT_PRE), "-var", "ey", repr(torque_field(ly)), "-var", "every", str(every),
+            "-var", "dtpre", repr(DT_PRE), "-var", "ey", repr(torque_field(ly)),
+            "-var", "every", str(every),
             "-var", "dump", "0" if dump is None else "1", "-var", "dumpfile", dump or "none"]
 
 
@@ -273,8 +277,9 @@ def main():
         r = check(*states[c], a.lmp, a.mu_p, dirs[c])
         print(f"check phi {c[0]:.2f} seed {c[1]}: max per-particle |dF|/|F| {r['force'][0]:.2e} "
               f"(global {r['force'][1]:.2e}), max |dT| / compensated offset "
-              f"{r['torque'][0]:.2e} (global |dT|/|T| {r['torque'][1]:.2e}); sigma_xy LAMMPS {r['sxy'][0]:.8g} densus {r['sxy'][1]:.8g}; "
-              f"P {r['P'][0]:.8g} / {r['P'][1]:.8g}; Z {r['Z'][0]:.4f} / {r['Z'][1]:.4f}",
+              f"{r['torque'][0]:.2e} (global |dT|/|T| {r['torque'][1]:.2e}); sigma_xy LAMMPS "
+              f"{r['sxy'][0]:.8g} densus {r['sxy'][1]:.8g}; P {r['P'][0]:.8g} / "
+              f"{r['P'][1]:.8g}; Z {r['Z'][0]:.4f} / {r['Z'][1]:.4f}",
               flush=True)
     if a.check_only:
         return
@@ -321,7 +326,8 @@ def table(a, cases, dirs):
         den = read_densus(os.path.join(d, "densus.csv"))
         window = (a.window[0], min(a.window[1], float(lam["strain"][-1])))
         if window[1] < window[0] + 0.2:  # 20 samples: 2 per block
-            print(f"{c[0]:>5.2f} {c[1]:>5}  LAMMPS at strain {window[1]:.2f}: not in the window yet")
+            print(f"{c[0]:>5.2f} {c[1]:>5}  LAMMPS at strain {window[1]:.2f}: not in the "
+                  "window yet")
             continue
         if window[1] < a.window[1]:
             print(f"{c[0]:>5.2f} {c[1]:>5}  LAMMPS still running: window {window[0]:g}-"
