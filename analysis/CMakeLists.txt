@@ -19,6 +19,7 @@ add_library(densus_analysis STATIC
   lib/collapse.cpp
   lib/predict.cpp
   lib/predict_bands.cpp
+  lib/closure_calibration.cpp
   lib/plot_gnuplot.cpp
   lib/figures.cpp
   lib/report.cpp)

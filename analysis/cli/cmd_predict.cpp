@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "closure_calibration.hpp"
 #include "error.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
@@ -20,6 +21,7 @@ struct PredictArgs {
   double blend = 0.005;
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
+  std::string calibrate = "yes", closure_table;
 };
 
 double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
@@ -59,13 +61,17 @@ void run_predict(const PredictArgs& a) {
   using namespace densus::analysis;
   const auto col = read_collapse_h5(a.relations);
   const System sys = col.system == "rods" ? System::rods : System::spheres;
-  const auto& laws = a.weights == "optimum" ? col.laws_optimum : col.laws_paper;
+  const auto& fitted = a.weights == "optimum" ? col.laws_optimum : col.laws_paper;
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
-  // master curves the data do not constrain would make the closure an extrapolation
+  const bool calibrate = a.calibrate == "yes";
+  std::vector<std::string> notes;
+  // master curves the data do not constrain would make the closure an extrapolation; with
+  // calibration the closure's own fit to the IH points pins them (and the solution is checked
+  // against the data's ranges below), so they are reported, not refused
   std::vector<std::string> bad;
-  for (const auto& l : laws) {
+  for (const auto& l : fitted) {
     const bool used = l.name == "F2" || l.name == "F3" ||
                       (l.name == "F1b" && mode != ClosureMode::f1a) ||
                       (l.name == "F1a_IH" && mode != ClosureMode::f1b);
@@ -73,18 +79,39 @@ void run_predict(const PredictArgs& a) {
     for (const auto& w : unconstrained_parameters(l, col.points, col.phi_JH)) bad.push_back(w);
   }
   if (!bad.empty()) {
-    if (!a.allow_unconstrained)
+    if (!calibrate && !a.allow_unconstrained)
       throw InputError("predict: the " + a.weights +
                        " master curves have parameters the data do not constrain:" + lines(bad) +
-                       "\n  add data there, fix the jamming point (collapse --phi-JIH), or pass "
-                       "--allow-unconstrained to predict anyway");
-    std::cerr << "warning: unconstrained master-curve parameters (--allow-unconstrained):"
-              << lines(bad) << "\n";
+                       "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
+                       "the closure (--calibrate yes), or pass --allow-unconstrained");
+    std::cerr << "warning: master-curve parameters the collapse does not constrain ("
+              << (calibrate ? "pinned by the closure calibration" : "--allow-unconstrained")
+              << "):" << lines(bad) << "\n";
+    notes.push_back("collapse: " + std::to_string(bad.size()) +
+                    " master-curve parameters not constrained by the data (see collapse.txt)");
+  }
+  std::vector<LawFit> laws = fitted;
+  bool largest_root = false;
+  if (calibrate) {
+    const auto cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
+    laws = cal.laws;
+    largest_root = cal.largest_root;
+    notes.push_back(
+        "closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
+        std::to_string(cal.n_parameters) + " parameters, " + std::to_string(cal.iterations) +
+        " iterations, " + cal.message + "): RMS ln(closure/data) J " +
+        format_number(cal.before.rms_lnJ) + " -> " + format_number(cal.after.rms_lnJ) + ", mu " +
+        format_number(cal.before.rms_lnmu) + " -> " + format_number(cal.after.rms_lnmu) +
+        ", Theta_s " + format_number(cal.before.rms_lntheta) + " -> " +
+        format_number(cal.after.rms_lntheta));
   }
   Closure cl(laws, sys, mode, col.phi_JH, a.blend);
   std::size_t n_cons = 0;
-  const double cons = choose_root_rule(cl, col.points);
-  closure_lnJ_rms(cl, col.points, &n_cons);
+  if (calibrate)
+    cl.set_largest_root(largest_root);
+  else
+    choose_root_rule(cl, col.points);
+  const double cons = closure_lnJ_rms(cl, col.points, &n_cons);
 
   PredictionOutput out;
   out.relations_source = a.relations;
@@ -157,24 +184,38 @@ void run_predict(const PredictArgs& a) {
   out.phi_bar = phi_bar;
   out.kappa = kappa;
   cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
-  {  // a closure that misses its own IH data by more than kRangeSlack cannot predict them
+  {  // how far the closure misses its own IH data: the scatter the prediction inherits
     const auto cf = closure_fit(cl, col.points);
-    std::vector<std::string> miss;
+    std::string miss;
     auto chk = [&](const char* q, const char* rel, double r) {
       if (r > std::log(kRangeSlack))
-        miss.push_back(std::string(q) + " (relation " + rel + "): typical factor " +
-                       format_number(std::exp(r)) + " off");
+        miss += std::string(miss.empty() ? "" : ", ") + q + " (" + rel + ") by a typical factor " +
+                format_number(std::exp(r));
     };
     chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
     chk("mu", "F2/F3", cf.rms_lnmu);
     chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
-    if (!miss.empty())
-      throw InputError("predict: the " + a.closure + " closure with the " + a.weights +
-                       " master curves does not reproduce the " + std::to_string(cf.n) +
-                       " inhomogeneous points it was fitted on (RMS of ln(closure/data) above "
-                       "ln " +
-                       format_number(kRangeSlack) + "):" + lines(miss) +
-                       "\n  try another --closure or --weights");
+    if (!miss.empty()) {
+      const std::string w = "warning: the " + a.closure + " closure misses the " +
+                            std::to_string(cf.n) + " IH points it was built from: " + miss +
+                            " (J at given phi differs between runs: the scaling relations do "
+                            "not collapse these data; expect errors of that size)";
+      std::cerr << w << "\n";
+      notes.push_back(w);
+    }
+  }
+  if (!a.closure_table.empty()) {  // the closure's J, mu, Theta_s(phi) on the solver's range
+    std::vector<double> ph, J, mu, th;
+    for (int k = 0; k <= 200; ++k) {
+      const double x = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
+      double j, m, t;
+      if (!cl.eval(x, j, m, t)) j = m = t = std::nan("");
+      ph.push_back(x);
+      J.push_back(j);
+      mu.push_back(m);
+      th.push_back(t);
+    }
+    write_csv(a.closure_table, {"phi", "J", "mu", "Theta_s"}, {ph, J, mu, th});
   }
   out.start = a.start;
   out.closure_rms_lnJ = cons;
@@ -197,8 +238,9 @@ void run_predict(const PredictArgs& a) {
                        "relations extrapolate)");
   }
   in.phi_start.clear();
-  out.bands =
-      prediction_bands(col.points, laws, sys, mode, col.phi_JH, a.blend, in, out.result, a.bands);
+  out.notes = notes;
+  out.bands = prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend, in, out.result,
+                               a.bands, calibrate);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
@@ -277,6 +319,12 @@ void setup_predict(CLI::App& app) {
       ->check(CLI::IsMember({"uniform", "lorentzian"}));
   sub->add_option("--bands", args->bands,
                   "bootstrap replicas of the relations for the 68 % bands (default 40; 0: none)");
+  sub->add_option("--calibrate", args->calibrate,
+                  "refit the closure's master curves together on the IH points, the collapse "
+                  "fits as priors (default yes; no: the collapse fits as they are)")
+      ->check(CLI::IsMember({"yes", "no"}));
+  sub->add_option("--closure-table", args->closure_table,
+                  "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
                 "predict even when master-curve parameters are not constrained by the data");
   sub->add_option("-o,--output", args->output, "output prefix (default: prediction)");

@@ -42,11 +42,26 @@ Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mod
   if (mode_ == ClosureMode::f1a && !has_f1a_)
     throw InputError("--closure f1a: the relations have no F1a_IH master curve");
   require(blend_width > 0, "blend_width", blend_width, "> 0");
-  // phi range: below the jamming points of the relations the closure uses
+  // phi range: below the jamming points of the relations the closure uses. The auto blend
+  // hands over to F1b before F1a's own jamming point (blend_centre_), so there F1a's does not
+  // limit phi: with a logistic blend it did (F1a_IH's phi_J 0.631 just above phi_J^H 0.625 on
+  // the reduced-scale spheres pulled the blended J to zero at 0.631 and back up to F1b's
+  // beyond, a J(phi) that is not monotonic and a balance that did not converge).
   phi_max_ = f3_.value[2];
   if (mode_ != ClosureMode::f1a) phi_max_ = std::min(phi_max_, f1b_.value[2]);
-  if (mode_ != ClosureMode::f1b) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
+  if (mode_ == ClosureMode::f1a) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
+  if (mode_ == ClosureMode::automatic)
+    blend_centre_ = std::min(phi_JH_, f1a_copy_.value[2] - 3 * width_);
   phi_max_ -= 1e-9;
+}
+
+double Closure::f1a_weight(double phi) const {
+  // 1 (F1a) below blend_centre - 2 width, 0 (F1b) above blend_centre + 2 width, a C1 cubic
+  // (smoothstep) between: exactly one relation outside the transition
+  const double t = (phi - (blend_centre_ - 2 * width_)) / (4 * width_);
+  if (t <= 0) return 1;
+  if (t >= 1) return 0;
+  return 1 - t * t * (3 - 2 * t);
 }
 
 bool Closure::solve(bool use_f1a, double phi, double& j, double& m, double& t) const {
@@ -134,11 +149,9 @@ double Closure::z_of(double phi) const {
 }
 
 double Closure::restrict_to_data(double phi_data_min, double phi_bar) {
-  // J must fall as phi rises. Fitted curves extrapolated past their data can give a maximum
-  // of J at low phi, and the F1b closure folds below its jamming point (its two roots of the
-  // F2 equation merge and vanish); at either the balance is singular. The solver's phi is
-  // therefore kept to the stretch around phi_bar where J(phi) falls strictly, starting at
-  // most kPhiBelowData below the loosest data point.
+  // Fitted curves extrapolated below their data can give J(phi) a maximum at low phi, where
+  // the balance is singular: the solver's phi starts at that maximum, at most kPhiBelowData
+  // below the loosest data point.
   const double lo = std::max(1e-3, phi_data_min - kPhiBelowData);
   if (!(phi_max_ > lo)) return phi_min_;
   const int n = 600;
@@ -149,25 +162,19 @@ double Closure::restrict_to_data(double phi_data_min, double phi_bar) {
     double mu, th;
     ok[k] = eval(ph[k], J[k], mu, th);
   }
-  int a = 0, b = 0;  // current strictly falling run [a, b]
-  int best_a = -1, best_b = -1;
-  for (int k = 0; k <= n; ++k) {
-    if (!ok[k]) {
-      a = b = k + 1;
-      continue;
-    }
-    if (k > a && ok[k - 1] && J[k] < J[k - 1])
-      b = k;
-    else
-      a = b = k;
-    if (ph[a] <= phi_bar && ph[b] >= phi_bar && (best_a < 0 || b - a > best_b - best_a)) {
-      best_a = a;
-      best_b = b;
-    }
-  }
-  if (best_a < 0 || best_b == best_a) return phi_min_;  // nothing usable: leave as is
-  phi_min_ = ph[best_a];
-  if (best_b < n) phi_max_ = ph[best_b];
+  // from phi_bar down while J still rises (the maximum of J below phi_bar ends the range), and up
+  // while the closure has an answer. Above phi_bar J(phi) need not fall strictly: a wiggle
+  // there (where the F1a/F1b blend hands over, J differing by a factor 3 between them) once cut
+  // the range below the phi the stagnation planes need, and the balance then had no solution.
+  int kb = 0;
+  while (kb < n && ph[kb + 1] <= phi_bar) ++kb;
+  if (!ok[kb]) return phi_min_;
+  int a = kb, b = kb;
+  while (a > 0 && ok[a - 1] && J[a - 1] > J[a]) --a;
+  while (b < n && ok[b + 1]) ++b;
+  if (a == b) return phi_min_;
+  phi_min_ = ph[a];
+  if (b < n) phi_max_ = ph[b];
   return phi_min_;
 }
 
@@ -177,10 +184,11 @@ bool Closure::eval(double phi, double& J, double& mu, double& theta) const {
   if (mode_ == ClosureMode::f1a || mode_ == ClosureMode::f1b) {
     if (!solve(mode_ == ClosureMode::f1a, phi, j, m, t)) return false;
   } else {
-    const double w = 1 / (1 + std::exp((phi - phi_JH_) / width_));  // 1: F1a, 0: F1b
+    const double w = f1a_weight(phi);  // 1: F1a, 0: F1b
     double ja = 0, ma = 0, ta = 0, jb = 0, mb = 0, tb = 0;
-    const bool oka = w > 1e-12 && solve(true, phi, ja, ma, ta);
-    const bool okb = w < 1 - 1e-12 && solve(false, phi, jb, mb, tb);
+    const bool oka = w > 0 && solve(true, phi, ja, ma, ta);
+    const bool okb = w < 1 && solve(false, phi, jb, mb, tb);
+    if ((w > 0 && !oka) || (w < 1 && !okb)) return false;  // no silent switch to the other
     if (oka && okb) {
       j = w * ja + (1 - w) * jb;
       m = w * ma + (1 - w) * mb;

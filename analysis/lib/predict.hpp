@@ -12,8 +12,9 @@
 // Which root is physical is therefore decided by the data: choose_root_rule() takes the
 // smallest or the largest root, whichever reproduces the inhomogeneous points' J better.
 // With no root, the J of closest approach (a kink of F2) is used. Modes: f1b (rods; spheres above
-// phi_J^H), f1a, or auto = F1a below phi_J^H and F1b above, blended smoothly in log space over
-// `blend_width` (spheres).
+// phi_J^H), f1a, or auto = F1a below phi_J^H and F1b above (spheres), blended in log space by a
+// C1 cubic over +-2 `blend_width` around min(phi_J^H, phi_J of F1a - 3 blend_width), so that
+// F1a is never evaluated at its own jamming point.
 //
 // Momentum balance on nb bins y_l = (l + 1/2) Ly/nb holding phi_l, J_l, mu_l, evaluated at the
 // faces y_{l+1/2} between bins (a staggered, compact discretisation: centred differences on
@@ -68,10 +69,11 @@ class Closure {
 
  private:
   bool solve(bool use_f1a, double phi, double& j, double& m, double& t) const;
+  double f1a_weight(double phi) const;  // auto: weight of the F1a closure in the blend
   LawFit f1a_copy_, f1b_, f2_, f3_;
   bool has_f1a_ = false, largest_root_ = false;
   ClosureMode mode_;
-  double phi_JH_, width_, phi_max_, phi_min_ = 0;
+  double phi_JH_, width_, phi_max_, phi_min_ = 0, blend_centre_ = 0;
 };
 
 // RMS of ln(J_closure(phi_i) / J_i) over the inhomogeneous points the closure covers (how well

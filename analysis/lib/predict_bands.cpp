@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 
+#include "closure_calibration.hpp"
 #include "error.hpp"
 #include "text_io.hpp"
 
@@ -90,7 +91,7 @@ double quantile(std::vector<double> v, double q) {
 PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<LawFit>& laws,
                               System system, ClosureMode mode, double phi_JH, double blend_width,
                               const PredictInput& in, const PredictResult& central,
-                              std::size_t n_replicas, unsigned seed) {
+                              std::size_t n_replicas, bool calibrate, unsigned seed) {
   PredictBands b;
   b.n_requested = n_replicas;
   if (n_replicas == 0) return b;
@@ -116,8 +117,17 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
       continue;
     }
     try {
+      bool largest = false;
+      if (calibrate) {
+        const auto cal = calibrate_closure(rl, sample, system, mode, phi_JH, blend_width);
+        rl = cal.laws;
+        largest = cal.largest_root;
+      }
       Closure cl(rl, system, mode, phi_JH, blend_width);
-      choose_root_rule(cl, sample);
+      if (calibrate)
+        cl.set_largest_root(largest);
+      else
+        choose_root_rule(cl, sample);
       cl.restrict_to_data(data_range(sample).phi_lo, in.phi_bar);
       const auto r = predict_profiles(rin, cl);
       for (std::size_t l = 0; l < n; ++l) {

@@ -1,7 +1,8 @@
 // Uncertainty of a prediction and checks that it respects the data behind it.
 //
 // Bands: the collapse's master curves are refitted on bootstrap replicas of its state points
-// (points resampled within each data set, weights and exponents kept as they were), each
+// (points resampled within each data set, weights and exponents kept as they were; with
+// `calibrate`, each replica's closure is calibrated on its own points as the central one), each
 // replica's closure is solved for the same imposed flow (started from the central solution),
 // and the 16th/84th percentiles per bin (and of P) give a 68 % band. Replicas whose fit or
 // solve fails are counted, not hidden.
@@ -49,6 +50,6 @@ struct PredictBands {
 PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<LawFit>& laws,
                               System system, ClosureMode mode, double phi_JH, double blend_width,
                               const PredictInput& in, const PredictResult& central,
-                              std::size_t n_replicas, unsigned seed = 4242);
+                              std::size_t n_replicas, bool calibrate = false, unsigned seed = 4242);
 
 }  // namespace densus::analysis

@@ -349,6 +349,11 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   root.set_attr("closure_rms_lnJ", p.closure_rms_lnJ);
   root.set_attr("closure_n", static_cast<std::int64_t>(p.closure_n));
   root.set_attr("root_rule", p.root_rule);
+  {
+    std::string notes;
+    for (const auto& l : p.notes) notes += (notes.empty() ? "" : "\n") + l;
+    if (!notes.empty()) root.set_attr("notes", notes);
+  }
   const auto& b = p.bands;
   if (b.n_ok >= 2 && b.phi_lo.size() == n) {  // 68 % bands, /bands/<quantity>_{lo,hi}
     const auto bg = root.create_group("bands");
@@ -424,6 +429,15 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
     p.closure_n = static_cast<std::size_t>(root.attr_int("closure_n"));
     p.root_rule = root.attr_string("root_rule");
   }
+  if (root.has_attr("notes")) {
+    const std::string all = root.attr_string("notes");
+    std::size_t a = 0;
+    while (a < all.size()) {
+      const std::size_t b = std::min(all.find('\n', a), all.size());
+      p.notes.push_back(all.substr(a, b - a));
+      a = b + 1;
+    }
+  }
   if (root.exists("bands")) {
     const auto bg = root.open_group("bands");
     auto& b = p.bands;
@@ -493,6 +507,7 @@ std::string prediction_text(const PredictionOutput& p) {
   if (p.closure_n > 0)
     s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
       << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";
+  for (const auto& l : p.notes) s << "  " << l << "\n";
   const auto& b = p.bands;
   if (b.n_ok >= 2)
     s << "  68 % band from " << b.n_ok << " of " << b.n_requested

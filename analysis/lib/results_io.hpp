@@ -69,6 +69,8 @@ struct PredictionOutput {
   double closure_rms_lnJ = std::nan("");
   std::size_t closure_n = 0;
   std::string root_rule;  // smallest or largest root of the F2 equation
+  // calibration of the closure (closure_calibration.hpp) and warnings, one line each
+  std::vector<std::string> notes;
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);

@@ -1,13 +1,14 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_predict_runs test_errors test_figures)
+    test_predict test_predict_runs test_predict_small_v1 test_errors test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${t} PRIVATE densus_analysis GTest::gtest_main densus_warnings)
     target_compile_definitions(${t} PRIVATE
-      DENSUS_ISSUE11_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/issue11")
+      DENSUS_ISSUE11_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/issue11"
+      DENSUS_SMALL_V1_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1")
     gtest_discover_tests(${t})
   endif()
 endforeach()

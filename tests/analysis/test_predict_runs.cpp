@@ -202,16 +202,16 @@ TEST(PredictRuns, BandsBracketTheCentralPrediction) {
 
 TEST(PredictRuns, F1bClosureFoldAtABreakIsNamed) {
   // with h0.56 added, F2's fitted slopes straddle q (alpha_1 ~ 1.1 > 0.6 > alpha_2 ~ 0.07): the
-  // F1b closure's two roots merge at J_hi = 0.01 and its J cannot go lower, while the bins next
-  // to the stagnation planes carry J ~ 0.005; the balance fails and the message says why
+  // F1b closure's two roots merge at J_hi = 0.01 and its J cannot go lower on that branch; the
+  // closure names the fold. The solver's range no longer stops where J(phi) first stops
+  // falling (which cut it at the fold, below the phi the stagnation planes need): the balance
+  // now solves, and the solution is then judged by the data it was built from
   const auto s = setup();
   const auto cl = closure(s, ClosureMode::f1b);
   EXPECT_NE(cl.fold_note().find("folds at the F2 break J_hi"), std::string::npos) << cl.fold_note();
-  try {
-    predict_profiles(s.in, cl);
-    FAIL() << "expected a refusal";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("folds at the F2 break J_hi"), std::string::npos)
-        << e.what();
-  }
+  const auto r = predict_profiles(s.in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  const auto v = physical_violations(r, data_range(s.set.points), cl.phi_max(), s.P_meas);
+  EXPECT_TRUE(v.empty()) << v.front();
+  EXPECT_NEAR(r.P / s.P_meas, 1.0, 0.2);  // measured: 0.0877 against 0.0934
 }

@@ -1,0 +1,157 @@
+#include "closure_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "error.hpp"
+#include "levmar.hpp"
+
+namespace densus::analysis {
+
+namespace {
+// One calibrated parameter: laws[law].value[index], optionally a jamming point mapped as
+// phi_J = edge + exp(theta) so that it stays above the densest point its relation covers.
+struct Param {
+  std::size_t law = 0, index = 0;
+  bool jam = false;
+  double edge = 0;
+  double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
+};
+
+constexpr double kFailResidual = 5.0;  // ln units: a point the closure cannot evaluate
+
+double floor_of(const std::string& law, std::size_t index) {
+  // prior widths never below these: amplitudes are logarithms (0.1: 10 %), slopes and exponents
+  // dimensionless, jamming points in phi
+  if ((law == "F1b" || law == "F3" || law == "F1a_IH") && index == 2) return 0.005;
+  if (law == "F2" && index > 0) return 0.05;
+  if (law == "F1a_IH" && index == 1) return 0.05;
+  return 0.1;
+}
+}  // namespace
+
+CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
+                                    System system, ClosureMode mode, double phi_JH,
+                                    double blend_width) {
+  CalibrationResult out;
+  out.laws = laws;
+  Closure c0(laws, system, mode, phi_JH, blend_width);
+  choose_root_rule(c0, pts);
+  out.largest_root = c0.largest_root();
+  out.before = closure_fit(c0, pts);
+
+  std::vector<const Point*> ih;
+  double edge_all = 0, edge_below = 0;
+  for (const auto& p : pts) {
+    if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0)) continue;
+    ih.push_back(&p);
+    edge_all = std::max(edge_all, p.phi);
+    if (!std::isfinite(phi_JH) || p.phi < phi_JH) edge_below = std::max(edge_below, p.phi);
+  }
+  // which relations the closure uses (as Closure: rods and spheres without F1a_IH use F1b)
+  bool has_f1a = false;
+  for (const auto& l : laws) has_f1a = has_f1a || l.name == "F1a_IH";
+  const bool auto_f1b = system == System::rods || !has_f1a || !std::isfinite(phi_JH);
+  const bool use_f1a = mode == ClosureMode::f1a || (mode == ClosureMode::automatic && !auto_f1b);
+  const bool use_f1b = mode != ClosureMode::f1a;
+
+  std::vector<Param> par;
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    const auto& l = laws[k];
+    const bool used = l.name == "F2" || l.name == "F3" || (l.name == "F1b" && use_f1b) ||
+                      (l.name == "F1a_IH" && use_f1a);
+    if (!used) continue;
+    for (std::size_t i = 0; i < l.value.size(); ++i) {
+      // F2: a slope the collapse tied to alpha_2 (too few points on its branch) stays tied
+      if (l.name == "F2" && (i == 1 || i == 3) && l.value[i] == l.value[2]) continue;
+      Param p{k, i};
+      p.jam = l.name != "F2" && i == 2;
+      p.edge = l.name == "F1a_IH" ? edge_below : edge_all;
+      p.prior = l.value[i];
+      const double e = i < l.error.size() ? l.error[i] : std::nan("");
+      p.prior_sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
+      par.push_back(p);
+    }
+  }
+  out.n_parameters = par.size();
+  if (ih.size() < 3 || par.empty()) {
+    out.after = out.before;
+    out.message = "not calibrated: " + std::to_string(ih.size()) + " inhomogeneous points";
+    return out;
+  }
+
+  auto apply = [&](const double* q, std::vector<LawFit>& L) {
+    for (std::size_t k = 0; k < par.size(); ++k) {
+      const auto& p = par[k];
+      L[p.law].value[p.index] = p.jam ? p.edge + std::exp(q[k]) : q[k];
+    }
+    for (auto& l : L)  // tied F2 slopes follow alpha_2
+      if (l.name == "F2") {
+        const auto& o = laws[static_cast<std::size_t>(&l - L.data())];
+        if (o.value[1] == o.value[2]) l.value[1] = l.value[2];
+        if (o.value[3] == o.value[2]) l.value[3] = l.value[2];
+      }
+  };
+  LmProblem prob;
+  prob.n_residuals = 3 * ih.size() + par.size();
+  prob.max_iterations = 300;
+  for (const auto& p : par)
+    prob.start.push_back(p.jam ? std::log(std::max(p.prior - p.edge, 1e-3)) : p.prior);
+  std::vector<LawFit> work = laws;
+  prob.residuals = [&](const double* q, double* r) {
+    apply(q, work);
+    std::size_t m = 0;
+    bool ok = true;
+    Closure cl(work, system, mode, phi_JH, blend_width);
+    cl.set_largest_root(out.largest_root);
+    for (const Point* p : ih) {
+      double J, mu, th;
+      const bool e = ok && cl.eval(p->phi, J, mu, th);
+      r[m++] = e ? std::log(J / p->J) : kFailResidual;
+      r[m++] = e ? std::log(mu / p->mu) : kFailResidual;
+      r[m++] = e ? std::log(th / p->theta) : kFailResidual;
+    }
+    for (std::size_t k = 0; k < par.size(); ++k) {
+      const double v = par[k].jam ? par[k].edge + std::exp(q[k]) : q[k];
+      r[m++] = (v - par[k].prior) / par[k].prior_sd;
+    }
+  };
+  LmResult res;
+  try {
+    res = levmar(prob, false);
+  } catch (const InputError& e) {
+    out.after = out.before;
+    out.message = std::string("not calibrated: ") + e.what();
+    return out;
+  }
+  apply(res.p.data(), out.laws);
+  for (std::size_t k = 0; k < par.size(); ++k) {
+    const auto& p = par[k];
+    auto& l = out.laws[p.law];
+    const double sd = res.err.size() > k ? res.err[k] : std::nan("");
+    if (l.error.size() > p.index)
+      l.error[p.index] = p.jam ? std::exp(res.p[k]) * sd : sd;  // delta method for the map
+  }
+  for (auto& l : out.laws)
+    if (l.name == "F2" || l.name == "F3" || l.name == "F1b" || l.name == "F1a_IH")
+      l.message += "; calibrated with the closure on the IH points";
+  Closure c1(out.laws, system, mode, phi_JH, blend_width);
+  c1.set_largest_root(out.largest_root);
+  out.after = closure_fit(c1, pts);
+  out.iterations = res.iterations;
+  out.converged = res.converged;
+  out.message = res.message;
+  // calibration must not make the closure worse than the collapse fits it started from
+  const auto sum = [](const ClosureFit& f) {
+    return f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta;
+  };
+  if (out.before.n == out.after.n && !(sum(out.after) <= sum(out.before))) {
+    out.laws = laws;
+    out.after = out.before;
+    out.message = "kept the collapse fits (calibration did not improve the closure)";
+  }
+  return out;
+}
+
+}  // namespace densus::analysis

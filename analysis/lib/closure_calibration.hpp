@@ -1,0 +1,47 @@
+// Joint calibration of the master curves that make up the prediction's closure (issue 11).
+//
+// Why: the collapse fits each master curve on its own, but the closure inverts three of them
+// at once for (J, mu, Theta_s) at given phi, and that inversion is ill-conditioned. With F1b
+// (s = 1) and F3, ln mu is the difference of two fitted curves divided by r, and ln J follows
+// from F2 through 1/(q - alpha_k): for the rods of the reduced-scale study (r = 0.5, q = 0.8,
+// alpha = 1.1) a scatter of 0.1 in ln F1b - ln F3 becomes 0.8 in ln J. Measured there
+// (results/small_v1): each master curve scatters by a factor ~e about its own collapse, and the
+// rods' closure J(phi) was flat (0.17 to 0.05 over phi 0.42-0.68) where the data fall from 0.2
+// to 0.004, so the momentum balance had no solution; for spheres (mu_p 0.2, optimised weights)
+// the F1b closure had no root at phi 0.54-0.56.
+//
+// Calibration refits the parameters of the closure's master curves together, so that the
+// closure itself reproduces ln J, ln mu and ln Theta_s of the inhomogeneous points (unit weights
+// in log space: the closure's own error, a factor of order e, dominates the measurement errors),
+// with each collapse fit as a Gaussian prior (value +- max(error, floor)). The prior keeps the
+// parameters the collapse constrains near their collapse values and pins the directions it
+// leaves degenerate (A0 against A1 when A1 (phi_J - phi)^e << 1 on the data). Jamming points are
+// kept above the densest point the relation covers (phi_J = phi_edge + exp(theta)). The
+// functional forms, weights, exponents and F2 breaks are unchanged; a slope the collapse tied
+// to its neighbour stays tied.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "collapse.hpp"
+#include "fit_laws.hpp"
+#include "points.hpp"
+#include "predict.hpp"
+
+namespace densus::analysis {
+
+struct CalibrationResult {
+  std::vector<LawFit> laws;   // the input laws with calibrated values (and errors)
+  ClosureFit before, after;   // RMS of ln(closure/data) over the IH points
+  bool largest_root = false;  // root rule chosen on the uncalibrated closure, kept throughout
+  std::size_t iterations = 0, n_parameters = 0;
+  bool converged = false;
+  std::string message;
+};
+
+CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
+                                    System system, ClosureMode mode, double phi_JH,
+                                    double blend_width);
+
+}  // namespace densus::analysis

@@ -1,0 +1,191 @@
+// Issue 11 on the reduced-scale study (results/small_v1 of workflow/config/small.yaml): the
+// collapse's state points (tests/analysis/data/small_v1/*_points.csv, as `collapse` read them
+// from the profiles) and the measured profiles of the runs predicted here. Each test pins one
+// diagnosed cause of a failed prediction:
+//   the rods' closure J(phi) was flat (ill-conditioned inversion of F1b, F2, F3) until the
+//   master curves are calibrated together on the IH points;
+//   the auto blend let F1a's jamming point (just above phi_J^H) pull J to zero inside the blend;
+//   the held-out runs (Kolmogorov, two-harmonic) converge with the paper's weights;
+//   with the optimised weights the solution leaves the data's Theta_s range and is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "closure_calibration.hpp"
+#include "collapse.hpp"
+#include "error.hpp"
+#include "fit_laws.hpp"
+#include "points.hpp"
+#include "predict.hpp"
+#include "predict_bands.hpp"
+#include "profile_io.hpp"
+
+using namespace densus::analysis;
+
+namespace {
+const std::string dir = DENSUS_SMALL_V1_DATA;
+
+struct Relations {
+  PointSet set;
+  double phi_JH = std::nan("");
+  std::vector<LawFit> laws;
+  System sys = System::spheres;
+};
+
+// as `collapse`: phi_J^H from the homogeneous points, master curves with the given weights
+Relations relations_of(const std::string& name, System sys, bool optimum = false) {
+  Relations r;
+  r.sys = sys;
+  r.set = load_points({dir + "/" + name + "_points.csv"}, PhiEstimator::overlap);
+  const auto hom = r.set.homogeneous();
+  r.phi_JH = fit_homogeneous_laws(hom, true)[1].value[0];
+  auto spec = paper_spec(sys);
+  if (optimum) {  // the optimised weights `collapse` found on these points (spheres, mu_p 0.2)
+    spec.f2_p = 1.562578125;
+    spec.f2_q = 2 - spec.f2_p;
+    spec.f3_r = 0.4563378906;
+    spec.f1b_s = 1.110742188;
+  }
+  r.laws = fit_master_curves(r.set.points, spec, r.phi_JH);
+  return r;
+}
+
+struct Run {
+  PredictInput in;
+  double P = 0;
+};
+
+// sinusoidal U of a measured run, or the two-harmonic flow of the held-out run
+Run run_of(const std::string& file, bool two_harmonic = false) {
+  ProfileResult m;
+  ProfileRunInfo info;
+  read_profiles_h5(dir + "/" + file, m, info);
+  Run r;
+  const std::size_t nb = m.geometry.nbins;
+  r.in.ly = m.geometry.ly;
+  r.in.phi_bar = m.box.phi;
+  r.in.eta = m.eta;
+  r.in.a = m.a;
+  r.P = m.box.P;
+  const double k = 2 * std::numbers::pi / r.in.ly, dy = r.in.ly / static_cast<double>(nb);
+  auto U = [&](double y) {
+    return two_harmonic ? 0.026 * std::sin(k * y) + 0.006 * std::sin(2 * k * y)
+                        : info.kappa * std::sin(k * y);
+  };
+  auto dU = [&](double y) {
+    return two_harmonic ? 0.026 * std::cos(k * y) + 0.012 * std::cos(2 * k * y)
+                        : info.kappa * std::cos(k * y);
+  };
+  for (std::size_t l = 0; l < nb; ++l) {
+    const double y = (static_cast<double>(l) + 0.5) * dy;
+    r.in.U.push_back(U(y));
+    r.in.U_face.push_back(U(y + 0.5 * dy));
+    r.in.sign.push_back(dU(y) > 0 ? 1.0 : -1.0);
+  }
+  return r;
+}
+
+Closure closure_of(const Relations& rel, const std::vector<LawFit>& laws, ClosureMode mode,
+                   bool largest_root, double phi_bar) {
+  Closure cl(laws, rel.sys, mode, rel.phi_JH);
+  cl.set_largest_root(largest_root);
+  cl.restrict_to_data(data_range(rel.set.points).phi_lo, phi_bar);
+  return cl;
+}
+
+Closure calibrated(const Relations& rel, ClosureMode mode, double phi_bar,
+                   CalibrationResult* out = nullptr) {
+  const auto cal = calibrate_closure(rel.laws, rel.set.points, rel.sys, mode, rel.phi_JH, 0.005);
+  if (out) *out = cal;
+  return closure_of(rel, cal.laws, mode, cal.largest_root, phi_bar);
+}
+
+double J_at(const Closure& cl, double phi) {
+  double J, mu, th;
+  return cl.eval(phi, J, mu, th) ? J : std::nan("");
+}
+}  // namespace
+
+TEST(PredictSmallV1, RodsClosureIsFlatUntilCalibrated) {
+  const auto rel = relations_of("rods_ar1.5", System::rods);
+  const auto run = run_of("rods_IH_phi0.580.h5");
+  Closure raw(rel.laws, System::rods, ClosureMode::f1b, rel.phi_JH);
+  choose_root_rule(raw, rel.set.points);
+  // the data's J falls from ~0.2 (phi 0.44) to ~0.005 (phi 0.66); the closure's did not
+  EXPECT_LT(J_at(raw, 0.44) / J_at(raw, 0.66), 4.0);
+  CalibrationResult cal;
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar, &cal);
+  EXPECT_GT(J_at(cl, 0.44) / J_at(cl, 0.66), 10.0);
+  EXPECT_LT(cal.after.rms_lnJ, cal.before.rms_lnJ - 0.2);  // measured 1.24 -> 0.90
+  EXPECT_LT(cal.after.rms_lntheta, cal.before.rms_lntheta);
+  const auto r = predict_profiles(run.in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_TRUE(physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P).empty());
+  EXPECT_NEAR(r.P / run.P, 1.0, 0.2);  // measured: 4 % high
+  // uncalibrated, the balance has no solution: J cannot fall towards the stagnation planes
+  auto raw_cl = closure_of(rel, rel.laws, ClosureMode::f1b, raw.largest_root(), run.in.phi_bar);
+  EXPECT_THROW(predict_profiles(run.in, raw_cl), InputError);
+}
+
+TEST(PredictSmallV1, AutoBlendHandsOverBeforeF1aJams) {
+  // F1a_IH's jamming point (0.631) lies just above phi_J^H (0.625): with a logistic blend
+  // centred on phi_J^H, F1a still weighed 23 % at its own jamming point and dragged the
+  // blended J to zero there, with F1b's J (0.01) beyond; the blend now ends 3 widths before it
+  const auto rel = relations_of("spheres_mup0.2", System::spheres);
+  double phi_J1a = 0;
+  for (const auto& l : rel.laws)
+    if (l.name == "F1a_IH") phi_J1a = l.value[2];
+  ASSERT_GT(phi_J1a, rel.phi_JH);
+  ASSERT_LT(phi_J1a, rel.phi_JH + 0.02);
+  const Closure cl(rel.laws, System::spheres, ClosureMode::automatic, rel.phi_JH);
+  EXPECT_GT(cl.phi_max(), phi_J1a);
+  const double J = J_at(cl, phi_J1a);
+  EXPECT_GT(J, 1e-4);  // F1b's value, not F1a's zero
+  EXPECT_NEAR(J, J_at(Closure(rel.laws, System::spheres, ClosureMode::f1b, rel.phi_JH), phi_J1a),
+              1e-12);
+}
+
+TEST(PredictSmallV1, HeldOutKolmogorovConvergesWithPaperWeights) {
+  const auto rel = relations_of("spheres_mup0.2", System::spheres);
+  const auto run = run_of("KOL_phi0.580_k0.030.h5");
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  const auto r = predict_profiles(run.in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_TRUE(physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P).empty());
+  EXPECT_NEAR(r.P / run.P, 1.0, 0.35);  // measured: 24 % low
+  // migration: denser at the stagnation planes (faces at y = 6, 18) than at the fastest shear
+  EXPECT_GT(r.phi[5] + r.phi[17], r.phi[0] + r.phi[11] + 0.05);
+  // the paper's start reaches the same solution
+  const auto lz = lorentzian_fit(run.in, cl);
+  auto in = run.in;
+  in.phi_start = lz.phi;
+  in.P_start = lz.P;
+  in.c_start = lz.c;
+  EXPECT_NEAR(predict_profiles(in, cl).P, r.P, 1e-6 * r.P);
+}
+
+TEST(PredictSmallV1, HeldOutTwoHarmonicConvergesWithPaperWeights) {
+  const auto rel = relations_of("spheres_mup0.2", System::spheres);
+  const auto run = run_of("TH_phi0.560_k0.026_0.006.h5", true);
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  const auto r = predict_profiles(run.in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_TRUE(physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P).empty());
+  EXPECT_NEAR(r.P / run.P, 1.0, 0.5);  // measured: 34 % high
+}
+
+TEST(PredictSmallV1, OptimisedWeightsLeaveTheDataAndAreRefused) {
+  // with r = 0.46 the calibrated closure's J(phi) has a plateau near 2e-4 at phi 0.63-0.66:
+  // the stagnation bins need smaller J, which it gives only above phi 0.69, where Theta_s has
+  // fallen to 3.5e-5, a decade below every measured Theta_s (3.9e-4): refused, with the reason
+  const auto rel = relations_of("spheres_mup0.2", System::spheres, true);
+  const auto run = run_of("KOL_phi0.580_k0.030.h5");
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  const auto r = predict_profiles(run.in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  const auto v = physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P);
+  ASSERT_FALSE(v.empty());
+  EXPECT_NE(v.front().find("Theta_s of the prediction"), std::string::npos) << v.front();
+}
