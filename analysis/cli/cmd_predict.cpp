@@ -92,8 +92,9 @@ void run_predict(const PredictArgs& a) {
   }
   std::vector<LawFit> laws = fitted;
   bool largest_root = false;
+  CalibrationResult cal;
   if (calibrate) {
-    const auto cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
+    cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
     laws = cal.laws;
     largest_root = cal.largest_root;
     notes.push_back(
@@ -239,8 +240,12 @@ void run_predict(const PredictArgs& a) {
   }
   in.phi_start.clear();
   out.notes = notes;
-  out.bands = prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend, in, out.result,
-                               a.bands, calibrate);
+  // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
+  // master curves
+  out.bands = calibrate ? prediction_bands_cov(cal, col.points, sys, mode, col.phi_JH, a.blend, in,
+                                               out.result, a.bands)
+                        : prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend, in,
+                                           out.result, a.bands, false);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
@@ -318,7 +323,8 @@ void setup_predict(CLI::App& app) {
                   "the stagnation points of U, fitted first)")
       ->check(CLI::IsMember({"uniform", "lorentzian"}));
   sub->add_option("--bands", args->bands,
-                  "bootstrap replicas of the relations for the 68 % bands (default 40; 0: none)");
+                  "draws for the 68 % bands (default 40; 0: none): from the calibrated closure's "
+                  "parameter covariance, or bootstrap refits with --calibrate no");
   sub->add_option("--calibrate", args->calibrate,
                   "refit the closure's master curves together on the IH points, the collapse "
                   "fits as priors (default yes; no: the collapse fits as they are)")

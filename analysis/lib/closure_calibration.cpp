@@ -19,7 +19,29 @@ struct Param {
   double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
 };
 
-constexpr double kFailResidual = 5.0;  // ln units: a point the closure cannot evaluate
+constexpr double kFailResidual = 5.0;
+
+// Writes fit coordinates q into L; tied F2 slopes (equal to alpha_2 in `tied`) follow alpha_2.
+void set_coords(const std::vector<CalibrationResult::Coord>& coords, const double* q,
+                const std::vector<LawFit>& tied, std::vector<LawFit>& L) {
+  for (std::size_t k = 0; k < coords.size(); ++k) {
+    const auto& c = coords[k];
+    L[c.law].value[c.index] = c.jam ? c.edge + std::exp(q[k]) : q[k];
+  }
+  for (std::size_t k = 0; k < L.size(); ++k)
+    if (L[k].name == "F2") {
+      const auto& o = tied[k].value;
+      if (o[1] == o[2]) L[k].value[1] = L[k].value[2];
+      if (o[3] == o[2]) L[k].value[3] = L[k].value[2];
+    }
+}  // ln units: a point the closure cannot evaluate
+
+constexpr double kMaxLogPriorWidth = 3.0;
+
+bool is_log_amplitude(const std::string& law, std::size_t index) {
+  return ((law == "F1b" || law == "F3") && index < 2) || (law == "F1a_IH" && index == 0) ||
+         (law == "F2" && index == 0);
+}
 
 double floor_of(const std::string& law, std::size_t index) {
   // prior widths never below these: amplitudes are logarithms (0.1: 10 %), slopes and exponents
@@ -71,6 +93,11 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       p.prior = l.value[i];
       const double e = i < l.error.size() ? l.error[i] : std::nan("");
       p.prior_sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
+      // an amplitude the collapse leaves free (ln D0 +- 4e4 with ln D0 + ln D1 fixed, when
+      // D1 (phi_J - phi)^2 << 1 on the data) is held within a factor e^3 of its collapse value:
+      // the closure cannot tell it either, and an unbounded direction made the covariance
+      // draws of the bands meaningless
+      if (is_log_amplitude(l.name, i)) p.prior_sd = std::min(p.prior_sd, kMaxLogPriorWidth);
       par.push_back(p);
     }
   }
@@ -81,18 +108,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
     return out;
   }
 
-  auto apply = [&](const double* q, std::vector<LawFit>& L) {
-    for (std::size_t k = 0; k < par.size(); ++k) {
-      const auto& p = par[k];
-      L[p.law].value[p.index] = p.jam ? p.edge + std::exp(q[k]) : q[k];
-    }
-    for (auto& l : L)  // tied F2 slopes follow alpha_2
-      if (l.name == "F2") {
-        const auto& o = laws[static_cast<std::size_t>(&l - L.data())];
-        if (o.value[1] == o.value[2]) l.value[1] = l.value[2];
-        if (o.value[3] == o.value[2]) l.value[3] = l.value[2];
-      }
-  };
+  for (const auto& p : par) out.coords.push_back({p.law, p.index, p.jam, p.edge});
+  auto apply = [&](const double* q, std::vector<LawFit>& L) { set_coords(out.coords, q, laws, L); };
   LmProblem prob;
   prob.n_residuals = 3 * ih.size() + par.size();
   prob.max_iterations = 300;
@@ -119,9 +136,10 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   };
   LmResult res;
   try {
-    res = levmar(prob, false);
+    res = levmar(prob, true);
   } catch (const InputError& e) {
     out.after = out.before;
+    out.coords.clear();
     out.message = std::string("not calibrated: ") + e.what();
     return out;
   }
@@ -140,6 +158,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   c1.set_largest_root(out.largest_root);
   out.after = closure_fit(c1, pts);
   out.iterations = res.iterations;
+  out.q = res.p;
+  out.cov = res.cov;
   out.converged = res.converged;
   out.message = res.message;
   // calibration must not make the closure worse than the collapse fits it started from
@@ -149,9 +169,21 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   if (out.before.n == out.after.n && !(sum(out.after) <= sum(out.before))) {
     out.laws = laws;
     out.after = out.before;
+    out.coords.clear();
+    out.q.clear();
+    out.cov.clear();
     out.message = "kept the collapse fits (calibration did not improve the closure)";
   }
   return out;
+}
+
+std::vector<LawFit> laws_at(const CalibrationResult& cal, const std::vector<double>& q) {
+  if (q.size() != cal.coords.size())
+    throw InputError("laws_at: " + std::to_string(q.size()) + " coordinates for " +
+                     std::to_string(cal.coords.size()) + " parameters");
+  std::vector<LawFit> L = cal.laws;
+  set_coords(cal.coords, q.data(), cal.laws, L);
+  return L;
 }
 
 }  // namespace densus::analysis

@@ -38,7 +38,21 @@ struct CalibrationResult {
   std::size_t iterations = 0, n_parameters = 0;
   bool converged = false;
   std::string message;
+  // the calibrated parameters in the fit's coordinates (jamming points as ln(phi_J - edge)),
+  // their covariance (scaled by chi2/dof: the closure's scatter about the IH points sets the
+  // noise) and where each goes; empty when not calibrated
+  struct Coord {
+    std::size_t law = 0, index = 0;
+    bool jam = false;
+    double edge = 0;
+  };
+  std::vector<Coord> coords;
+  std::vector<double> q, cov;  // cov row-major, coords.size() squared
 };
+
+// The calibrated laws with the fit coordinates set to q (q.size() == coords.size()); F2 slopes
+// tied to alpha_2 follow it. Used to draw parameter sets from the covariance (bands).
+std::vector<LawFit> laws_at(const CalibrationResult& cal, const std::vector<double>& q);
 
 CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
                                     System system, ClosureMode mode, double phi_JH,

@@ -429,6 +429,7 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     x[n] = std::log(P0);
     x[n + 1] = c0 + 1;
   }
+  const std::vector<double> x_uniform = x;
   if (!in.phi_start.empty()) {  // warm start (bands, a Lorentzian guess): phi clipped into range
     require(in.phi_start.size() == n, "phi_start size", static_cast<double>(in.phi_start.size()),
             "== number of bins");
@@ -440,37 +441,45 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   }
 
   gsl_quiet();
-  const std::vector<double> x_start = x;
   std::size_t it = 0, restarts = 0, steps = 0;
-  int status = solve_stage(sys, x, in, it, restarts);
-  if (status != GSL_SUCCESS) {
-    // Continuation in the stress-gradient term: at lambda = 0 the balance is local (J* follows
-    // dU/dy), which converges from the uniform start; lambda then grows to 1 in adaptive steps,
-    // each started from the previous solution.
-    x = x_start;
+  // direct solve, then continuation in the stress-gradient term: at lambda = 0 the balance is
+  // local (J* follows dU/dy), which converges from the uniform start; lambda then grows to 1
+  // in adaptive steps, each started from the previous solution
+  auto attempt = [&](const std::vector<double>& x0) {
+    x = x0;
+    sys.lambda = 1;
+    int st = solve_stage(sys, x, in, it, restarts);
+    if (st == GSL_SUCCESS) return st;
+    x = x0;
     double lam = 0, h = 0.1;
     sys.lambda = 0;
-    status = solve_stage(sys, x, in, it, restarts);
-    while (status == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
+    st = solve_stage(sys, x, in, it, restarts);
+    while (st == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
       const std::vector<double> x_prev = x;
       sys.lambda = std::min(1.0, lam + h);
-      const int st = solve_stage(sys, x, in, it, restarts);
+      const int s2 = solve_stage(sys, x, in, it, restarts);
       ++steps;
-      if (st == GSL_SUCCESS) {
+      if (s2 == GSL_SUCCESS) {
         lam = sys.lambda;
         h = std::min(0.5, 1.5 * h);
       } else {
         x = x_prev;
         h *= 0.5;
         if (h < 1e-4) {
-          status = st;
+          st = s2;
           break;
         }
       }
     }
-    if (status == GSL_SUCCESS && lam < 1) status = GSL_EMAXITER;
+    if (st == GSL_SUCCESS && lam < 1) st = GSL_EMAXITER;
     sys.lambda = 1;
-  }
+    return st;
+  };
+  int status = attempt(x);
+  // a warm start (a neighbouring closure's solution, the Lorentzian guess) can sit where this
+  // closure is singular (phi at the edge of its range): then the default start
+  if (status != GSL_SUCCESS && !in.phi_start.empty() && it < in.max_iterations)
+    status = attempt(x_uniform);
   const std::vector<double>& xs = x;
   std::vector<double> R(n + 2);
   std::vector<double> phi;

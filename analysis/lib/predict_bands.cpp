@@ -1,5 +1,6 @@
 #include "predict_bands.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -86,6 +87,30 @@ double quantile(std::vector<double> v, double q) {
   const double t = pos - static_cast<double>(k);
   return k + 1 < v.size() ? v[k] * (1 - t) + v[k + 1] * t : v[k];
 }
+void summarise(PredictBands& b, const std::vector<std::vector<double>>& phi,
+               const std::vector<std::vector<double>>& J,
+               const std::vector<std::vector<double>>& mu,
+               const std::vector<std::vector<double>>& th, const std::vector<double>& P,
+               std::size_t fit_fail, std::size_t solve_fail, const std::string& last) {
+  const std::size_t n = phi.size();
+  b.n_ok = P.size();
+  if (fit_fail + solve_fail > 0)
+    b.note = std::to_string(fit_fail) + " failed to fit, " + std::to_string(solve_fail) +
+             " to solve (last: " + last.substr(0, 160) + ")";
+  if (b.n_ok < 2) return;
+  for (std::size_t l = 0; l < n; ++l) {
+    b.phi_lo.push_back(quantile(phi[l], 0.16));
+    b.phi_hi.push_back(quantile(phi[l], 0.84));
+    b.J_lo.push_back(quantile(J[l], 0.16));
+    b.J_hi.push_back(quantile(J[l], 0.84));
+    b.mu_lo.push_back(quantile(mu[l], 0.16));
+    b.mu_hi.push_back(quantile(mu[l], 0.84));
+    b.theta_lo.push_back(quantile(th[l], 0.16));
+    b.theta_hi.push_back(quantile(th[l], 0.84));
+  }
+  b.P_lo = quantile(P, 0.16);
+  b.P_hi = quantile(P, 0.84);
+}
 }  // namespace
 
 PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<LawFit>& laws,
@@ -142,23 +167,71 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
       last = e.what();
     }
   }
-  b.n_ok = P.size();
-  if (fit_fail + solve_fail > 0)
-    b.note = std::to_string(fit_fail) + " replicas failed to fit, " + std::to_string(solve_fail) +
-             " to solve (last: " + last.substr(0, 160) + ")";
-  if (b.n_ok < 2) return b;
-  for (std::size_t l = 0; l < n; ++l) {
-    b.phi_lo.push_back(quantile(phi[l], 0.16));
-    b.phi_hi.push_back(quantile(phi[l], 0.84));
-    b.J_lo.push_back(quantile(J[l], 0.16));
-    b.J_hi.push_back(quantile(J[l], 0.84));
-    b.mu_lo.push_back(quantile(mu[l], 0.16));
-    b.mu_hi.push_back(quantile(mu[l], 0.84));
-    b.theta_lo.push_back(quantile(th[l], 0.16));
-    b.theta_hi.push_back(quantile(th[l], 0.84));
+  summarise(b, phi, J, mu, th, P, fit_fail, solve_fail, last);
+  return b;
+}
+
+PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vector<Point>& pts,
+                                  System system, ClosureMode mode, double phi_JH,
+                                  double blend_width, const PredictInput& in,
+                                  const PredictResult& central, std::size_t n_draws,
+                                  unsigned seed) {
+  PredictBands b;
+  b.method = "draws from the calibrated closure's parameter covariance";
+  b.n_requested = n_draws;
+  const std::size_t np = cal.coords.size();
+  if (n_draws == 0) return b;
+  if (np == 0 || cal.cov.size() != np * np) {
+    b.note = "no covariance (the closure was not calibrated)";
+    return b;
   }
-  b.P_lo = quantile(P, 0.16);
-  b.P_hi = quantile(P, 0.84);
+  Eigen::MatrixXd C(np, np);
+  for (std::size_t i = 0; i < np; ++i)
+    for (std::size_t j = 0; j < np; ++j) C(i, j) = cal.cov[i * np + j];
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(C);  // semi-definite covariances (degenerate directions)
+  if (ldlt.info() != Eigen::Success) {
+    b.note = "the calibration covariance could not be factorised";
+    return b;
+  }
+  // C = P^T L D L^T P: a draw is q + P^T L sqrt(D) z
+  const Eigen::VectorXd d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::MatrixXd L = ldlt.matrixL();
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> nd;
+  const std::size_t n = central.phi.size();
+  std::vector<std::vector<double>> phi(n), J(n), mu(n), th(n);
+  std::vector<double> P;
+  std::size_t solve_fail = 0;
+  std::string last;
+  PredictInput rin = in;
+  rin.phi_start = central.phi;
+  rin.P_start = central.P;
+  rin.c_start = central.c;
+  for (std::size_t k = 0; k < n_draws; ++k) {
+    Eigen::VectorXd z(np);
+    for (std::size_t i = 0; i < np; ++i) z(static_cast<Eigen::Index>(i)) = nd(gen);
+    const Eigen::VectorXd dq = ldlt.transpositionsP().transpose() * (L * d.cwiseProduct(z));
+    std::vector<double> q = cal.q;
+    for (std::size_t i = 0; i < np; ++i) q[i] += dq(static_cast<Eigen::Index>(i));
+    try {
+      Closure cl(laws_at(cal, q), system, mode, phi_JH, blend_width);
+      cl.set_largest_root(cal.largest_root);
+      cl.restrict_to_data(data_range(pts).phi_lo, in.phi_bar);
+      const auto r = predict_profiles(rin, cl);
+      for (std::size_t l = 0; l < n; ++l) {
+        phi[l].push_back(r.phi[l]);
+        J[l].push_back(r.J[l]);
+        mu[l].push_back(r.mu[l]);
+        th[l].push_back(r.theta[l]);
+      }
+      P.push_back(r.P);
+    } catch (const InputError& e) {
+      ++solve_fail;
+      last = e.what();
+    }
+  }
+  summarise(b, phi, J, mu, th, P, 0, solve_fail, last);
+  if (!b.note.empty()) b.note = "covariance draws: " + b.note;
   return b;
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "closure_calibration.hpp"
 #include "collapse.hpp"
 #include "points.hpp"
 #include "predict.hpp"
@@ -44,6 +45,7 @@ struct PredictBands {
   std::vector<double> phi_lo, phi_hi, J_lo, J_hi, mu_lo, mu_hi, theta_lo, theta_hi;
   double P_lo = 0, P_hi = 0;
   std::string note;  // why replicas failed, if any did
+  std::string method = "bootstrap replicas of the relations";
 };
 
 // `central`: the prediction with the collapse's own master curves (its phi start the replicas).
@@ -51,5 +53,17 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
                               System system, ClosureMode mode, double phi_JH, double blend_width,
                               const PredictInput& in, const PredictResult& central,
                               std::size_t n_replicas, bool calibrate = false, unsigned seed = 4242);
+
+// Bands from the calibrated closure's parameter covariance: n_draws parameter sets drawn from
+// N(q, cov) of the calibration, each closure solved from the central solution. The draws stay
+// near the central closure, so they solve where bootstrap refits (each with its own quirks:
+// 25 of 40 failed on the reduced-scale Kolmogorov run) did not, and the band is not biased
+// towards the replicas that happen to solve. Assumes independent IH bins (bins of one run are
+// correlated: the band is a lower bound on the uncertainty from the relations).
+PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vector<Point>& pts,
+                                  System system, ClosureMode mode, double phi_JH,
+                                  double blend_width, const PredictInput& in,
+                                  const PredictResult& central, std::size_t n_draws,
+                                  unsigned seed = 4242);
 
 }  // namespace densus::analysis

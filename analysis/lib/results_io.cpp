@@ -359,6 +359,7 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
     const auto bg = root.create_group("bands");
     bg.set_attr("n_requested", static_cast<std::int64_t>(b.n_requested));
     bg.set_attr("n_ok", static_cast<std::int64_t>(b.n_ok));
+    bg.set_attr("method", b.method);
     bg.set_attr("P_lo", b.P_lo);
     bg.set_attr("P_hi", b.P_hi);
     bg.set_attr("note", b.note);
@@ -443,6 +444,7 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
     auto& b = p.bands;
     b.n_requested = static_cast<std::size_t>(bg.attr_int("n_requested"));
     b.n_ok = static_cast<std::size_t>(bg.attr_int("n_ok"));
+    if (bg.has_attr("method")) b.method = bg.attr_string("method");
     b.P_lo = bg.attr_double("P_lo");
     b.P_hi = bg.attr_double("P_hi");
     b.note = bg.attr_string("note");
@@ -510,9 +512,9 @@ std::string prediction_text(const PredictionOutput& p) {
   for (const auto& l : p.notes) s << "  " << l << "\n";
   const auto& b = p.bands;
   if (b.n_ok >= 2)
-    s << "  68 % band from " << b.n_ok << " of " << b.n_requested
-      << " bootstrap replicas of the relations: P in [" << format_number(b.P_lo) << ", "
-      << format_number(b.P_hi) << "]" << (b.note.empty() ? "" : "; " + b.note) << "\n";
+    s << "  68 % band from " << b.n_ok << " of " << b.n_requested << " " << b.method << ": P in ["
+      << format_number(b.P_lo) << ", " << format_number(b.P_hi) << "]"
+      << (b.note.empty() ? "" : "; " + b.note) << "\n";
   else if (b.n_requested > 0)
     s << "  no band: " << b.n_ok << " of " << b.n_requested << " replicas solved"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";

@@ -189,3 +189,26 @@ TEST(PredictSmallV1, OptimisedWeightsLeaveTheDataAndAreRefused) {
   ASSERT_FALSE(v.empty());
   EXPECT_NE(v.front().find("Theta_s of the prediction"), std::string::npos) << v.front();
 }
+
+TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
+  // bootstrap refits of the master curves solved for 15 of 40 replicas here (each refit brings
+  // its own closure quirks) and gave a P band that missed the central P; draws from the
+  // calibration's covariance stay near the central closure
+  const auto rel = relations_of("spheres_mup0.2", System::spheres);
+  const auto run = run_of("KOL_phi0.580_k0.030.h5");
+  CalibrationResult cal;
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar, &cal);
+  const auto r = predict_profiles(run.in, cl);
+  const auto b = prediction_bands_cov(cal, rel.set.points, System::spheres,
+                                      ClosureMode::automatic, rel.phi_JH, 0.005, run.in, r, 20);
+  EXPECT_EQ(b.n_requested, 20u);
+  EXPECT_GE(b.n_ok, 14u) << b.note;
+  EXPECT_LT(b.P_lo, r.P);
+  EXPECT_GT(b.P_hi, r.P);
+  for (std::size_t l = 0; l < r.phi.size(); ++l) EXPECT_LT(b.phi_lo[l], b.phi_hi[l]);
+  // the band is skewed: the densest bins sit at the smallest jamming point of the closure's
+  // relations, and a draw moves min(phi_J of F1b, F3) down more often than up; the central
+  // stagnation phi (0.73) lies at the top of its band, the band there is wide (~0.1)
+  EXPECT_GT(b.phi_hi[5] - b.phi_lo[5], 0.03);
+  EXPECT_GT(r.phi[5], b.phi_hi[5] - 0.02);
+}
