@@ -222,13 +222,34 @@ void run_predict(const PredictArgs& a) {
   out.closure_rms_lnJ = cons;
   out.closure_n = n_cons;
   out.root_rule = cl.largest_root() ? "largest" : "smallest";
-  if (a.start == "lorentzian") {  // the paper's guess, refined by LM, then the full solve
-    const auto lz = lorentzian_fit(in, cl);
-    in.phi_start = lz.phi;
-    in.P_start = lz.P;
-    in.c_start = lz.c;
+  auto from_lorentzian = [&] {  // the paper's guess, refined by LM, then the full solve
+    auto lin = in;
+    const auto lz = lorentzian_fit(lin, cl);
+    lin.phi_start = lz.phi;
+    lin.P_start = lz.P;
+    lin.c_start = lz.c;
+    return predict_profiles(lin, cl);
+  };
+  if (a.start == "lorentzian") {
+    out.result = from_lorentzian();
+  } else {
+    // uniform start (direct, then continuation); where that fails, the paper's Lorentzian
+    // guess, which reached the solution on the reduced-scale spheres at mu_p 0.5 (phi_bar 0.56)
+    // where the continuation stalled
+    try {
+      out.result = predict_profiles(in, cl);
+    } catch (const InputError& e) {
+      const std::string first = e.what();
+      if (first.find("did not converge") == std::string::npos) throw;
+      try {
+        out.result = from_lorentzian();
+      } catch (const InputError&) {
+        throw InputError(first + " (the Lorentzian start did not converge either)");
+      }
+      out.start = "lorentzian (the uniform start did not converge)";
+      notes.push_back("the uniform start did not converge; solved from the Lorentzian guess");
+    }
   }
-  out.result = predict_profiles(in, cl);
   {  // a solution that leaves the data behind the relations is refused, not returned
     const auto viol = physical_violations(out.result, data_range(col.points), cl.phi_max(),
                                           a.measured.empty() ? std::nan("") : meas.box.P);

@@ -199,8 +199,8 @@ TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
   CalibrationResult cal;
   const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar, &cal);
   const auto r = predict_profiles(run.in, cl);
-  const auto b = prediction_bands_cov(cal, rel.set.points, System::spheres,
-                                      ClosureMode::automatic, rel.phi_JH, 0.005, run.in, r, 20);
+  const auto b = prediction_bands_cov(cal, rel.set.points, System::spheres, ClosureMode::automatic,
+                                      rel.phi_JH, 0.005, run.in, r, 20);
   EXPECT_EQ(b.n_requested, 20u);
   EXPECT_GE(b.n_ok, 14u) << b.note;
   EXPECT_LT(b.P_lo, r.P);
@@ -211,4 +211,21 @@ TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
   // stagnation phi (0.73) lies at the top of its band, the band there is wide (~0.1)
   EXPECT_GT(b.phi_hi[5] - b.phi_lo[5], 0.03);
   EXPECT_GT(r.phi[5], b.phi_hi[5] - 0.02);
+}
+
+TEST(PredictSmallV1, LorentzianStartSolvesWhereTheContinuationStalls) {
+  // spheres at mu_p 0.5, phi_bar 0.56, paper weights: from uniform phi the continuation stalls
+  // (max |residual| ~0.15); the paper's guess reaches the solution, so `predict` falls back to it
+  const auto rel = relations_of("spheres_mup0.5", System::spheres);
+  const auto run = run_of("mup0.5_IH_phi0.560.h5");
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  EXPECT_THROW(predict_profiles(run.in, cl), InputError);
+  const auto lz = lorentzian_fit(run.in, cl);
+  auto in = run.in;
+  in.phi_start = lz.phi;
+  in.P_start = lz.P;
+  in.c_start = lz.c;
+  const auto r = predict_profiles(in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_TRUE(physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P).empty());
 }
