@@ -225,6 +225,10 @@ void run_predict(const PredictArgs& a) {
   auto from_lorentzian = [&] {  // the paper's guess, refined by LM, then the full solve
     auto lin = in;
     const auto lz = lorentzian_fit(lin, cl);
+    notes.push_back(
+        "Lorentzian bumps alone (the paper's method, LM on the balance): max |residual| " +
+        format_number(lz.residual) + " after " + std::to_string(lz.iterations) +
+        " iterations; then the full solve from them");
     lin.phi_start = lz.phi;
     lin.P_start = lz.P;
     lin.c_start = lz.c;
