@@ -21,7 +21,7 @@ struct PredictArgs {
   double blend = 0.005;
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
-  std::string calibrate = "yes", closure_table;
+  std::string calibrate = "auto", closure_table;
 };
 
 double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
@@ -65,11 +65,10 @@ void run_predict(const PredictArgs& a) {
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
-  const bool calibrate = a.calibrate == "yes";
   std::vector<std::string> notes;
-  // master curves the data do not constrain would make the closure an extrapolation; with
-  // calibration the closure's own fit to the IH points pins them (and the solution is checked
-  // against the data's ranges below), so they are reported, not refused
+  // master curves the data do not constrain would make the closure an extrapolation: with
+  // calibration the closure's own fit to the IH points pins them, and every solution is checked
+  // against the data's ranges, so they are reported; only `--calibrate no` refuses them
   std::vector<std::string> bad;
   for (const auto& l : fitted) {
     const bool used = l.name == "F2" || l.name == "F3" ||
@@ -79,40 +78,16 @@ void run_predict(const PredictArgs& a) {
     for (const auto& w : unconstrained_parameters(l, col.points, col.phi_JH)) bad.push_back(w);
   }
   if (!bad.empty()) {
-    if (!calibrate && !a.allow_unconstrained)
+    if (a.calibrate == "no" && !a.allow_unconstrained)
       throw InputError("predict: the " + a.weights +
                        " master curves have parameters the data do not constrain:" + lines(bad) +
                        "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
-                       "the closure (--calibrate yes), or pass --allow-unconstrained");
-    std::cerr << "warning: master-curve parameters the collapse does not constrain ("
-              << (calibrate ? "pinned by the closure calibration" : "--allow-unconstrained")
-              << "):" << lines(bad) << "\n";
+                       "the closure (--calibrate auto|yes), or pass --allow-unconstrained");
+    std::cerr << "warning: master-curve parameters the collapse does not constrain:" << lines(bad)
+              << "\n";
     notes.push_back("collapse: " + std::to_string(bad.size()) +
                     " master-curve parameters not constrained by the data (see collapse.txt)");
   }
-  std::vector<LawFit> laws = fitted;
-  bool largest_root = false;
-  CalibrationResult cal;
-  if (calibrate) {
-    cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
-    laws = cal.laws;
-    largest_root = cal.largest_root;
-    notes.push_back(
-        "closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
-        std::to_string(cal.n_parameters) + " parameters, " + std::to_string(cal.iterations) +
-        " iterations, " + cal.message + "): RMS ln(closure/data) J " +
-        format_number(cal.before.rms_lnJ) + " -> " + format_number(cal.after.rms_lnJ) + ", mu " +
-        format_number(cal.before.rms_lnmu) + " -> " + format_number(cal.after.rms_lnmu) +
-        ", Theta_s " + format_number(cal.before.rms_lntheta) + " -> " +
-        format_number(cal.after.rms_lntheta));
-  }
-  Closure cl(laws, sys, mode, col.phi_JH, a.blend);
-  std::size_t n_cons = 0;
-  if (calibrate)
-    cl.set_largest_root(largest_root);
-  else
-    choose_root_rule(cl, col.points);
-  const double cons = closure_lnJ_rms(cl, col.points, &n_cons);
 
   PredictionOutput out;
   out.relations_source = a.relations;
@@ -184,93 +159,158 @@ void run_predict(const PredictArgs& a) {
   in.ly = ly;
   out.phi_bar = phi_bar;
   out.kappa = kappa;
-  cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
-  {  // how far the closure misses its own IH data: the scatter the prediction inherits
-    const auto cf = closure_fit(cl, col.points);
-    std::string miss;
-    auto chk = [&](const char* q, const char* rel, double r) {
-      if (r > std::log(kRangeSlack))
-        miss += std::string(miss.empty() ? "" : ", ") + q + " (" + rel + ") by a typical factor " +
-                format_number(std::exp(r));
-    };
-    chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
-    chk("mu", "F2/F3", cf.rms_lnmu);
-    chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
-    if (!miss.empty()) {
-      const std::string w = "warning: the " + a.closure + " closure misses the " +
-                            std::to_string(cf.n) + " IH points it was built from: " + miss +
-                            " (J at given phi differs between runs: the scaling relations do "
-                            "not collapse these data; expect errors of that size)";
-      std::cerr << w << "\n";
-      notes.push_back(w);
-    }
-  }
-  if (!a.closure_table.empty()) {  // the closure's J, mu, Theta_s(phi) on the solver's range
-    std::vector<double> ph, J, mu, th;
-    for (int k = 0; k <= 200; ++k) {
-      const double x = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
-      double j, m, t;
-      if (!cl.eval(x, j, m, t)) j = m = t = std::nan("");
-      ph.push_back(x);
-      J.push_back(j);
-      mu.push_back(m);
-      th.push_back(t);
-    }
-    write_csv(a.closure_table, {"phi", "J", "mu", "Theta_s"}, {ph, J, mu, th});
-  }
-  out.start = a.start;
-  out.closure_rms_lnJ = cons;
-  out.closure_n = n_cons;
-  out.root_rule = cl.largest_root() ? "largest" : "smallest";
-  auto from_lorentzian = [&] {  // the paper's guess, refined by LM, then the full solve
-    auto lin = in;
-    const auto lz = lorentzian_fit(lin, cl);
-    notes.push_back(
-        "Lorentzian bumps alone (the paper's method, LM on the balance): max |residual| " +
-        format_number(lz.residual) + " after " + std::to_string(lz.iterations) +
-        " iterations; then the full solve from them");
-    lin.phi_start = lz.phi;
-    lin.P_start = lz.P;
-    lin.c_start = lz.c;
-    return predict_profiles(lin, cl);
+  // One attempt: the closure from the collapse fits as they are, or calibrated on the IH points;
+  // solved, then checked against the data. `--calibrate auto` (default) tries the calibrated
+  // closure first and the collapse fits where it fails (on the 300-particle set the
+  // calibrated F1b closure folds at J_hi while the collapse fits solve, P 6 % off).
+  struct Attempt {
+    std::vector<LawFit> laws;
+    CalibrationResult cal;
+    bool calibrated = false;
+    PredictResult result;
+    std::vector<std::string> notes;
+    std::string start;
+    double cons = 0;
+    std::size_t n_cons = 0;
+    bool largest_root = false;
   };
-  if (a.start == "lorentzian") {
-    out.result = from_lorentzian();
-  } else {
-    // uniform start (direct, then continuation); where that fails, the paper's Lorentzian
-    // guess, which reached the solution on the reduced-scale spheres at mu_p 0.5 (phi_bar 0.56)
-    // where the continuation stalled
-    try {
-      out.result = predict_profiles(in, cl);
-    } catch (const InputError& e) {
-      const std::string first = e.what();
-      if (first.find("did not converge") == std::string::npos) throw;
-      try {
-        out.result = from_lorentzian();
-      } catch (const InputError&) {
-        throw InputError(first + " (the Lorentzian start did not converge either)");
+  auto solve_with = [&](bool calibrated) {
+    Attempt at;
+    at.calibrated = calibrated;
+    auto& an = at.notes;
+    at.laws = fitted;
+    if (calibrated) {
+      at.cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
+      const auto& cal = at.cal;
+      at.laws = cal.laws;
+      an.push_back("closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
+                   std::to_string(cal.n_parameters) + " parameters, " +
+                   std::to_string(cal.iterations) + " iterations, " + cal.message +
+                   "): RMS ln(closure/data) J " + format_number(cal.before.rms_lnJ) + " -> " +
+                   format_number(cal.after.rms_lnJ) + ", mu " + format_number(cal.before.rms_lnmu) +
+                   " -> " + format_number(cal.after.rms_lnmu) + ", Theta_s " +
+                   format_number(cal.before.rms_lntheta) + " -> " +
+                   format_number(cal.after.rms_lntheta));
+    } else {
+      an.push_back("closure from the collapse's master curves as fitted (not calibrated)");
+    }
+    Closure cl(at.laws, sys, mode, col.phi_JH, a.blend);
+    if (calibrated)
+      cl.set_largest_root(at.cal.largest_root);
+    else
+      choose_root_rule(cl, col.points);
+    at.largest_root = cl.largest_root();
+    at.cons = closure_lnJ_rms(cl, col.points, &at.n_cons);
+    at.start = a.start;
+    cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
+    {  // how far the closure misses its own IH data: the scatter the prediction inherits
+      const auto cf = closure_fit(cl, col.points);
+      std::string miss;
+      auto chk = [&](const char* q, const char* rel, double r) {
+        if (r > std::log(kRangeSlack))
+          miss += std::string(miss.empty() ? "" : ", ") + q + " (" + rel +
+                  ") by a typical factor " + format_number(std::exp(r));
+      };
+      chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
+      chk("mu", "F2/F3", cf.rms_lnmu);
+      chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
+      if (!miss.empty()) {
+        const std::string w = "warning: the " + a.closure + " closure misses the " +
+                              std::to_string(cf.n) + " IH points it was built from: " + miss +
+                              " (J at given phi differs between runs: the scaling relations do "
+                              "not collapse these data; expect errors of that size)";
+        std::cerr << w << "\n";
+        an.push_back(w);
       }
-      out.start = "lorentzian (the uniform start did not converge)";
-      notes.push_back("the uniform start did not converge; solved from the Lorentzian guess");
+    }
+    if (!a.closure_table.empty()) {  // the closure's J, mu, Theta_s(phi) on the solver's range
+      std::vector<double> ph, J, mu, th;
+      for (int k = 0; k <= 200; ++k) {
+        const double x = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
+        double j, m, t;
+        if (!cl.eval(x, j, m, t)) j = m = t = std::nan("");
+        ph.push_back(x);
+        J.push_back(j);
+        mu.push_back(m);
+        th.push_back(t);
+      }
+      write_csv(a.closure_table, {"phi", "J", "mu", "Theta_s"}, {ph, J, mu, th});
+    }
+    auto from_lorentzian = [&] {  // the paper's guess, refined by LM, then the full solve
+      auto lin = in;
+      const auto lz = lorentzian_fit(lin, cl);
+      an.push_back(
+          "Lorentzian bumps alone (the paper's method, LM on the balance): max |residual| " +
+          format_number(lz.residual) + " after " + std::to_string(lz.iterations) +
+          " iterations; then the full solve from them");
+      lin.phi_start = lz.phi;
+      lin.P_start = lz.P;
+      lin.c_start = lz.c;
+      return predict_profiles(lin, cl);
+    };
+    if (a.start == "lorentzian") {
+      at.result = from_lorentzian();
+    } else {
+      // uniform start (direct, then continuation); where that fails, the paper's Lorentzian
+      // guess, which reached the solution on the reduced-scale spheres at mu_p 0.5 (phi_bar 0.56)
+      // where the continuation stalled
+      try {
+        at.result = predict_profiles(in, cl);
+      } catch (const InputError& e) {
+        const std::string first = e.what();
+        if (first.find("did not converge") == std::string::npos) throw;
+        try {
+          at.result = from_lorentzian();
+        } catch (const InputError&) {
+          throw InputError(first + " (the Lorentzian start did not converge either)");
+        }
+        at.start = "lorentzian (the uniform start did not converge)";
+        an.push_back("the uniform start did not converge; solved from the Lorentzian guess");
+      }
+    }
+    {  // a solution that leaves the data behind the relations is refused, not returned
+      const auto viol = physical_violations(at.result, data_range(col.points), cl.phi_max(),
+                                            a.measured.empty() ? std::nan("") : meas.box.P);
+      if (!viol.empty())
+        throw InputError("predict: the solution of the momentum balance is not physical:" +
+                         lines(viol) + "\n  (closure " + a.closure + ", " + a.weights +
+                         " weights; try another --closure or --weights, or add data where the "
+                         "relations extrapolate)");
+    }
+    return at;
+  };
+  Attempt at;
+  if (a.calibrate == "no") {
+    at = solve_with(false);
+  } else {
+    try {
+      at = solve_with(true);
+    } catch (const InputError& e) {
+      if (a.calibrate == "yes") throw;
+      const std::string first = e.what();
+      try {
+        at = solve_with(false);
+      } catch (const InputError&) {
+        throw InputError(first + "\n  (the collapse fits without calibration failed as well)");
+      }
+      at.notes.push_back("the calibrated closure failed (" + first.substr(0, 120) +
+                         "...); solved with the collapse fits as they are");
     }
   }
-  {  // a solution that leaves the data behind the relations is refused, not returned
-    const auto viol = physical_violations(out.result, data_range(col.points), cl.phi_max(),
-                                          a.measured.empty() ? std::nan("") : meas.box.P);
-    if (!viol.empty())
-      throw InputError("predict: the solution of the momentum balance is not physical:" +
-                       lines(viol) + "\n  (closure " + a.closure + ", " + a.weights +
-                       " weights; try another --closure or --weights, or add data where the "
-                       "relations extrapolate)");
-  }
+  for (const auto& l : at.notes) notes.push_back(l);
+  out.result = at.result;
+  out.start = at.start;
+  out.closure_rms_lnJ = at.cons;
+  out.closure_n = at.n_cons;
+  out.root_rule = at.largest_root ? "largest" : "smallest";
   in.phi_start.clear();
   out.notes = notes;
   // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
   // master curves
-  out.bands = calibrate ? prediction_bands_cov(cal, col.points, sys, mode, col.phi_JH, a.blend, in,
-                                               out.result, a.bands)
-                        : prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend, in,
-                                           out.result, a.bands, false);
+  out.bands = at.calibrated ? prediction_bands_cov(at.cal, col.points, sys, mode, col.phi_JH,
+                                                   a.blend, in, out.result, a.bands)
+                            : prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend,
+                                               in, out.result, a.bands, false);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
@@ -352,8 +392,9 @@ void setup_predict(CLI::App& app) {
                   "parameter covariance, or bootstrap refits with --calibrate no");
   sub->add_option("--calibrate", args->calibrate,
                   "refit the closure's master curves together on the IH points, the collapse "
-                  "fits as priors (default yes; no: the collapse fits as they are)")
-      ->check(CLI::IsMember({"yes", "no"}));
+                  "fits as priors: auto (default: calibrated, the collapse fits where that "
+                  "fails), yes, no (the collapse fits as they are)")
+      ->check(CLI::IsMember({"auto", "yes", "no"}));
   sub->add_option("--closure-table", args->closure_table,
                   "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,

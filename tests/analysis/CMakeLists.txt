@@ -68,3 +68,34 @@ set_tests_properties(analysis_cli_report PROPERTIES
   FIXTURES_REQUIRED "analysis_cli;analysis_results;analysis_prediction" DEPENDS analysis_cli_profiles)
 cli_test(bad_csv "needs columns phi, J, mu, Theta_s" fit ${CLI_DIR}/bad.csv)
 cli_test(fit_not_profile "not an HDF5 file|not a profile file" fit ${CLI_DIR}/foreign.h5)
+
+# issue 11 end to end on committed data: the reduced-scale study's spheres (mu_p 0.2) predict
+# the held-out Kolmogorov run (calibrated closure), and on the issue's 300-particle set the
+# F1b closure falls back to the collapse fits when the calibrated one does not solve
+set(I11 ${CMAKE_CURRENT_SOURCE_DIR}/data/issue11)
+set(SV1 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1)
+add_test(NAME analysis_cli_collapse_small_v1 COMMAND densus-analyze collapse
+  ${SV1}/spheres_mup0.2_points.csv -o ${CLI_DIR}/sv1 --system spheres --bootstrap 4)
+add_test(NAME analysis_cli_collapse_issue11 COMMAND densus-analyze collapse ${I11}/h0.45_prof.h5
+  ${I11}/h0.52_prof.h5 ${I11}/h0.56_prof.h5 ${I11}/h0.58_prof.h5 ${I11}/k055_prof.h5
+  -o ${CLI_DIR}/i11 --system spheres --bootstrap 4)
+set_tests_properties(analysis_cli_collapse_small_v1 analysis_cli_collapse_issue11 PROPERTIES
+  FIXTURES_SETUP analysis_issue11)
+macro(issue11_test name regex)
+  add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_issue11
+    PASS_REGULAR_EXPRESSION "${regex}")
+endmacro()
+issue11_test(predict_small_v1_kolmogorov
+  "closure calibrated on 72 IH points.*measured bins inside the band" predict
+  --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/KOL_phi0.580_k0.030.h5 --bands 8
+  -o ${CLI_DIR}/sv1_kol)
+issue11_test(predict_small_v1_two_harmonic "prediction: tabulated flow" predict
+  --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/TH_phi0.560_k0.026_0.006.h5
+  --table ${SV1}/TH_flow.csv --Ly 24 --bands 0 -o ${CLI_DIR}/sv1_th)
+issue11_test(predict_small_v1_optimum_refused "Theta_s of the prediction spans" predict
+  --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/KOL_phi0.580_k0.030.h5 --weights optimum
+  --bands 0 -o ${CLI_DIR}/sv1_kol_opt)
+issue11_test(predict_issue11_f1b_fallback "solved with the collapse fits as they are" predict
+  --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
+  -o ${CLI_DIR}/i11_f1b)
