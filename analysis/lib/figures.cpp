@@ -313,9 +313,9 @@ Figure figure_prediction(const PredictionOutput& pr) {
     if (pr.has_measured)
       p.series.push_back(series("simulation", pr.m_y, meas, SeriesStyle::measured, 0, err));
     p.series.push_back(series("prediction", r.y, pred, SeriesStyle::prediction));
-    if (bands) {  // 68 % band from bootstrap replicas of the relations
-      p.series.push_back(series("68 % band", r.y, lo, SeriesStyle::line, 1));
-      p.series.push_back(series("", r.y, hi, SeriesStyle::line, 1));
+    if (bands) {  // 68 % band (draws of the relations' parameters)
+      p.series.push_back(series("68 % band", r.y, lo, SeriesStyle::band));
+      p.series.push_back(series("", r.y, hi, SeriesStyle::band));
     }
     return p;
   };

@@ -58,6 +58,9 @@ std::string style_of(const PlotSeries& s, bool with_err) {
     case SeriesStyle::prediction:
       o << "with lines lw 2.5 lc rgb '#2ca02c'";
       break;
+    case SeriesStyle::band:  // not red: the measured points are
+      o << "with lines lw 1.2 dt 2 lc rgb '#2ca02c'";
+      break;
     case SeriesStyle::measured:
       o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps 0.6 lc rgb '#d62728'";
       break;

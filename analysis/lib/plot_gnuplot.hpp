@@ -2,7 +2,8 @@
 // plotting commands, terminal-independent) and, by running gnuplot, <prefix>.png (pngcairo)
 // and <prefix>.svg. Styles are fixed here so that every figure of the report looks alike:
 // homogeneous data black filled circles, inhomogeneous data coloured open symbols (one colour
-// per run), fitted laws black lines, predictions green lines, measured profiles red points.
+// per run), fitted laws black lines, predictions green lines (their 68 % bands thin dashed
+// green), measured profiles red points.
 #pragma once
 
 #include <cmath>
@@ -11,7 +12,7 @@
 
 namespace densus::analysis {
 
-enum class SeriesStyle { homogeneous, inhomogeneous, fit, prediction, measured, line };
+enum class SeriesStyle { homogeneous, inhomogeneous, fit, prediction, band, measured, line };
 
 struct PlotSeries {
   std::string title;
