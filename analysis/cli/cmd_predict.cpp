@@ -21,7 +21,7 @@ struct PredictArgs {
   double blend = 0.005;
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
-  std::string calibrate = "auto", closure_table;
+  std::string calibrate = "yes", closure_table;
 };
 
 double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
@@ -82,7 +82,7 @@ void run_predict(const PredictArgs& a) {
       throw InputError("predict: the " + a.weights +
                        " master curves have parameters the data do not constrain:" + lines(bad) +
                        "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
-                       "the closure (--calibrate auto|yes), or pass --allow-unconstrained");
+                       "the closure (--calibrate yes), or pass --allow-unconstrained");
     std::cerr << "warning: master-curve parameters the collapse does not constrain:" << lines(bad)
               << "\n";
     notes.push_back("collapse: " + std::to_string(bad.size()) +
@@ -159,10 +159,8 @@ void run_predict(const PredictArgs& a) {
   in.ly = ly;
   out.phi_bar = phi_bar;
   out.kappa = kappa;
-  // One attempt: the closure from the collapse fits as they are, or calibrated on the IH points;
-  // solved, then checked against the data. `--calibrate auto` (default) tries the calibrated
-  // closure first and the collapse fits where it fails (on the 300-particle set the
-  // calibrated F1b closure folds at J_hi while the collapse fits solve, P 6 % off).
+  // The closure from the collapse fits as they are, or calibrated on the IH points; solved,
+  // then checked against the data.
   struct Attempt {
     std::vector<LawFit> laws;
     CalibrationResult cal;
@@ -279,24 +277,7 @@ void run_predict(const PredictArgs& a) {
     }
     return at;
   };
-  Attempt at;
-  if (a.calibrate == "no") {
-    at = solve_with(false);
-  } else {
-    try {
-      at = solve_with(true);
-    } catch (const InputError& e) {
-      if (a.calibrate == "yes") throw;
-      const std::string first = e.what();
-      try {
-        at = solve_with(false);
-      } catch (const InputError&) {
-        throw InputError(first + "\n  (the collapse fits without calibration failed as well)");
-      }
-      at.notes.push_back("the calibrated closure failed (" + first.substr(0, 120) +
-                         "...); solved with the collapse fits as they are");
-    }
-  }
+  const Attempt at = solve_with(a.calibrate == "yes");
   for (const auto& l : at.notes) notes.push_back(l);
   out.result = at.result;
   out.start = at.start;
@@ -392,9 +373,8 @@ void setup_predict(CLI::App& app) {
                   "parameter covariance, or bootstrap refits with --calibrate no");
   sub->add_option("--calibrate", args->calibrate,
                   "refit the closure's master curves together on the IH points, the collapse "
-                  "fits as priors: auto (default: calibrated, the collapse fits where that "
-                  "fails), yes, no (the collapse fits as they are)")
-      ->check(CLI::IsMember({"auto", "yes", "no"}));
+                  "fits as priors (default yes; no: the collapse fits as they are)")
+      ->check(CLI::IsMember({"yes", "no"}));
   sub->add_option("--closure-table", args->closure_table,
                   "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,

@@ -6,6 +6,7 @@
 
 #include "error.hpp"
 #include "levmar.hpp"
+#include "text_io.hpp"
 
 namespace densus::analysis {
 
@@ -17,6 +18,7 @@ struct Param {
   bool jam = false;
   double edge = 0;
   double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
+  bool moved = false;              // unconstrained jamming point: prior just above the data
 };
 
 constexpr double kFailResidual = 5.0;
@@ -37,6 +39,7 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
 }  // ln units: a point the closure cannot evaluate
 
 constexpr double kMaxLogPriorWidth = 3.0;
+constexpr double kJamAboveEdge = 0.01;
 
 bool is_log_amplitude(const std::string& law, std::size_t index) {
   return ((law == "F1b" || law == "F3") && index < 2) || (law == "F1a_IH" && index == 0) ||
@@ -98,6 +101,19 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       // the closure cannot tell it either, and an unbounded direction made the covariance
       // draws of the bands meaningless
       if (is_log_amplitude(l.name, i)) p.prior_sd = std::min(p.prior_sd, kMaxLogPriorWidth);
+      // phi_J^IH of F1b or F3 that the collapse cannot place (above close packing, or with an
+      // error larger than its distance from the densest point) carries no information; the
+      // closure then reaches J -> 0 only through Theta_s -> 0, below every measured Theta_s
+      // (reduced-scale spheres, optimised weights: phi_J^IH 1.04 and 0.78, the held-out runs
+      // refused). The densest IH bins, at the stagnation planes where J -> 0, bound it from
+      // below, and the paper finds it near random close packing: the prior is put just above
+      // them, edge + kJamAboveEdge +- kJamAboveEdge
+      if (p.jam && l.name != "F1a_IH" &&
+          (l.value[i] > kPhiCloseMax || !(std::isfinite(e) && e < l.value[i] - p.edge))) {
+        p.prior = p.edge + kJamAboveEdge;
+        p.prior_sd = kJamAboveEdge;
+        p.moved = true;
+      }
       par.push_back(p);
     }
   }
@@ -162,6 +178,11 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   out.cov = res.cov;
   out.converged = res.converged;
   out.message = res.message;
+  for (const auto& p : par)
+    if (p.moved)
+      out.message += "; " + out.laws[p.law].name + " phi_J^IH, unconstrained in the collapse (" +
+                     format_number(laws[p.law].value[p.index]) + "), started just above the data";
+
   // calibration must not make the closure worse than the collapse fits it started from
   const auto sum = [](const ClosureFit& f) {
     return f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta;

@@ -70,8 +70,8 @@ cli_test(bad_csv "needs columns phi, J, mu, Theta_s" fit ${CLI_DIR}/bad.csv)
 cli_test(fit_not_profile "not an HDF5 file|not a profile file" fit ${CLI_DIR}/foreign.h5)
 
 # issue 11 end to end on committed data: the reduced-scale study's spheres (mu_p 0.2) predict
-# the held-out Kolmogorov run (calibrated closure), and on the issue's 300-particle set the
-# F1b closure falls back to the collapse fits when the calibrated one does not solve
+# the held-out runs with both weights (calibrated closure), and the issue's 300-particle set
+# predicts its Kolmogorov run with the F1b closure (it did not converge)
 set(I11 ${CMAKE_CURRENT_SOURCE_DIR}/data/issue11)
 set(SV1 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1)
 add_test(NAME analysis_cli_collapse_small_v1 COMMAND densus-analyze collapse
@@ -93,9 +93,9 @@ issue11_test(predict_small_v1_kolmogorov
 issue11_test(predict_small_v1_two_harmonic "prediction: tabulated flow" predict
   --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/TH_phi0.560_k0.026_0.006.h5
   --table ${SV1}/TH_flow.csv --Ly 24 --bands 0 -o ${CLI_DIR}/sv1_th)
-issue11_test(predict_small_v1_optimum_refused "Theta_s of the prediction spans" predict
+issue11_test(predict_small_v1_optimum "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/KOL_phi0.580_k0.030.h5 --weights optimum
   --bands 0 -o ${CLI_DIR}/sv1_kol_opt)
-issue11_test(predict_issue11_f1b_fallback "solved with the collapse fits as they are" predict
+issue11_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   -o ${CLI_DIR}/i11_f1b)

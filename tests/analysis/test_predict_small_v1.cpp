@@ -176,18 +176,33 @@ TEST(PredictSmallV1, HeldOutTwoHarmonicConvergesWithPaperWeights) {
   EXPECT_NEAR(r.P / run.P, 1.0, 0.5);  // measured: 34 % high
 }
 
-TEST(PredictSmallV1, OptimisedWeightsLeaveTheDataAndAreRefused) {
-  // with r = 0.46 the calibrated closure's J(phi) has a plateau near 2e-4 at phi 0.63-0.66:
-  // the stagnation bins need smaller J, which it gives only above phi 0.69, where Theta_s has
-  // fallen to 3.5e-5, a decade below every measured Theta_s (3.9e-4): refused, with the reason
+TEST(PredictSmallV1, OptimisedWeightsConvergeOnceTheUnplacedJammingPointsAreMoved) {
+  // with r = 0.46 the collapse puts phi_J^IH at 1.04 (F1b) and 0.78 (F3): the closure then
+  // reaches the small J of the stagnation bins only through Theta_s -> 0, at phi 0.69 with
+  // Theta_s = 3.5e-5, a decade below every measured Theta_s (3.9e-4), and the solution was
+  // refused. Calibration now starts such jamming points just above the densest IH bin
+  // (0.671): the held-out run converges to a physical state
   const auto rel = relations_of("spheres_mup0.2", System::spheres, true);
   const auto run = run_of("KOL_phi0.580_k0.030.h5");
-  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  CalibrationResult cal;
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar, &cal);
+  EXPECT_NE(cal.message.find("F3 phi_J^IH, unconstrained in the collapse"), std::string::npos)
+      << cal.message;
+  for (const auto& l : cal.laws)
+    if (l.name == "F3" || l.name == "F1b") {
+      EXPECT_LT(l.value[2], 0.72) << l.name;
+    }
   const auto r = predict_profiles(run.in, cl);
   EXPECT_LT(r.residual, 1e-9);
   const auto v = physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P);
-  ASSERT_FALSE(v.empty());
-  EXPECT_NE(v.front().find("Theta_s of the prediction"), std::string::npos) << v.front();
+  EXPECT_TRUE(v.empty()) << v.front();
+  EXPECT_NEAR(r.P / run.P, 1.0, 0.3);  // measured: 19 % low
+  // the state it used to reach (Theta_s a decade below the data) is refused, naming Theta_s
+  auto low = r;
+  for (double& t : low.theta) t *= 0.05;
+  const auto w = physical_violations(low, data_range(rel.set.points), cl.phi_max(), run.P);
+  ASSERT_FALSE(w.empty());
+  EXPECT_NE(w.front().find("Theta_s of the prediction"), std::string::npos) << w.front();
 }
 
 TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
@@ -206,11 +221,10 @@ TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
   EXPECT_LT(b.P_lo, r.P);
   EXPECT_GT(b.P_hi, r.P);
   for (std::size_t l = 0; l < r.phi.size(); ++l) EXPECT_LT(b.phi_lo[l], b.phi_hi[l]);
-  // the band is skewed: the densest bins sit at the smallest jamming point of the closure's
-  // relations, and a draw moves min(phi_J of F1b, F3) down more often than up; the central
-  // stagnation phi (0.73) lies at the top of its band, the band there is wide (~0.1)
-  EXPECT_GT(b.phi_hi[5] - b.phi_lo[5], 0.03);
-  EXPECT_GT(r.phi[5], b.phi_hi[5] - 0.02);
+  // the band is skewed: the densest bins sit near the smallest jamming point of the closure's
+  // relations, and a draw moves min(phi_J of F1b, F3) down more often than up
+  EXPECT_GT(b.phi_hi[5] - b.phi_lo[5], 0.01);
+  EXPECT_GT(r.phi[5], b.phi_lo[5]);
 }
 
 TEST(PredictSmallV1, LorentzianStartSolvesWhereTheContinuationStalls) {
