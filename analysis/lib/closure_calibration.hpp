@@ -16,7 +16,9 @@
 // with each collapse fit as a Gaussian prior (value +- max(error, floor)). The prior keeps the
 // parameters the collapse constrains near their collapse values and pins the directions it
 // leaves degenerate (A0 against A1 when A1 (phi_J - phi)^e << 1 on the data). Jamming points are
-// kept above the densest point the relation covers (phi_J = phi_edge + exp(theta)). The
+// kept above the densest point the relation covers (phi_J = phi_edge + exp(theta)); one the
+// collapse cannot place (above 0.74, or an error larger than its distance from the data) starts
+// just above the densest IH bin (prior edge + 0.01 +- 0.01), where J -> 0 in the data. The
 // functional forms, weights, exponents and F2 breaks are unchanged; a slope the collapse tied
 // to its neighbour stays tied.
 #pragma once
