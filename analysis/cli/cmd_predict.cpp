@@ -171,14 +171,16 @@ void run_predict(const PredictArgs& a) {
     double cons = 0;
     std::size_t n_cons = 0;
     bool largest_root = false;
+    ClosureMode mode = ClosureMode::automatic;
   };
-  auto solve_with = [&](bool calibrated) {
+  auto solve_with = [&](bool calibrated, ClosureMode cmode) {
     Attempt at;
     at.calibrated = calibrated;
+    at.mode = cmode;
     auto& an = at.notes;
     at.laws = fitted;
     if (calibrated) {
-      at.cal = calibrate_closure(fitted, col.points, sys, mode, col.phi_JH, a.blend);
+      at.cal = calibrate_closure(fitted, col.points, sys, cmode, col.phi_JH, a.blend);
       const auto& cal = at.cal;
       at.laws = cal.laws;
       an.push_back("closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
@@ -192,7 +194,7 @@ void run_predict(const PredictArgs& a) {
     } else {
       an.push_back("closure from the collapse's master curves as fitted (not calibrated)");
     }
-    Closure cl(at.laws, sys, mode, col.phi_JH, a.blend);
+    Closure cl(at.laws, sys, cmode, col.phi_JH, a.blend);
     if (calibrated)
       cl.set_largest_root(at.cal.largest_root);
     else
@@ -277,7 +279,28 @@ void run_predict(const PredictArgs& a) {
     }
     return at;
   };
-  const Attempt at = solve_with(a.calibrate == "yes");
+  const bool calibrated = a.calibrate == "yes";
+  Attempt at;
+  try {
+    at = solve_with(calibrated, mode);
+  } catch (const InputError& e) {
+    // auto for spheres: where F1a's J at the hand-over lies below F1b's, the blended J(phi) has
+    // a maximum near phi_J^H and the balance cannot be solved (reduced-scale spheres at mu_p 0.5,
+    // phi_bar 0.60 > phi_J^H = 0.593: "the closure cannot carry the flow"); F1b alone, the
+    // paper's relation above phi_J^H, is tried before giving up
+    const std::string first = e.what();
+    if (mode != ClosureMode::automatic || sys != System::spheres ||
+        first.find("did not converge") == std::string::npos)
+      throw;
+    try {
+      at = solve_with(calibrated, ClosureMode::f1b);
+    } catch (const InputError&) {
+      throw InputError(first + "\n  (the F1b closure alone did not converge either)");
+    }
+    at.notes.push_back("the auto closure did not converge (" + first.substr(0, 100) +
+                       "...); solved with the F1b closure alone");
+    out.closure = "f1b (auto did not converge)";
+  }
   for (const auto& l : at.notes) notes.push_back(l);
   out.result = at.result;
   out.start = at.start;
@@ -288,10 +311,10 @@ void run_predict(const PredictArgs& a) {
   out.notes = notes;
   // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
   // master curves
-  out.bands = at.calibrated ? prediction_bands_cov(at.cal, col.points, sys, mode, col.phi_JH,
+  out.bands = at.calibrated ? prediction_bands_cov(at.cal, col.points, sys, at.mode, col.phi_JH,
                                                    a.blend, in, out.result, a.bands)
-                            : prediction_bands(col.points, fitted, sys, mode, col.phi_JH, a.blend,
-                                               in, out.result, a.bands, false);
+                            : prediction_bands(col.points, fitted, sys, at.mode, col.phi_JH,
+                                               a.blend, in, out.result, a.bands, false);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +

@@ -76,10 +76,13 @@ set(I11 ${CMAKE_CURRENT_SOURCE_DIR}/data/issue11)
 set(SV1 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1)
 add_test(NAME analysis_cli_collapse_small_v1 COMMAND densus-analyze collapse
   ${SV1}/spheres_mup0.2_points.csv -o ${CLI_DIR}/sv1 --system spheres --bootstrap 4)
+add_test(NAME analysis_cli_collapse_small_v1_mup05 COMMAND densus-analyze collapse
+  ${SV1}/spheres_mup0.5_points.csv -o ${CLI_DIR}/sv1_05 --system spheres --bootstrap 4)
 add_test(NAME analysis_cli_collapse_issue11 COMMAND densus-analyze collapse ${I11}/h0.45_prof.h5
   ${I11}/h0.52_prof.h5 ${I11}/h0.56_prof.h5 ${I11}/h0.58_prof.h5 ${I11}/k055_prof.h5
   -o ${CLI_DIR}/i11 --system spheres --bootstrap 4)
-set_tests_properties(analysis_cli_collapse_small_v1 analysis_cli_collapse_issue11 PROPERTIES
+set_tests_properties(analysis_cli_collapse_small_v1 analysis_cli_collapse_small_v1_mup05
+  analysis_cli_collapse_issue11 PROPERTIES
   FIXTURES_SETUP analysis_issue11)
 macro(issue11_test name regex)
   add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
@@ -99,3 +102,7 @@ issue11_test(predict_small_v1_optimum "prediction: sinusoidal flow.*measured P" 
 issue11_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   -o ${CLI_DIR}/i11_f1b)
+# mu_p 0.5, phi_bar 0.60 > phi_J^H: the auto blend's J(phi) has a maximum at the hand-over
+issue11_test(predict_small_v1_auto_to_f1b "solved with the F1b closure alone.*measured P" predict
+  --relations ${CLI_DIR}/sv1_05.h5 --measured ${SV1}/mup0.5_IH_phi0.600.h5 --bands 0
+  -o ${CLI_DIR}/sv1_05_060)
