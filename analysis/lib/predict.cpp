@@ -486,10 +486,12 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   residuals(sys, xs.data(), R.data(), &phi);
   double rmax = 0;
   for (double v : R) rmax = std::max(rmax, std::abs(v));
-  double jlo = std::numeric_limits<double>::infinity(), jhi = 0;
+  double jlo = std::numeric_limits<double>::infinity(), jhi = 0, phi_jlo = cl.phi_max();
   for (int k = 0; k <= 200; ++k) {
     double J, mu, th;
-    if (cl.eval(cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0, J, mu, th)) {
+    const double ph = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
+    if (cl.eval(ph, J, mu, th)) {
+      if (J < jlo) phi_jlo = ph;
       jlo = std::min(jlo, J);
       jhi = std::max(jhi, J);
     }
@@ -527,6 +529,33 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
               format_number(mean) + " > phi_bar = " + format_number(in.phi_bar) +
               " (the closure underestimates J at low phi: compare its J with the data, or use "
               "another --closure)";
+      // the other end: the largest admissible P puts the slowest bin at the closure's smallest
+      // J; if even that densest state has mean(phi) < phi_bar, the closure cannot give the small
+      // J the slowest bins need (measured: the rods' uncalibrated closure, J flat at 0.17-0.05)
+      double dumin = std::numeric_limits<double>::infinity();
+      for (double d : du)
+        if (d > 1e-12 * dumax) dumin = std::min(dumin, d);
+      if (why.empty() && std::isfinite(dumin) && jlo > 0 && std::isfinite(jlo)) {
+        const double Pmax = in.eta * dumin / (dyb * jlo);
+        double dense = 0;
+        for (std::size_t l = 0; l < n; ++l) {
+          const double Jl = in.eta * du[l] / (Pmax * dyb);
+          double a = cl.phi_min(), b = phi_jlo;  // J taken to fall with phi on [a, b]
+          for (int k = 0; k < 60; ++k) {
+            const double m = 0.5 * (a + b);
+            double Jm, mm, tm;
+            (cl.eval(m, Jm, mm, tm) && Jm > Jl ? a : b) = m;
+          }
+          dense += 0.5 * (a + b) / static_cast<double>(n);
+        }
+        if (dense < in.phi_bar)
+          why = "; the closure cannot give the small J of the slowest bins: its smallest J is " +
+                format_number(jlo) + " (at phi = " + format_number(phi_jlo) +
+                "), and with the slowest bin there the local balance reaches only mean(phi) = " +
+                format_number(dense) + " < phi_bar = " + format_number(in.phi_bar) +
+                " (its J does not fall far enough with phi: compare it with the data's at the "
+                "densest points, calibrate it, or use another --closure)";
+      }
     }
     throw InputError(
         "predict: the momentum balance did not converge (" +

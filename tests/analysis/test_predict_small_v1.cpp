@@ -126,7 +126,14 @@ TEST(PredictSmallV1, RodsClosureIsFlatUntilCalibrated) {
   EXPECT_NEAR(r.P / run.P, 1.0, 0.2);  // measured: 4 % high
   // uncalibrated, the balance has no solution: J cannot fall towards the stagnation planes
   auto raw_cl = closure_of(rel, rel.laws, ClosureMode::f1b, raw.largest_root(), run.in.phi_bar);
-  EXPECT_THROW(predict_profiles(run.in, raw_cl), InputError);
+  try {
+    predict_profiles(run.in, raw_cl);
+    FAIL() << "expected a refusal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot give the small J of the slowest bins"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PredictSmallV1, AutoBlendHandsOverBeforeF1aJams) {
