@@ -1,5 +1,6 @@
 // Bad, truncated or foreign files, missing groups and bad options give clear errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,8 +16,10 @@ using densus::testing::SyntheticRun;
 using densus::testing::SyntheticWriter;
 
 namespace {
+// per process: other checkouts on the same machine run these tests at the same time, and a
+// shared name let one test read another's half-written file (seen as a flaky failure)
 std::string tmp(const std::string& n) {
-  return (std::filesystem::temp_directory_path() / n).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n)).string();
 }
 std::string message_of(const std::function<void()>& f) {
   try {

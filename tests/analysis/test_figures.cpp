@@ -1,6 +1,7 @@
 // Figures from real data: panels whose every value is NaN or unusable on a log axis (a
 // quantity undefined in every bin) must still render, with the other panels intact.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,7 +13,9 @@
 using namespace densus::analysis;
 
 TEST(Figures, EmptyPanelsRender) {
-  const auto dir = std::filesystem::temp_directory_path() / "densus_test_figures";
+  // per process: other checkouts run this test at the same time
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("densus_test_figures_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   Figure f;
   Panel ok, nan_only, log_nonpositive;

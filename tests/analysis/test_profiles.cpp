@@ -1,6 +1,7 @@
 // Coarse-graining on synthetic runs with known fields: phi (both estimators), u_x, gammadot,
 // du, stress, P, mu, J, Theta_s; homogeneous whole-box values; rods by body and by member.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,8 +21,10 @@ using densus::testing::SyntheticRun;
 using densus::testing::SyntheticWriter;
 
 namespace {
+// per process: other checkouts on the same machine run these tests at the same time, and a
+// shared name let one test read another's half-written file (seen as a flaky failure)
 std::string tmp(const std::string& n) {
-  return (std::filesystem::temp_directory_path() / n).string();
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n)).string();
 }
 
 // Layered configuration: in bin b (width 1, Ly = 10) there are 2*(1 + b % 3) particles of
