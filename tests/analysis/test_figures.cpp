@@ -13,8 +13,9 @@
 using namespace densus::analysis;
 
 TEST(Figures, EmptyPanelsRender) {
+  // per process: other checkouts run this test at the same time
   const auto dir = std::filesystem::temp_directory_path() /
-                   (std::to_string(::getpid()) + "_densus_test_figures");
+                   ("densus_test_figures_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   Figure f;
   Panel ok, nan_only, log_nonpositive;

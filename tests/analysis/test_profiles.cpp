@@ -21,9 +21,10 @@ using densus::testing::SyntheticRun;
 using densus::testing::SyntheticWriter;
 
 namespace {
+// per process: other checkouts on the same machine run these tests at the same time, and a
+// shared name let one test read another's half-written file (seen as a flaky failure)
 std::string tmp(const std::string& n) {
-  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n))
-      .string();  // unique per process: checkouts test side by side
+  return (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + n)).string();
 }
 
 // Layered configuration: in bin b (width 1, Ly = 10) there are 2*(1 + b % 3) particles of

@@ -1,0 +1,210 @@
+#include "closure_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "error.hpp"
+#include "levmar.hpp"
+#include "text_io.hpp"
+
+namespace densus::analysis {
+
+namespace {
+// One calibrated parameter: laws[law].value[index], optionally a jamming point mapped as
+// phi_J = edge + exp(theta) so that it stays above the densest point its relation covers.
+struct Param {
+  std::size_t law = 0, index = 0;
+  bool jam = false;
+  double edge = 0;
+  double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
+  bool moved = false;              // unconstrained jamming point: prior just above the data
+};
+
+constexpr double kFailResidual = 5.0;
+
+// Writes fit coordinates q into L; tied F2 slopes (equal to alpha_2 in `tied`) follow alpha_2.
+void set_coords(const std::vector<CalibrationResult::Coord>& coords, const double* q,
+                const std::vector<LawFit>& tied, std::vector<LawFit>& L) {
+  for (std::size_t k = 0; k < coords.size(); ++k) {
+    const auto& c = coords[k];
+    L[c.law].value[c.index] = c.jam ? c.edge + std::exp(q[k]) : q[k];
+  }
+  for (std::size_t k = 0; k < L.size(); ++k)
+    if (L[k].name == "F2") {
+      const auto& o = tied[k].value;
+      if (o[1] == o[2]) L[k].value[1] = L[k].value[2];
+      if (o[3] == o[2]) L[k].value[3] = L[k].value[2];
+    }
+}  // ln units: a point the closure cannot evaluate
+
+constexpr double kMaxLogPriorWidth = 3.0;
+constexpr double kJamAboveEdge = 0.01;
+
+bool is_log_amplitude(const std::string& law, std::size_t index) {
+  return ((law == "F1b" || law == "F3") && index < 2) || (law == "F1a_IH" && index == 0) ||
+         (law == "F2" && index == 0);
+}
+
+double floor_of(const std::string& law, std::size_t index) {
+  // prior widths never below these: amplitudes are logarithms (0.1: 10 %), slopes and exponents
+  // dimensionless, jamming points in phi
+  if ((law == "F1b" || law == "F3" || law == "F1a_IH") && index == 2) return 0.005;
+  if (law == "F2" && index > 0) return 0.05;
+  if (law == "F1a_IH" && index == 1) return 0.05;
+  return 0.1;
+}
+}  // namespace
+
+CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
+                                    System system, ClosureMode mode, double phi_JH,
+                                    double blend_width) {
+  CalibrationResult out;
+  out.laws = laws;
+  Closure c0(laws, system, mode, phi_JH, blend_width);
+  choose_root_rule(c0, pts);
+  out.largest_root = c0.largest_root();
+  out.before = closure_fit(c0, pts);
+
+  std::vector<const Point*> ih;
+  double edge_all = 0, edge_below = 0;
+  for (const auto& p : pts) {
+    if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0)) continue;
+    ih.push_back(&p);
+    edge_all = std::max(edge_all, p.phi);
+    if (!std::isfinite(phi_JH) || p.phi < phi_JH) edge_below = std::max(edge_below, p.phi);
+  }
+  // which relations the closure uses (as Closure: rods and spheres without F1a_IH use F1b)
+  bool has_f1a = false;
+  for (const auto& l : laws) has_f1a = has_f1a || l.name == "F1a_IH";
+  const bool auto_f1b = system == System::rods || !has_f1a || !std::isfinite(phi_JH);
+  const bool use_f1a = mode == ClosureMode::f1a || (mode == ClosureMode::automatic && !auto_f1b);
+  const bool use_f1b = mode != ClosureMode::f1a;
+
+  std::vector<Param> par;
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    const auto& l = laws[k];
+    const bool used = l.name == "F2" || l.name == "F3" || (l.name == "F1b" && use_f1b) ||
+                      (l.name == "F1a_IH" && use_f1a);
+    if (!used) continue;
+    for (std::size_t i = 0; i < l.value.size(); ++i) {
+      // F2: a slope the collapse tied to alpha_2 (too few points on its branch) stays tied
+      if (l.name == "F2" && (i == 1 || i == 3) && l.value[i] == l.value[2]) continue;
+      Param p{k, i};
+      p.jam = l.name != "F2" && i == 2;
+      p.edge = l.name == "F1a_IH" ? edge_below : edge_all;
+      p.prior = l.value[i];
+      const double e = i < l.error.size() ? l.error[i] : std::nan("");
+      p.prior_sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
+      // an amplitude the collapse leaves free (ln D0 +- 4e4 with ln D0 + ln D1 fixed, when
+      // D1 (phi_J - phi)^2 << 1 on the data) is held within a factor e^3 of its collapse value:
+      // the closure cannot tell it either, and an unbounded direction made the covariance
+      // draws of the bands meaningless
+      if (is_log_amplitude(l.name, i)) p.prior_sd = std::min(p.prior_sd, kMaxLogPriorWidth);
+      // phi_J^IH of F1b or F3 that the collapse cannot place (above close packing, or with an
+      // error larger than its distance from the densest point) carries no information; the
+      // closure then reaches J -> 0 only through Theta_s -> 0, below every measured Theta_s
+      // (reduced-scale spheres, optimised weights: phi_J^IH 1.04 and 0.78, the held-out runs
+      // refused). The densest IH bins, at the stagnation planes where J -> 0, bound it from
+      // below, and the paper finds it near random close packing: the prior is put just above
+      // them, edge + kJamAboveEdge +- kJamAboveEdge
+      if (p.jam && l.name != "F1a_IH" &&
+          (l.value[i] > kPhiCloseMax || !(std::isfinite(e) && e < l.value[i] - p.edge))) {
+        p.prior = p.edge + kJamAboveEdge;
+        p.prior_sd = kJamAboveEdge;
+        p.moved = true;
+      }
+      par.push_back(p);
+    }
+  }
+  out.n_parameters = par.size();
+  if (ih.size() < 3 || par.empty()) {
+    out.after = out.before;
+    out.message = "not calibrated: " + std::to_string(ih.size()) + " inhomogeneous points";
+    return out;
+  }
+
+  for (const auto& p : par) out.coords.push_back({p.law, p.index, p.jam, p.edge});
+  auto apply = [&](const double* q, std::vector<LawFit>& L) { set_coords(out.coords, q, laws, L); };
+  LmProblem prob;
+  prob.n_residuals = 3 * ih.size() + par.size();
+  prob.max_iterations = 300;
+  for (const auto& p : par)
+    prob.start.push_back(p.jam ? std::log(std::max(p.prior - p.edge, 1e-3)) : p.prior);
+  std::vector<LawFit> work = laws;
+  prob.residuals = [&](const double* q, double* r) {
+    apply(q, work);
+    std::size_t m = 0;
+    bool ok = true;
+    Closure cl(work, system, mode, phi_JH, blend_width);
+    cl.set_largest_root(out.largest_root);
+    for (const Point* p : ih) {
+      double J, mu, th;
+      const bool e = ok && cl.eval(p->phi, J, mu, th);
+      r[m++] = e ? std::log(J / p->J) : kFailResidual;
+      r[m++] = e ? std::log(mu / p->mu) : kFailResidual;
+      r[m++] = e ? std::log(th / p->theta) : kFailResidual;
+    }
+    for (std::size_t k = 0; k < par.size(); ++k) {
+      const double v = par[k].jam ? par[k].edge + std::exp(q[k]) : q[k];
+      r[m++] = (v - par[k].prior) / par[k].prior_sd;
+    }
+  };
+  LmResult res;
+  try {
+    res = levmar(prob, true);
+  } catch (const InputError& e) {
+    out.after = out.before;
+    out.coords.clear();
+    out.message = std::string("not calibrated: ") + e.what();
+    return out;
+  }
+  apply(res.p.data(), out.laws);
+  for (std::size_t k = 0; k < par.size(); ++k) {
+    const auto& p = par[k];
+    auto& l = out.laws[p.law];
+    const double sd = res.err.size() > k ? res.err[k] : std::nan("");
+    if (l.error.size() > p.index)
+      l.error[p.index] = p.jam ? std::exp(res.p[k]) * sd : sd;  // delta method for the map
+  }
+  for (auto& l : out.laws)
+    if (l.name == "F2" || l.name == "F3" || l.name == "F1b" || l.name == "F1a_IH")
+      l.message += "; calibrated with the closure on the IH points";
+  Closure c1(out.laws, system, mode, phi_JH, blend_width);
+  c1.set_largest_root(out.largest_root);
+  out.after = closure_fit(c1, pts);
+  out.iterations = res.iterations;
+  out.q = res.p;
+  out.cov = res.cov;
+  out.converged = res.converged;
+  out.message = res.message;
+  for (const auto& p : par)
+    if (p.moved)
+      out.message += "; " + out.laws[p.law].name + " phi_J^IH, unconstrained in the collapse (" +
+                     format_number(laws[p.law].value[p.index]) + "), started just above the data";
+
+  // calibration must not make the closure worse than the collapse fits it started from
+  const auto sum = [](const ClosureFit& f) {
+    return f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta;
+  };
+  if (out.before.n == out.after.n && !(sum(out.after) <= sum(out.before))) {
+    out.laws = laws;
+    out.after = out.before;
+    out.coords.clear();
+    out.q.clear();
+    out.cov.clear();
+    out.message = "kept the collapse fits (calibration did not improve the closure)";
+  }
+  return out;
+}
+
+std::vector<LawFit> laws_at(const CalibrationResult& cal, const std::vector<double>& q) {
+  if (q.size() != cal.coords.size())
+    throw InputError("laws_at: " + std::to_string(q.size()) + " coordinates for " +
+                     std::to_string(cal.coords.size()) + " parameters");
+  std::vector<LawFit> L = cal.laws;
+  set_coords(cal.coords, q.data(), cal.laws, L);
+  return L;
+}
+
+}  // namespace densus::analysis
