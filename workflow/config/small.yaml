@@ -1,29 +1,43 @@
 # Reduced-scale study for a 2-core workstation (measured times in docs/reproduction/README.md):
 #   snakemake --cores 2 --configfile workflow/config/small.yaml
-# Frictional spheres at mu_p = 0.2 and 0.5, frictionless rods AR 1.5. Sinusoidal boxes
-# 8 x 24 x 8 (spheres) and 7 x 21 x 7 (rods), about a quarter of the paper's Ly; homogeneous
-# boxes 1:2:1 (edges above twice the neighbour range at these N). kappa keeps the largest
-# shear rate 2 pi kappa / Ly at 0.0094 (St < 0.01). Strain 8 of the sinusoidal runs: shear-
-# induced migration over Ly/4 (~6a) settles within ~4 strain units here (its time grows as
-# Ly^2; ~12 at Ly = 40); the MSER test finds the steady window of every run.
+# Frictional spheres at mu_p = 0.2 and 0.5, frictionless rods AR 1.5.
+# Sized to ~4400 CPU-s of simulation (measured 7e-7 CPU-s per sphere-step, 1e-6 per rod member-
+# step with the implicit integrator at dt 2.45e-3; ~4e4 steps per strain unit at rate 0.01), i.e.
+# about an hour on an idle 2-core workstation (one run per core) and 75 min at one free core.
+# - Sinusoidal (training) boxes 10 x 40 x 10 (spheres, ~250-320 particles) and 8 x 32 x 8 (rods,
+#   ~290-350 member spheres), 0.4 of the paper's Ly. kappa keeps the largest shear rate
+#   2 pi kappa / Ly at 0.0094 (St < 0.01). Shear-induced migration takes ~12 strain units at
+#   Ly = 40 (its time grows as Ly^2; ~8 at Ly = 32): strain 24 (spheres) and 16 (rods) leave a
+#   steady window of about half the run, which MSER finds and records.
+# - Homogeneous series: seven points (six for rods) up to just below phi_J^H (~0.625 at mu_p
+#   0.2, ~0.595 at 0.5, ~0.615 for rods AR 1.5, from the previous study), enough for the split
+#   F1a fit (separate eta_0, phi_J for H and IH data) and eta_0^IH/eta_0^H. Rods stay below 0.62
+#   (the rod packer's reach).
+# - Held out (never in fit or collapse; phi_bar within 0.50-0.60, where issue 11 measures the
+#   prediction): spheres mu_p 0.2 Kolmogorov at a phi_bar and a kappa not trained on, and a
+#   two-harmonic flow; one Kolmogorov run at a new phi_bar for mu_p 0.5 and for rods.
 name: small
 description: >-
   Reduced-scale reproduction of Bhowmik & Ness (2025): frictional spheres at mu_p = 0.2 and
-  0.5, frictionless rods of AR 1.5; homogeneous and sinusoidal runs for the laws and
-  collapses, and held-out runs (a Kolmogorov run at a new phi_bar and kappa, a two-harmonic
-  flow) for the predictions.
+  0.5, frictionless rods of AR 1.5; homogeneous (7 and 6 points up to near phi_J^H) and
+  sinusoidal runs (5 and 4 phi_bar, boxes 10 x 40 x 10 and 8 x 32 x 8) for the laws and
+  collapses, and held-out runs (Kolmogorov at a new phi_bar, at mu_p 0.2 also a new kappa; a
+  two-harmonic flow) for the predictions.
 engine:
   integrator: implicit   # --integrator of the scene scripts (implicit | shardlow | explicit); the fastest correct one
   log_term: false        # squeeze-only lubrication, as in the README's validation runs
   threads_per_run: 1     # one run per core: --cores N runs N simulations at once
   seed: 1
+  dt_estimate: {explicit: 2.0e-4, implicit: 2.45e-3, shardlow: 1.22e-3}  # run-time estimates only
+  seconds_per_particle_step: 7.0e-7   # measured here (one thread), for the run-time estimates
 analysis:
   bin_width: 1.0
   phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer
-  # du window +-delta (SPEC §6): the paper's 0.1a in a 20a x 20a cross-section holds as many
-  # neighbours as +-0.6a in our 8a x 8a one (+-0.8a in the rods' 7a x 7a); with 0.1a over a
-  # third of the particles had no neighbour at all (du = 0, a biased Theta_s).
-  delta: 0.6
+  # du window +-delta (SPEC §6): the paper's 0.1a in a 20a x 20a cross-section (a window of
+  # 80 a^3) holds as many neighbours as +-0.4a in our 10a x 10a one (+-0.6a in the rods'
+  # 8a x 8a); with 0.1a a third of the particles had no neighbour at all (du = 0, a biased
+  # Theta_s).
+  delta: 0.4
   bootstrap: 50
   weights: paper         # master curves used by the predictions: paper | optimum
   closure: auto
@@ -31,20 +45,24 @@ systems:
   spheres_mup0.2:
     particles: spheres
     mu_p: 0.2
-    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59], n: 120, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [8, 24, 8], kappa: 0.036, strain: 8}
+    homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60, 0.61], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    inhomogeneous: {phi_bar: [0.48, 0.52, 0.56, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 24}
     unseen:
-      kolmogorov: [{phi_bar: 0.58, kappa: 0.03}]
-      two_harmonic: [{phi_bar: 0.56, kappa1: 0.026, kappa2: 0.006}]
+      kolmogorov: [{phi_bar: 0.54, kappa: 0.045}]
+      two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008}]
   spheres_mup0.5:
     particles: spheres
     mu_p: 0.5
-    homogeneous: {phi: [0.50, 0.53, 0.555, 0.57], n: 120, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.52, 0.56, 0.60], box: [8, 24, 8], kappa: 0.036, strain: 8}
+    homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575, 0.585], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    inhomogeneous: {phi_bar: [0.48, 0.52, 0.56, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 24}
+    unseen:
+      kolmogorov: [{phi_bar: 0.54}]
   rods_ar1.5:
     particles: rods
     aspect_ratio: 1.5
     mu_p: 0.0
-    delta: 0.8
-    homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
-    inhomogeneous: {phi_bar: [0.55, 0.58, 0.61], box: [7, 21, 7], kappa: 0.0315, strain: 8}
+    delta: 0.6
+    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    inhomogeneous: {phi_bar: [0.50, 0.54, 0.58, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 16}
+    unseen:
+      kolmogorov: [{phi_bar: 0.56}]
