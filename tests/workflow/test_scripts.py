@@ -52,3 +52,62 @@ def test_try_step_missing_program(tmp_path):
     st = tmp_path / "x.status"
     run(os.path.join(SCRIPTS, "try_step.py"), str(st), str(tmp_path / "l"), "--", "/nonexistent/x")
     assert st.read_text().startswith("failed (exit 127)")
+
+
+def _f1a_module():
+    sys.path.insert(0, SCRIPTS)
+    import f1a_fixed_nu
+    return f1a_fixed_nu
+
+
+def _collapse_file(path, h, ih):
+    """A collapse file whose /points follow mu/J = eta_0 (phi_J - phi)^-2 exactly (mu = 1)."""
+    import h5py
+    import numpy as np
+    rows = [(phi, 1, e0, pj) for phi, e0, pj in h] + [(phi, 0, e0, pj) for phi, e0, pj in ih]
+    phi = np.array([r[0] for r in rows])
+    J = np.array([(r[3] - r[0]) ** 2 / r[2] for r in rows])
+    with h5py.File(path, "w") as f:
+        f.attrs["phi_JH"] = 0.6
+        g = f.create_group("points")
+        for k, v in dict(phi=phi, J=J, J_err=0.05 * J, mu=np.ones_like(J), mu_err=np.full_like(J, 0.05),
+                         homogeneous=np.array([r[1] for r in rows], dtype=np.int8)).items():
+            g[k] = v
+
+
+def test_f1a_fixed_nu_exact(tmp_path):
+    """Exact power laws give back eta_0, phi_J and the ratio; IH points above phi_J^H are
+    left out unless all_ih (they lie on a different curve here, so the two fits differ)."""
+    m = _f1a_module()
+    h = [(x, 0.05, 0.61) for x in (0.50, 0.53, 0.55, 0.57, 0.59)]
+    ih = [(x, 0.125, 0.64) for x in (0.48, 0.52, 0.55, 0.58, 0.595)]
+    above = [(x, 0.3, 0.70) for x in (0.61, 0.62, 0.63)]
+    path = tmp_path / "c.h5"
+    _collapse_file(path, h, ih + above)
+    r = m.ratio_fixed_nu(str(path), nu=2.0)
+    assert r["n_H"] == 5 and r["n_IH"] == 5
+    assert abs(r["H"]["phi_J"] - 0.61) < 1e-7 and abs(r["IH"]["phi_J"] - 0.64) < 1e-7
+    assert abs(math.exp(r["H"]["c"]) - 0.05) < 1e-7 and abs(r["ratio"] - 2.5) < 1e-6
+    assert r["H"]["chi2"] < 1e-12 and not r["H"]["at_edge"] and not r["IH"]["at_edge"]
+    a = m.ratio_fixed_nu(str(path), nu=2.0, all_ih=True)
+    assert a["n_IH"] == 8 and a["IH"]["chi2"] > 1  # the three points off the curve count now
+
+
+def test_f1a_fixed_nu_errors_and_edge():
+    """The curvature errors match the linear-regression error of ln eta_0 at known phi_J; a
+    jamming point driven onto the densest point is flagged; fewer than 3 points: no fit."""
+    import numpy as np
+    m = _f1a_module()
+    phi = np.array([0.50, 0.53, 0.55, 0.57, 0.59])
+    y = np.log(0.05) - 2 * np.log(0.61 - phi)
+    f = m.fit_fixed_nu(phi, y, np.full(5, 0.1), 2.0)
+    # linearised least squares: cov = sigma^2 (A^T A)^-1, A = [dy/dc, dy/dphi_J] = [1, -2/(phi_J - phi)]
+    A = np.column_stack([np.ones(5), -2 / (0.61 - phi)])
+    cov = 0.1**2 * np.linalg.inv(A.T @ A)
+    assert abs(f["phi_J"] - 0.61) < 1e-8
+    assert abs(f["c_err"] / math.sqrt(cov[0, 0]) - 1) < 1e-3
+    assert abs(f["phi_J_err"] / math.sqrt(cov[1, 1]) - 1) < 1e-3
+    # y rising faster than any (phi_J - phi)^-2 allows near the densest point: phi_J -> max(phi)
+    f = m.fit_fixed_nu(phi, np.log(0.05) - 6 * np.log(0.6 - phi), np.full(5, 0.1), 2.0)
+    assert f["at_edge"]
+    assert m.fit_fixed_nu(phi[:2], y[:2], np.full(2, 0.1), 2.0) is None

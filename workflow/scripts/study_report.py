@@ -12,6 +12,7 @@ import json
 import math
 import os
 import re
+import sys
 
 # Paper values (Bhowmik & Ness 2025; SPEC §7). Keys: (system kind, law, parameter).
 # Where the paper gives a value for other mu_p / AR only, the text says which.
@@ -86,18 +87,54 @@ def bench_rows(out, rule):
     return rows
 
 
+MU_P, AR = {}, {}  # per system, filled by main() from the config
+FIXED_NU = {}  # per sphere system: F1a refitted at nu = 2 (f1a_fixed_nu.py), filled by main()
+FIXED_NU_ALL = {}  # the same with every IH point (not only those below phi_J^H)
+
+
+def _nearest_spheres(mu_p, _ar):
+    # the paper gives F2 exponents at mu_p 0.1 and 0.5 only: compare with the nearer one
+    return ("μ_p 0.1", (1.0, 0.85, 0.55)) if mu_p < 0.3 else ("μ_p 0.5", (0.9, 0.75, 0.55))
+
+
+def _nearest_rods(_mu_p, ar):
+    if ar is None:
+        return None
+    return ("AR 1.5", (1.06, 0.83, 0.59)) if ar < 2.25 else ("AR 3", (0.94, 0.78, 0.48))
+
+
+F2_NEAREST = {"spheres": _nearest_spheres, "rods": _nearest_rods}
+
+
+def _law_value(fit, law, name):
+    v = (fit or {}).get("laws", {}).get(law, {}).get(name)
+    return (v["value"], v["error"]) if isinstance(v, dict) and "value" in v else None
+
+
 def _get(col, law, name, optimum=False):
     key = "master_curves_optimised_weights" if optimum else "master_curves_paper_weights"
     v = (col or {}).get(key, {}).get(law, {}).get(name)
     return (v["value"], v["error"]) if isinstance(v, dict) and "value" in v else None
 
 
-def findings(out, systems, kinds):
+def findings(out, systems, kinds, runs):
     """The paper's headline findings, each with this study's numbers and a stated test."""
     rows = []
     cols = {s: (load_json(f"{out}/collapse/{s}.json")
                 if status(f"{out}/collapse/{s}.status") == "ok" else None) for s in systems}
+    fits = {s: (load_json(f"{out}/fit/{s}.json")
+                if status(f"{out}/fit/{s}.status") == "ok" else None) for s in systems}
     spheres = [s for s in systems if kinds[s] == "spheres"]
+    # 0. phi_J^H (homogeneous, `phi = phi_J^H - B J^beta`) falls with mu_p
+    hj = {s: _law_value(fits[s], "phi_J", "phi_J^H") for s in spheres}
+    hj = {s: v for s, v in hj.items() if v}
+    if len(hj) >= 2:
+        (s1, (a, ea)), (s2, (b, eb)) = sorted(hj.items(), key=lambda kv: MU_P[kv[0]])[:2]
+        z = (a - b) / math.hypot(ea, eb) if ea > 0 or eb > 0 else float("inf")
+        rows.append("| φ_J^H falls with μ_p (Fig. 3b inset) | "
+                    + ", ".join(f"{s} (μ_p {MU_P[s]:g}): {fmt(*v)}" for s, v in hj.items())
+                    + f" | φ_J^H(μ_p {MU_P[s1]:g}) − φ_J^H(μ_p {MU_P[s2]:g}) = {a - b:.3g} = "
+                    f"{z:.1f} σ > 2 σ: {'yes' if z > 2 else 'no'} |")
     # 1. phi_J^IH close to random close packing and independent of mu_p (spheres)
     for law, name in (("F1a_IH", "phi_J"), ("F1b", "phi_J^IH"), ("F3", "phi_J^IH")):
         vals = {s: _get(cols[s], law, name) for s in spheres}
@@ -115,6 +152,18 @@ def findings(out, systems, kinds):
         rows.append(f"| φ_J^IH from `{law}` ≈ φ_RCP ≈ 0.64, independent of μ_p | {text}{same} | "
                     f"within max(0.02, 2σ) of 0.64 (σ ≤ 0.03 to count): "
                     f"{('yes' if near else 'no') if resolved else 'not resolved'} |")
+        # the inhomogeneous flows jam above the homogeneous phi_J^H (the paper's central point)
+        above = []
+        for s, (v, e) in (vals.items() if law != "F1a_IH" else ()):  # F1a_IH: phi < phi_J^H only
+            h = _law_value(fits[s], "phi_J", "phi_J^H")
+            if h:
+                z = (v - h[0]) / math.hypot(e, h[1]) if e > 0 or h[1] > 0 else float("inf")
+                above.append((s, v - h[0], z))
+        if above:
+            rows.append(f"| φ_J^IH (`{law}`) > φ_J^H: inhomogeneous flow reaches denser states | "
+                        + ", ".join(f"{s}: φ_J^IH − φ_J^H = {d:.3g} ({z:.1f} σ)" for s, d, z in above)
+                        + " | difference > 2 σ: "
+                        + ", ".join(f"{'yes' if z > 2 else 'no'}" for _, _, z in above) + " |")
     # 2. eta_0^IH / eta_0^H about 2-3
     for s in spheres:
         h, ih = _get(cols[s], "F1a_H", "ln_eta_0"), _get(cols[s], "F1a_IH", "ln_eta_0")
@@ -124,11 +173,35 @@ def findings(out, systems, kinds):
             ok = 1.5 <= r <= 3.5
             rows.append(f"| η_0^IH/η_0^H ≈ 2–3 ({s}) | {fmt(r, e)} | in [1.5, 3.5] (error ≤ 50% to "
                         f"count): {('yes' if ok else 'no') if e <= 0.5 * r else 'not resolved'} |")
-        nu = _get(cols[s], "F1a_IH", "nu")
-        if nu:
-            ok = abs(nu[0] - 2) <= max(0.3, 2 * nu[1])
-            rows.append(f"| ν ≈ 2 in F1a ({s}, inhomogeneous) | {fmt(*nu)} | within max(0.3, 2σ) of 2 "
-                        f"(σ ≤ 0.5 to count): {('yes' if ok else 'no') if 0 < nu[1] <= 0.5 else 'not resolved'} |")
+        elif ih:
+            rows.append(f"| η_0^IH/η_0^H ≈ 2–3 ({s}) | no F1a_H fit (it needs ≥ 5 homogeneous "
+                        f"points) | not tested |")
+        for sel, fx in (("IH φ < φ_J^H", FIXED_NU.get(s)), ("all IH", FIXED_NU_ALL.get(s))):
+            if not fx:
+                continue
+            r, e = fx["ratio"], fx["ratio_err"]
+            ok = 1.5 <= r <= 3.5
+            edge = fx["H"]["at_edge"] or fx["IH"]["at_edge"]
+            note = " (a φ_J on the densest data point: not resolved)" if edge else ""
+            rows.append(f"| η_0^IH/η_0^H ≈ 2–3 at a common ν = {fx['nu']:g} ({s}, {sel}) | "
+                        f"{fmt(r, e)}{note} | in [1.5, 3.5] (error ≤ 50% to count): "
+                        f"{('yes' if ok else 'no') if e <= 0.5 * r and not edge else 'not resolved'} |")
+            (ph, eh), (pi, ei) = ((fx[k]["phi_J"], fx[k]["phi_J_err"]) for k in ("H", "IH"))
+            z = (pi - ph) / math.hypot(ei, eh) if ei > 0 or eh > 0 else float("inf")
+            near = abs(pi - 0.64) <= max(0.02, 2 * ei)
+            rows.append(f"| φ_J^IH ≈ φ_RCP ≈ 0.64 and > φ_J^H, F1a at ν = {fx['nu']:g} ({s}, {sel}) | "
+                        f"φ_J^IH {fmt(pi, ei)}, φ_J^H {fmt(ph, eh)}{note}: difference "
+                        f"{pi - ph:.3g} = {z:.1f} σ | φ_J^IH within max(0.02, 2σ) of 0.64 (σ ≤ 0.03 "
+                        f"to count): "
+                        f"{('yes' if near else 'no') if 0 < ei <= 0.03 and not edge else 'not resolved'}; "
+                        f"difference > 2 σ: {('yes' if z > 2 else 'no') if not edge else 'not resolved'} |")
+        for law, which in (("F1a_H", "homogeneous"), ("F1a_IH", "inhomogeneous")):
+            nu = _get(cols[s], law, "nu")
+            if nu:
+                ok = abs(nu[0] - 2) <= max(0.3, 2 * nu[1])
+                rows.append(f"| ν ≈ 2 in F1a ({s}, {which}) | {fmt(*nu)} | within max(0.3, 2σ) of 2 "
+                            f"(σ ≤ 0.5 to count): "
+                            f"{('yes' if ok else 'no') if 0 < nu[1] <= 0.5 else 'not resolved'} |")
     # 3. the paper's weights are (close to) optimal; exponents of F2
     for s in systems:
         col = cols[s]
@@ -148,19 +221,145 @@ def findings(out, systems, kinds):
             dec = a[0][0] > a[1][0] > a[2][0]
             rows.append(f"| F2 exponents fall with decreasing J: {paper} ({s}) | "
                         f"{', '.join(fmt(*x) for x in a)} | α_1 > α_2 > α_3: {'yes' if dec else 'no'} |")
+            ref = F2_NEAREST[kinds[s]](MU_P[s], AR.get(s))
+            if ref:
+                tag, vals = ref
+                agree = [abs(x[0] - v) <= max(0.05, 2 * x[1]) if 0 < x[1] <= 0.15 else None
+                         for x, v in zip(a, vals)]
+                rows.append(f"| F2 exponents equal the paper's at {tag}: "
+                            f"{', '.join(f'{v:g}' for v in vals)} ({s}) | "
+                            f"{', '.join(fmt(*x) for x in a)} | each within max(0.05, 2σ) (σ ≤ 0.15 to count): "
+                            + ", ".join({True: 'yes', False: 'no', None: 'not resolved'}[g]
+                                        for g in agree) + " |")
+    rows += prediction_findings(out, runs)
     if not rows:
         return []
     return ["## The paper's findings at this scale", "",
             "Each row states the test applied; 'no' means the finding is not reproduced by "
             "these data at this scale (or the data cannot resolve it), not that the paper is "
-            "wrong. Predictions: next section.", "",
+            "wrong. Prediction errors per run: next section.", "",
             "| finding (paper) | this study | test |", "|---|---|---|"] + rows + [""]
+
+
+def flow_of(r):
+    """The imposed flow of a run, in words: Kolmogorov kappa, or the two-harmonic kappa1, kappa2."""
+    th = r.get("two_harmonic")
+    if th:
+        return f"two-harmonic κ1 {th['kappa1']:g}, κ2 {th['kappa2']:g}"
+    k = re.search(r"--kappa (\S+)", r.get("args", ""))
+    return f"Kolmogorov κ {float(k.group(1)):g}" if k else "—"
+
+
+def prediction(out, key):
+    """(status, errors) of one prediction; errors: dict phi, J, mu, Theta_s, P_ratio or None."""
+    st = status(f"{out}/predict/{key}.status")
+    if st != "ok":
+        return st, None
+    try:
+        with open(f"{out}/predict/{key}.txt") as f:
+            txt = f.read()
+    except OSError:
+        return "ok, but no text output", None
+    m = re.search(r"RMS relative error phi (\S+), J (\S+), mu (\S+), Theta_s (\S+)", txt)
+    if not m:
+        return "ok, but no RMS errors in its output", None
+    err = dict(zip(("phi", "J", "mu", "Theta_s"), (float(x.rstrip(",;")) for x in m.groups())))
+    p = re.search(r"\bP = (\S+?),", txt)
+    pm = re.search(r"measured P = (\S+?)\)", txt)
+    err["P_ratio"] = float(p.group(1)) / float(pm.group(1)) if p and pm else float("nan")
+    return st, err
+
+
+PRED_Q = ("phi", "J", "mu", "Theta_s")
+# "reasonably accurate" (the paper's words) made a test: RMS relative error of phi at most 5 %
+# and of J, mu, Theta_s at most 30 % (the measured profiles' own scatter is ~10-20 % per bin)
+PRED_TOL = {"phi": 0.05, "J": 0.3, "mu": 0.3, "Theta_s": 0.3}
+
+
+def predictions_section(out, runs):
+    head = ["| system | run | flow | φ̄ | status | P pred / meas | φ | J | μ | Θ_s |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    held, train, done = [], [], []
+    for key, r in runs.items():
+        if r["role"] not in ("unseen", "inhomogeneous"):
+            continue
+        st, err = prediction(out, key)
+        sys_, run = key.split("/", 1)
+        cells = f"| {sys_} | {run} | {flow_of(r)} | {r['phi']:g} |"
+        if err:
+            row = (f"{cells} ok | {fmt(err['P_ratio'])} | "
+                   + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + " |")
+            if r["role"] == "unseen":
+                done.append((key, err))
+        else:
+            row = f"{cells} {st.replace('|', '/')} | | | | | |"
+        (held if r["role"] == "unseen" else train).append(row)
+    lines = ["## Predictions from U(y) alone", "",
+             "`densus-analyze predict --measured`: the profiles predicted from the imposed U(y) "
+             "alone (scaling relations of the collapse, paper weights) against the simulated ones; "
+             "RMS relative error sqrt(mean(((pred − meas)/meas)²)) over the bins, and the ratio of "
+             "the predicted to the measured mean pressure.", "",
+             "### Held-out runs (never used in fit or collapse)", "",
+             "Kolmogorov runs at a φ̄ (and κ) not in the collapse, as the paper's Fig. 6, and the "
+             "two-harmonic flow `U_x = κ1 sin(2πy/Ly) + κ2 sin(4πy/Ly)`, a flow shape the paper "
+             "never tried (driven through `--profile`, predicted with `predict --table`).", ""]
+    lines += (head + held) if held else ["No held-out runs in this config."]
+    lines.append("")
+    if done:
+        mean = {q: sum(e[q] for _, e in done) / len(done) for q in PRED_Q}
+        ok = [k for k, e in done if all(e[q] <= PRED_TOL[q] for q in PRED_Q)]
+        lines += [f"Mean over the {len(done)} held-out predictions that converged: "
+                  + ", ".join(f"{q} {mean[q]:.3g}" for q in PRED_Q)
+                  + f". Within φ ≤ {PRED_TOL['phi']:g} and J, μ, Θ_s ≤ {PRED_TOL['J']:g}: "
+                  f"{len(ok)} of {len(held)} held-out runs"
+                  + (f" ({', '.join(ok)})" if ok else "") + ".", ""]
+    if train:
+        lines += ["### Runs of the collapse (in-sample, for reference)", ""] + head + train + [""]
+    return lines
+
+
+def prediction_findings(out, runs):
+    """Findings row: the paper calls its predictions of held-out flows reasonably accurate."""
+    held = [k for k, r in runs.items() if r["role"] == "unseen"]
+    if not held:
+        return []
+    parts, n_ok = [], 0
+    for k in held:
+        st, err = prediction(out, k)
+        if err:
+            good = all(err[q] <= PRED_TOL[q] for q in PRED_Q)
+            n_ok += good
+            parts.append(f"{k}: " + ", ".join(f"{q} {err[q]:.2g}" for q in PRED_Q))
+        else:
+            parts.append(f"{k}: not converged")
+    return ["| predictions of held-out flows \"reasonably accurate\" | RMS relative errors: "
+            + "; ".join(parts) + f" | φ ≤ {PRED_TOL['phi']:g} and J, μ, Θ_s ≤ {PRED_TOL['J']:g}: "
+            f"{n_ok} of {len(held)} |"]
 
 
 def main(sm):
     out = sm.params.out
     runs = sm.params.runs
     systems = sm.params.systems
+    for s, v in sm.config["systems"].items():
+        MU_P[s], AR[s] = v["mu_p"], v.get("aspect_ratio")
+    sys.path.insert(0, sm.scriptdir or os.path.dirname(os.path.abspath(__file__)))
+    from f1a_fixed_nu import ratio_fixed_nu
+    for s in systems:
+        if sm.params.kinds[s] == "spheres" and status(f"{out}/collapse/{s}.status") == "ok":
+            try:
+                fx = ratio_fixed_nu(f"{out}/collapse/{s}.h5", nu=2.0)
+            except (OSError, KeyError, ValueError) as e:
+                print(f"study_report: {s}: F1a at fixed nu not fitted ({e})", file=sys.stderr)
+                fx = None
+            if fx:
+                FIXED_NU[s] = fx
+                try:
+                    fa = ratio_fixed_nu(f"{out}/collapse/{s}.h5", nu=2.0, all_ih=True)
+                except (OSError, KeyError, ValueError):
+                    fa = None
+                if fa:
+                    FIXED_NU_ALL[s] = fa
     lines = [f"# densus study `{sm.params.name}`", "",
              sm.params.description.strip(), "",
              "Made by the Snakemake workflow in `workflow/` "
@@ -220,8 +419,27 @@ def main(sm):
     if notes:
         lines += ["Steps that did not succeed:", ""] + notes + [""]
     if ratio_rows:
-        lines += ["η_0^IH / η_0^H (F1a, exp of the difference of the fitted ln η_0):", "",
+        lines += ["η_0^IH / η_0^H (F1a, exp of the difference of the fitted ln η_0, each with "
+                  "its own ν):", "",
                   "| system | η_0^IH/η_0^H | paper |", "|---|---|---|"] + ratio_rows + [""]
+    if FIXED_NU:
+        lines += ["F1a refitted with ν fixed at 2 (the paper's value) for both the homogeneous "
+                  "and the inhomogeneous points (those below φ_J^H, as in F1a_IH, and all of "
+                  "them), so that η_0^IH/η_0^H compares curves of one exponent "
+                  "(`workflow/scripts/f1a_fixed_nu.py`; with ν free, ln η_0 follows ν):", "",
+                  "| system | points H / IH | ln η_0^H | φ_J^H | ln η_0^IH | φ_J^IH | "
+                  "η_0^IH/η_0^H | paper |", "|---|---|---|---|---|---|---|---|"]
+        for s in FIXED_NU:
+            for sel, fx in (("IH φ < φ_J^H", FIXED_NU[s]), ("all IH", FIXED_NU_ALL.get(s))):
+                if not fx:
+                    continue
+                h, i = fx["H"], fx["IH"]
+                edge = {k: " (on the densest point)" if fx[k]["at_edge"] else "" for k in ("H", "IH")}
+                lines.append(f"| {s} ({sel}) | {fx['n_H']} / {fx['n_IH']} | {fmt(h['c'], h['c_err'])} | "
+                             f"{fmt(h['phi_J'], h['phi_J_err'])}{edge['H']} | {fmt(i['c'], i['c_err'])} | "
+                             f"{fmt(i['phi_J'], i['phi_J_err'])}{edge['IH']} | "
+                             f"{fmt(fx['ratio'], fx['ratio_err'])} | {PAPER_RATIO['spheres']} |")
+        lines.append("")
     if weight_rows:
         lines += ["## Optimised weights", "",
                   "Weight of each relation that minimises the Houdayer–Hartmann collapse measure "
@@ -230,37 +448,9 @@ def main(sm):
                   "| system | relation | weight | optimum | S+1 interval | bootstrap sd | S_min | "
                   "paper | S(paper) |", "|---|---|---|---|---|---|---|---|---|"] + weight_rows + [""]
 
-    lines += findings(out, systems, sm.params.kinds)
+    lines += findings(out, systems, sm.params.kinds, runs)
 
-    lines += ["## Predictions from U(y) alone", "",
-              "`densus-analyze predict --measured`: RMS relative error over the bins. "
-              "*unseen*: runs never used in fit or collapse (Kolmogorov at a new φ̄ or κ, and the "
-              "two-harmonic flow `κ1 sin(2πy/Ly) + κ2 sin(4πy/Ly)`); *inhomogeneous*: runs of the "
-              "collapse, for reference.", "",
-              "| system | run | role | status | P pred / meas | φ | J | μ | Θ_s |",
-              "|---|---|---|---|---|---|---|---|---|"]
-    for key, r in runs.items():
-        if r["role"] not in ("unseen", "inhomogeneous"):
-            continue
-        st = status(f"{out}/predict/{key}.status")
-        txt = ""
-        if st == "ok":
-            try:
-                with open(f"{out}/predict/{key}.txt") as f:
-                    txt = f.read()
-            except OSError:
-                pass
-        m = re.search(r"RMS relative error phi (\S+), J (\S+), mu (\S+), Theta_s (\S+)", txt)
-        p = re.search(r"P = (\S+),", txt)
-        pm = re.search(r"measured P = (\S+)\)", txt)
-        sys_, run = key.split("/", 1)
-        if m:
-            ratio = f"{float(p.group(1)) / float(pm.group(1)):.3g}" if p and pm else "—"
-            lines.append(f"| {sys_} | {run} | {r['role']} | ok | {ratio} | " +
-                         " | ".join(f"{float(x):.3g}" for x in m.groups()) + " |")
-        else:
-            lines.append(f"| {sys_} | {run} | {r['role']} | {st.replace('|', '/')} | | | | | |")
-    lines.append("")
+    lines += predictions_section(out, runs)
 
     lines += ["## Run times", "",
               "Snakemake benchmarks (`benchmarks/`): wall time and CPU time of each simulation. "
