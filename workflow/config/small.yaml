@@ -46,23 +46,23 @@ systems:
     particles: spheres
     mu_p: 0.2
     homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60, 0.61], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    inhomogeneous: {phi_bar: [0.48, 0.52, 0.56, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 24}
+    inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 20}
     unseen:
-      kolmogorov: [{phi_bar: 0.54, kappa: 0.045}]
-      two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008}]
+      kolmogorov: [{phi_bar: 0.54, kappa: 0.045, strain: 14}]
+      two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008, strain: 14}]
   spheres_mup0.5:
     particles: spheres
     mu_p: 0.5
     homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575, 0.585], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    inhomogeneous: {phi_bar: [0.48, 0.52, 0.56, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 24}
+    inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.62], box: [10, 40, 10], kappa: 0.06, strain: 20}
     unseen:
-      kolmogorov: [{phi_bar: 0.54}]
+      kolmogorov: [{phi_bar: 0.54, strain: 14}]
   rods_ar1.5:
     particles: rods
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
     homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    inhomogeneous: {phi_bar: [0.50, 0.54, 0.58, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 16}
+    inhomogeneous: {phi_bar: [0.50, 0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
     unseen:
-      kolmogorov: [{phi_bar: 0.56}]
+      kolmogorov: [{phi_bar: 0.58, strain: 12}]
