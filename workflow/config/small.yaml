@@ -46,7 +46,8 @@ systems:
     particles: spheres
     mu_p: 0.2
     homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60, 0.61], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.61], box: [10, 40, 10], kappa: 0.06, strain: 20}
+    # phi_bar 0.61 shear-jams here (no flow after strain 4; see docs/reproduction/README.md)
+    inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.60], box: [10, 40, 10], kappa: 0.06, strain: 20}
     unseen:
       kolmogorov: [{phi_bar: 0.54, kappa: 0.045, strain: 12}]
       two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008, strain: 12}]
@@ -54,9 +55,9 @@ systems:
     particles: spheres
     mu_p: 0.5
     homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575, 0.585], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    # phi_bar 0.62 jams at mu_p 0.5 (measured: u_x uniform, P constant from strain 5; see
-    # docs/reproduction/README.md), so the series stops at 0.59
-    inhomogeneous: {phi_bar: [0.50, 0.55, 0.59], box: [10, 40, 10], kappa: 0.06, strain: 20}
+    # phi_bar 0.59 and 0.62 shear-jam at mu_p 0.5 (u_x uniform, P constant; see
+    # docs/reproduction/README.md), so the series stops at 0.57
+    inhomogeneous: {phi_bar: [0.50, 0.55, 0.57], box: [10, 40, 10], kappa: 0.06, strain: 20}
     unseen:
       kolmogorov: [{phi_bar: 0.54, strain: 12}]
   rods_ar1.5:
