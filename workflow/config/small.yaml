@@ -65,7 +65,7 @@ systems:
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
-    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
-    inhomogeneous: {phi_bar: [0.50, 0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
+    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 3.0}
+    inhomogeneous: {phi_bar: [0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
     unseen:
-      kolmogorov: [{phi_bar: 0.58, strain: 10}]
+      kolmogorov: [{phi_bar: 0.58, strain: 8}]
