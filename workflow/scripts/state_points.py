@@ -23,6 +23,17 @@ def attr(f, name, default=""):
 QUANTITIES = ["phi", "phi_overlap", "J", "mu", "Theta_s", "du", "gammadot", "ux"]
 
 
+def flow_amplitude(f, homogeneous):
+    """Half the peak-to-peak of the mean u_x profile over the imposed amplitude kappa (sinusoidal
+    runs): of order 0.5 where the suspension flows, ~0 where it has jammed into a solid that only
+    drifts (u_x uniform). Empty for homogeneous and tabulated flows (no kappa)."""
+    kappa = attr(f, "kappa", 0.0)
+    if homogeneous or not kappa or "profiles" not in f:
+        return ""
+    ux = f["profiles"]["ux"][()]
+    return (max(ux) - min(ux)) / 2 / kappa
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--root", required=True, help="folder of the profile files")
@@ -36,7 +47,7 @@ def main(argv=None):
     head += ["P", "P_err"]
     win_head = ["system", "run", "role", "flow", "t_start", "t_end", "t_start_method",
                 "steady_state_reliable", "n_frames", "n_snapshots_in_file",
-                "blocking_plateau_everywhere", "phi_bar", "mu_p"]
+                "blocking_plateau_everywhere", "phi_bar", "mu_p", "ux_amplitude_over_kappa"]
     with open(a.points, "w", newline="") as fp, open(a.windows, "w", newline="") as fw:
         wp, ww = csv.writer(fp), csv.writer(fw)
         wp.writerow(head)
@@ -51,7 +62,7 @@ def main(argv=None):
                              attr(f, "steady_state_reliable"), attr(f, "n_frames"),
                              attr(f, "n_snapshots_in_file"),
                              attr(f, "blocking_plateau_everywhere"), attr(f, "phi_bar"),
-                             attr(f, "mu_p")])
+                             attr(f, "mu_p"), flow_amplitude(f, hom)])
                 if hom:
                     s = f["summary"].attrs
                     row = [system, run, role, "H", ""]

@@ -48,6 +48,13 @@ def fmt(v, e=None):
     return f"{v:.4g}"
 
 
+def _amp(v):
+    try:
+        return f"{float(v):.2f}"
+    except ValueError:
+        return "—"
+
+
 def status(path):
     try:
         with open(path) as f:
@@ -372,14 +379,17 @@ def main(sm):
              "per system with its figures (PNG, SVG, gnuplot data and scripts).", ""]
 
     lines += ["## Runs and steady-state windows", "",
-              "| system | run | role | t_start | t_end | chosen by | reliable | snapshots averaged |",
-              "|---|---|---|---|---|---|---|---|"]
+              "Last column: half the peak-to-peak of the mean u_x(y) over κ for sinusoidal runs "
+              "(≈ 0 means the suspension jammed into a drifting solid instead of flowing).", "",
+              "| system | run | role | t_start | t_end | chosen by | reliable | snapshots averaged "
+              "| u_x amplitude / κ |",
+              "|---|---|---|---|---|---|---|---|---|"]
     with open(sm.input.windows) as f:
         for r in csv.DictReader(f):
             lines.append(f"| {r['system']} | {r['run']} | {r['role']} | {fmt(float(r['t_start']))} | "
                          f"{fmt(float(r['t_end']))} | {r['t_start_method']} | "
                          f"{'yes' if r['steady_state_reliable'] in ('1', 'True') else 'no'} | "
-                         f"{r['n_frames']} |")
+                         f"{r['n_frames']} | {_amp(r.get('ux_amplitude_over_kappa', ''))} |")
     lines.append("")
 
     lines += ["## Fitted parameters next to the paper's", "",
@@ -454,7 +464,10 @@ def main(sm):
 
     lines += ["## Run times", "",
               "Snakemake benchmarks (`benchmarks/`): wall time and CPU time of each simulation. "
-              "The machine may be shared: CPU time is the load-independent measure.", "",
+              "The machine may be shared: CPU time is the load-independent measure. Snakemake "
+              "samples the CPU time every 30 s, so each job's figure misses up to its last 30 s "
+              "of work (jobs shorter than that show 0); `/usr/bin/time` around the whole "
+              "workflow gives the exact total.", "",
               "| run | wall s | CPU s |", "|---|---|---|"]
     sim = bench_rows(out, "simulate")
     for k, w, c in sim:
