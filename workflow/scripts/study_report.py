@@ -271,9 +271,14 @@ def prediction(out, key):
     if not m:
         return "ok, but no RMS errors in its output", None
     err = dict(zip(("phi", "J", "mu", "Theta_s"), (float(x.rstrip(",;")) for x in m.groups())))
-    p = re.search(r"\bP = (\S+?),", txt)
-    pm = re.search(r"measured P = (\S+?)\)", txt)
+    p = re.search(r"^\s*P = ([^,\s]+),", txt, flags=re.M)
+    pm = re.search(r"measured P = ([^,)\s]+)", txt)
     err["P_ratio"] = float(p.group(1)) / float(pm.group(1)) if p and pm else float("nan")
+    # bins whose measured value lies inside the prediction's 68 % band (when predict drew one)
+    b = re.search(r"inside the band.*?: phi (\d+/\d+), J (\d+/\d+), mu (\d+/\d+), "
+                  r"Theta_s (\d+/\d+); P (\w+)", txt)
+    err["band"] = ", ".join(f"{q} {v}" for q, v in zip(("φ", "J", "μ", "Θ_s", "P"), b.groups())) \
+        if b else ""
     return st, err
 
 
@@ -284,8 +289,8 @@ PRED_TOL = {"phi": 0.05, "J": 0.3, "mu": 0.3, "Theta_s": 0.3}
 
 
 def predictions_section(out, runs):
-    head = ["| system | run | flow | φ̄ | status | P pred / meas | φ | J | μ | Θ_s |",
-            "|---|---|---|---|---|---|---|---|---|---|"]
+    head = ["| system | run | flow | φ̄ | status | P pred / meas | φ | J | μ | Θ_s | measured inside "
+            "the 68 % band |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     held, train, done = [], [], []
     for key, r in runs.items():
         if r["role"] not in ("unseen", "inhomogeneous"):
@@ -295,11 +300,11 @@ def predictions_section(out, runs):
         cells = f"| {sys_} | {run} | {flow_of(r)} | {r['phi']:g} |"
         if err:
             row = (f"{cells} ok | {fmt(err['P_ratio'])} | "
-                   + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + " |")
+                   + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + f" | {err['band'] or '—'} |")
             if r["role"] == "unseen":
                 done.append((key, err))
         else:
-            row = f"{cells} {st.replace('|', '/')} | | | | | |"
+            row = f"{cells} {st.replace('|', '/')} | | | | | | |"
         (held if r["role"] == "unseen" else train).append(row)
     lines = ["## Predictions from U(y) alone", "",
              "`densus-analyze predict --measured`: the profiles predicted from the imposed U(y) "
