@@ -54,7 +54,8 @@ systems:
   spheres_mup0.5:
     particles: spheres
     mu_p: 0.5
-    homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575, 0.585], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    # phi 0.585 is at jamming here (P ~20, J ~5e-4) and blew up (overlap 0.1a'): left out
+    homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575], n: 150, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
     # phi_bar 0.59 and 0.62 shear-jam at mu_p 0.5 (u_x uniform, P constant; see
     # docs/reproduction/README.md), so the series stops at 0.57
     inhomogeneous: {phi_bar: [0.50, 0.55, 0.57], box: [10, 40, 10], kappa: 0.06, strain: 20}
@@ -65,7 +66,10 @@ systems:
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
-    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 3.0}
+    # dt: the engine's automatic implicit step (2.45e-3) blows up in rods simple shear (a pair
+    # overlaps by 0.1a' at strain ~0.4, phi 0.57 and 0.59, P ~0.2); 1.22e-3 is the previous
+    # study's step, at which these runs were stable
+    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 3.0, dt: 1.22e-3}
     inhomogeneous: {phi_bar: [0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
     unseen:
       kolmogorov: [{phi_bar: 0.58, strain: 8}]

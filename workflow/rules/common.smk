@@ -48,7 +48,8 @@ def _runs():
             n_s = _n_s(s["aspect_ratio"]) if s["particles"] == "rods" else 1
             runs[f"{sname}/H_phi{phi:.3f}"] = dict(
                 system=sname, role="homogeneous", script="shear.py", phi=phi,
-                args=f"--shear-rate {h['shear_rate']} --n {h['n']} --aspect {' '.join(map(str, h['aspect']))}",
+                args=f"--shear-rate {h['shear_rate']} --n {h['n']} --aspect {' '.join(map(str, h['aspect']))}"
+                + (f" --dt {h['dt']}" if h.get("dt") else ""),
                 strain=h["strain"], rate=h["shear_rate"], members=h["n"] * n_s)
         ih = s["inhomogeneous"]
         box = " ".join(map(str, ih["box"]))

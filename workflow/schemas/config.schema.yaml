@@ -53,6 +53,8 @@ properties:
             n: {type: integer, minimum: 2}
             aspect: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
             shear_rate: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+            dt: {type: number, exclusiveMinimum: 0,
+                 description: "time step of this series (--dt), where the engine's automatic one is not stable; default: the engine's"}
             strain: {type: number, exclusiveMinimum: 0}
         inhomogeneous:
           type: object
