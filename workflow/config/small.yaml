@@ -66,10 +66,14 @@ systems:
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
-    # dt: the engine's automatic implicit step (2.45e-3) blows up in rods simple shear (a pair
-    # overlaps by 0.1a' at strain ~0.4, phi 0.57 and 0.59, P ~0.2); 1.22e-3 is the previous
-    # study's step, at which these runs were stable
-    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 3.0, dt: 1.22e-3}
+    # Rods in simple shear blow up with this engine (c253d04), at dt 2.45e-3 (automatic) and at
+    # 1.22e-3 alike: a pair overlaps by 0.1a' at strain 0.3-1.6 and P 0.03-0.2, always with the
+    # same rod (members 24/25) involved, at phi 0.50, 0.57, 0.59, 0.60: an engine bug (likely
+    # rods at the Lees-Edwards boundary: the sinusoidal rod runs are stable), not a stiff-contact
+    # limit. The homogeneous rod runs of this study are the
+    # previous study's (engine 48733a7, implicit dt 1.22e-3, strain 2), copied into runs/; the
+    # entry below is their command line (the engine then chose dt 1.22e-3 by itself).
+    homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
     inhomogeneous: {phi_bar: [0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
     unseen:
       kolmogorov: [{phi_bar: 0.58, strain: 8}]
