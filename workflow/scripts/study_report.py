@@ -209,6 +209,18 @@ def findings(out, systems, kinds, runs):
                 rows.append(f"| ν ≈ 2 in F1a ({s}, {which}) | {fmt(*nu)} | within max(0.3, 2σ) of 2 "
                             f"(σ ≤ 0.5 to count): "
                             f"{('yes' if ok else 'no') if 0 < nu[1] <= 0.5 else 'not resolved'} |")
+    # 2b. phi_J^IH of F1a at the common nu, compared across mu_p (the paper: independent of mu_p)
+    fx = {s: FIXED_NU[s]["IH"] for s in spheres if s in FIXED_NU and not FIXED_NU[s]["IH"]["at_edge"]}
+    if len(fx) >= 2:
+        (s1, a), (s2, b) = sorted(fx.items(), key=lambda kv: MU_P[kv[0]])[:2]
+        d = a["phi_J"] - b["phi_J"]
+        e = math.hypot(a["phi_J_err"], b["phi_J_err"])
+        z = abs(d) / e if e > 0 else float("inf")
+        rows.append("| φ_J^IH independent of μ_p (F1a at ν = 2, IH φ < φ_J^H) | "
+                    + ", ".join(f"{s} (μ_p {MU_P[s]:g}): {fmt(v['phi_J'], v['phi_J_err'])}"
+                                for s, v in fx.items())
+                    + f" | difference {d:.3g} ± {e:.2g} = {z:.1f} σ < 2 σ: "
+                    f"{'yes' if z < 2 else 'no'} |")
     # 3. the paper's weights are (close to) optimal; exponents of F2
     for s in systems:
         col = cols[s]
