@@ -66,11 +66,12 @@ systems:
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
-    # Rods in simple shear blow up with this engine (c253d04), at dt 2.45e-3 (automatic) and at
-    # 1.22e-3 alike: a pair overlaps by 0.1a' at strain 0.3-1.6 and P 0.03-0.2, always with the
-    # same rod (members 24/25) involved, at phi 0.50, 0.57, 0.59, 0.60: an engine bug (likely
-    # rods at the Lees-Edwards boundary: the sinusoidal rod runs are stable), not a stiff-contact
-    # limit. The homogeneous rod runs of this study are the
+    # Rods in simple shear blow up with this engine (c253d04; main's 47d44cd too): a pair
+    # overlaps by 0.1a' at strain 0.3-1.6 and P 0.03-0.2, always with the same rod (members
+    # 24/25), at phi 0.50, 0.57, 0.59, 0.60; at phi 0.57 at the same time t = 41.7 with dt
+    # 1.22e-3, 2.45e-3 and 4.89e-3: an engine bug (likely rods at the Lees-Edwards boundary;
+    # the sinusoidal rod runs are stable), not a time-step limit. The homogeneous rod runs of
+    # this study are the
     # previous study's (engine 48733a7, implicit dt 1.22e-3, strain 2), copied into runs/; the
     # entry below is their command line (the engine then chose dt 1.22e-3 by itself).
     homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
