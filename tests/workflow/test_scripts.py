@@ -111,3 +111,14 @@ def test_f1a_fixed_nu_errors_and_edge():
     f = m.fit_fixed_nu(phi, np.log(0.05) - 6 * np.log(0.6 - phi), np.full(5, 0.1), 2.0)
     assert f["at_edge"]
     assert m.fit_fixed_nu(phi[:2], y[:2], np.full(2, 0.1), 2.0) is None
+
+
+def test_figures_profiles_span_the_series():
+    """The report draws three profile files: lowest, middle and highest phi_bar come first."""
+    sys.path.insert(0, SCRIPTS)
+    import figures
+    paths = [f"p/IH_phi{x}.h5" for x in ("0.550", "0.500", "0.600", "0.590")] + ["p/KOL_a.h5"]
+    assert figures.spanning_first(paths)[:3] == ["p/IH_phi0.500.h5", "p/IH_phi0.590.h5",
+                                                 "p/IH_phi0.600.h5"]
+    assert sorted(figures.spanning_first(paths)) == sorted(paths)
+    assert figures.spanning_first(["p/IH_phi0.56.h5", "p/TH_b.h5"]) == ["p/IH_phi0.56.h5", "p/TH_b.h5"]

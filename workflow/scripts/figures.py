@@ -16,6 +16,16 @@ def status(path):
         return f.read().strip()
 
 
+def spanning_first(paths):
+    """`densus-analyze report` draws the first three profile files only: put first the
+    sinusoidal (IH_) runs of lowest, middle and highest phi_bar, so the three span the series."""
+    ih = sorted((p for p in paths if os.path.basename(p).startswith("IH_")),
+                key=lambda p: os.path.basename(p))  # IH_phi0.550.h5: name order is phi order
+    pick = [ih[0], ih[len(ih) // 2], ih[-1]] if len(ih) >= 3 else ih
+    pick = list(dict.fromkeys(pick))
+    return pick + [p for p in paths if p not in pick]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--analyze", required=True)
@@ -45,7 +55,7 @@ def main(argv=None):
     if ok_pred:
         cmd += ["--prediction"] + ok_pred
     if a.profiles:
-        cmd += ["--profiles"] + a.profiles
+        cmd += ["--profiles"] + spanning_first(a.profiles)
     print("$ " + " ".join(cmd), flush=True)
     rc = subprocess.call(cmd)
     report = os.path.join(a.output, "report.md")
