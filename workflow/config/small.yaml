@@ -1,26 +1,27 @@
 # Reduced-scale study for a 2-core workstation (measured times in docs/reproduction/README.md):
 #   snakemake --cores 2 --configfile workflow/config/small.yaml
 # Frictional spheres at mu_p = 0.2 and 0.5, frictionless rods AR 1.5.
-# Sized to ~4400 CPU-s of simulation (measured 7e-7 CPU-s per sphere-step, 1e-6 per rod member-
-# step with the implicit integrator at dt 2.45e-3; ~4e4 steps per strain unit at rate 0.01), i.e.
-# about an hour on an idle 2-core workstation (one run per core) and 75 min at one free core.
+# Cost: ~2400 CPU-s of simulation at the implicit dt 2.45e-3 (measured 6.4-7e-7 CPU-s per
+# sphere-step, ~1e-6 per rod member-step, one thread; ~4.3e4 steps per strain unit at the
+# largest rate 0.0094), i.e. ~20 min on an idle 2-core workstation (one run per core); it was
+# cut to this from ~4400 CPU-s while running, to finish on the shared machine at ~0.5 core
+# (docs/reproduction/README.md; the git log of this file has each step).
 # - Sinusoidal (training) boxes 10 x 40 x 10 (spheres, ~250-320 particles) and 8 x 32 x 8 (rods,
 #   ~290-350 member spheres), 0.4 of the paper's Ly. kappa keeps the largest shear rate
 #   2 pi kappa / Ly at 0.0094 (St < 0.01). Shear-induced migration takes ~12 strain units at
-#   Ly = 40 (its time grows as Ly^2; ~8 at Ly = 32): strain 24 (spheres) and 16 (rods) leave a
-#   steady window of about half the run, which MSER finds and records.
-# - Homogeneous series: seven points (six for rods) up to just below phi_J^H (~0.625 at mu_p
-#   0.2, ~0.595 at 0.5, ~0.615 for rods AR 1.5, from the previous study), enough for the split
-#   F1a fit (separate eta_0, phi_J for H and IH data) and eta_0^IH/eta_0^H. Rods stay below 0.62
-#   (the rod packer's reach).
+#   Ly = 40 (its time grows as Ly^2; ~8 at Ly = 32): strain 20 (spheres) and 14 (rods); MSER
+#   finds and records the steady window. Denser phi_bar than listed jam in these boxes.
+# - Homogeneous series: seven points (mu_p 0.2) and six (0.5) up to just below phi_J^H (~0.65
+#   and ~0.595), enough for the split F1a fit (separate eta_0, phi_J for H and IH data) and
+#   eta_0^IH/eta_0^H; rods: the previous study's four points (see below).
 # - Held out (never in fit or collapse; phi_bar within 0.50-0.60, where issue 11 measures the
 #   prediction): spheres mu_p 0.2 Kolmogorov at a phi_bar and a kappa not trained on, and a
 #   two-harmonic flow; one Kolmogorov run at a new phi_bar for mu_p 0.5 and for rods.
 name: small
 description: >-
   Reduced-scale reproduction of Bhowmik & Ness (2025): frictional spheres at mu_p = 0.2 and
-  0.5, frictionless rods of AR 1.5; homogeneous (7 and 6 points up to near phi_J^H) and
-  sinusoidal runs (5 and 4 phi_bar, boxes 10 x 40 x 10 and 8 x 32 x 8) for the laws and
+  0.5, frictionless rods of AR 1.5; homogeneous (7, 6 and 4 points up to near phi_J^H) and
+  sinusoidal runs (4, 3 and 2 phi_bar, boxes 10 x 40 x 10 and 8 x 32 x 8) for the laws and
   collapses, and held-out runs (Kolmogorov at a new phi_bar, at mu_p 0.2 also a new kappa; a
   two-harmonic flow) for the predictions.
 engine:
