@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "closure_calibration.hpp"
 #include "error.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
@@ -20,6 +21,7 @@ struct PredictArgs {
   double blend = 0.005;
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
+  std::string calibrate = "yes", closure_table;
 };
 
 double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
@@ -59,13 +61,16 @@ void run_predict(const PredictArgs& a) {
   using namespace densus::analysis;
   const auto col = read_collapse_h5(a.relations);
   const System sys = col.system == "rods" ? System::rods : System::spheres;
-  const auto& laws = a.weights == "optimum" ? col.laws_optimum : col.laws_paper;
+  const auto& fitted = a.weights == "optimum" ? col.laws_optimum : col.laws_paper;
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
-  // master curves the data do not constrain would make the closure an extrapolation
+  std::vector<std::string> notes;
+  // master curves the data do not constrain would make the closure an extrapolation: with
+  // calibration the closure's own fit to the IH points pins them, and every solution is checked
+  // against the data's ranges, so they are reported; only `--calibrate no` refuses them
   std::vector<std::string> bad;
-  for (const auto& l : laws) {
+  for (const auto& l : fitted) {
     const bool used = l.name == "F2" || l.name == "F3" ||
                       (l.name == "F1b" && mode != ClosureMode::f1a) ||
                       (l.name == "F1a_IH" && mode != ClosureMode::f1b);
@@ -73,18 +78,16 @@ void run_predict(const PredictArgs& a) {
     for (const auto& w : unconstrained_parameters(l, col.points, col.phi_JH)) bad.push_back(w);
   }
   if (!bad.empty()) {
-    if (!a.allow_unconstrained)
+    if (a.calibrate == "no" && !a.allow_unconstrained)
       throw InputError("predict: the " + a.weights +
                        " master curves have parameters the data do not constrain:" + lines(bad) +
-                       "\n  add data there, fix the jamming point (collapse --phi-JIH), or pass "
-                       "--allow-unconstrained to predict anyway");
-    std::cerr << "warning: unconstrained master-curve parameters (--allow-unconstrained):"
-              << lines(bad) << "\n";
+                       "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
+                       "the closure (--calibrate yes), or pass --allow-unconstrained");
+    std::cerr << "warning: master-curve parameters the collapse does not constrain:" << lines(bad)
+              << "\n";
+    notes.push_back("collapse: " + std::to_string(bad.size()) +
+                    " master-curve parameters not constrained by the data (see collapse.txt)");
   }
-  Closure cl(laws, sys, mode, col.phi_JH, a.blend);
-  std::size_t n_cons = 0;
-  const double cons = choose_root_rule(cl, col.points);
-  closure_lnJ_rms(cl, col.points, &n_cons);
 
   PredictionOutput out;
   out.relations_source = a.relations;
@@ -156,49 +159,162 @@ void run_predict(const PredictArgs& a) {
   in.ly = ly;
   out.phi_bar = phi_bar;
   out.kappa = kappa;
-  cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
-  {  // a closure that misses its own IH data by more than kRangeSlack cannot predict them
-    const auto cf = closure_fit(cl, col.points);
-    std::vector<std::string> miss;
-    auto chk = [&](const char* q, const char* rel, double r) {
-      if (r > std::log(kRangeSlack))
-        miss.push_back(std::string(q) + " (relation " + rel + "): typical factor " +
-                       format_number(std::exp(r)) + " off");
+  // The closure from the collapse fits as they are, or calibrated on the IH points; solved,
+  // then checked against the data.
+  struct Attempt {
+    std::vector<LawFit> laws;
+    CalibrationResult cal;
+    bool calibrated = false;
+    PredictResult result;
+    std::vector<std::string> notes;
+    std::string start;
+    double cons = 0;
+    std::size_t n_cons = 0;
+    bool largest_root = false;
+    ClosureMode mode = ClosureMode::automatic;
+  };
+  auto solve_with = [&](bool calibrated, ClosureMode cmode) {
+    Attempt at;
+    at.calibrated = calibrated;
+    at.mode = cmode;
+    auto& an = at.notes;
+    at.laws = fitted;
+    if (calibrated) {
+      at.cal = calibrate_closure(fitted, col.points, sys, cmode, col.phi_JH, a.blend);
+      const auto& cal = at.cal;
+      at.laws = cal.laws;
+      an.push_back("closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
+                   std::to_string(cal.n_parameters) + " parameters, " +
+                   std::to_string(cal.iterations) + " iterations, " + cal.message +
+                   "): RMS ln(closure/data) J " + format_number(cal.before.rms_lnJ) + " -> " +
+                   format_number(cal.after.rms_lnJ) + ", mu " + format_number(cal.before.rms_lnmu) +
+                   " -> " + format_number(cal.after.rms_lnmu) + ", Theta_s " +
+                   format_number(cal.before.rms_lntheta) + " -> " +
+                   format_number(cal.after.rms_lntheta));
+    } else {
+      an.push_back("closure from the collapse's master curves as fitted (not calibrated)");
+    }
+    Closure cl(at.laws, sys, cmode, col.phi_JH, a.blend);
+    if (calibrated)
+      cl.set_largest_root(at.cal.largest_root);
+    else
+      choose_root_rule(cl, col.points);
+    at.largest_root = cl.largest_root();
+    at.cons = closure_lnJ_rms(cl, col.points, &at.n_cons);
+    at.start = a.start;
+    cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
+    {  // how far the closure misses its own IH data: the scatter the prediction inherits
+      const auto cf = closure_fit(cl, col.points);
+      std::string miss;
+      auto chk = [&](const char* q, const char* rel, double r) {
+        if (r > std::log(kRangeSlack))
+          miss += std::string(miss.empty() ? "" : ", ") + q + " (" + rel +
+                  ") by a typical factor " + format_number(std::exp(r));
+      };
+      chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
+      chk("mu", "F2/F3", cf.rms_lnmu);
+      chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
+      if (!miss.empty()) {
+        const std::string w = "warning: the " + a.closure + " closure misses the " +
+                              std::to_string(cf.n) + " IH points it was built from: " + miss +
+                              " (J at given phi differs between runs: the scaling relations do "
+                              "not collapse these data; expect errors of that size)";
+        std::cerr << w << "\n";
+        an.push_back(w);
+      }
+    }
+    if (!a.closure_table.empty()) {  // the closure's J, mu, Theta_s(phi) on the solver's range
+      std::vector<double> ph, J, mu, th;
+      for (int k = 0; k <= 200; ++k) {
+        const double x = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
+        double j, m, t;
+        if (!cl.eval(x, j, m, t)) j = m = t = std::nan("");
+        ph.push_back(x);
+        J.push_back(j);
+        mu.push_back(m);
+        th.push_back(t);
+      }
+      write_csv(a.closure_table, {"phi", "J", "mu", "Theta_s"}, {ph, J, mu, th});
+    }
+    auto from_lorentzian = [&] {  // the paper's guess, refined by LM, then the full solve
+      auto lin = in;
+      const auto lz = lorentzian_fit(lin, cl);
+      an.push_back(
+          "Lorentzian bumps alone (the paper's method, LM on the balance): max |residual| " +
+          format_number(lz.residual) + " after " + std::to_string(lz.iterations) +
+          " iterations; then the full solve from them");
+      lin.phi_start = lz.phi;
+      lin.P_start = lz.P;
+      lin.c_start = lz.c;
+      return predict_profiles(lin, cl);
     };
-    chk("J", a.closure == "f1a" ? "F1a_IH/F2" : "F1b/F2", cf.rms_lnJ);
-    chk("mu", "F2/F3", cf.rms_lnmu);
-    chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
-    if (!miss.empty())
-      throw InputError("predict: the " + a.closure + " closure with the " + a.weights +
-                       " master curves does not reproduce the " + std::to_string(cf.n) +
-                       " inhomogeneous points it was fitted on (RMS of ln(closure/data) above "
-                       "ln " +
-                       format_number(kRangeSlack) + "):" + lines(miss) +
-                       "\n  try another --closure or --weights");
+    if (a.start == "lorentzian") {
+      at.result = from_lorentzian();
+    } else {
+      // uniform start (direct, then continuation); where that fails, the paper's Lorentzian
+      // guess, which reached the solution on the reduced-scale spheres at mu_p 0.5 (phi_bar 0.56)
+      // where the continuation stalled
+      try {
+        at.result = predict_profiles(in, cl);
+      } catch (const InputError& e) {
+        const std::string first = e.what();
+        if (first.find("did not converge") == std::string::npos) throw;
+        try {
+          at.result = from_lorentzian();
+        } catch (const InputError&) {
+          throw InputError(first + " (the Lorentzian start did not converge either)");
+        }
+        at.start = "lorentzian (the uniform start did not converge)";
+        an.push_back("the uniform start did not converge; solved from the Lorentzian guess");
+      }
+    }
+    {  // a solution that leaves the data behind the relations is refused, not returned
+      const auto viol = physical_violations(at.result, data_range(col.points), cl.phi_max(),
+                                            a.measured.empty() ? std::nan("") : meas.box.P);
+      if (!viol.empty())
+        throw InputError("predict: the solution of the momentum balance is not physical:" +
+                         lines(viol) + "\n  (closure " + a.closure + ", " + a.weights +
+                         " weights; try another --closure or --weights, or add data where the "
+                         "relations extrapolate)");
+    }
+    return at;
+  };
+  const bool calibrated = a.calibrate == "yes";
+  Attempt at;
+  try {
+    at = solve_with(calibrated, mode);
+  } catch (const InputError& e) {
+    // auto for spheres: where F1a's J at the hand-over lies below F1b's, the blended J(phi) has
+    // a maximum near phi_J^H and the balance cannot be solved (reduced-scale spheres at mu_p 0.5,
+    // phi_bar 0.60 > phi_J^H = 0.593: "the closure cannot carry the flow"); F1b alone, the
+    // paper's relation above phi_J^H, is tried before giving up
+    const std::string first = e.what();
+    if (mode != ClosureMode::automatic || sys != System::spheres ||
+        first.find("did not converge") == std::string::npos)
+      throw;
+    try {
+      at = solve_with(calibrated, ClosureMode::f1b);
+    } catch (const InputError&) {
+      throw InputError(first + "\n  (the F1b closure alone did not converge either)");
+    }
+    at.notes.push_back("the auto closure did not converge (" + first.substr(0, 100) +
+                       "...); solved with the F1b closure alone");
+    out.closure = "f1b (auto did not converge)";
   }
-  out.start = a.start;
-  out.closure_rms_lnJ = cons;
-  out.closure_n = n_cons;
-  out.root_rule = cl.largest_root() ? "largest" : "smallest";
-  if (a.start == "lorentzian") {  // the paper's guess, refined by LM, then the full solve
-    const auto lz = lorentzian_fit(in, cl);
-    in.phi_start = lz.phi;
-    in.P_start = lz.P;
-    in.c_start = lz.c;
-  }
-  out.result = predict_profiles(in, cl);
-  {  // a solution that leaves the data behind the relations is refused, not returned
-    const auto viol = physical_violations(out.result, data_range(col.points), cl.phi_max(),
-                                          a.measured.empty() ? std::nan("") : meas.box.P);
-    if (!viol.empty())
-      throw InputError("predict: the solution of the momentum balance is not physical:" +
-                       lines(viol) + "\n  (closure " + a.closure + ", " + a.weights +
-                       " weights; try another --closure or --weights, or add data where the "
-                       "relations extrapolate)");
-  }
+  for (const auto& l : at.notes) notes.push_back(l);
+  out.result = at.result;
+  out.start = at.start;
+  out.closure_rms_lnJ = at.cons;
+  out.closure_n = at.n_cons;
+  out.root_rule = at.largest_root ? "largest" : "smallest";
   in.phi_start.clear();
-  out.bands =
-      prediction_bands(col.points, laws, sys, mode, col.phi_JH, a.blend, in, out.result, a.bands);
+  out.notes = notes;
+  // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
+  // master curves
+  out.bands = at.calibrated ? prediction_bands_cov(at.cal, col.points, sys, at.mode, col.phi_JH,
+                                                   a.blend, in, out.result, a.bands)
+                            : prediction_bands(col.points, fitted, sys, at.mode, col.phi_JH,
+                                               a.blend, in, out.result, a.bands, false);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
@@ -276,7 +392,14 @@ void setup_predict(CLI::App& app) {
                   "the stagnation points of U, fitted first)")
       ->check(CLI::IsMember({"uniform", "lorentzian"}));
   sub->add_option("--bands", args->bands,
-                  "bootstrap replicas of the relations for the 68 % bands (default 40; 0: none)");
+                  "draws for the 68 % bands (default 40; 0: none): from the calibrated closure's "
+                  "parameter covariance, or bootstrap refits with --calibrate no");
+  sub->add_option("--calibrate", args->calibrate,
+                  "refit the closure's master curves together on the IH points, the collapse "
+                  "fits as priors (default yes; no: the collapse fits as they are)")
+      ->check(CLI::IsMember({"yes", "no"}));
+  sub->add_option("--closure-table", args->closure_table,
+                  "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
                 "predict even when master-curve parameters are not constrained by the data");
   sub->add_option("-o,--output", args->output, "output prefix (default: prediction)");

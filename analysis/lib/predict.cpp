@@ -42,11 +42,26 @@ Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mod
   if (mode_ == ClosureMode::f1a && !has_f1a_)
     throw InputError("--closure f1a: the relations have no F1a_IH master curve");
   require(blend_width > 0, "blend_width", blend_width, "> 0");
-  // phi range: below the jamming points of the relations the closure uses
+  // phi range: below the jamming points of the relations the closure uses. The auto blend
+  // hands over to F1b before F1a's own jamming point (blend_centre_), so there F1a's does not
+  // limit phi: with a logistic blend it did (F1a_IH's phi_J 0.631 just above phi_J^H 0.625 on
+  // the reduced-scale spheres pulled the blended J to zero at 0.631 and back up to F1b's
+  // beyond, a J(phi) that is not monotonic and a balance that did not converge).
   phi_max_ = f3_.value[2];
   if (mode_ != ClosureMode::f1a) phi_max_ = std::min(phi_max_, f1b_.value[2]);
-  if (mode_ != ClosureMode::f1b) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
+  if (mode_ == ClosureMode::f1a) phi_max_ = std::min(phi_max_, f1a_copy_.value[2]);
+  if (mode_ == ClosureMode::automatic)
+    blend_centre_ = std::min(phi_JH_, f1a_copy_.value[2] - 3 * width_);
   phi_max_ -= 1e-9;
+}
+
+double Closure::f1a_weight(double phi) const {
+  // 1 (F1a) below blend_centre - 2 width, 0 (F1b) above blend_centre + 2 width, a C1 cubic
+  // (smoothstep) between: exactly one relation outside the transition
+  const double t = (phi - (blend_centre_ - 2 * width_)) / (4 * width_);
+  if (t <= 0) return 1;
+  if (t >= 1) return 0;
+  return 1 - t * t * (3 - 2 * t);
 }
 
 bool Closure::solve(bool use_f1a, double phi, double& j, double& m, double& t) const {
@@ -134,11 +149,9 @@ double Closure::z_of(double phi) const {
 }
 
 double Closure::restrict_to_data(double phi_data_min, double phi_bar) {
-  // J must fall as phi rises. Fitted curves extrapolated past their data can give a maximum
-  // of J at low phi, and the F1b closure folds below its jamming point (its two roots of the
-  // F2 equation merge and vanish); at either the balance is singular. The solver's phi is
-  // therefore kept to the stretch around phi_bar where J(phi) falls strictly, starting at
-  // most kPhiBelowData below the loosest data point.
+  // Fitted curves extrapolated below their data can give J(phi) a maximum at low phi, where
+  // the balance is singular: the solver's phi starts at that maximum, at most kPhiBelowData
+  // below the loosest data point.
   const double lo = std::max(1e-3, phi_data_min - kPhiBelowData);
   if (!(phi_max_ > lo)) return phi_min_;
   const int n = 600;
@@ -149,25 +162,19 @@ double Closure::restrict_to_data(double phi_data_min, double phi_bar) {
     double mu, th;
     ok[k] = eval(ph[k], J[k], mu, th);
   }
-  int a = 0, b = 0;  // current strictly falling run [a, b]
-  int best_a = -1, best_b = -1;
-  for (int k = 0; k <= n; ++k) {
-    if (!ok[k]) {
-      a = b = k + 1;
-      continue;
-    }
-    if (k > a && ok[k - 1] && J[k] < J[k - 1])
-      b = k;
-    else
-      a = b = k;
-    if (ph[a] <= phi_bar && ph[b] >= phi_bar && (best_a < 0 || b - a > best_b - best_a)) {
-      best_a = a;
-      best_b = b;
-    }
-  }
-  if (best_a < 0 || best_b == best_a) return phi_min_;  // nothing usable: leave as is
-  phi_min_ = ph[best_a];
-  if (best_b < n) phi_max_ = ph[best_b];
+  // from phi_bar down while J still rises (the maximum of J below phi_bar ends the range), and up
+  // while the closure has an answer. Above phi_bar J(phi) need not fall strictly: a wiggle
+  // there (where the F1a/F1b blend hands over, J differing by a factor 3 between them) once cut
+  // the range below the phi the stagnation planes need, and the balance then had no solution.
+  int kb = 0;
+  while (kb < n && ph[kb + 1] <= phi_bar) ++kb;
+  if (!ok[kb]) return phi_min_;
+  int a = kb, b = kb;
+  while (a > 0 && ok[a - 1] && J[a - 1] > J[a]) --a;
+  while (b < n && ok[b + 1]) ++b;
+  if (a == b) return phi_min_;
+  phi_min_ = ph[a];
+  if (b < n) phi_max_ = ph[b];
   return phi_min_;
 }
 
@@ -177,10 +184,11 @@ bool Closure::eval(double phi, double& J, double& mu, double& theta) const {
   if (mode_ == ClosureMode::f1a || mode_ == ClosureMode::f1b) {
     if (!solve(mode_ == ClosureMode::f1a, phi, j, m, t)) return false;
   } else {
-    const double w = 1 / (1 + std::exp((phi - phi_JH_) / width_));  // 1: F1a, 0: F1b
+    const double w = f1a_weight(phi);  // 1: F1a, 0: F1b
     double ja = 0, ma = 0, ta = 0, jb = 0, mb = 0, tb = 0;
-    const bool oka = w > 1e-12 && solve(true, phi, ja, ma, ta);
-    const bool okb = w < 1 - 1e-12 && solve(false, phi, jb, mb, tb);
+    const bool oka = w > 0 && solve(true, phi, ja, ma, ta);
+    const bool okb = w < 1 && solve(false, phi, jb, mb, tb);
+    if ((w > 0 && !oka) || (w < 1 && !okb)) return false;  // no silent switch to the other
     if (oka && okb) {
       j = w * ja + (1 - w) * jb;
       m = w * ma + (1 - w) * mb;
@@ -421,6 +429,7 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     x[n] = std::log(P0);
     x[n + 1] = c0 + 1;
   }
+  const std::vector<double> x_uniform = x;
   if (!in.phi_start.empty()) {  // warm start (bands, a Lorentzian guess): phi clipped into range
     require(in.phi_start.size() == n, "phi_start size", static_cast<double>(in.phi_start.size()),
             "== number of bins");
@@ -432,47 +441,57 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   }
 
   gsl_quiet();
-  const std::vector<double> x_start = x;
   std::size_t it = 0, restarts = 0, steps = 0;
-  int status = solve_stage(sys, x, in, it, restarts);
-  if (status != GSL_SUCCESS) {
-    // Continuation in the stress-gradient term: at lambda = 0 the balance is local (J* follows
-    // dU/dy), which converges from the uniform start; lambda then grows to 1 in adaptive steps,
-    // each started from the previous solution.
-    x = x_start;
+  // direct solve, then continuation in the stress-gradient term: at lambda = 0 the balance is
+  // local (J* follows dU/dy), which converges from the uniform start; lambda then grows to 1
+  // in adaptive steps, each started from the previous solution
+  auto attempt = [&](const std::vector<double>& x0) {
+    x = x0;
+    sys.lambda = 1;
+    int st = solve_stage(sys, x, in, it, restarts);
+    if (st == GSL_SUCCESS) return st;
+    x = x0;
     double lam = 0, h = 0.1;
     sys.lambda = 0;
-    status = solve_stage(sys, x, in, it, restarts);
-    while (status == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
+    st = solve_stage(sys, x, in, it, restarts);
+    while (st == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
       const std::vector<double> x_prev = x;
       sys.lambda = std::min(1.0, lam + h);
-      const int st = solve_stage(sys, x, in, it, restarts);
+      const int s2 = solve_stage(sys, x, in, it, restarts);
       ++steps;
-      if (st == GSL_SUCCESS) {
+      if (s2 == GSL_SUCCESS) {
         lam = sys.lambda;
         h = std::min(0.5, 1.5 * h);
       } else {
         x = x_prev;
         h *= 0.5;
         if (h < 1e-4) {
-          status = st;
+          st = s2;
           break;
         }
       }
     }
-    if (status == GSL_SUCCESS && lam < 1) status = GSL_EMAXITER;
+    if (st == GSL_SUCCESS && lam < 1) st = GSL_EMAXITER;
     sys.lambda = 1;
-  }
+    return st;
+  };
+  int status = attempt(x);
+  // a warm start (a neighbouring closure's solution, the Lorentzian guess) can sit where this
+  // closure is singular (phi at the edge of its range): then the default start
+  if (status != GSL_SUCCESS && !in.phi_start.empty() && it < in.max_iterations)
+    status = attempt(x_uniform);
   const std::vector<double>& xs = x;
   std::vector<double> R(n + 2);
   std::vector<double> phi;
   residuals(sys, xs.data(), R.data(), &phi);
   double rmax = 0;
   for (double v : R) rmax = std::max(rmax, std::abs(v));
-  double jlo = std::numeric_limits<double>::infinity(), jhi = 0;
+  double jlo = std::numeric_limits<double>::infinity(), jhi = 0, phi_jlo = cl.phi_max();
   for (int k = 0; k <= 200; ++k) {
     double J, mu, th;
-    if (cl.eval(cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0, J, mu, th)) {
+    const double ph = cl.phi_min() + (cl.phi_max() - cl.phi_min()) * k / 200.0;
+    if (cl.eval(ph, J, mu, th)) {
+      if (J < jlo) phi_jlo = ph;
       jlo = std::min(jlo, J);
       jhi = std::max(jhi, J);
     }
@@ -510,6 +529,33 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
               format_number(mean) + " > phi_bar = " + format_number(in.phi_bar) +
               " (the closure underestimates J at low phi: compare its J with the data, or use "
               "another --closure)";
+      // the other end: the largest admissible P puts the slowest bin at the closure's smallest
+      // J; if even that densest state has mean(phi) < phi_bar, the closure cannot give the small
+      // J the slowest bins need (measured: the rods' uncalibrated closure, J flat at 0.17-0.05)
+      double dumin = std::numeric_limits<double>::infinity();
+      for (double d : du)
+        if (d > 1e-12 * dumax) dumin = std::min(dumin, d);
+      if (why.empty() && std::isfinite(dumin) && jlo > 0 && std::isfinite(jlo)) {
+        const double Pmax = in.eta * dumin / (dyb * jlo);
+        double dense = 0;
+        for (std::size_t l = 0; l < n; ++l) {
+          const double Jl = in.eta * du[l] / (Pmax * dyb);
+          double a = cl.phi_min(), b = phi_jlo;  // J taken to fall with phi on [a, b]
+          for (int k = 0; k < 60; ++k) {
+            const double m = 0.5 * (a + b);
+            double Jm, mm, tm;
+            (cl.eval(m, Jm, mm, tm) && Jm > Jl ? a : b) = m;
+          }
+          dense += 0.5 * (a + b) / static_cast<double>(n);
+        }
+        if (dense < in.phi_bar)
+          why = "; the closure cannot give the small J of the slowest bins: its smallest J is " +
+                format_number(jlo) + " (at phi = " + format_number(phi_jlo) +
+                "), and with the slowest bin there the local balance reaches only mean(phi) = " +
+                format_number(dense) + " < phi_bar = " + format_number(in.phi_bar) +
+                " (its J does not fall far enough with phi: compare it with the data's at the "
+                "densest points, calibrate it, or use another --closure)";
+      }
     }
     throw InputError(
         "predict: the momentum balance did not converge (" +

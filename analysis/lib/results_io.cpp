@@ -349,11 +349,17 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   root.set_attr("closure_rms_lnJ", p.closure_rms_lnJ);
   root.set_attr("closure_n", static_cast<std::int64_t>(p.closure_n));
   root.set_attr("root_rule", p.root_rule);
+  {
+    std::string notes;
+    for (const auto& l : p.notes) notes += (notes.empty() ? "" : "\n") + l;
+    if (!notes.empty()) root.set_attr("notes", notes);
+  }
   const auto& b = p.bands;
   if (b.n_ok >= 2 && b.phi_lo.size() == n) {  // 68 % bands, /bands/<quantity>_{lo,hi}
     const auto bg = root.create_group("bands");
     bg.set_attr("n_requested", static_cast<std::int64_t>(b.n_requested));
     bg.set_attr("n_ok", static_cast<std::int64_t>(b.n_ok));
+    bg.set_attr("method", b.method);
     bg.set_attr("P_lo", b.P_lo);
     bg.set_attr("P_hi", b.P_hi);
     bg.set_attr("note", b.note);
@@ -424,11 +430,21 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
     p.closure_n = static_cast<std::size_t>(root.attr_int("closure_n"));
     p.root_rule = root.attr_string("root_rule");
   }
+  if (root.has_attr("notes")) {
+    const std::string all = root.attr_string("notes");
+    std::size_t a = 0;
+    while (a < all.size()) {
+      const std::size_t b = std::min(all.find('\n', a), all.size());
+      p.notes.push_back(all.substr(a, b - a));
+      a = b + 1;
+    }
+  }
   if (root.exists("bands")) {
     const auto bg = root.open_group("bands");
     auto& b = p.bands;
     b.n_requested = static_cast<std::size_t>(bg.attr_int("n_requested"));
     b.n_ok = static_cast<std::size_t>(bg.attr_int("n_ok"));
+    if (bg.has_attr("method")) b.method = bg.attr_string("method");
     b.P_lo = bg.attr_double("P_lo");
     b.P_hi = bg.attr_double("P_hi");
     b.note = bg.attr_string("note");
@@ -493,11 +509,12 @@ std::string prediction_text(const PredictionOutput& p) {
   if (p.closure_n > 0)
     s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
       << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";
+  for (const auto& l : p.notes) s << "  " << l << "\n";
   const auto& b = p.bands;
   if (b.n_ok >= 2)
-    s << "  68 % band from " << b.n_ok << " of " << b.n_requested
-      << " bootstrap replicas of the relations: P in [" << format_number(b.P_lo) << ", "
-      << format_number(b.P_hi) << "]" << (b.note.empty() ? "" : "; " + b.note) << "\n";
+    s << "  68 % band from " << b.n_ok << " of " << b.n_requested << " " << b.method << ": P in ["
+      << format_number(b.P_lo) << ", " << format_number(b.P_hi) << "]"
+      << (b.note.empty() ? "" : "; " + b.note) << "\n";
   else if (b.n_requested > 0)
     s << "  no band: " << b.n_ok << " of " << b.n_requested << " replicas solved"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";

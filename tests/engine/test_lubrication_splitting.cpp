@@ -267,7 +267,7 @@ TEST(LubricationSplitting, TimeStepIsContactLimitedWithTheLogTermFarBelow) {
     EXPECT_EQ(lim.limiting(), "contact");
     EXPECT_NEAR(lim.chosen(), lim.contact, 0);
     if (log_term) {
-      EXPECT_GT(lim.lubrication, 5 * lim.contact);  // explicit log term: 0.45 m_t / zeta_t
+      EXPECT_GT(lim.lubrication, 2 * lim.contact);  // explicit log term: 0.45 m_t / zeta_t = 2.5x
     } else {
       EXPECT_TRUE(std::isinf(lim.lubrication));
     }
@@ -277,10 +277,10 @@ TEST(LubricationSplitting, TimeStepIsContactLimitedWithTheLogTermFarBelow) {
 TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedStep) {
   // Start-up of a dense frictional suspension (N 300, phi 0.56, mu_p 0.2, shear rate 0.05) over
   // 1.6 time units: contacts form and P builds up. The explicit integrator at 2e-4 and 5e-5
-  // agree (Z 1.11, P 0.875); the implicit one at its automatic step (2.45e-3) and at 4x that
-  // must too (measured: within 0.3 %). With an unconverged solve (2 passes from zero) it gave
-  // Z 1.43, P 0.98 at 1.22e-3: too soft a squeeze. Shardlow's splitting at its automatic step
-  // (1.22e-3) is 2 % off in Z and 4 % in P (and 15 % in P at 2.45e-3).
+  // agree (Z 1.11, P 0.875); the implicit one at its automatic step (4.89e-3) and at 2x that
+  // must too (measured: within 0.3 % from 1.22e-3 to 9.8e-3). With an unconverged solve (2 passes
+  // from zero) it gave Z 1.43, P 0.98 at 1.22e-3: too soft a squeeze. Shardlow's splitting at its
+  // automatic step (1.22e-3) is 2 % off in Z and 4 % in P (and 15 % in P at 2.45e-3).
   auto run = [](const std::string& integrator, double dt_multiple) {
     auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, integrator);
     sys.scene.set_dt(dt_multiple * sys.scene.dt());
@@ -289,7 +289,7 @@ TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedSt
   };
   const Observables ex = run("explicit", 1.0);
   EXPECT_GT(ex.contact_number, 0.8);
-  for (const double multiple : {1.0, 4.0}) {
+  for (const double multiple : {0.5, 1.0, 2.0}) {
     const Observables im = run("implicit", multiple);
     EXPECT_NEAR(im.contact_number / ex.contact_number, 1.0, 0.01) << multiple;
     EXPECT_NEAR(im.pressure / ex.pressure, 1.0, 0.01) << multiple;
@@ -298,4 +298,45 @@ TEST(LubricationSplitting, DenseShearStartUpMatchesExplicitAtTheContactLimitedSt
   const Observables sh = run("shardlow", 1.0);
   EXPECT_NEAR(sh.contact_number / ex.contact_number, 1.0, 0.04);
   EXPECT_NEAR(sh.pressure / ex.pressure, 1.0, 0.06);
+}
+
+TEST(LubricationSplitting, RodMemberWrappedAcrossTheShearedBoundaryUsesItsImageVelocity) {
+  // A rod along y whose centre sits just below the sheared boundary (y = Ly) and whose end
+  // member is wrapped to y ~ 0.6, so that member's stored velocity is in its image's frame
+  // (shifted by -u_LE = -rate Ly); a free sphere next to that member, 0.01 away along
+  // (1, 1, 0)/sqrt(2). At a tiny dt the implicit impulse must be the explicit squeeze force
+  // times dt: with the body's own velocity for the member (the bug this test keeps fixed)
+  // the pair saw a normal velocity off by u_LE n_x and blew up rod simple-shear runs.
+  const double rate = 0.1, l = 20;
+  auto make = [&](bool split) {
+    Scene s(Box(l, l, l), std::make_shared<SimpleShear>(rate, l));
+    const RodShape shape = RodShape::preset(2.0);
+    const Quat along_y(Eigen::AngleAxisd(0.5 * pi, Vec3::UnitZ()));
+    s.bodies.add_rod(s.particles, s.box, shape, Vec3(10, 19.6, 10), along_y, 1.0);
+    s.bodies.set_velocity(0, Vec3(s.flow().ux(19.6), 0, 0), Vec3::Zero());
+    s.bodies.place_all_members(s.particles, s.box);
+    Index wrapped = -1;
+    for (Index i = 0; i < s.particles.size(); ++i)
+      if (s.particles.x[i].y() < 5) wrapped = i;
+    EXPECT_GE(wrapped, 0);
+    const Vec3 n = Vec3(1, 1, 0).normalized();
+    const Vec3 at = s.particles.x[wrapped] + 2.01 * n;
+    const Index sphere = s.particles.add(at, 1.0, 1.0);
+    s.particles.v[sphere].x() = s.flow().ux(at.y());
+    auto pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
+    s.engines = {pairs};
+    if (split) s.engines.push_back(std::make_shared<LubricationSplitting>(pairs));
+    s.set_dt(1e-7);
+    s.run(1);
+    if (split) {
+      EXPECT_EQ(pairs->squeeze_pairs().size(), 1u);
+    }
+    return std::make_pair(s.particles.f[sphere], s.particles.v[wrapped].x());
+  };
+  const auto [f_explicit, v_member] = make(false);
+  const auto [f_split, v_member2] = make(true);
+  // The member's stored velocity is in the image frame: body velocity - rate Ly.
+  EXPECT_NEAR(v_member, rate * (19.6 - 0.5 * l) - rate * l, 1e-12);
+  EXPECT_GT(f_explicit.norm(), 1.0);
+  EXPECT_NEAR((f_split - f_explicit).norm() / f_explicit.norm(), 0, 1e-3);
 }
