@@ -13,14 +13,14 @@
 #   finds and records the steady window. Denser phi_bar than listed jam in these boxes.
 # - Homogeneous series: seven points (mu_p 0.2) and six (0.5) up to just below phi_J^H (~0.65
 #   and ~0.595), enough for the split F1a fit (separate eta_0, phi_J for H and IH data) and
-#   eta_0^IH/eta_0^H; rods: the previous study's four points (see below).
+#   eta_0^IH/eta_0^H; rods six points up to 0.61 (the rod packer reaches ~0.62).
 # - Held out (never in fit or collapse; phi_bar within 0.50-0.60, where issue 11 measures the
 #   prediction): spheres mu_p 0.2 Kolmogorov at a phi_bar and a kappa not trained on, and a
 #   two-harmonic flow; one Kolmogorov run at a new phi_bar for mu_p 0.5 and for rods.
 name: small
 description: >-
   Reduced-scale reproduction of Bhowmik & Ness (2025): frictional spheres at mu_p = 0.2 and
-  0.5, frictionless rods of AR 1.5; homogeneous (7, 6 and 4 points up to near phi_J^H) and
+  0.5, frictionless rods of AR 1.5; homogeneous (7, 6 and 6 points up to near phi_J^H) and
   sinusoidal runs (4, 3 and 2 phi_bar, boxes 10 x 40 x 10 and 8 x 32 x 8) for the laws and
   collapses, and held-out runs (Kolmogorov at a new phi_bar, at mu_p 0.2 also a new kappa; a
   two-harmonic flow) for the predictions.
@@ -29,7 +29,7 @@ engine:
   log_term: false        # squeeze-only lubrication, as in the README's validation runs
   threads_per_run: 1     # one run per core: --cores N runs N simulations at once
   seed: 1
-  dt_estimate: {explicit: 2.0e-4, implicit: 2.45e-3, shardlow: 1.22e-3}  # run-time estimates only
+  dt_estimate: {explicit: 2.0e-4, implicit: 4.89e-3, shardlow: 1.22e-3}  # run-time estimates only (this study ran at 2.45e-3, rods' simple shear at 4.89e-3)
   seconds_per_particle_step: 7.0e-7   # measured here (one thread), for the run-time estimates
 analysis:
   bin_width: 1.0
@@ -67,15 +67,10 @@ systems:
     aspect_ratio: 1.5
     mu_p: 0.0
     delta: 0.6
-    # Rods in simple shear blow up with this engine (c253d04; main's 47d44cd too): a pair
-    # overlaps by 0.1a' at strain 0.3-1.6 and P 0.03-0.2, always with the same rod (members
-    # 24/25), at phi 0.50, 0.57, 0.59, 0.60; at phi 0.57 at the same time t = 41.7 with dt
-    # 1.22e-3, 2.45e-3 and 4.89e-3: an engine bug (likely rods at the Lees-Edwards boundary;
-    # the sinusoidal rod runs are stable), not a time-step limit. The homogeneous rod runs of
-    # this study are the
-    # previous study's (engine 48733a7, implicit dt 1.22e-3, strain 2), copied into runs/; the
-    # entry below is their command line (the engine then chose dt 1.22e-3 by itself).
-    homogeneous: {phi: [0.52, 0.56, 0.59, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 2.0}
+    # Rods in simple shear blew up with engine c253d04 (and 47d44cd) at every dt tried, an
+    # engine bug at the Lees-Edwards boundary fixed in eaad26f; the homogeneous rod runs were
+    # made after it, at the engine's automatic implicit dt (4.89e-3 since 47d44cd).
+    homogeneous: {phi: [0.50, 0.54, 0.57, 0.59, 0.60, 0.61], n: 80, aspect: [1, 2, 1], shear_rate: 0.01, strain: 3.0}
     inhomogeneous: {phi_bar: [0.56, 0.61], box: [8, 32, 8], kappa: 0.048, strain: 14}
     unseen:
       kolmogorov: [{phi_bar: 0.58, strain: 8}]

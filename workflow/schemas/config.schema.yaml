@@ -20,7 +20,7 @@ properties:
       dt_estimate:
         type: object
         description: time step per integrator, only for run-time estimates (the engine picks dt)
-        default: {explicit: 2.0e-4, implicit: 2.45e-3, shardlow: 1.22e-3}
+        default: {explicit: 2.0e-4, implicit: 4.89e-3, shardlow: 1.22e-3}
       seconds_per_particle_step: {type: number, exclusiveMinimum: 0, default: 3.0e-7}
     required: [threads_per_run]
   analysis:
