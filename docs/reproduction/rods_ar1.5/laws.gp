@@ -1,0 +1,78 @@
+# densus-analyze figure; data in laws.dat
+set encoding utf8
+set multiplot layout 2,2 title 'Homogeneous laws (lines: fits to the homogeneous points)' @FT noenhanced
+reset
+set border lw 1.2
+set tics nomirror out scale 0.6
+set mxtics
+set mytics
+set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
+set grid xtics ytics lc rgb '#dddddd' lw 0.5
+set title '(a) μ(J)' @FL
+set xlabel 'J' @FL
+set ylabel 'μ' @FL
+set tics @FS
+set yrange [-0.03783795239:2.476747729]
+set logscale x
+set format x '10^{%T}'
+plot 'laws.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 1 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 2 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 3 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: mu = mu_J + A J^alpha' noenhanced
+reset
+set border lw 1.2
+set tics nomirror out scale 0.6
+set mxtics
+set mytics
+set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
+set grid xtics ytics lc rgb '#dddddd' lw 0.5
+set title '(b) φ(J)' @FL
+set xlabel 'J' @FL
+set ylabel 'φ' @FL
+set tics @FS
+set yrange [0.4744556908:0.715813079]
+set logscale x
+set format x '10^{%T}'
+plot 'laws.dat' index 4 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 5 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 6 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 7 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - B J^beta' noenhanced
+reset
+set border lw 1.2
+set tics nomirror out scale 0.6
+set mxtics
+set mytics
+set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
+set grid xtics ytics lc rgb '#dddddd' lw 0.5
+set title '(c) Θ_s(J)' @FL
+set xlabel 'J' @FL
+set ylabel 'Θ_s' @FL
+set tics @FS
+set yrange [0.002496147353:0.437228259]
+set logscale x
+set format x '10^{%T}'
+set logscale y
+set format y '10^{%T}'
+plot 'laws.dat' index 8 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 9 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 10 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 11 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: Theta_s = G J^gamma' noenhanced
+reset
+set border lw 1.2
+set tics nomirror out scale 0.6
+set mxtics
+set mytics
+set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
+set grid xtics ytics lc rgb '#dddddd' lw 0.5
+set title '(d) φ(Θ_s)' @FL
+set xlabel 'Θ_s' @FL
+set ylabel 'φ' @FL
+set tics @FS
+set yrange [0.4744556908:0.715813079]
+set logscale x
+set format x '10^{%T}'
+plot 'laws.dat' index 12 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 13 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 14 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 15 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - D Theta_s^delta' noenhanced
+unset multiplot
