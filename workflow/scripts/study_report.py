@@ -48,6 +48,13 @@ def fmt(v, e=None):
     return f"{v:.4g}"
 
 
+def _rel(path):
+    """A config path as given on the command line, relative to the working directory (the
+    repository root) when it lies below it: Snakemake hands it over absolute."""
+    r = os.path.relpath(path)
+    return path if r.startswith("..") else r
+
+
 def _amp(v):
     try:
         return f"{float(v):.2f}"
@@ -387,7 +394,7 @@ def main(sm):
     lines = [f"# densus study `{sm.params.name}`", "",
              sm.params.description.strip(), "",
              "Made by the Snakemake workflow in `workflow/` "
-             f"(`snakemake --cores N --configfile {sm.params.configfile}`); every number below "
+             f"(`snakemake --cores N --configfile {_rel(sm.params.configfile)}`); every number below "
              "is read from the result files of this run. Methods: docs/ANALYSIS.md; physics: "
              "SPEC §6–8; paper: Bhowmik & Ness, J. Rheol. 69, 423 (2025).", "",
              "Files next to this report: `state_points.csv` (every state point: homogeneous runs "
