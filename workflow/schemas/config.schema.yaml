@@ -20,7 +20,7 @@ properties:
       dt_estimate:
         type: object
         description: time step per integrator, only for run-time estimates (the engine picks dt)
-        default: {explicit: 2.0e-4, implicit: 1.22e-3, shardlow: 1.22e-3}
+        default: {explicit: 2.0e-4, implicit: 4.89e-3, shardlow: 1.22e-3}
       seconds_per_particle_step: {type: number, exclusiveMinimum: 0, default: 3.0e-7}
     required: [threads_per_run]
   analysis:
@@ -53,6 +53,8 @@ properties:
             n: {type: integer, minimum: 2}
             aspect: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
             shear_rate: {type: number, exclusiveMinimum: 0, maximum: 0.01}
+            dt: {type: number, exclusiveMinimum: 0,
+                 description: "time step of this series (--dt), where the engine's automatic one is not stable; default: the engine's"}
             strain: {type: number, exclusiveMinimum: 0}
         inhomogeneous:
           type: object

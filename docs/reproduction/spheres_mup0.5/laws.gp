@@ -12,7 +12,7 @@ set title '(a) μ(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'μ' @FL
 set tics @FS
-set yrange [-0.1268167001:1.834874934]
+set yrange [-0.177269754:2.484291002]
 set logscale x
 set format x '10^{%T}'
 plot 'laws.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
@@ -31,7 +31,7 @@ set title '(b) φ(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'φ' @FL
 set tics @FS
-set yrange [0.426205845:0.6966482032]
+set yrange [0.4204587035:0.6840598332]
 set logscale x
 set format x '10^{%T}'
 plot 'laws.dat' index 5 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
@@ -50,7 +50,7 @@ set title '(c) Θ_s(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'Θ_s' @FL
 set tics @FS
-set yrange [9.084968564e-08:0.2943838765]
+set yrange [0.001034107803:0.5845573342]
 set logscale x
 set format x '10^{%T}'
 set logscale y
@@ -71,7 +71,7 @@ set title '(d) φ(Θ_s)' @FL
 set xlabel 'Θ_s' @FL
 set ylabel 'φ' @FL
 set tics @FS
-set yrange [0.426205845:0.6966482032]
+set yrange [0.4204587035:0.6840598332]
 set logscale x
 set format x '10^{%T}'
 plot 'laws.dat' index 15 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
