@@ -99,10 +99,13 @@ def load_scene(ck, npz, mu_p=MU_P, integrate=True, integrator="explicit", ambien
     return scene, pairs
 
 
-def write_lammps_data(path, scene):
+def write_lammps_data(path, scene, dipoles=False, tilt_shift=0.0):
+    """The state as a LAMMPS data file (atom_style sphere; with dipoles, hybrid sphere dipole
+    with q = 0 and a point dipole mu = a^3 x^ on every sphere). tilt_shift is subtracted from
+    densus' offset (a set-up step of the LAMMPS input adds it back)."""
     p = scene.particles
     lx, ly, lz = scene.box.edges
-    off = scene.box.le_offset
+    off = scene.box.le_offset - tilt_shift
     xy = off - lx * round(off / lx)  # the image above sits at +xy in x (LAMMPS triclinic b)
     # densus streams U_x = rate (y - Ly/2); LAMMPS' fix deform streams rate (y - ylo), ylo = 0:
     # the same flow seen from a frame moving at -rate Ly/2 (Galilean shift of all velocities).
@@ -111,12 +114,18 @@ def write_lammps_data(path, scene):
     radius = np.array(p.radius)
     types = np.where(radius > 1.2, 2, 1)
     with open(path, "w") as f:
-        f.write("densus packing (bench/run_benchmarks.py)\n\n")
+        f.write(f"densus state ({'hybrid sphere dipole' if dipoles else 'sphere'})\n\n")
         f.write(f"{len(p)} atoms\n2 atom types\n\n")
         f.write(f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n0 {lz!r} zlo zhi\n{xy!r} 0 0 xy xz yz\n\n")
-        f.write("Atoms # sphere\n\n")
-        for i, (x, a, t) in enumerate(zip(p.x, radius, types)):
-            f.write(f"{i + 1} {t} {2 * a!r} 1 {x[0]!r} {x[1]!r} {x[2]!r}\n")
+        if dipoles:
+            # hybrid: id type x y z, then sphere's (diameter density), then dipole's (q mux muy muz)
+            f.write("Atoms # hybrid\n\n")
+            for i, (x, a, t) in enumerate(zip(p.x, radius, types)):
+                f.write(f"{i + 1} {t} {x[0]!r} {x[1]!r} {x[2]!r} {2 * a!r} 1 0 {a ** 3!r} 0 0\n")
+        else:
+            f.write("Atoms # sphere\n\n")
+            for i, (x, a, t) in enumerate(zip(p.x, radius, types)):
+                f.write(f"{i + 1} {t} {2 * a!r} 1 {x[0]!r} {x[1]!r} {x[2]!r}\n")
         f.write("\nVelocities\n\n")
         for i, (vi, wi) in enumerate(zip(v, p.w)):
             f.write(f"{i + 1} {vi[0]!r} {vi[1]!r} {vi[2]!r} {wi[0]!r} {wi[1]!r} {wi[2]!r}\n")

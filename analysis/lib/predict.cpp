@@ -390,14 +390,20 @@ int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& 
   gsl_multiroot_fsolver_free(s);
   return status;
 }
-}  // namespace
 
-PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
+// What both solvers need: enough bins and a mean phi inside the closure's range.
+void require_solvable(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
   require(n >= 4, "number of bins", static_cast<double>(n), ">= 4");
   require(in.phi_bar > cl.phi_min() && in.phi_bar < cl.phi_max(), "phi_bar", in.phi_bar,
           format_number(cl.phi_min()) + " < phi_bar < phi_J of the relations = " +
               format_number(cl.phi_max()) + " (the range of phi where the closure holds)");
+}
+}  // namespace
+
+PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
+  const std::size_t n = in.U.size();
+  require_solvable(in, cl);
   require(in.ly > 0, "Ly", in.ly, "> 0");
   double umax = 0;
   for (double u : in.U) umax = std::max(umax, std::abs(u));
@@ -602,10 +608,7 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
 
 LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
-  require(n >= 4, "number of bins", static_cast<double>(n), ">= 4");
-  require(in.phi_bar > cl.phi_min() && in.phi_bar < cl.phi_max(), "phi_bar", in.phi_bar,
-          format_number(cl.phi_min()) + " < phi_bar < phi_J of the relations = " +
-              format_number(cl.phi_max()) + " (the range of phi where the closure holds)");
+  require_solvable(in, cl);
   System_ sys{&in, &cl, signs_of(in), faces_of(in), n};
   const double dy = in.ly / static_cast<double>(n);
   // stagnation points of U (where sgn(dU/dy) changes between bins l and l+1: face l + 1/2)

@@ -87,29 +87,42 @@ double quantile(std::vector<double> v, double q) {
   const double t = pos - static_cast<double>(k);
   return k + 1 < v.size() ? v[k] * (1 - t) + v[k + 1] * t : v[k];
 }
-void summarise(PredictBands& b, const std::vector<std::vector<double>>& phi,
-               const std::vector<std::vector<double>>& J,
-               const std::vector<std::vector<double>>& mu,
-               const std::vector<std::vector<double>>& th, const std::vector<double>& P,
-               std::size_t fit_fail, std::size_t solve_fail, const std::string& last) {
-  const std::size_t n = phi.size();
-  b.n_ok = P.size();
+// The profiles of the replicas or draws that solved, bin by bin, and the 16/84 % quantiles.
+struct BandSamples {
+  explicit BandSamples(std::size_t bins) : phi(bins), J(bins), mu(bins), th(bins) {}
+  std::vector<std::vector<double>> phi, J, mu, th;
+  std::vector<double> P;
+  void add(const PredictResult& r) {
+    for (std::size_t l = 0; l < phi.size(); ++l) {
+      phi[l].push_back(r.phi[l]);
+      J[l].push_back(r.J[l]);
+      mu[l].push_back(r.mu[l]);
+      th[l].push_back(r.theta[l]);
+    }
+    P.push_back(r.P);
+  }
+};
+
+void summarise(PredictBands& b, const BandSamples& s, std::size_t fit_fail, std::size_t solve_fail,
+               const std::string& last) {
+  const std::size_t n = s.phi.size();
+  b.n_ok = s.P.size();
   if (fit_fail + solve_fail > 0)
     b.note = std::to_string(fit_fail) + " failed to fit, " + std::to_string(solve_fail) +
              " to solve (last: " + last.substr(0, 160) + ")";
   if (b.n_ok < 2) return;
   for (std::size_t l = 0; l < n; ++l) {
-    b.phi_lo.push_back(quantile(phi[l], 0.16));
-    b.phi_hi.push_back(quantile(phi[l], 0.84));
-    b.J_lo.push_back(quantile(J[l], 0.16));
-    b.J_hi.push_back(quantile(J[l], 0.84));
-    b.mu_lo.push_back(quantile(mu[l], 0.16));
-    b.mu_hi.push_back(quantile(mu[l], 0.84));
-    b.theta_lo.push_back(quantile(th[l], 0.16));
-    b.theta_hi.push_back(quantile(th[l], 0.84));
+    b.phi_lo.push_back(quantile(s.phi[l], 0.16));
+    b.phi_hi.push_back(quantile(s.phi[l], 0.84));
+    b.J_lo.push_back(quantile(s.J[l], 0.16));
+    b.J_hi.push_back(quantile(s.J[l], 0.84));
+    b.mu_lo.push_back(quantile(s.mu[l], 0.16));
+    b.mu_hi.push_back(quantile(s.mu[l], 0.84));
+    b.theta_lo.push_back(quantile(s.th[l], 0.16));
+    b.theta_hi.push_back(quantile(s.th[l], 0.84));
   }
-  b.P_lo = quantile(P, 0.16);
-  b.P_hi = quantile(P, 0.84);
+  b.P_lo = quantile(s.P, 0.16);
+  b.P_hi = quantile(s.P, 0.84);
 }
 }  // namespace
 
@@ -123,8 +136,7 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
   const CollapseSpec spec = spec_of_laws(laws, system);
   std::mt19937 gen(seed);
   const std::size_t n = central.phi.size();
-  std::vector<std::vector<double>> phi(n), J(n), mu(n), th(n);
-  std::vector<double> P;
+  BandSamples samples(n);
   std::size_t fit_fail = 0, solve_fail = 0;
   std::string last;
   PredictInput rin = in;
@@ -154,20 +166,13 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
       else
         choose_root_rule(cl, sample);
       cl.restrict_to_data(data_range(sample).phi_lo, in.phi_bar);
-      const auto r = predict_profiles(rin, cl);
-      for (std::size_t l = 0; l < n; ++l) {
-        phi[l].push_back(r.phi[l]);
-        J[l].push_back(r.J[l]);
-        mu[l].push_back(r.mu[l]);
-        th[l].push_back(r.theta[l]);
-      }
-      P.push_back(r.P);
+      samples.add(predict_profiles(rin, cl));
     } catch (const InputError& e) {
       ++solve_fail;
       last = e.what();
     }
   }
-  summarise(b, phi, J, mu, th, P, fit_fail, solve_fail, last);
+  summarise(b, samples, fit_fail, solve_fail, last);
   return b;
 }
 
@@ -199,8 +204,7 @@ PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vecto
   std::mt19937 gen(seed);
   std::normal_distribution<double> nd;
   const std::size_t n = central.phi.size();
-  std::vector<std::vector<double>> phi(n), J(n), mu(n), th(n);
-  std::vector<double> P;
+  BandSamples samples(n);
   std::size_t solve_fail = 0;
   std::string last;
   PredictInput rin = in;
@@ -217,20 +221,13 @@ PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vecto
       Closure cl(laws_at(cal, q), system, mode, phi_JH, blend_width);
       cl.set_largest_root(cal.largest_root);
       cl.restrict_to_data(data_range(pts).phi_lo, in.phi_bar);
-      const auto r = predict_profiles(rin, cl);
-      for (std::size_t l = 0; l < n; ++l) {
-        phi[l].push_back(r.phi[l]);
-        J[l].push_back(r.J[l]);
-        mu[l].push_back(r.mu[l]);
-        th[l].push_back(r.theta[l]);
-      }
-      P.push_back(r.P);
+      samples.add(predict_profiles(rin, cl));
     } catch (const InputError& e) {
       ++solve_fail;
       last = e.what();
     }
   }
-  summarise(b, phi, J, mu, th, P, 0, solve_fail, last);
+  summarise(b, samples, 0, solve_fail, last);
   if (!b.note.empty()) b.note = "covariance draws: " + b.note;
   return b;
 }

@@ -56,29 +56,12 @@ def torque_field(ly):
 
 
 def write_data(path, scene):
-    """The state as a LAMMPS data file for atom_style hybrid sphere dipole: the x velocities
-    shifted by rate Ly/2 (fix deform streams rate y, densus rate (y - Ly/2)), q = 0 and a
-    point dipole mu = a^3 x^ on every sphere. The tilt is densus' offset less rate Ly DT_PRE,
-    which in.validate's first set-up step adds back."""
-    p = scene.particles
-    lx, ly, lz = scene.box.edges
-    off = scene.box.le_offset - RATE * ly * DT_PRE
-    xy = off - lx * round(off / lx)
-    v = np.array(p.v)
-    v[:, 0] += RATE * 0.5 * ly
-    radius = np.array(p.radius)
-    types = np.where(radius > 1.2, 2, 1)
-    with open(path, "w") as f:
-        f.write("densus state (bench/lammps/validate.py)\n\n")
-        f.write(f"{len(p)} atoms\n2 atom types\n\n")
-        f.write(f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n0 {lz!r} zlo zhi\n{xy!r} 0 0 xy xz yz\n\n")
-        # hybrid: id type x y z, then sphere's (diameter density), then dipole's (q mux muy muz)
-        f.write("Atoms # hybrid\n\n")
-        for i, (x, a, t) in enumerate(zip(p.x, radius, types)):
-            f.write(f"{i + 1} {t} {x[0]!r} {x[1]!r} {x[2]!r} {2 * a!r} 1 0 {a ** 3!r} 0 0\n")
-        f.write("\nVelocities\n\n")
-        for i, (vi, wi) in enumerate(zip(v, p.w)):
-            f.write(f"{i + 1} {vi[0]!r} {vi[1]!r} {vi[2]!r} {wi[0]!r} {wi[1]!r} {wi[2]!r}\n")
+    """The state for atom_style hybrid sphere dipole (run_benchmarks.write_lammps_data): the x
+    velocities shifted by rate Ly/2, q = 0 and a point dipole mu = a^3 x^ on every sphere. The
+    tilt is densus' offset less rate Ly DT_PRE, which in.validate's first set-up step adds
+    back."""
+    rb.write_lammps_data(path, scene, dipoles=True,
+                         tilt_shift=RATE * scene.box.edges[1] * DT_PRE)
 
 
 def lammps_cmd(lmp, data, steps, mu_p, ly, every, dump=None):
