@@ -246,6 +246,16 @@ def main():
     if a.worker:
         ck, npz, out, mu_p, strain = a.worker[:5]
         return worker(ck, npz, out, float(mu_p), float(strain), *a.worker[5:])
+    if a.jobs < 1:
+        ap.error(f"--jobs = {a.jobs}: must be >= 1")
+    if a.n < 100:
+        ap.error(f"--n = {a.n}: must be >= 100 (the box must hold twice the neighbour range)")
+    if not 0 < a.strain:
+        ap.error(f"--strain = {a.strain}: must be > 0")
+    if not 0 <= a.window[0] < a.window[1] <= a.strain:
+        ap.error(f"--window = {a.window[0]} {a.window[1]}: must satisfy 0 <= start < end <= --strain")
+    if any(not 0 < phi <= 0.635 for phi in a.phis):
+        ap.error(f"--phis = {a.phis}: each must be in (0, 0.635]")
     root = os.path.abspath(a.out)
     cases = list(itertools.product(a.phis, a.seeds))
     dirs = {c: os.path.join(root, f"phi{c[0]:.2f}_seed{c[1]}") for c in cases}

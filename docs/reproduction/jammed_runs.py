@@ -7,6 +7,7 @@ about 0 when it has jammed into a solid that only drifts), and the pressure at t
 its relative spread over the last fifth of the run (a jammed solid holds P constant).
     /usr/bin/python3 docs/reproduction/jammed_runs.py RUN.h5... > jammed_runs.csv
 """
+import argparse
 import csv
 import sys
 
@@ -40,4 +41,10 @@ def main(paths):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+", help="sinusoidal run files (scripts/kolmogorov.py)")
+    a = ap.parse_args()
+    try:
+        main(a.runs)
+    except (OSError, KeyError) as e:
+        sys.exit(f"jammed_runs.py: {e}")
