@@ -2,7 +2,7 @@
 // wall time on a shared machine cannot resolve (bench/README.md). Run under callgrind with
 // instrumentation off until the prepared state is ready:
 //   valgrind --tool=callgrind --instr-atstart=no build/bench/engine/count_instructions
-//       [N=1000] [implicit=1] [steps=200] [threads]
+//       [N=1000] [implicit=1] [steps=200] [threads] [phi=0.55]
 //   callgrind_annotate callgrind.out.<pid>
 // Natively it prints the wall and CPU time of the same steps. With DENSUS_BENCH_WAIT=FILE it
 // writes FILE.ready once the state is prepared and waits for FILE to exist before timing, so
@@ -32,16 +32,17 @@ int main(int argc, char** argv) {
   const bool implicit = argc > 2 ? std::atoi(argv[2]) != 0 : true;
   const Index steps = argc > 3 ? std::atol(argv[3]) : 200;
   const int threads = argc > 4 ? std::atoi(argv[4]) : omp_get_max_threads();
-  if (n < 100 || steps < 1 || threads < 1) {
+  const double phi = argc > 5 ? std::atof(argv[5]) : bench::kPhi;
+  if (n < 100 || steps < 1 || threads < 1 || !(phi >= 0.3 && phi <= 0.62)) {
     std::fprintf(stderr,
                  "usage: count_instructions [N >= 100] [implicit 0|1] [steps >= 1] "
-                 "[threads >= 1]\n");
+                 "[threads >= 1] [phi in 0.3..0.62]\n");
     return 2;
   }
   // The state is prepared on one thread (cheap to run many preparations side by side), the
   // timed steps run on `threads`.
   omp_set_num_threads(1);
-  bench::Copy c = bench::copy_of(bench::prepared(n), implicit);
+  bench::Copy c = bench::copy_of(bench::prepared(n, phi), implicit);
   c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
   omp_set_num_threads(threads);
   c.scene->reset_timing();
@@ -61,9 +62,10 @@ int main(int argc, char** argv) {
   // CPU time (all threads) next to wall time: on a shared machine the CPU time of a
   // one-thread run is the steadier number.
   std::printf(
-      "N %ld implicit %d threads %d steps %ld dt %.4g: %.3f us per particle-step wall, %.3f "
+      "N %ld phi %.3f implicit %d threads %d steps %ld dt %.4g: %.3f us per particle-step wall, "
+      "%.3f "
       "CPU; %.2f s per strain unit wall\n",
-      static_cast<long>(n), implicit ? 1 : 0, threads, static_cast<long>(steps), c.scene->dt(),
+      static_cast<long>(n), phi, implicit ? 1 : 0, threads, static_cast<long>(steps), c.scene->dt(),
       1e6 * s / per, 1e6 * cpu / per,
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
   if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());

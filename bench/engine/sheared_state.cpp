@@ -1,6 +1,7 @@
 #include "sheared_state.hpp"
 
 #include <map>
+#include <utility>
 
 #include "forces/drag_engine.hpp"
 #include "integrate/velocity_verlet.hpp"
@@ -10,7 +11,6 @@ namespace densus::bench {
 
 namespace {
 
-constexpr double kPhi = 0.55;
 constexpr double kMuP = 0.2;
 constexpr std::uint64_t kSeed = 1;
 // Warm-up: a faster shear (30x: strain 0.18, contact number ~1.4 at N = 1000) then relaxation at
@@ -19,9 +19,9 @@ constexpr double kWarmRate = 0.3;
 constexpr Index kWarmSteps = 3000;
 constexpr Index kRelaxSteps = 300;
 
-PackingParams packing_params() {
+PackingParams packing_params(double phi) {
   PackingParams p;
-  p.phi = kPhi;
+  p.phi = phi;
   p.seed = kSeed;
   return p;
 }
@@ -44,17 +44,17 @@ std::shared_ptr<PairForces> make_pairs() {
 
 }  // namespace
 
-Packing make_packing(Index n) {
-  const PackingParams p = packing_params();
+Packing make_packing(Index n, double phi) {
+  const PackingParams p = packing_params(phi);
   return random_packing(box_for_particles(n, p, Vec3(1, 1, 1)), n, p);
 }
 
 // Packing, then shear at kWarmRate (contacts form), then at kRate (the benchmark's state).
-const Prepared& prepared(Index n) {
-  static std::map<Index, Prepared> cache;
-  auto it = cache.find(n);
+const Prepared& prepared(Index n, double phi) {
+  static std::map<std::pair<Index, double>, Prepared> cache;
+  auto it = cache.find({n, phi});
   if (it != cache.end()) return it->second;
-  const Packing pack = make_packing(n);
+  const Packing pack = make_packing(n, phi);
   const double ly = pack.box.edges().y();
   auto warm = shear_scene(pack.box, kWarmRate);
   for (std::size_t i = 0; i < pack.x.size(); ++i)
@@ -81,10 +81,8 @@ const Prepared& prepared(Index n) {
   out.scene->choose_time_step();
   out.scene->run(kRelaxSteps);
   out.contact_number = out.scene->observables().contact_number;
-  return cache.emplace(n, std::move(out)).first->second;
+  return cache.emplace(std::make_pair(n, phi), std::move(out)).first->second;
 }
-
-namespace {}  // namespace
 
 Copy copy_of(const Prepared& pr, bool implicit) {
   Copy c;

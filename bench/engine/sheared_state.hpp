@@ -14,6 +14,7 @@
 namespace densus::bench {
 
 constexpr double kRate = 0.01;
+constexpr double kPhi = 0.55;  // default volume fraction (time to solution is quoted at 0.56)
 
 struct Prepared {
   std::unique_ptr<Scene> scene;
@@ -21,11 +22,11 @@ struct Prepared {
   double contact_number = 0;
 };
 
-// The random packing at phi 0.55, seed 1, in a cubic box (the state's first stage).
-Packing make_packing(Index n);
+// The random packing at phi (default 0.55), seed 1, in a cubic box (the state's first stage).
+Packing make_packing(Index n, double phi = kPhi);
 
-// Packing, then shear at a faster rate (contacts form), then at kRate; cached per N.
-const Prepared& prepared(Index n);
+// Packing, then shear at a faster rate (contacts form), then at kRate; cached per (N, phi).
+const Prepared& prepared(Index n, double phi = kPhi);
 
 // A fresh scene in the prepared state (particles, box, contact history), own engines.
 // implicit: the squeeze integrated by LubricationSplitting (Scheme::Implicit) at its own

@@ -146,7 +146,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
 
   // Carry the per-pair state over: both lists are sorted by (i, j), so merge row by row.
   std::vector<Vec3> state(partners.size(), Vec3::Zero());
-  std::vector<double> impulse(partners.size(), 0.0);
+  std::vector<double> impulse(partners.size(), 0.0), impulse_before(partners.size(), 0.0);
   if (n_at_build_ == n) {
     for (Index i = 0; i < n; ++i) {
       std::int64_t a = offsets_[i], b = offsets[i];
@@ -157,6 +157,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
           ++b;
         } else {
           impulse[b] = impulse_[a];
+          impulse_before[b] = impulse_before_[a];
           state[b++] = state_[a++];
         }
       }
@@ -166,13 +167,15 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   partners_ = std::move(partners);
   state_ = std::move(state);
   impulse_ = std::move(impulse);
+  impulse_before_ = std::move(impulse_before);
   x_at_build_ = p.x;
   offset_at_build_ = box.unwrapped_offset();
   n_at_build_ = n;
   ++builds_;
 }
 
-void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impulse) {
+void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impulse,
+                                   double impulse_before) {
   if (i > j) std::swap(i, j);
   if (i < 0 || i >= n_at_build_)
     throw InputError("pair state: particle index " + std::to_string(i) + " out of range");
@@ -184,6 +187,7 @@ void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impul
                      ") is not within neighbour range");
   state_[static_cast<std::size_t>(it - partners_.begin())] = s;
   impulse_[static_cast<std::size_t>(it - partners_.begin())] = impulse;
+  impulse_before_[static_cast<std::size_t>(it - partners_.begin())] = impulse_before;
 }
 
 }  // namespace densus

@@ -34,20 +34,24 @@ class NeighbourList {
   const std::vector<std::int32_t>& partners() const { return partners_; }
   std::vector<Vec3>& pair_state() { return state_; }
   const std::vector<Vec3>& pair_state() const { return state_; }
-  // Second per-pair state, carried over rebuilds the same way: the squeeze impulse of the
-  // last step (warm start of LubricationSplitting's Gauss-Seidel passes).
+  // Second per-pair state, carried over rebuilds the same way: the squeeze impulses of the
+  // last step and of the one before (LubricationSplitting's Gauss-Seidel passes start from
+  // their linear extrapolation; 0 = the pair was not lubricated then).
   std::vector<double>& pair_impulse() { return impulse_; }
   const std::vector<double>& pair_impulse() const { return impulse_; }
+  std::vector<double>& pair_impulse_before() { return impulse_before_; }
+  const std::vector<double>& pair_impulse_before() const { return impulse_before_; }
 
   // Sets the state of pair (i, j), i != j; the pair must be listed (used by checkpoints).
-  void set_pair_state(Index i, Index j, const Vec3& s, double impulse = 0.0);
+  void set_pair_state(Index i, Index j, const Vec3& s, double impulse = 0.0,
+                      double impulse_before = 0.0);
 
  private:
   double skin_, gap_rel_;
   std::vector<std::int64_t> offsets_;
   std::vector<std::int32_t> partners_;
   std::vector<Vec3> state_;
-  std::vector<double> impulse_;
+  std::vector<double> impulse_, impulse_before_;
   std::vector<Vec3> x_at_build_;
   double offset_at_build_ = 0;
   std::int64_t builds_ = 0;

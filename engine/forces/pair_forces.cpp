@@ -145,6 +145,7 @@ void PairForces::loop(Scene& scene) {
   const auto& partners = list_.partners();
   auto& state = list_.pair_state();
   auto& impulse = list_.pair_impulse();
+  auto& impulse_before = list_.pair_impulse_before();
   // Threads pay off only for larger systems; small ones run on one thread.
   const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
   const auto un = static_cast<std::size_t>(n);
@@ -210,7 +211,7 @@ void PairForces::loop(Scene& scene) {
         const double reach = ai + aj + gap_rel * std::min(ai, aj);
         if (r2 >= reach * reach) {
           if (Contact) state[k].setZero();
-          if (split) impulse[k] = 0;  // out of range: no warm start when it comes back
+          if (split) impulse[k] = impulse_before[k] = 0;  // out of range: no warm start later
           continue;
         }
         PairGeometry g = pair_shape(d, std::sqrt(r2), ai, aj);

@@ -111,10 +111,12 @@ void LubricationSplitting::check_order(const Scene& scene) {
 }
 
 namespace {
-// Fewest Gauss-Seidel passes per step: the first pass after the warm start measures how far
-// the last step's impulses are from this one's; a second one confirms convergence (allowing a
-// single pass saved 11 % of the passes, measured, not worth a weaker check).
-constexpr int kMinSweeps = 2;
+// Fewest Gauss-Seidel passes per step. The test after a pass is the same whichever pass it
+// is (no impulse changed by more than tolerance x the largest), so a start good enough to
+// pass it at once needs no second pass. Measured at phi 0.56, N 1000 (count_instructions):
+// passes per step 3.72 from last step's impulses with at least 2 passes, 2.63 from their
+// linear extrapolation, 2.37 with the extrapolation and at least 1.
+constexpr int kMinSweeps = 1;
 
 // Largest |change of an impulse| in a pass and largest |impulse| after it.
 struct PassResult {
@@ -199,8 +201,9 @@ void LubricationSplitting::apply(Scene& scene) {
   // Longest pair: a_i + a_j + h_out a' for the two largest radii.
   double a_max = 0;
   for (const double a : p.radius) a_max = std::max(a_max, a);
-  blocks_.order(pairs_->squeeze_pairs(), p, scene.box, (2 + lub.h_out) * a_max, pairs_ordered_);
-  const std::vector<SqueezePair>& pairs = pairs_ordered_;
+  ordered_ = &blocks_.order(pairs_->squeeze_pairs(), p, scene.box, (2 + lub.h_out) * a_max,
+                            pairs_ordered_);
+  const std::vector<SqueezePair>& pairs = *ordered_;
   const std::size_t np = pairs.size();
   impulse_.assign(np, 0.0);
   if (np == 0) return;
@@ -249,6 +252,7 @@ void LubricationSplitting::apply(Scene& scene) {
   coef_j_.resize(np);
   const bool implicit = scheme_ == Scheme::Implicit;
   auto& warm = pairs_->neighbours().pair_impulse();
+  auto& warm_before = pairs_->neighbours().pair_impulse_before();
   const auto snp = static_cast<std::ptrdiff_t>(np);
 #pragma omp parallel for schedule(static) num_threads(nthreads)
   for (std::ptrdiff_t sk = 0; sk < snp; ++sk) {
@@ -261,7 +265,11 @@ void LubricationSplitting::apply(Scene& scene) {
       const double c = 1 / (1 + zdt * kinv);
       coef_v_[k] = zdt * c;
       coef_j_[k] = c;
-      impulse_[k] = warm[static_cast<std::size_t>(q.slot)];
+      // Linear extrapolation of the last two steps' impulses where the pair was lubricated
+      // in both (impulses change smoothly as pairs approach or part), else the last one.
+      const auto slot = static_cast<std::size_t>(q.slot);
+      const double last = warm[slot], before = warm_before[slot];
+      impulse_[k] = (last != 0 && before != 0) ? 2 * last - before : last;
     } else {
       coef_v_[k] = -std::expm1(-0.5 * zdt * kinv) / kinv;
       coef_j_[k] = 0;
@@ -347,7 +355,11 @@ void LubricationSplitting::apply(Scene& scene) {
     by_blocks(true, [&](std::size_t b, std::size_t e, bool) {
       for (std::size_t k = b; k < e; ++k) {
         const SqueezePair& q = pairs[k];
-        if (implicit) warm[static_cast<std::size_t>(q.slot)] = impulse_[k];
+        if (implicit) {
+          const auto slot = static_cast<std::size_t>(q.slot);
+          warm_before[slot] = warm[slot];
+          warm[slot] = impulse_[k];
+        }
         const double fn = impulse_[k] * inv_dt;
         const Vec3 f_i = fn * q.n;
         p.f[q.i] += f_i;
@@ -381,7 +393,7 @@ void LubricationSplitting::apply(Scene& scene) {
 }
 
 double LubricationSplitting::residual(const Scene& scene) const {
-  const auto& pairs = pairs_ordered_;
+  const auto& pairs = *ordered_;
   if (pairs.empty() || impulse_.size() != pairs.size()) return 0.0;
   const double dt = scene.dt();
   double worst = 0, scale = 0;

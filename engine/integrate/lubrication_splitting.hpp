@@ -18,9 +18,10 @@
 //    effective mass along n_k, s_k the shift of SqueezePair. One pass is exact for an isolated
 //    pair; in a network of plateau pairs the passes converge slowly, and an unconverged
 //    solve is too soft a squeeze (measured: 2 passes from zero overestimate the contact number
-//    by 30 % at dt 1.2e-3). So the passes start from the last step's impulses (warm start,
-//    kept per listed pair and in checkpoints) and repeat until the largest change of an
-//    impulse in a pass is below `tolerance` times the largest impulse (or max_sweeps).
+//    by 30 % at dt 1.2e-3). So the passes start from the linear extrapolation of the last two
+//    steps' impulses (warm start, kept per listed pair and in checkpoints) and repeat until
+//    the largest change of an impulse in a pass is below `tolerance` times the largest
+//    impulse (or max_sweeps).
 //    Backward Euler keeps the terminal velocity F/zeta of a pair pushed by a steady force
 //    exact at any dt, which is what matters in the overdamped regime.
 //  - Shardlow: pairwise exact splitting (Shardlow 2003, as LAMMPS' fix shardlow for DPD):
@@ -50,7 +51,7 @@ class LubricationSplitting final : public Engine {
   enum class Scheme { Implicit, Shardlow };
 
   // Puts `pairs` in split mode (its squeeze term comes here). Implicit scheme: Gauss-Seidel
-  // passes until max |dJ| <= tolerance max |J| (at least 2, at most max_sweeps).
+  // passes until max |dJ| <= tolerance max |J| (at least 1, at most max_sweeps).
   explicit LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme = Scheme::Implicit,
                                 double tolerance = 1e-3, int max_sweeps = 100);
   ~LubricationSplitting() override;
@@ -70,7 +71,7 @@ class LubricationSplitting final : public Engine {
   // Impulses J_k of the last step, in the order of ordered_pairs() (the squeeze pairs of
   // PairForces, reordered block by block: integrate/pair_blocks.hpp).
   const std::vector<double>& impulses() const { return impulse_; }
-  const std::vector<SqueezePair>& ordered_pairs() const { return pairs_ordered_; }
+  const std::vector<SqueezePair>& ordered_pairs() const { return *ordered_; }
   const PairBlocks& blocks() const { return blocks_; }
   // Implicit scheme: max_k |J_k - zeta_k dt (vn_k + s_k)| / max_k |J_k| after the last step,
   // vn_k from the final velocities (0 when the backward-Euler system is solved exactly).
@@ -88,7 +89,8 @@ class LubricationSplitting final : public Engine {
   bool checked_ = false;
   std::vector<double> impulse_, coef_v_, coef_j_;
   PairBlocks blocks_;
-  std::vector<SqueezePair> pairs_ordered_;
+  std::vector<SqueezePair> pairs_ordered_;  // the reordered list when there are several blocks
+  const std::vector<SqueezePair>* ordered_ = &pairs_ordered_;
   std::unique_ptr<Mobility> mob_;
 };
 

@@ -22,8 +22,9 @@ int lower_block(int bi, int bj, int nb) {
 }
 }  // namespace
 
-void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p, const Box& box,
-                       double reach, std::vector<SqueezePair>& out) {
+const std::vector<SqueezePair>& PairBlocks::order(const std::vector<SqueezePair>& pairs,
+                                                  const Particles& p, const Box& box, double reach,
+                                                  std::vector<SqueezePair>& out) {
   const double ly = box.edges().y(), lz = box.edges().z();
   nb_[0] = blocks_along(ly, reach);
   nb_[1] = blocks_along(lz, reach);
@@ -31,6 +32,11 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
   const int cy = nb_[0] / py, cz = nb_[1] / pz;                  // blocks per parity
   colours_ = py * pz;
   blocks_per_colour_ = cy * cz;
+  const std::size_t np = pairs.size();
+  if (colours_ == 1) {  // one block: the list's own order, no copy
+    start_.assign({0, np});
+    return pairs;
+  }
   // Block of every particle in y and z, and the number of each (y, z) block in the
   // colour-major order, looked up rather than recomputed per pair.
   const auto n = static_cast<std::size_t>(p.size());
@@ -48,7 +54,6 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
       number_[static_cast<std::size_t>(by * nb_[1] + bz)] =
           colour * blocks_per_colour_ + (by / py) * cz + bz / pz;
     }
-  const std::size_t np = pairs.size();
   key_.resize(np);
   start_.assign(static_cast<std::size_t>(blocks()) + 1, 0);
   for (std::size_t k = 0; k < np; ++k) {
@@ -63,6 +68,7 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
   out.resize(np);
   fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t k = 0; k < np; ++k) out[fill_[static_cast<std::size_t>(key_[k])]++] = pairs[k];
+  return out;
 }
 
 }  // namespace densus

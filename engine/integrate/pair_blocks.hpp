@@ -23,10 +23,12 @@ namespace densus {
 
 class PairBlocks {
  public:
-  // Reorders `pairs` into `out` (block by block, colour by colour); `reach` is the largest
-  // centre distance a pair can have (its blocks are at least that wide).
-  void order(const std::vector<SqueezePair>& pairs, const Particles& p, const Box& box,
-             double reach, std::vector<SqueezePair>& out);
+  // Reorders `pairs` into `out` (block by block, colour by colour) and returns `out`; `reach`
+  // is the largest centre distance a pair can have (its blocks are at least that wide). A box
+  // too small for four blocks in y and in z has one block: `pairs` is returned as it is.
+  const std::vector<SqueezePair>& order(const std::vector<SqueezePair>& pairs, const Particles& p,
+                                        const Box& box, double reach,
+                                        std::vector<SqueezePair>& out);
 
   int colours() const { return colours_; }
   // Blocks of colour c are first_block(c) .. first_block(c + 1) - 1; the pairs of block b

@@ -73,11 +73,13 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
     const auto& off = nl.offsets();
     for (Index i = 0; i + 1 < static_cast<Index>(off.size()); ++i)
       for (std::int64_t k = off[i]; k < off[i + 1]; ++k)
-        if (nl.pair_state()[k].squaredNorm() > 0 || nl.pair_impulse()[k] != 0) {
+        if (nl.pair_state()[k].squaredNorm() > 0 || nl.pair_impulse()[k] != 0 ||
+            nl.pair_impulse_before()[k] != 0) {
           c.pair_i.push_back(i);
           c.pair_j.push_back(nl.partners()[k]);
           c.pair_xi.push_back(nl.pair_state()[k]);
           c.pair_impulse.push_back(nl.pair_impulse()[k]);
+          c.pair_impulse_before.push_back(nl.pair_impulse_before()[k]);
         }
   }
   return c;
@@ -112,6 +114,7 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.write("contact_pairs", ij.data(), {np, 2});
     g.write("contact_springs", np ? c.pair_xi.data()->data() : nullptr, {np, 3});
     g.write("squeeze_impulses", np ? c.pair_impulse.data() : nullptr, {np});
+    g.write("squeeze_impulses_before", np ? c.pair_impulse_before.data() : nullptr, {np});
     if (!c.body_x.empty()) {
       auto bg = g.create_group("bodies");
       const auto nb = static_cast<hsize_t>(c.body_x.size());
@@ -178,6 +181,10 @@ Checkpoint load_checkpoint(const std::string& filename) {
     c.pair_impulse = g.open_dataset("squeeze_impulses").read_all<double>();
   else
     c.pair_impulse.assign(c.pair_i.size(), 0.0);
+  if (g.exists("squeeze_impulses_before"))
+    c.pair_impulse_before = g.open_dataset("squeeze_impulses_before").read_all<double>();
+  else
+    c.pair_impulse_before.assign(c.pair_i.size(), 0.0);
   if (g.exists("bodies")) {
     const auto bg = g.open_group("bodies");
     c.body_x = to_vec3(bg.open_dataset("position").read_all<double>());
@@ -194,7 +201,8 @@ Checkpoint load_checkpoint(const std::string& filename) {
       throw h5::Error("checkpoint " + filename + ": body state is inconsistent (truncated?)");
   }
   if (c.v.size() != c.x.size() || c.w.size() != c.x.size() || c.radius.size() != c.x.size() ||
-      c.pair_xi.size() != c.pair_i.size() || c.pair_impulse.size() != c.pair_i.size())
+      c.pair_xi.size() != c.pair_i.size() || c.pair_impulse.size() != c.pair_i.size() ||
+      c.pair_impulse_before.size() != c.pair_i.size())
     throw h5::Error("checkpoint " + filename + " is inconsistent (truncated?)");
   return c;
 }
@@ -230,7 +238,8 @@ void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
   if (pairs) {
     pairs->neighbours().build(p, scene.box);
     for (std::size_t k = 0; k < c.pair_i.size(); ++k)
-      pairs->neighbours().set_pair_state(c.pair_i[k], c.pair_j[k], c.pair_xi[k], c.pair_impulse[k]);
+      pairs->neighbours().set_pair_state(c.pair_i[k], c.pair_j[k], c.pair_xi[k], c.pair_impulse[k],
+                                         c.pair_impulse_before[k]);
   }
 }
 

@@ -22,7 +22,8 @@ struct Checkpoint {
   std::vector<int> species;
   std::vector<Index> pair_i, pair_j;  // pairs with a non-zero contact spring
   std::vector<Vec3> pair_xi;
-  std::vector<double> pair_impulse;  // squeeze impulse of the last step (warm start)
+  std::vector<double> pair_impulse;         // squeeze impulse of the last step (warm start)
+  std::vector<double> pair_impulse_before;  // and of the step before (its extrapolation)
   // Rigid bodies (empty without): centre of mass, its image counters, half-step V and L,
   // orientation quaternion (w, x, y, z).
   std::vector<Vec3> body_x, body_v, body_L;
