@@ -283,8 +283,22 @@ void PairForces::loop(Scene& scene) {
       wl_total -= Eigen::Map<const Mat3>(wl);
       contacts_total += contacts;
     }
+    if (split && team == 1) squeeze_pairs_.swap(squeeze);  // no copy; buffers keep capacity
     if (team > 1) {
 #pragma omp barrier
+      // The squeeze pairs of all threads in thread order, each thread copying its own part.
+      if (split) {
+#pragma omp single
+        {
+          std::size_t total = 0;
+          for (const auto& b : sq_buf_) total += b.size();
+          squeeze_pairs_.resize(total);
+        }
+        std::size_t at = 0;
+        for (int b = 0; b < tid; ++b) at += sq_buf_[static_cast<std::size_t>(b)].size();
+        std::copy(squeeze.begin(), squeeze.end(),
+                  squeeze_pairs_.begin() + static_cast<std::ptrdiff_t>(at));
+      }
 #pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) {
         for (int b = 1; b < team; ++b) {
@@ -299,14 +313,7 @@ void PairForces::loop(Scene& scene) {
       }
     }
   }
-  squeeze_pairs_.clear();
-  if (split) {
-    if (nthreads == 1) {
-      squeeze_pairs_.swap(sq_buf_[0]);  // no copy; the buffers keep their capacity
-    } else {
-      for (const auto& b : sq_buf_) squeeze_pairs_.insert(squeeze_pairs_.end(), b.begin(), b.end());
-    }
-  }
+  if (!split) squeeze_pairs_.clear();
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;
   scene.sums.contacts += contacts_total;

@@ -128,23 +128,21 @@ struct PassResult {
 // vn_k its current normal velocity (own impulse and shift included). Backward Euler:
 // cv = zeta dt / (1 + zeta dt kinv), cj = 1 / (1 + zeta dt kinv); exact relaxation over
 // dt/2 (Shardlow): cv = (1 - exp(-zeta kinv dt/2)) / kinv, cj = 0.
-template <class Mob>
-PassResult sweep(const SqueezePair* pairs, const double* cv, const double* cj, double* impulse,
-                 Mob& mob, std::size_t begin, std::size_t end, bool forward) {
+template <class Pair, class Mob>
+PassResult sweep(Pair* pairs, Mob& mob, std::size_t begin, std::size_t end, bool forward) {
   PassResult r;
   const std::size_t count = end - begin;
   for (std::size_t s = 0; s < count; ++s) {
-    const std::size_t k = forward ? begin + s : end - 1 - s;
-    const SqueezePair& q = pairs[k];
-    const double vn = (mob.velocity(q.j) - mob.velocity(q.i)).dot(q.n) + q.shift;
-    const double dj = cv[k] * vn - cj[k] * impulse[k];
-    const double j_new = impulse[k] + dj;
-    impulse[k] = j_new;
-    const Vec3 P = dj * q.n;
+    Pair& q = pairs[forward ? begin + s : end - 1 - s];
+    const Vec3 n(q.nx, q.ny, q.nz);
+    const double vn = (mob.velocity(q.j) - mob.velocity(q.i)).dot(n) + q.shift;
+    const double dj = q.cv * vn - q.cj * q.impulse;
+    q.impulse += dj;
+    const Vec3 P = dj * n;
     mob.push(q.i, P);
     mob.push(q.j, -P);
     r.change = std::max(r.change, std::abs(dj));
-    r.largest = std::max(r.largest, std::abs(j_new));
+    r.largest = std::max(r.largest, std::abs(q.impulse));
   }
   return r;
 }
@@ -158,10 +156,9 @@ struct SphereMobility {
   void push(Index i, const Vec3& P) const { u[i] += P * inv_mass[i]; }
 };
 
-template <>
-PassResult sweep<SphereMobility>(const SqueezePair* pairs, const double* cv, const double* cj,
-                                 double* impulse, SphereMobility& mob, std::size_t begin,
-                                 std::size_t end, bool forward) {
+template <class Pair>
+PassResult sweep(Pair* pairs, SphereMobility& mob, std::size_t begin, std::size_t end,
+                 bool forward) {
   PassResult r;
   double* u = mob.u->data();
   const double* im = mob.inv_mass;
@@ -169,14 +166,14 @@ PassResult sweep<SphereMobility>(const SqueezePair* pairs, const double* cv, con
   const std::ptrdiff_t step = forward ? 1 : -1;
   std::size_t k = forward ? begin : end - 1;
   for (std::size_t s = 0; s < count; ++s, k += static_cast<std::size_t>(step)) {
-    const SqueezePair& q = pairs[k];
+    Pair& q = pairs[k];
     double* ui = u + 3 * q.i;
     double* uj = u + 3 * q.j;
-    const double nx = q.n.x(), ny = q.n.y(), nz = q.n.z();
+    const double nx = q.nx, ny = q.ny, nz = q.nz;
     const double vn = (uj[0] - ui[0]) * nx + (uj[1] - ui[1]) * ny + (uj[2] - ui[2]) * nz + q.shift;
-    const double dj = cv[k] * vn - cj[k] * impulse[k];
-    const double j_new = impulse[k] + dj;
-    impulse[k] = j_new;
+    const double dj = q.cv * vn - q.cj * q.impulse;
+    const double j_new = q.impulse + dj;
+    q.impulse = j_new;
     const double pi_ = dj * im[q.i], pj = dj * im[q.j];
     ui[0] += pi_ * nx;
     ui[1] += pi_ * ny;
@@ -201,11 +198,11 @@ void LubricationSplitting::apply(Scene& scene) {
   // Longest pair: a_i + a_j + h_out a' for the two largest radii.
   double a_max = 0;
   for (const double a : p.radius) a_max = std::max(a_max, a);
-  ordered_ = &blocks_.order(pairs_->squeeze_pairs(), p, scene.box, (2 + lub.h_out) * a_max,
-                            pairs_ordered_);
-  const std::vector<SqueezePair>& pairs = *ordered_;
-  const std::size_t np = pairs.size();
-  impulse_.assign(np, 0.0);
+  const std::vector<SqueezePair>& listed = pairs_->squeeze_pairs();
+  blocks_.order(listed, p, scene.box, (2 + lub.h_out) * a_max);
+  const std::int32_t* source = blocks_.source().data();
+  const std::size_t np = listed.size();
+  work_.resize(np);
   if (np == 0) return;
   const double dt = scene.dt();
   const Index n = p.size();
@@ -246,35 +243,9 @@ void LubricationSplitting::apply(Scene& scene) {
       }
     }
   }
-  // Update coefficients of every pair (see sweep()), from its inverse effective mass along n;
-  // the warm start (implicit scheme): last step's impulse of each pair still in range.
-  coef_v_.resize(np);
-  coef_j_.resize(np);
   const bool implicit = scheme_ == Scheme::Implicit;
   auto& warm = pairs_->neighbours().pair_impulse();
   auto& warm_before = pairs_->neighbours().pair_impulse_before();
-  const auto snp = static_cast<std::ptrdiff_t>(np);
-#pragma omp parallel for schedule(static) num_threads(nthreads)
-  for (std::ptrdiff_t sk = 0; sk < snp; ++sk) {
-    const auto k = static_cast<std::size_t>(sk);
-    const SqueezePair& q = pairs[k];
-    const double kinv = bodies ? m.inverse_mass_along(q.i, q.n) + m.inverse_mass_along(q.j, q.n)
-                               : p.inv_mass[q.i] + p.inv_mass[q.j];
-    const double zdt = q.zeta * dt;
-    if (implicit) {
-      const double c = 1 / (1 + zdt * kinv);
-      coef_v_[k] = zdt * c;
-      coef_j_[k] = c;
-      // Linear extrapolation of the last two steps' impulses where the pair was lubricated
-      // in both (impulses change smoothly as pairs approach or part), else the last one.
-      const auto slot = static_cast<std::size_t>(q.slot);
-      const double last = warm[slot], before = warm_before[slot];
-      impulse_[k] = (last != 0 && before != 0) ? 2 * last - before : last;
-    } else {
-      coef_v_[k] = -std::expm1(-0.5 * zdt * kinv) / kinv;
-      coef_j_[k] = 0;
-    }
-  }
 
   // Runs fn(begin, end, forward) on the pairs of every block, colour by colour (in reverse
   // for a backward pass); the blocks of one colour are shared among the threads.
@@ -292,28 +263,56 @@ void LubricationSplitting::apply(Scene& scene) {
     }
   };
   auto run_sweeps = [&](auto& mob) {
-    const SqueezePair* q = pairs.data();
+    SweepPair* w = work_.data();
     std::vector<PassResult> part(static_cast<std::size_t>(nthreads));
     int passes = 0;
 #pragma omp parallel num_threads(nthreads)
     {
       const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-      if (implicit)
-        by_blocks(true, [&](std::size_t b, std::size_t e, bool) {
-          for (std::size_t k = b; k < e; ++k) {
-            const double j0 = impulse_[k];
-            if (j0 == 0) continue;
-            mob.push(q[k].i, j0 * q[k].n);
-            mob.push(q[k].j, -j0 * q[k].n);
+      // Each pair's working record, in the order of the passes: update coefficients (see
+      // sweep()) from its inverse effective mass along n and, for the implicit scheme, the
+      // start of the passes, pushed into the velocities: the linear extrapolation of the last
+      // two steps' impulses where the pair was lubricated in both (impulses change smoothly
+      // as pairs approach or part), else the last one.
+      by_blocks(true, [&](std::size_t b, std::size_t e, bool) {
+        for (std::size_t d = b; d < e; ++d) {
+          const SqueezePair& q = listed[static_cast<std::size_t>(source[d])];
+          SweepPair& r = w[d];
+          r.i = q.i;
+          r.j = q.j;
+          r.nx = q.n.x();
+          r.ny = q.n.y();
+          r.nz = q.n.z();
+          r.shift = q.shift;
+          const double kinv = bodies
+                                  ? m.inverse_mass_along(q.i, q.n) + m.inverse_mass_along(q.j, q.n)
+                                  : p.inv_mass[q.i] + p.inv_mass[q.j];
+          const double zdt = q.zeta * dt;
+          if (implicit) {
+            const double c = 1 / (1 + zdt * kinv);
+            r.cv = zdt * c;
+            r.cj = c;
+            const auto slot = static_cast<std::size_t>(q.slot);
+            const double last = warm[slot], before = warm_before[slot];
+            r.impulse = (last != 0 && before != 0) ? 2 * last - before : last;
+            if (r.impulse != 0) {
+              const Vec3 P = r.impulse * q.n;
+              mob.push(q.i, P);
+              mob.push(q.j, -P);
+            }
+          } else {
+            r.cv = -std::expm1(-0.5 * zdt * kinv) / kinv;
+            r.cj = 0;
+            r.impulse = 0;
           }
-        });
+        }
+      });
       const int most = implicit ? max_sweeps_ : 2;
       for (int s = 0; s < most; ++s) {
         PassResult mine;
         const bool forward = (s + parity) % 2 == 0;
         by_blocks(forward, [&](std::size_t b, std::size_t e, bool fwd) {
-          const PassResult r =
-              sweep(q, coef_v_.data(), coef_j_.data(), impulse_.data(), mob, b, e, fwd);
+          const PassResult r = sweep(w, mob, b, e, fwd);
           mine.change = std::max(mine.change, r.change);
           mine.largest = std::max(mine.largest, r.largest);
         });
@@ -345,28 +344,32 @@ void LubricationSplitting::apply(Scene& scene) {
   ++steps_;
 
   // The impulses as forces over the step, and their stress (SPEC §5); the warm start of the
-  // next step.
+  // next step. (Summed per pair, not set per particle from m (u - v) / dt, which would lose
+  // Newton's third law to rounding: u - v cancels at small dt.)
   const bool stress = scene.particle_stress_requested();
   const double inv_dt = 1 / dt;
   Mat3 virial = Mat3::Zero();
 #pragma omp parallel num_threads(nthreads)
   {
-    double wxx = 0, wyy = 0, wzz = 0, wxy = 0, wxz = 0, wyz = 0;
+    Mat3 w = Mat3::Zero();
     by_blocks(true, [&](std::size_t b, std::size_t e, bool) {
-      for (std::size_t k = b; k < e; ++k) {
-        const SqueezePair& q = pairs[k];
+      // Block sums in locals (the compiler keeps them in registers, not the captured ones).
+      double wxx = 0, wyy = 0, wzz = 0, wxy = 0, wxz = 0, wyz = 0;
+      for (std::size_t d = b; d < e; ++d) {
+        const SweepPair& r = work_[d];
+        const SqueezePair& q = listed[static_cast<std::size_t>(source[d])];
         if (implicit) {
           const auto slot = static_cast<std::size_t>(q.slot);
           warm_before[slot] = warm[slot];
-          warm[slot] = impulse_[k];
+          warm[slot] = r.impulse;
         }
-        const double fn = impulse_[k] * inv_dt;
+        const double fn = r.impulse * inv_dt;
         const Vec3 f_i = fn * q.n;
         p.f[q.i] += f_i;
         p.f[q.j] -= f_i;
         // d (x) f_i = r fn n (x) n: symmetric
         const double sr = q.r * fn;
-        const double nx = q.n.x(), ny = q.n.y(), nz = q.n.z();
+        const double nx = r.nx, ny = r.ny, nz = r.nz;
         wxx += sr * nx * nx;
         wyy += sr * ny * ny;
         wzz += sr * nz * nz;
@@ -379,9 +382,10 @@ void LubricationSplitting::apply(Scene& scene) {
           p.stress_lubrication[q.j] += half;
         }
       }
+      Mat3 wb;
+      wb << wxx, wxy, wxz, wxy, wyy, wyz, wxz, wyz, wzz;
+      w += wb;
     });
-    Mat3 w;
-    w << wxx, wxy, wxz, wxy, wyy, wyz, wxz, wyz, wzz;
     // Thread order fixed, so the sum is the same at every run with the same thread count.
 #pragma omp for ordered schedule(static, 1)
     for (int t = 0; t < omp_get_num_threads(); ++t) {
@@ -392,16 +396,30 @@ void LubricationSplitting::apply(Scene& scene) {
   scene.sums.virial_lubrication -= virial;
 }
 
+std::vector<SqueezePair> LubricationSplitting::ordered_pairs() const {
+  const auto& listed = pairs_->squeeze_pairs();
+  std::vector<SqueezePair> out;
+  for (const std::int32_t k : blocks_.source()) out.push_back(listed[static_cast<std::size_t>(k)]);
+  return out;
+}
+
+std::vector<double> LubricationSplitting::impulses() const {
+  std::vector<double> out;
+  for (const SweepPair& r : work_) out.push_back(r.impulse);
+  return out;
+}
+
 double LubricationSplitting::residual(const Scene& scene) const {
-  const auto& pairs = *ordered_;
-  if (pairs.empty() || impulse_.size() != pairs.size()) return 0.0;
+  const auto& listed = pairs_->squeeze_pairs();
+  if (work_.empty() || blocks_.source().size() != work_.size()) return 0.0;
   const double dt = scene.dt();
   double worst = 0, scale = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const SqueezePair& q = pairs[k];
+  for (std::size_t d = 0; d < work_.size(); ++d) {
+    const SweepPair& r = work_[d];
+    const SqueezePair& q = listed[static_cast<std::size_t>(blocks_.source()[d])];
     const double vn = (mob_->velocity(q.j) - mob_->velocity(q.i)).dot(q.n) + q.shift;
-    worst = std::max(worst, std::abs(impulse_[k] - q.zeta * dt * vn));
-    scale = std::max(scale, std::abs(impulse_[k]));
+    worst = std::max(worst, std::abs(r.impulse - q.zeta * dt * vn));
+    scale = std::max(scale, std::abs(r.impulse));
   }
   return scale > 0 ? worst / scale : 0.0;
 }

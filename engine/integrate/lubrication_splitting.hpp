@@ -68,10 +68,11 @@ class LubricationSplitting final : public Engine {
   static std::string scheme_name(Scheme s);
   static Scheme scheme_from_name(const std::string& name);
 
-  // Impulses J_k of the last step, in the order of ordered_pairs() (the squeeze pairs of
-  // PairForces, reordered block by block: integrate/pair_blocks.hpp).
-  const std::vector<double>& impulses() const { return impulse_; }
-  const std::vector<SqueezePair>& ordered_pairs() const { return *ordered_; }
+  // The squeeze pairs of PairForces in the order of the passes (block by block:
+  // integrate/pair_blocks.hpp) and their impulses J_k of the last step, in that order
+  // (copies, for tests and diagnostics).
+  std::vector<SqueezePair> ordered_pairs() const;
+  std::vector<double> impulses() const;
   const PairBlocks& blocks() const { return blocks_; }
   // Implicit scheme: max_k |J_k - zeta_k dt (vn_k + s_k)| / max_k |J_k| after the last step,
   // vn_k from the final velocities (0 when the backward-Euler system is solved exactly).
@@ -87,10 +88,17 @@ class LubricationSplitting final : public Engine {
   int last_sweeps_ = 0;
   std::int64_t total_sweeps_ = 0, steps_ = 0;
   bool checked_ = false;
-  std::vector<double> impulse_, coef_v_, coef_j_;
+  // What a pass reads and writes of pair k, in one cache line: the particles, the normal, the
+  // shift of SqueezePair, the update coefficients (sweep() in the .cpp) and the impulse.
+  struct SweepPair {
+    std::int32_t i, j;
+    double nx, ny, nz, shift;
+    double cv, cj;
+    double impulse;
+  };
+  static_assert(sizeof(SweepPair) == 64);
+  std::vector<SweepPair> work_;  // in the order of the passes
   PairBlocks blocks_;
-  std::vector<SqueezePair> pairs_ordered_;  // the reordered list when there are several blocks
-  const std::vector<SqueezePair>* ordered_ = &pairs_ordered_;
   std::unique_ptr<Mobility> mob_;
 };
 

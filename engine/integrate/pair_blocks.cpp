@@ -22,9 +22,8 @@ int lower_block(int bi, int bj, int nb) {
 }
 }  // namespace
 
-const std::vector<SqueezePair>& PairBlocks::order(const std::vector<SqueezePair>& pairs,
-                                                  const Particles& p, const Box& box, double reach,
-                                                  std::vector<SqueezePair>& out) {
+void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p, const Box& box,
+                       double reach) {
   const double ly = box.edges().y(), lz = box.edges().z();
   nb_[0] = blocks_along(ly, reach);
   nb_[1] = blocks_along(lz, reach);
@@ -33,9 +32,11 @@ const std::vector<SqueezePair>& PairBlocks::order(const std::vector<SqueezePair>
   colours_ = py * pz;
   blocks_per_colour_ = cy * cz;
   const std::size_t np = pairs.size();
-  if (colours_ == 1) {  // one block: the list's own order, no copy
+  source_.resize(np);
+  if (colours_ == 1) {  // one block: the list's own order
     start_.assign({0, np});
-    return pairs;
+    for (std::size_t k = 0; k < np; ++k) source_[k] = static_cast<std::int32_t>(k);
+    return;
   }
   // Block of every particle in y and z, and the number of each (y, z) block in the
   // colour-major order, looked up rather than recomputed per pair.
@@ -65,10 +66,9 @@ const std::vector<SqueezePair>& PairBlocks::order(const std::vector<SqueezePair>
     ++start_[static_cast<std::size_t>(b) + 1];
   }
   for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
-  out.resize(np);
   fill_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t k = 0; k < np; ++k) out[fill_[static_cast<std::size_t>(key_[k])]++] = pairs[k];
-  return out;
+  for (std::size_t k = 0; k < np; ++k)
+    source_[fill_[static_cast<std::size_t>(key_[k])]++] = static_cast<std::int32_t>(k);
 }
 
 }  // namespace densus

@@ -23,16 +23,17 @@ namespace densus {
 
 class PairBlocks {
  public:
-  // Reorders `pairs` into `out` (block by block, colour by colour) and returns `out`; `reach`
-  // is the largest centre distance a pair can have (its blocks are at least that wide). A box
-  // too small for four blocks in y and in z has one block: `pairs` is returned as it is.
-  const std::vector<SqueezePair>& order(const std::vector<SqueezePair>& pairs, const Particles& p,
-                                        const Box& box, double reach,
-                                        std::vector<SqueezePair>& out);
+  // Orders `pairs` block by block, colour by colour (within a block in the list's order):
+  // the d-th pair of the order is pairs[source()[d]]. `reach` is the largest centre distance
+  // a pair can have (blocks are at least that wide). The pairs are not copied: the order is
+  // an index, so that LubricationSplitting builds its working records in one pass.
+  void order(const std::vector<SqueezePair>& pairs, const Particles& p, const Box& box,
+             double reach);
+  const std::vector<std::int32_t>& source() const { return source_; }
 
   int colours() const { return colours_; }
   // Blocks of colour c are first_block(c) .. first_block(c + 1) - 1; the pairs of block b
-  // are out[pair_begin(b) .. pair_begin(b + 1)).
+  // are the d-th of the order for d in [pair_begin(b), pair_begin(b + 1)).
   int first_block(int c) const { return c * blocks_per_colour_; }
   std::size_t pair_begin(int b) const { return start_[static_cast<std::size_t>(b)]; }
   int blocks() const { return colours_ * blocks_per_colour_; }
@@ -44,6 +45,7 @@ class PairBlocks {
   int colours_ = 1, blocks_per_colour_ = 1;
   std::vector<std::size_t> start_, fill_;      // blocks() + 1; scatter positions
   std::vector<std::int32_t> key_;              // block of each input pair
+  std::vector<std::int32_t> source_;           // input index of the d-th pair of the order
   std::vector<int> cell_y_, cell_z_, number_;  // block of each particle; number of a (y, z) block
 };
 
