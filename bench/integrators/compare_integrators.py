@@ -38,9 +38,9 @@ def shear_args(phi, log_term, integrator, strain):
     return a + ([] if log_term else ["--no-log-term"])
 
 
-def kolmogorov_args(integrator, strain):
+def kolmogorov_args(integrator, strain, seed=2):
     return ["scripts/kolmogorov.py", "--phi", "0.55", "--mu-p", "0.2", "--kappa", "0.06",
-            "--box", "10", "40", "10", "--strain", str(strain), "--no-log-term", "--seed", "2",
+            "--box", "10", "40", "10", "--strain", str(strain), "--no-log-term", "--seed", str(seed),
             "--threads", "1", "--integrator", integrator, "--quiet"]
 
 
@@ -95,6 +95,10 @@ def main():
                     help="strain window of the averages (default 0.4 2: t = 40..200)")
     ap.add_argument("--kolmogorov-strain", type=float, default=12.0)
     ap.add_argument("--no-kolmogorov", action="store_true")
+    ap.add_argument("--seed-spread", type=int, default=None, metavar="SEED",
+                    help="also run the last integrator's Kolmogorov run with this seed and print "
+                         "the seed-to-seed difference of phi(y) in the same units: the yardstick "
+                         "for the integrators' difference (block errors underestimate the spread)")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
     out = os.path.abspath(a.out)
@@ -108,6 +112,10 @@ def main():
         for integ in a.integrators:
             kfiles[integ] = os.path.join(out, f"kol_phi0.55_{integ}.h5")
             tasks.append((kolmogorov_args(integ, a.kolmogorov_strain), kfiles[integ]))
+        if a.seed_spread is not None:
+            integ = a.integrators[-1]
+            spread_file = os.path.join(out, f"kol_phi0.55_{integ}_seed{a.seed_spread}.h5")
+            tasks.append((kolmogorov_args(integ, a.kolmogorov_strain, a.seed_spread), spread_file))
     # Longest first (explicit runs), so the pool finishes together.
     tasks.sort(key=lambda t: ("explicit" not in t[1], "kol" not in t[1]))
     with ThreadPoolExecutor(a.jobs) as pool:
@@ -150,6 +158,14 @@ def main():
             chi.append(d)
             print(f"{y:5.1f} " + " ".join(f"{v:8.4f} ± {e:6.4f}" for v, e in vals) + f"   {d:5.2f}")
         print(f"mean |diff|/err {np.nanmean(chi):.2f}, max {np.nanmax(chi):.2f} over {len(chi)} bins")
+        if a.seed_spread is not None:
+            integ = a.integrators[-1]
+            other = phi_profile(spread_file, t_start, spread_file.replace(".h5", "_prof.csv"))
+            chi_s = [abs(float(o["phi"]) - float(r["phi"]))
+                     / np.hypot(float(o["phi_err"]), float(r["phi_err"]))
+                     for o, r in zip(other, prof[integ])]
+            print(f"{integ} seed 2 vs seed {a.seed_spread} (same integrator): mean |diff|/err "
+                  f"{np.nanmean(chi_s):.2f}, max {np.nanmax(chi_s):.2f} over {len(chi_s)} bins")
 
 
 if __name__ == "__main__":

@@ -39,6 +39,9 @@ def apply_common_arguments(a):
     """Threads, the friction default for rods, the output folder."""
     if a.threads:
         core.set_num_threads(a.threads)
+    warning = shared_cpu_warning(core.get_num_threads())
+    if warning and not a.quiet:
+        print(warning, file=sys.stderr)
     if a.mu_p is None:
         a.mu_p = 0.0 if a.rods else 0.2
     for name in ("snapshot_every", "observable_every", "checkpoint_every"):
@@ -46,6 +49,20 @@ def apply_common_arguments(a):
         if v is not None and v < 1:
             raise ValueError(f"--{name.replace('_', '-')} = {v} is invalid: must be >= 1 (steps)")
     check_output_path(a.out)
+
+
+def shared_cpu_warning(threads, load=None, cpus=None):
+    """A warning when `threads` OpenMP threads would share busy CPUs: the threads wait for
+    each other at every barrier by spinning, and a spinning thread that loses its CPU to
+    another job stalls the rest (measured: a 2-thread run 10-20x slower than a 1-thread run on
+    a loaded 2-core machine). None when there is room."""
+    load = os.getloadavg()[0] if load is None else load
+    cpus = (os.cpu_count() or 1) if cpus is None else cpus
+    if threads <= 1 or load + threads <= cpus + 0.5:
+        return None
+    return (f"warning: {threads} threads with load average {load:.1f} on {cpus} CPUs: threads "
+            "that share busy CPUs run many times slower (spinning barriers); use --threads 1, "
+            "or OMP_WAIT_POLICY=passive")
 
 
 def check_output_path(out):
