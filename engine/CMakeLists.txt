@@ -17,12 +17,13 @@ add_library(densus_engine STATIC
   io/h5md_writer.cpp
   io/checkpoint.cpp
   core/sanity_check.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
 )
+configure_file(core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
 target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(GSL REQUIRED)
 target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 GSL::gsl
   PRIVATE densus_warnings)
-target_compile_definitions(densus_engine PUBLIC DENSUS_VERSION="${DENSUS_VERSION_STRING}")
 # The pair loop is the hot path: let the compiler use the host's vector units only when asked
 # (portable binaries by default).
 option(DENSUS_NATIVE "Compile for the host CPU (-march=native)" OFF)

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 
 #include "core/errors.hpp"
+#include "core/version.hpp"
 #include "h5/h5.hpp"
 
 namespace py = pybind11;
@@ -15,7 +16,7 @@ void export_kernels(py::module_& m);
 
 PYBIND11_MODULE(_densus, m) {
   m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
-  m.attr("__version__") = DENSUS_VERSION;
+  m.attr("__version__") = densus::version();
   // Bad input raises ValueError naming the parameter and its allowed range.
   py::register_exception<densus::InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<densus::h5::Error>(m, "FileError", PyExc_OSError);

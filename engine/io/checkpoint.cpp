@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "core/version.hpp"
 #include "forces/pair_forces.hpp"
 #include "h5/h5.hpp"
 #include "io/kill_point.hpp"
@@ -94,7 +95,7 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.set_attr("time", c.time);
     g.set_attr("dt", c.dt);
     g.set_attr("le_offset_unwrapped", c.le_offset_unwrapped);
-    g.set_attr("version", DENSUS_VERSION);
+    g.set_attr("version", version());
     const auto n = static_cast<hsize_t>(c.x.size());
     g.write("position", c.x.data()->data(), {n, 3});
     g.write("velocity_half_step", c.v.data()->data(), {n, 3});

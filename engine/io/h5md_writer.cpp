@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "core/version.hpp"
 #include "h5/h5.hpp"
 #include "io/kill_point.hpp"
 
@@ -77,7 +78,7 @@ struct H5MDWriter::Impl {
       h5md.create_group("author").set_attr("name", "densus user");
       auto creator = h5md.create_group("creator");
       creator.set_attr("name", "densus");
-      creator.set_attr("version", DENSUS_VERSION);
+      creator.set_attr("version", version());
       auto pg = root.create_group("parameters");
       for (const auto& [k, v] : params.items())
         std::visit([&, &key = k](const auto& x) { pg.set_attr(key, x); }, v);
