@@ -28,7 +28,9 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
                 const std::vector<LawFit>& tied, std::vector<LawFit>& L) {
   for (std::size_t k = 0; k < coords.size(); ++k) {
     const auto& c = coords[k];
-    L[c.law].value[c.index] = c.jam ? c.edge + std::exp(q[k]) : q[k];
+    // a jamming point above another coordinate's (F3's above F1b's) moves with it
+    const double edge = c.above < k ? L[coords[c.above].law].value[coords[c.above].index] : c.edge;
+    L[c.law].value[c.index] = c.jam ? edge + std::exp(q[k]) : q[k];
   }
   for (std::size_t k = 0; k < L.size(); ++k)
     if (L[k].name == "F2") {
@@ -108,8 +110,14 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       // refused). The densest IH bins, at the stagnation planes where J -> 0, bound it from
       // below, and the paper finds it near random close packing: the prior is put just above
       // them, edge + kJamAboveEdge +- kJamAboveEdge
+      // An error of 0 on a fitted (not user-fixed) jamming point is no constraint either: the
+      // collapse fit ran it onto the densest point (spheres mu_p 0.2 of the reduced-scale study:
+      // F3's phi_J^IH = 0.688667 +- 0 with ln D1 = 55, so F3 is flat up to it); taken at face
+      // value it ended the closure's phi range on the densest bin, where the stagnation bins of
+      // the denser held-out runs need a larger phi
+      const bool known = std::isfinite(e) && (e > 0 || jamming_point_fixed(l));
       if (p.jam && l.name != "F1a_IH" &&
-          (l.value[i] > kPhiCloseMax || !(std::isfinite(e) && e < l.value[i] - p.edge))) {
+          (l.value[i] > kPhiCloseMax || !(known && e < l.value[i] - p.edge))) {
         p.prior = p.edge + kJamAboveEdge;
         p.prior_sd = kJamAboveEdge;
         p.moved = true;
@@ -117,6 +125,22 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       par.push_back(p);
     }
   }
+  // F3's phi_J^IH is kept at or above F1b's. At F1b's jamming point J/Theta_s -> 0 and the flow
+  // stops; were F3 to vanish first, mu^r = F1b/F3 would diverge at finite J, before the flow
+  // stops, and the closure's phi range would end there (F3's jamming point is its upper
+  // end). Measured on the reduced-scale study: the spheres at mu_p 0.2 (paper weights), whose F3
+  // is flat up to its unplaced jamming point (ln D1 = 55; prior 0.699 against F1b's 0.718), and
+  // the rods with optimised weights (0.7232 against 0.7236) had mu rising near the end of the
+  // range, and the stagnation bins of the denser runs stopped there (two-harmonic run, rods
+  // phi_bar 0.61: no convergence). With F3's above F1b's, mu -> 0 where J -> 0, as the shear
+  // stress does at a stagnation plane; the paper has one phi_J^IH for both (the limit).
+  std::size_t jam_f1b = par.size(), jam_f3 = par.size();
+  for (std::size_t k = 0; k < par.size(); ++k)
+    if (par[k].jam && laws[par[k].law].name == "F1b")
+      jam_f1b = k;
+    else if (par[k].jam && laws[par[k].law].name == "F3")
+      jam_f3 = k;
+  const bool ordered = jam_f1b < jam_f3 && jam_f3 < par.size();
   out.n_parameters = par.size();
   if (ih.size() < 3 || par.empty()) {
     out.after = out.before;
@@ -125,12 +149,15 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   }
 
   for (const auto& p : par) out.coords.push_back({p.law, p.index, p.jam, p.edge});
+  if (ordered) out.coords[jam_f3].above = jam_f1b;
   auto apply = [&](const double* q, std::vector<LawFit>& L) { set_coords(out.coords, q, laws, L); };
   LmProblem prob;
   prob.n_residuals = 3 * ih.size() + par.size();
   prob.max_iterations = 300;
   for (const auto& p : par)
     prob.start.push_back(p.jam ? std::log(std::max(p.prior - p.edge, 1e-3)) : p.prior);
+  if (ordered)
+    prob.start[jam_f3] = std::log(std::max(par[jam_f3].prior - par[jam_f1b].prior, 1e-3));
   std::vector<LawFit> work = laws;
   prob.residuals = [&](const double* q, double* r) {
     apply(q, work);
@@ -146,7 +173,7 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       r[m++] = e ? std::log(th / p->theta) : kFailResidual;
     }
     for (std::size_t k = 0; k < par.size(); ++k) {
-      const double v = par[k].jam ? par[k].edge + std::exp(q[k]) : q[k];
+      const double v = work[par[k].law].value[par[k].index];
       r[m++] = (v - par[k].prior) / par[k].prior_sd;
     }
   };
@@ -166,6 +193,11 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
     const double sd = res.err.size() > k ? res.err[k] : std::nan("");
     if (l.error.size() > p.index)
       l.error[p.index] = p.jam ? std::exp(res.p[k]) * sd : sd;  // delta method for the map
+    const auto a = out.coords[k].above;  // plus the error of the point it sits above
+    if (a < k && l.error.size() > p.index) {
+      const double ea = out.laws[par[a].law].error[par[a].index];
+      l.error[p.index] = std::hypot(l.error[p.index], ea);
+    }
   }
   for (auto& l : out.laws)
     if (l.name == "F2" || l.name == "F3" || l.name == "F1b" || l.name == "F1a_IH")
@@ -178,6 +210,10 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   out.cov = res.cov;
   out.converged = res.converged;
   out.message = res.message;
+  if (ordered)
+    out.message += "; F3's phi_J^IH kept at or above F1b's (collapse: " +
+                   format_number(laws[par[jam_f3].law].value[par[jam_f3].index]) + " and " +
+                   format_number(laws[par[jam_f1b].law].value[par[jam_f1b].index]) + ")";
   for (const auto& p : par)
     if (p.moved)
       out.message += "; " + out.laws[p.law].name + " phi_J^IH, unconstrained in the collapse (" +

@@ -15,7 +15,9 @@
 // in log space: the closure's own error, a factor of order e, dominates the measurement errors),
 // with each collapse fit as a Gaussian prior (value +- max(error, floor)). The prior keeps the
 // parameters the collapse constrains near their collapse values and pins the directions it
-// leaves degenerate (A0 against A1 when A1 (phi_J - phi)^e << 1 on the data). Jamming points are
+// leaves degenerate (A0 against A1 when A1 (phi_J - phi)^e << 1 on the data). F3's phi_J^IH is
+// kept at or above F1b's (so mu stays finite until J -> 0; the paper has one phi_J^IH for
+// both, the limit of this constraint). Jamming points are
 // kept above the densest point the relation covers (phi_J = phi_edge + exp(theta)); one the
 // collapse cannot place (above 0.74, or an error larger than its distance from the data) starts
 // just above the densest IH bin (prior edge + 0.01 +- 0.01), where J -> 0 in the data. The
@@ -47,6 +49,9 @@ struct CalibrationResult {
     std::size_t law = 0, index = 0;
     bool jam = false;
     double edge = 0;
+    // jamming point mapped as (value of coordinate `above`) + exp(q) (F3's phi_J^IH above
+    // F1b's) instead of edge + exp(q); npos: none
+    std::size_t above = static_cast<std::size_t>(-1);
   };
   std::vector<Coord> coords;
   std::vector<double> q, cov;  // cov row-major, coords.size() squared

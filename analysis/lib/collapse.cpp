@@ -361,6 +361,16 @@ LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
     const double ex = std::exp(best.p[jam_index]);
     out.value[jam_index] = xmax + ex;
     out.error[jam_index] = ex * best.err[jam_index];
+    // an error of exactly 0 is GSL's covariance of a direction the residuals do not depend on:
+    // the fit ran phi_J onto the densest point, where (with D1 (phi_J - phi)^2 >> 1 on the rest
+    // of the data) it changes nothing (reduced-scale spheres, mu_p 0.2: F3's phi_J^IH = 0.688667
+    // +- 0 on the densest bin, ln D1 = 55). It is not determined, and is not the user's fixed
+    // value either (fit_jam_model): NaN, so that collapse flags it and predict does not take it
+    // as a bound on phi
+    if (!(best.err[jam_index] > 0)) {
+      out.error[jam_index] = std::nan("");
+      out.message += "; phi_J ran onto the densest data point (not placed by the data)";
+    }
   }
   out.chi2 = best.chi2;
   out.chi2_red = best.chi2_red;
@@ -397,6 +407,13 @@ LawFit fit_jam_model(const XY& d, const std::vector<std::vector<double>>& starts
   return f;
 }
 
+}  // namespace
+
+bool jamming_point_fixed(const LawFit& law) {
+  return law.message.find("phi_J^IH fixed at") != std::string::npos;
+}
+
+namespace {
 double xmax_of(const XY& d) { return *std::max_element(d.x.begin(), d.x.end()); }
 
 }  // namespace
@@ -417,8 +434,12 @@ std::vector<std::string> unconstrained_parameters(const LawFit& law, const std::
     const std::string pe = n + " = " + format_number(v) + " +- " + format_number(e);
     if (!std::isfinite(v) || !std::isfinite(e)) {
       out.push_back(law.name + ": " + pe + " is not determined by the data");
-    } else if (n.rfind("phi_J", 0) == 0 && e == 0) {
+    } else if (n.rfind("phi_J", 0) == 0 && e == 0 && jamming_point_fixed(law)) {
       continue;  // fixed by the user (collapse --phi-JIH), not fitted
+    } else if (n.rfind("phi_J", 0) == 0 && e == 0) {
+      // collapse files written before the fit reported this case as NaN
+      out.push_back(law.name + ": " + pe + " lies on the densest data point (phi = " +
+                    format_number(xmax) + "): the fit ran to its bound, the data do not place it");
     } else if (n.rfind("phi_J", 0) == 0) {
       const double dist = v - xmax;
       if (v > kPhiCloseMax)

@@ -96,6 +96,9 @@ std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const Colla
 // `pts`: the points the collapse used; F1a_IH counts only IH points below phi_JH.
 std::vector<std::string> unconstrained_parameters(const LawFit& law, const std::vector<Point>& pts,
                                                   double phi_JH);
+// True when the law's jamming point was fixed by the user (collapse --phi-JIH, error 0) rather
+// than fitted; a fitted one with error 0 or NaN ran onto the densest point (not determined).
+bool jamming_point_fixed(const LawFit& law);
 // F2: a branch of the piecewise power law needs this many points to get a slope of its own.
 inline constexpr std::size_t kMinBranchPoints = 3;
 inline constexpr double kPhiCloseMax = 0.74;  // above any packing of spheres or rods

@@ -65,7 +65,8 @@ CollapseSpec spec_of_laws(const std::vector<LawFit>& laws, System system) {
     if (l.name == "F1b") {
       s.f1b_exponent = l.get("e");
       s.f1b_s = l.get("s");
-      if (l.error.size() > 2 && l.error[2] == 0) s.phi_JIH = l.value[2];  // fixed in collapse
+      if (l.error.size() > 2 && l.error[2] == 0 && jamming_point_fixed(l))
+        s.phi_JIH = l.value[2];  // fixed in collapse
     } else if (l.name == "F2") {
       s.f2_p = l.get("p");
       s.f2_q = l.get("q");
