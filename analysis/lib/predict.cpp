@@ -391,6 +391,71 @@ int solve_stage(const System_& sys, std::vector<double>& x, const PredictInput& 
   return status;
 }
 
+// phi at which the closure's J equals Jt, by bisection on [a, b] (J taken to fall with phi there).
+double phi_of_J(const Closure& cl, double Jt, double a, double b) {
+  for (int k = 0; k < 80; ++k) {
+    const double m = 0.5 * (a + b);
+    double Jm, mm, tm;
+    (cl.eval(m, Jm, mm, tm) && Jm > Jt ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+// The local balance (lambda = 0) solved exactly: with the stress-gradient term off, R_l = 0
+// gives J*_l = (U_{l+1/2} - U_{l-1/2}) eta/(P dy) bin by bin, so for each P every phi_l follows
+// from the closure, and P is the root of mean(phi) = phi_bar (mean(phi) rises with P); c makes
+// the last face balance. Powell's method on all n + 2 unknowns at once reached the same state
+// only sometimes: from the uniform start it drove the stagnation bins onto the edge of the
+// phi range, where the logistic map is flat, and stopped with a singular Jacobian (reduced-scale
+// spheres, two-harmonic run at phi_bar 0.575; mu_p 0.5 at phi_bar 0.55, optimised weights).
+// Returns false where no such state exists in the closure's range (a bin whose U difference
+// has the wrong sign for its sgn(gammadot), J out of the closure's range, no root for P).
+bool local_balance(const System_& sys, const PredictInput& in, std::vector<double>& x) {
+  const std::size_t n = sys.n;
+  const Closure& cl = *sys.cl;
+  const double dy = in.ly / static_cast<double>(n);
+  std::vector<double> du(n);
+  double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
+  for (std::size_t l = 0; l < n; ++l) {
+    du[l] = sys.sign[l] * (sys.U_face[l] - sys.U_face[(l + n - 1) % n]);
+    if (!(du[l] > 0)) return false;
+    dmin = std::min(dmin, du[l]);
+    dmax = std::max(dmax, du[l]);
+  }
+  // the closure's J on its range, ends slightly inside (the logistic map never reaches them)
+  const double span = cl.phi_max() - cl.phi_min();
+  const double lo = cl.phi_min() + 1e-6 * span, hi = cl.phi_max() - 1e-6 * span;
+  double Jlo_phi, Jhi_phi, mm, tt;
+  if (!cl.eval(lo, Jhi_phi, mm, tt) || !cl.eval(hi, Jlo_phi, mm, tt)) return false;
+  if (!(Jhi_phi > Jlo_phi && Jlo_phi > 0)) return false;
+  // P between the fastest bin at the closure's largest J and the slowest at its smallest
+  const double lP0 = std::log(in.eta * dmax / (dy * Jhi_phi));
+  const double lP1 = std::log(in.eta * dmin / (dy * Jlo_phi));
+  if (!(lP1 > lP0)) return false;
+  std::vector<double> phi(n);
+  auto mean_at = [&](double lP) {
+    const double P = std::exp(lP);
+    double mean = 0;
+    for (std::size_t l = 0; l < n; ++l) {
+      phi[l] = phi_of_J(cl, in.eta * du[l] / (P * dy), lo, hi);
+      mean += phi[l] / static_cast<double>(n);
+    }
+    return mean;
+  };
+  double a = lP0, b = lP1;
+  if (!(mean_at(a) < in.phi_bar && mean_at(b) > in.phi_bar)) return false;
+  for (int k = 0; k < 60; ++k) {
+    const double m = 0.5 * (a + b);
+    (mean_at(m) < in.phi_bar ? a : b) = m;
+  }
+  const double lP = 0.5 * (a + b);
+  mean_at(lP);
+  for (std::size_t l = 0; l < n; ++l) x[l] = cl.z_of(phi[l]);
+  x[n] = lP;
+  x[n + 1] = sys.U_face[n - 1] * in.eta / (in.a * std::exp(lP)) + 1;
+  return true;
+}
+
 // What both solvers need: enough bins and a mean phi inside the closure's range.
 void require_solvable(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
@@ -451,6 +516,8 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   // direct solve, then continuation in the stress-gradient term: at lambda = 0 the balance is
   // local (J* follows dU/dy), which converges from the uniform start; lambda then grows to 1
   // in adaptive steps, each started from the previous solution
+  double lam_reached = -1;  // where the last continuation stopped (-1: none did)
+  std::vector<double> x_reached;
   auto attempt = [&](const std::vector<double>& x0) {
     x = x0;
     sys.lambda = 1;
@@ -459,7 +526,13 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     x = x0;
     double lam = 0, h = 0.1;
     sys.lambda = 0;
+    // the exact local balance, polished (its phi come from a bisection), else Powell from x0
+    if (!local_balance(sys, in, x)) x = x0;
     st = solve_stage(sys, x, in, it, restarts);
+    if (st != GSL_SUCCESS) {
+      x = x0;
+      st = solve_stage(sys, x, in, it, restarts);
+    }
     while (st == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
       const std::vector<double> x_prev = x;
       sys.lambda = std::min(1.0, lam + h);
@@ -478,6 +551,10 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
       }
     }
     if (st == GSL_SUCCESS && lam < 1) st = GSL_EMAXITER;
+    if (lam < 1 && steps > 0) {
+      lam_reached = lam;
+      x_reached = x;
+    }
     sys.lambda = 1;
     return st;
   };
@@ -562,6 +639,56 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
                 " (its J does not fall far enough with phi: compare it with the data's at the "
                 "densest points, calibrate it, or use another --closure)";
       }
+    }
+    // where the continuation stopped with bins at the dense end of the closure's range, the
+    // balance needs a smaller J there than the closure gives: say so, with the relation at fault
+    if (lam_reached >= 0 && x_reached.size() == n + 2) {
+      const double dyb = in.ly / static_cast<double>(n);
+      std::string bins;
+      double phi_edge = 0, J_edge = 0;
+      std::size_t n_edge = 0;
+      for (std::size_t l = 0; l < n; ++l) {
+        const double ph =
+            cl.phi_min() + (cl.phi_max() - cl.phi_min()) / (1 + std::exp(-x_reached[l]));
+        if (ph < cl.phi_max() - 2e-3 * (cl.phi_max() - cl.phi_min())) continue;
+        double Jl, ml, tl;
+        cl.eval(ph, Jl, ml, tl);
+        if (n_edge++ < 6)
+          bins += std::string(bins.empty() ? "" : ", ") +
+                  format_number((static_cast<double>(l) + 0.5) * dyb);
+        phi_edge = std::max(phi_edge, ph);
+        J_edge = Jl;
+      }
+      if (n_edge > 0)
+        why += "; the continuation in the stress-gradient term stopped at lambda = " +
+               format_number(lam_reached) + " with the bins at y = " + bins +
+               (n_edge > 6 ? ", ..." : "") +
+               " at the dense end of the closure's range (phi = " + format_number(phi_edge) +
+               ", J = " + format_number(J_edge) +
+               "): the balance needs a smaller J there than "
+               "the closure gives" +
+               "; allowed are flows whose slowest bins need J above that (a smaller phi_bar or "
+               "a weaker stress gradient)";
+    }
+    {  // a closure whose J has its smallest value below the jamming point and rises beyond it
+      // cannot give the stagnation bins a smaller J (reduced-scale spheres at mu_p 0.2 with the
+      // optimised weights: the smallest root of the F1b closure has its minimum 1.0e-4 at phi
+      // 0.680, rises to 2.2e-3 at 0.696 and vanishes at 0.70, F2's slopes straddling it)
+      double Jm = std::numeric_limits<double>::infinity(), phm = in.phi_bar, Jend = 0;
+      for (int k = 0; k <= 400; ++k) {
+        const double ph = in.phi_bar + (cl.phi_max() - in.phi_bar) * k / 400.0;
+        double Jk, mk, tk;
+        if (!cl.eval(ph, Jk, mk, tk)) continue;
+        if (Jk < Jm) Jm = Jk, phm = ph;
+        Jend = Jk;
+      }
+      if (std::isfinite(Jm) && phm < cl.phi_max() - 0.005 && Jend > 2 * Jm)
+        why += "; above phi_bar the closure's J is smallest, " + format_number(Jm) +
+               ", at phi = " + format_number(phm) + " and rises beyond it to " +
+               format_number(Jend) + " at the end of its range (" + format_number(cl.phi_max()) +
+               "): no state it allows gives the bins next to the stagnation planes a smaller J, "
+               "and this flow needs one (allowed: flows whose slowest bins need J above " +
+               format_number(Jm) + ": a smaller phi_bar or kappa; or other --weights)";
     }
     throw InputError(
         "predict: the momentum balance did not converge (" +
