@@ -1,6 +1,7 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_predict_runs test_predict_small_v1 test_errors test_figures)
+    test_predict test_predict_runs test_predict_small_v1 test_predict_small test_errors
+    test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
@@ -8,7 +9,8 @@ foreach(t ${DENSUS_ANALYSIS_TESTS})
     target_link_libraries(${t} PRIVATE densus_analysis GTest::gtest_main densus_warnings)
     target_compile_definitions(${t} PRIVATE
       DENSUS_ISSUE11_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/issue11"
-      DENSUS_SMALL_V1_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1")
+      DENSUS_SMALL_V1_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1"
+      DENSUS_SMALL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small")
     gtest_discover_tests(${t})
   endif()
 endforeach()
@@ -106,3 +108,22 @@ issue11_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predi
 issue11_test(predict_small_v1_auto_to_f1b "solved with the F1b closure alone.*measured P" predict
   --relations ${CLI_DIR}/sv1_05.h5 --measured ${SV1}/mup0.5_IH_phi0.600.h5 --bands 0
   -o ${CLI_DIR}/sv1_05_060)
+
+# the larger reduced-scale study (results/small): the held-out two-harmonic run converges (it
+# did not: F3's jamming point on the densest bin ended the closure's range there), and with the
+# optimised weights the denser spheres run is refused with the reason (the F1b closure folds)
+set(SM ${CMAKE_CURRENT_SOURCE_DIR}/data/small)
+add_test(NAME analysis_cli_collapse_small COMMAND densus-analyze collapse
+  ${SM}/spheres_mup0.2_points.csv -o ${CLI_DIR}/sm --system spheres --bootstrap 4)
+set_tests_properties(analysis_cli_collapse_small PROPERTIES FIXTURES_SETUP analysis_small)
+macro(small_test name regex)
+  add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_small
+    PASS_REGULAR_EXPRESSION "${regex}")
+endmacro()
+small_test(predict_small_two_harmonic "prediction: tabulated flow.*measured P" predict
+  --relations ${CLI_DIR}/sm.h5 --measured ${SM}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SM}/TH_flow.csv --Ly 40 --bands 0 -o ${CLI_DIR}/sm_th)
+small_test(predict_small_folded_refused "closure's J is smallest.*folds at the F2 break" predict
+  --relations ${CLI_DIR}/sm.h5 --measured ${SM}/IH_phi0.600.h5 --weights optimum --bands 0
+  -o ${CLI_DIR}/sm_ih060)
