@@ -172,6 +172,7 @@ void run_predict(const PredictArgs& a) {
     std::size_t n_cons = 0;
     bool largest_root = false;
     ClosureMode mode = ClosureMode::automatic;
+    ClosureScatter scatter;
   };
   auto solve_with = [&](bool calibrated, ClosureMode cmode) {
     Attempt at;
@@ -203,6 +204,7 @@ void run_predict(const PredictArgs& a) {
     at.cons = closure_lnJ_rms(cl, col.points, &at.n_cons);
     at.start = a.start;
     cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
+    at.scatter = closure_scatter(cl, col.points);
     {  // how far the closure misses its own IH data: the scatter the prediction inherits
       const auto cf = closure_fit(cl, col.points);
       std::string miss;
@@ -311,10 +313,11 @@ void run_predict(const PredictArgs& a) {
   out.notes = notes;
   // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
   // master curves
-  out.bands = at.calibrated ? prediction_bands_cov(at.cal, col.points, sys, at.mode, col.phi_JH,
-                                                   a.blend, in, out.result, a.bands)
-                            : prediction_bands(col.points, fitted, sys, at.mode, col.phi_JH,
-                                               a.blend, in, out.result, a.bands, false);
+  out.bands = at.calibrated
+                  ? prediction_bands_cov(at.cal, col.points, sys, at.mode, col.phi_JH, a.blend, in,
+                                         out.result, a.bands, 4242, &at.scatter)
+                  : prediction_bands(col.points, fitted, sys, at.mode, col.phi_JH, a.blend, in,
+                                     out.result, a.bands, false);
   if (!a.measured.empty()) {
     if (meas.geometry.nbins != nb)
       throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +

@@ -201,9 +201,9 @@ bool Closure::eval(double phi, double& J, double& mu, double& theta) const {
       return false;
     }
   }
-  J = std::exp(j);
-  mu = std::exp(m);
-  theta = std::exp(t);
+  J = std::exp(j + off_[0]);
+  mu = std::exp(m + off_[1]);
+  theta = std::exp(t + off_[2]);
   return std::isfinite(J + mu + theta);
 }
 

@@ -65,6 +65,11 @@ class Closure {
   // Solver coordinate: phi = phi_min + (phi_max - phi_min) / (1 + exp(-z)).
   double z_of(double phi) const;
   void set_largest_root(bool largest) { largest_root_ = largest; }
+  // Multiplies J, mu, Theta_s by exp(dlnJ), exp(dlnmu), exp(dlntheta) at every phi: a run whose
+  // state lies off the master curves by a run-wide factor (bands: the scatter between runs)
+  void set_offsets(double dlnJ, double dlnmu, double dlntheta) {
+    off_[0] = dlnJ, off_[1] = dlnmu, off_[2] = dlntheta;
+  }
   bool largest_root() const { return largest_root_; }
 
  private:
@@ -74,6 +79,7 @@ class Closure {
   bool has_f1a_ = false, largest_root_ = false;
   ClosureMode mode_;
   double phi_JH_, width_, phi_max_, phi_min_ = 0, blend_centre_ = 0;
+  double off_[3] = {0, 0, 0};
 };
 
 // RMS of ln(J_closure(phi_i) / J_i) over the inhomogeneous points the closure covers (how well

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -177,11 +178,66 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
   return b;
 }
 
+ClosureScatter closure_scatter(const Closure& cl, const std::vector<Point>& pts) {
+  ClosureScatter s;
+  std::vector<int> sets;
+  std::vector<std::array<double, 3>> res;
+  for (const auto& p : pts) {
+    double J, mu, th;
+    if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0) || !cl.eval(p.phi, J, mu, th))
+      continue;
+    sets.push_back(p.set);
+    res.push_back({std::log(J / p.J), std::log(mu / p.mu), std::log(th / p.theta)});
+  }
+  s.n_points = res.size();
+  std::vector<int> ids = sets;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  s.n_sets = ids.size();
+  if (s.n_points < 2) return s;
+  for (int q = 0; q < 3; ++q) {
+    double sb = 0, sw = 0;
+    for (int id : ids) {
+      double m = 0;
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < res.size(); ++i)
+        if (sets[i] == id) m += res[i][static_cast<std::size_t>(q)], ++n;
+      m /= static_cast<double>(n);
+      sb += m * m;
+      for (std::size_t i = 0; i < res.size(); ++i)
+        if (sets[i] == id) sw += std::pow(res[i][static_cast<std::size_t>(q)] - m, 2);
+    }
+    // one degree of freedom each for the calibration's overall level and each run's mean
+    const double nb = static_cast<double>(std::max<std::size_t>(s.n_sets, 2) - 1);
+    const double nw = static_cast<double>(std::max(s.n_points, s.n_sets + 1) - s.n_sets);
+    s.between[q] = std::sqrt(sb / nb);
+    s.within[q] = std::sqrt(sw / nw);
+  }
+  return s;
+}
+
+namespace {
+// The band [lo, hi] about the central value c widened by s in quadrature on either side (in the
+// coordinates the caller chose: phi, or ln of J, mu, Theta_s).
+void widen(double c, double& lo, double& hi, double s) {
+  const double dl = std::max(c - lo, 0.0), dh = std::max(hi - c, 0.0);
+  lo = c - std::hypot(dl, s);
+  hi = c + std::hypot(dh, s);
+}
+void widen_log(double c, double& lo, double& hi, double s) {
+  if (!(c > 0 && lo > 0 && hi > 0)) return;
+  double l = std::log(lo), h = std::log(hi);
+  widen(std::log(c), l, h, s);
+  lo = std::exp(l);
+  hi = std::exp(h);
+}
+}  // namespace
+
 PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vector<Point>& pts,
                                   System system, ClosureMode mode, double phi_JH,
                                   double blend_width, const PredictInput& in,
-                                  const PredictResult& central, std::size_t n_draws,
-                                  unsigned seed) {
+                                  const PredictResult& central, std::size_t n_draws, unsigned seed,
+                                  const ClosureScatter* scatter) {
   PredictBands b;
   b.method = "draws from the calibrated closure's parameter covariance";
   b.n_requested = n_draws;
@@ -218,9 +274,13 @@ PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vecto
     const Eigen::VectorXd dq = ldlt.transpositionsP().transpose() * (L * d.cwiseProduct(z));
     std::vector<double> q = cal.q;
     for (std::size_t i = 0; i < np; ++i) q[i] += dq(static_cast<Eigen::Index>(i));
+    double off[3] = {0, 0, 0};
+    if (scatter)
+      for (int i = 0; i < 3; ++i) off[i] = scatter->between[i] * nd(gen);
     try {
       Closure cl(laws_at(cal, q), system, mode, phi_JH, blend_width);
       cl.set_largest_root(cal.largest_root);
+      cl.set_offsets(off[0], off[1], off[2]);
       cl.restrict_to_data(data_range(pts).phi_lo, in.phi_bar);
       samples.add(predict_profiles(rin, cl));
     } catch (const InputError& e) {
@@ -230,6 +290,28 @@ PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vecto
   }
   summarise(b, samples, 0, solve_fail, last);
   if (!b.note.empty()) b.note = "covariance draws: " + b.note;
+  if (scatter && b.n_ok >= 2) {
+    b.with_scatter = true;
+    b.scatter = *scatter;
+    b.method += " and the closure's scatter about its IH points";
+    Closure c0(cal.laws, system, mode, phi_JH, blend_width);
+    c0.set_largest_root(cal.largest_root);
+    c0.restrict_to_data(data_range(pts).phi_lo, in.phi_bar);
+    for (std::size_t l = 0; l < n; ++l) {
+      widen_log(central.J[l], b.J_lo[l], b.J_hi[l], scatter->within[0]);
+      widen_log(central.mu[l], b.mu_lo[l], b.mu_hi[l], scatter->within[1]);
+      widen_log(central.theta[l], b.theta_lo[l], b.theta_hi[l], scatter->within[2]);
+      // phi: a bin whose ln J lies off the curve by e sits off it in phi by e/|dlnJ/dphi|
+      const double ph = central.phi[l];
+      const double h = 1e-4 * (c0.phi_max() - c0.phi_min());
+      const double a = std::max(c0.phi_min(), ph - h), z = std::min(c0.phi_max() - 1e-9, ph + h);
+      double Ja, Jz, mm, tt;
+      if (z > a && c0.eval(a, Ja, mm, tt) && c0.eval(z, Jz, mm, tt) && Ja > 0 && Jz > 0) {
+        const double slope = std::abs(std::log(Jz / Ja) / (z - a));
+        if (slope > 0) widen(ph, b.phi_lo[l], b.phi_hi[l], scatter->within[0] / slope);
+      }
+    }
+  }
   return b;
 }
 

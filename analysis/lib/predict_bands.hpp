@@ -40,12 +40,25 @@ std::vector<std::string> physical_violations(const PredictResult& r, const DataR
 // The weights and exponents a set of master curves was fitted with.
 CollapseSpec spec_of_laws(const std::vector<LawFit>& laws, System system);
 
+// The closure's scatter about the IH points it was built from, in ln J, ln mu, ln Theta_s (index
+// 0, 1, 2): `between` is the RMS over runs (data sets) of each run's mean residual, `within` the
+// RMS of the residuals about their run's mean. On the reduced-scale study most of it is between
+// runs (J at given phi differs from run to run by a factor 3-30), so a new run lies off the
+// master curves by a run-wide factor and its bins scatter about that: bands carry both.
+struct ClosureScatter {
+  double between[3] = {0, 0, 0}, within[3] = {0, 0, 0};
+  std::size_t n_sets = 0, n_points = 0;
+};
+ClosureScatter closure_scatter(const Closure& cl, const std::vector<Point>& pts);
+
 struct PredictBands {
   std::size_t n_requested = 0, n_ok = 0;
   std::vector<double> phi_lo, phi_hi, J_lo, J_hi, mu_lo, mu_hi, theta_lo, theta_hi;
   double P_lo = 0, P_hi = 0;
   std::string note;  // why replicas failed, if any did
   std::string method = "bootstrap replicas of the relations";
+  bool with_scatter = false;  // the closure's scatter included (prediction_bands_cov)
+  ClosureScatter scatter;
 };
 
 // `central`: the prediction with the collapse's own master curves (its phi start the replicas).
@@ -55,7 +68,11 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
                               std::size_t n_replicas, bool calibrate = false, unsigned seed = 4242);
 
 // Bands from the calibrated closure's parameter covariance: n_draws parameter sets drawn from
-// N(q, cov) of the calibration, each closure solved from the central solution. The draws stay
+// N(q, cov) of the calibration, each closure solved from the central solution. With `scatter`
+// each draw also shifts the closure by run-wide factors exp(N(0, between^2)) in J, mu, Theta_s
+// (a new run off the master curves, propagated through the balance to phi and P), and the
+// per-bin band is widened by the within-run scatter in quadrature (phi by within_J/|dlnJ/dphi|
+// at the bin's phi): a band for measured bins, not only for the master curves. The draws stay
 // near the central closure, so they solve where bootstrap refits (each with its own quirks:
 // 25 of 40 failed on the reduced-scale Kolmogorov run) did not, and the band is not biased
 // towards the replicas that happen to solve. Assumes independent IH bins (bins of one run are
@@ -64,6 +81,6 @@ PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vecto
                                   System system, ClosureMode mode, double phi_JH,
                                   double blend_width, const PredictInput& in,
                                   const PredictResult& central, std::size_t n_draws,
-                                  unsigned seed = 4242);
+                                  unsigned seed = 4242, const ClosureScatter* scatter = nullptr);
 
 }  // namespace densus::analysis

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 #include "error.hpp"
@@ -481,18 +482,27 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
 }
 
 namespace {
-// Fraction of measured bins inside [lo, hi] (the measured error bar widens the test: a point
-// counts as inside when its error bar overlaps the band).
+std::string digits(double v, int n) {
+  std::ostringstream o;
+  o << std::setprecision(n) << v;
+  return o.str();
+}
+// Fraction of measured bins inside [lo, hi], and the count of those whose error bar overlaps it.
 std::string inside(const std::vector<double>& lo, const std::vector<double>& hi,
                    const std::vector<double>& m, const std::vector<double>& e) {
-  std::size_t in = 0, n = 0;
+  std::size_t in = 0, n = 0, strict = 0;
   for (std::size_t l = 0; l < std::min({lo.size(), hi.size(), m.size()}); ++l) {
     if (!std::isfinite(m[l])) continue;
     const double err = l < e.size() && std::isfinite(e[l]) ? e[l] : 0.0;
     ++n;
     if (m[l] + err >= lo[l] && m[l] - err <= hi[l]) ++in;
+    if (m[l] >= lo[l] && m[l] <= hi[l]) ++strict;
   }
-  return std::to_string(in) + "/" + std::to_string(n);
+  // the fraction of measured values inside (nominal 0.68 for a band that carries the scatter of
+  // the data about the closure), then the count with error bars overlapping the band
+  return digits(n ? static_cast<double>(strict) / static_cast<double>(n) : std::nan(""), 2) + " (" +
+         std::to_string(strict) + "/" + std::to_string(n) + "; " + std::to_string(in) +
+         " with error bars)";
 }
 }  // namespace
 
@@ -515,6 +525,12 @@ std::string prediction_text(const PredictionOutput& p) {
     s << "  68 % band from " << b.n_ok << " of " << b.n_requested << " " << b.method << ": P in ["
       << format_number(b.P_lo) << ", " << format_number(b.P_hi) << "]"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";
+  if (b.n_ok >= 2 && b.with_scatter)
+    s << "  closure scatter in the band (RMS ln, J / mu / Theta_s, over " << b.scatter.n_points
+      << " IH points of " << b.scatter.n_sets << " runs): between runs "
+      << digits(b.scatter.between[0], 3) << " / " << digits(b.scatter.between[1], 3) << " / "
+      << digits(b.scatter.between[2], 3) << ", within a run " << digits(b.scatter.within[0], 3)
+      << " / " << digits(b.scatter.within[1], 3) << " / " << digits(b.scatter.within[2], 3) << "\n";
   else if (b.n_requested > 0)
     s << "  no band: " << b.n_ok << " of " << b.n_requested << " replicas solved"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";
@@ -525,7 +541,7 @@ std::string prediction_text(const PredictionOutput& p) {
       << "; RMS relative error phi " << format_number(p.rms_phi) << ", J " << format_number(p.rms_J)
       << ", mu " << format_number(p.rms_mu) << ", Theta_s " << format_number(p.rms_theta) << "\n";
     if (b.n_ok >= 2)
-      s << "  measured bins inside the band (within their error bars): phi "
+      s << "  measured bins inside the band (fraction of values; nominal 0.68): phi "
         << inside(b.phi_lo, b.phi_hi, p.m_phi, p.m_phi_err) << ", J "
         << inside(b.J_lo, b.J_hi, p.m_J, p.m_J_err) << ", mu "
         << inside(b.mu_lo, b.mu_hi, p.m_mu, p.m_mu_err) << ", Theta_s "

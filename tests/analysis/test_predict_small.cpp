@@ -14,8 +14,12 @@
 //       1.0e-4 at phi 0.68 and no state gives the stagnation bins less: refused, saying so.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "closure_calibration.hpp"
@@ -225,4 +229,105 @@ TEST(PredictSmall, FoldedClosureIsRefusedWithTheReason) {
       EXPECT_NE(m.find("folds at the F2 break J_hi"), std::string::npos) << m;
     }
   }
+}
+
+TEST(PredictSmall, BandsCoverTheNominalFractionOfSyntheticData) {
+  // Synthetic IH data with known scatter: the calibrated closure of these points taken as the
+  // truth, each IH point's J, mu, Theta_s multiplied by exp(run offset + bin noise), the offsets
+  // N(0, 0.3^2) per run (24 runs of the real runs' phi) and the noise N(0, 0.3^2) per bin. The
+  // closure calibrated on them estimates the two scatters; held-out synthetic runs (the truth
+  // shifted by a new run offset, solved for a sinusoid, plus bin noise; phi off by the J noise
+  // over |dlnJ/dphi|) fall inside the 68 % bands in about 68 % of the bins
+  const auto rel = relations_of("spheres_mup0.2", System::spheres);
+  const auto truth_cal =
+      calibrate_closure(rel.laws, rel.set.points, rel.sys, ClosureMode::f1b, rel.phi_JH, 0.005);
+  Closure truth(truth_cal.laws, rel.sys, ClosureMode::f1b, rel.phi_JH);
+  truth.set_largest_root(truth_cal.largest_root);
+  const double sb = 0.3, sw = 0.3;
+  std::mt19937 gen(7);
+  std::normal_distribution<double> nd;
+  std::vector<Point> synth;
+  for (const auto& p : rel.set.points)
+    if (p.homogeneous) synth.push_back(p);
+  for (int copy = 0; copy < 6; ++copy) {
+    std::map<int, std::array<double, 3>> off;
+    for (const auto& p : rel.set.points) {
+      if (p.homogeneous) continue;
+      if (!off.count(p.set)) off[p.set] = {sb * nd(gen), sb * nd(gen), sb * nd(gen)};
+      double J, mu, th;
+      if (!truth.eval(p.phi, J, mu, th)) continue;
+      Point q = p;
+      q.set = p.set + 100 * (copy + 1);
+      q.J = J * std::exp(off[p.set][0] + sw * nd(gen));
+      q.mu = mu * std::exp(off[p.set][1] + sw * nd(gen));
+      q.theta = th * std::exp(off[p.set][2] + sw * nd(gen));
+      synth.push_back(q);
+    }
+  }
+  const auto cal =
+      calibrate_closure(truth_cal.laws, synth, rel.sys, ClosureMode::f1b, rel.phi_JH, 0.005);
+  Closure cl(cal.laws, rel.sys, ClosureMode::f1b, rel.phi_JH);
+  cl.set_largest_root(cal.largest_root);
+  cl.restrict_to_data(data_range(synth).phi_lo, 0.55);
+  const auto sc = closure_scatter(cl, synth);
+  EXPECT_EQ(sc.n_sets, 24u);
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_NEAR(sc.within[q], sw, 0.1) << q;
+    EXPECT_NEAR(sc.between[q], sb, 0.15) << q;
+  }
+  // held-out runs: sinusoid kappa 0.044 in Ly 40 (40 bins), phi_bar 0.55
+  auto run = run_of("TH_phi0.575_k0.044_0.008.h5");
+  run.in.phi_bar = 0.55;
+  for (std::size_t l = 0; l < 40; ++l) {
+    const double k = 2 * std::numbers::pi / 40, y = static_cast<double>(l) + 0.5;
+    run.in.U[l] = 0.044 * std::sin(k * y);
+    run.in.U_face[l] = 0.044 * std::sin(k * (y + 0.5));
+    run.in.sign[l] = std::cos(k * y) > 0 ? 1.0 : -1.0;
+  }
+  const auto central = predict_profiles(run.in, cl);
+  const auto b = prediction_bands_cov(cal, synth, rel.sys, ClosureMode::f1b, rel.phi_JH, 0.005,
+                                      run.in, central, 60, 4242, &sc);
+  ASSERT_TRUE(b.with_scatter);
+  ASSERT_GE(b.n_ok, 30u) << b.note;
+  std::size_t inside[4] = {0, 0, 0, 0}, n = 0, p_in = 0, runs = 0;
+  for (int rep = 0; rep < 40; ++rep) {
+    Closure t = truth;
+    t.set_offsets(sb * nd(gen), sb * nd(gen), sb * nd(gen));
+    t.restrict_to_data(data_range(synth).phi_lo, 0.55);
+    PredictResult tr;
+    try {
+      tr = predict_profiles(run.in, t);
+    } catch (const InputError&) {
+      continue;
+    }
+    ++runs;
+    p_in += tr.P >= b.P_lo && tr.P <= b.P_hi;
+    for (std::size_t l = 0; l < 40; ++l) {
+      const double eJ = sw * nd(gen);
+      double Ja, Jz, mm, tt;
+      const double h = 1e-4;
+      t.eval(tr.phi[l] - h, Ja, mm, tt);
+      t.eval(tr.phi[l] + h, Jz, mm, tt);
+      const double slope = std::abs(std::log(Jz / Ja) / (2 * h));
+      const double phi_m = tr.phi[l] + eJ / slope;
+      const double J_m = tr.J[l] * std::exp(sw * nd(gen));
+      const double mu_m = tr.mu[l] * std::exp(sw * nd(gen));
+      const double th_m = tr.theta[l] * std::exp(sw * nd(gen));
+      inside[0] += phi_m >= b.phi_lo[l] && phi_m <= b.phi_hi[l];
+      inside[1] += J_m >= b.J_lo[l] && J_m <= b.J_hi[l];
+      inside[2] += mu_m >= b.mu_lo[l] && mu_m <= b.mu_hi[l];
+      inside[3] += th_m >= b.theta_lo[l] && th_m <= b.theta_hi[l];
+      ++n;
+    }
+  }
+  ASSERT_GE(runs, 30u);
+  const char* names[4] = {"phi", "J", "mu", "Theta_s"};
+  for (int q = 0; q < 4; ++q) {
+    const double f = static_cast<double>(inside[q]) / static_cast<double>(n);
+    EXPECT_NEAR(f, 0.68, 0.1) << names[q];  // measured: 0.71, 0.64, 0.72, 0.69
+  }
+  // P: 20 of 40 inside. Its band is narrower than nominal: 25 of the 60 draws do not solve
+  // (their closure has no J at phi_bar; dropped, not hidden: b.note), and the calibration's
+  // covariance treats the bins of a run as independent
+  EXPECT_GE(static_cast<double>(p_in) / static_cast<double>(runs), 0.35);
 }
