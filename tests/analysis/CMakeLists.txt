@@ -20,6 +20,9 @@ add_executable(make_synthetic_run make_synthetic_run.cpp)
 target_include_directories(make_synthetic_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(make_synthetic_run PRIVATE densus_analysis densus_warnings)
 set(CLI_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli)
+# Made here, not only by analysis_cli_setup: the tests on committed data (small_v1, small) write
+# there without that fixture, and in a fresh build one of them may run first.
+file(MAKE_DIRECTORY ${CLI_DIR})
 add_test(NAME analysis_cli_setup COMMAND make_synthetic_run ${CLI_DIR})
 set_tests_properties(analysis_cli_setup PROPERTIES FIXTURES_SETUP analysis_cli)
 macro(cli_test name regex)
