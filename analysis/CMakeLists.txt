@@ -11,6 +11,7 @@ add_library(densus_analysis STATIC
   lib/velocity_fluctuation.cpp
   lib/profiles.cpp
   lib/profile_io.cpp
+  lib/profile_average.cpp
   lib/points.cpp
   lib/levmar.cpp
   lib/fit_laws.cpp

@@ -1,25 +1,31 @@
 // `densus-analyze profiles RUN.h5`: coarse-grained y-profiles (SPEC §6) into an HDF5 file.
+// With several inputs (run files, or profile files written by this command), the profile of
+// their state point averaged over the runs (profile_average.hpp), e.g. over seeds.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <system_error>
+#include <vector>
 
+#include "error.hpp"
+#include "profile_average.hpp"
 #include "profile_io.hpp"
 #include "profiles.hpp"
 #include "run_reader.hpp"
 
 namespace {
 struct ProfilesArgs {
-  std::string input, output, csv, pressure = "uniform", stress = "centre", particles = "auto";
+  std::vector<std::string> inputs;
+  std::string output, csv, pressure = "uniform", stress = "centre", particles = "auto";
   double bin_width = 1.0, delta = 0.1, t_start = std::nan(""), t_end = INFINITY;
   std::size_t stride = 1;
 };
 
-void run_profiles(const ProfilesArgs& a) {
+densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
   using namespace densus::analysis;
-  RunReader run(a.input);
   ProfileOptions opt;
   opt.bin_width = a.bin_width;
   opt.delta = a.delta;
@@ -32,18 +38,48 @@ void run_profiles(const ProfilesArgs& a) {
                   : a.particles == "bodies"  ? ParticleMode::bodies
                   : a.particles == "members" ? ParticleMode::members
                                              : ParticleMode::automatic;
+  return opt;
+}
+
+void run_profiles(const ProfilesArgs& a) {
+  using namespace densus::analysis;
+  const auto opt = options(a);
   ProfileRunInfo info;
-  const auto r = compute_profiles(run, opt, info);
+  ProfileResult r;
+  if (a.inputs.size() == 1 && !is_profile_file(a.inputs[0])) {
+    RunReader run(a.inputs[0]);
+    r = compute_profiles(run, opt, info);
+  } else {
+    // several runs of one state point (or profile files of them): their average
+    std::vector<ProfileInput> in(a.inputs.size());
+    for (std::size_t k = 0; k < a.inputs.size(); ++k) {
+      const auto& f = a.inputs[k];
+      for (std::size_t j = 0; j < k; ++j)
+        if (std::error_code ec; std::filesystem::equivalent(a.inputs[j], f, ec))
+          throw InputError("profiles: " + f + " is given twice (averaging needs independent runs)");
+      if (is_profile_file(f)) {
+        read_profiles_h5(f, in[k].result, in[k].info);
+        if (in[k].info.source.empty()) in[k].info.source = f;
+      } else {
+        RunReader run(f);
+        in[k].result = compute_profiles(run, opt, in[k].info);
+      }
+      std::printf("%s: %s flow, %zu snapshots (t in [%g, %g])\n", f.c_str(), in[k].info.flow.c_str(),
+                  in[k].info.n_frames, in[k].info.t_start, in[k].info.t_end);
+    }
+    r = average_profiles(in, info);
+  }
   std::string out = a.output;
-  if (out.empty()) out = std::filesystem::path(a.input).stem().string() + ".profiles.h5";
+  if (out.empty()) out = std::filesystem::path(a.inputs[0]).stem().string() + ".profiles.h5";
   write_profiles_h5(out, r, info);
   if (!a.csv.empty()) write_profiles_csv(a.csv, r);
   for (const auto& n : info.notes) std::cerr << "note: " << n << "\n";
   std::printf(
       "%s: %s flow, %zu of %zu snapshots (t in [%g, %g], start by %s), %zu bins of "
       "%g\n",
-      a.input.c_str(), info.flow.c_str(), info.n_frames, info.n_snapshots_in_file, info.t_start,
-      info.t_end, info.t_start_method.c_str(), r.geometry.nbins, r.geometry.width());
+      info.averaged_from.empty() ? a.inputs[0].c_str() : info.source.c_str(), info.flow.c_str(),
+      info.n_frames, info.n_snapshots_in_file, info.t_start, info.t_end,
+      info.t_start_method.c_str(), r.geometry.nbins, r.geometry.width());
   const auto& b = r.box;
   std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g", b.phi,
               b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
@@ -57,8 +93,13 @@ void setup_profiles(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "profiles",
       "Coarse-grain a run into y-profiles of phi, u_x, gammadot, du, sigma, P, mu, "
-      "J, Theta_s (whole-box values for simple shear)");
-  sub->add_option("run", args->input, "densus run file (.h5)")->required();
+      "J, Theta_s (whole-box values for simple shear); several runs of one state point "
+      "(e.g. seeds): their average");
+  sub->add_option("run", args->inputs,
+                  "densus run file (.h5); several run or profile files of one state point: "
+                  "their average (errors: the larger of the block errors and the spread "
+                  "between the runs)")
+      ->required();
   sub->add_option("-o,--output", args->output, "output HDF5 (default: <run>.profiles.h5)");
   sub->add_option("--csv", args->csv, "also write the profiles as CSV to this file");
   sub->add_option("--bin-width", args->bin_width, "bin width in a (0 < w <= Ly; default 1)");

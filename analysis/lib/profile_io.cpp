@@ -1,5 +1,6 @@
 #include "profile_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "error.hpp"
@@ -58,6 +59,12 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   root.set_attr("mu_p", info.mu_p);
   root.set_attr("blocking_plateau_everywhere", r.plateau_all);
   if (!info.notes.empty()) root.set_attr("notes", info.notes);
+  if (!info.averaged_from.empty()) {
+    root.set_attr("averaged_from", info.averaged_from);
+    root.set_attr("averaged_t_start", info.averaged_t_start);
+    root.set_attr("averaged_t_end", info.averaged_t_end);
+    root.set_attr("averaged_n_frames", info.averaged_n_frames);
+  }
 
   const auto g = root.create_group("profiles");
   const hsize_t nb = r.geometry.nbins;
@@ -175,6 +182,17 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   b.du = s.attr_double("du");
   b.du_err = s.attr_double("du_err");
   b.gammadot = s.attr_double("gammadot");
+  const auto sig = s.attr_doubles("sigma"), sig_err = s.attr_doubles("sigma_err");
+  if (sig.size() != 9 || sig_err.size() != 9)
+    throw InputError(filename + ": /summary@sigma and @sigma_err must hold 9 values");
+  std::copy(sig.begin(), sig.end(), b.sigma.begin());
+  std::copy(sig_err.begin(), sig_err.end(), b.sigma_err.begin());
+  if (root.has_attr("n_snapshots_in_file"))
+    info.n_snapshots_in_file = static_cast<std::size_t>(root.attr_int("n_snapshots_in_file"));
+  info.steady_state_reliable =
+      !root.has_attr("steady_state_reliable") || root.attr_int("steady_state_reliable") != 0;
+  r.plateau_all = !root.has_attr("blocking_plateau_everywhere") ||
+                  root.attr_int("blocking_plateau_everywhere") != 0;
 }
 
 }  // namespace densus::analysis

@@ -245,6 +245,31 @@ double min_image(double d, double l) { return d - l * std::round(d / l); }
 
 }  // namespace
 
+std::vector<double> migration_amplitude(const RunReader& run, double ly) {
+  const std::size_t ns = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(ly / 4)));
+  const auto& rad = run.radius();
+  std::vector<double> out(run.n_snapshots()), c(ns);
+  Frame f;
+  for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
+    run.read(k, ParticleSet::spheres, f);
+    std::fill(c.begin(), c.end(), 0.0);
+    double total = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      auto s = static_cast<std::size_t>(std::floor(wrap(f.position[3 * i + 1], ly) / ly *
+                                                   static_cast<double>(ns)));
+      s = std::min(s, ns - 1);
+      const double v = rad[i] * rad[i] * rad[i];
+      c[s] += v;
+      total += v;
+    }
+    const double mean = total / static_cast<double>(ns);
+    double ss = 0;
+    for (double x : c) ss += (x - mean) * (x - mean);
+    out[k] = mean > 0 ? std::sqrt(ss / static_cast<double>(ns)) / mean : 0.0;
+  }
+  return out;
+}
+
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info) {
   const auto& prm = run.parameters();
@@ -292,6 +317,16 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     info.t_start = std::max(sp.start_time, sm.start_time);
     info.steady_state_reliable = sp.reliable && sm.reliable;
     info.t_start_method = "MSER-5 on /observables/pressure and /observables/mu";
+    if (!info.homogeneous) {
+      // shear-induced migration is slower than P and mu: the phi profile keeps changing
+      // after they have settled, so the start is also MSER's on the migration amplitude
+      const auto m = migration_amplitude(run, box[1]);
+      const auto sg = mser_start(times, m);
+      if (sg.start_time > info.t_start) info.t_start = sg.start_time;
+      info.steady_state_reliable = info.steady_state_reliable && sg.reliable;
+      info.t_start_method =
+          "MSER-5 on /observables/pressure, /observables/mu and the migration amplitude";
+    }
   } else {
     // no observables: box P and mu from the per-particle stresses of every snapshot
     std::vector<double> pv, mv;

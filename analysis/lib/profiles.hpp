@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -103,9 +104,20 @@ struct ProfileRunInfo {  // bookkeeping written next to the profiles
   double t_start = 0, t_end = 0, shear_rate = 0, kappa = 0, phi_bar = 0, mu_p = 0;
   std::size_t n_frames = 0, n_snapshots_in_file = 0;
   std::vector<std::string> notes;
+  // a seed average (profile_average.hpp): the runs averaged and each one's window
+  std::vector<std::string> averaged_from;
+  std::vector<double> averaged_t_start, averaged_t_end;
+  std::vector<std::int64_t> averaged_n_frames;
 };
 
+// Migration amplitude of every snapshot: the RMS over slabs of width ~4a (round(Ly/4), at
+// least 2) of the solid volume by sphere centre, relative to its mean. It grows while shear-
+// induced migration builds the phi profile, and settles later than box P and mu do.
+std::vector<double> migration_amplitude(const RunReader& run, double ly);
+
 // Reads `run`, finds the steady state, streams the chosen snapshots through the accumulator.
+// The start (unless given) is the latest of the MSER-5 starts of /observables/pressure,
+// /observables/mu and, for inhomogeneous runs, migration_amplitude().
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info);
 

@@ -41,6 +41,14 @@ cli_test(bad_bin_width_big "bin_width = 1000 is out of range" profiles ${CLI_DIR
 cli_test(bad_pressure "--pressure: bogus not in|pressure" profiles ${CLI_DIR}/sinus.h5
   --pressure bogus)
 cli_test(missing_file "file not found|does not exist" profiles ${CLI_DIR}/nope.h5)
+# several runs of one state point: their average (a profile file and a run file may be mixed)
+cli_test(profiles_average "mean of 2 runs" profiles ${CLI_DIR}/sinus.profiles.h5
+  ${CLI_DIR}/sinus.h5 -o ${CLI_DIR}/sinus_avg.h5 --csv ${CLI_DIR}/sinus_avg.csv)
+set_tests_properties(analysis_cli_profiles_average PROPERTIES DEPENDS analysis_cli_profiles)
+cli_test(profiles_average_twice "sinus.h5 is given twice" profiles ${CLI_DIR}/sinus.h5
+  ${CLI_DIR}/sinus.h5)
+cli_test(profiles_average_mismatch "cannot be averaged with .*flow simple_shear against sinusoidal"
+  profiles ${CLI_DIR}/sinus.h5 ${CLI_DIR}/shear.h5)
 
 # fit -> collapse -> predict -> plot/report on synthetic state points
 cli_test(fit "wrote .*fit.\\{h5,json,txt\\}" fit ${CLI_DIR}/points.csv -o ${CLI_DIR}/fit)
