@@ -29,6 +29,19 @@ add_test(NAME workflow_bad_config
     --directory ${WF_BIN}/dry_bad)
 set_tests_properties(workflow_bad_config PROPERTIES LABELS workflow
   PASS_REGULAR_EXPRESSION "Error validating config file.*'bad/name' does not match")
+# engine.seed (one seed) still works; engine.seed together with engine.seeds is refused
+add_test(NAME workflow_one_seed
+  COMMAND ${SNAKEMAKE} --dry-run --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${CMAKE_CURRENT_SOURCE_DIR}/one_seed.yaml --config ${WF_PATHS}
+    --directory ${WF_BIN}/dry_one_seed)
+set_tests_properties(workflow_one_seed PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "simulate +3 .*IH_phi0.550_s3.h5")
+add_test(NAME workflow_seed_and_seeds
+  COMMAND ${SNAKEMAKE} --dry-run --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${WF}/config/tiny.yaml ${CMAKE_CURRENT_SOURCE_DIR}/seed_and_seeds.yaml
+    --config ${WF_PATHS} --directory ${WF_BIN}/dry_seed_and_seeds)
+set_tests_properties(workflow_seed_and_seeds PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "give seeds \\(a list\\) or seed \\(one\\), not both")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

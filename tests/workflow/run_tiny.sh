@@ -15,19 +15,19 @@ fail() { echo "run_tiny: FAIL: $*"; exit 1; }
 # Stopped part-way: first only the homogeneous branch (runs and profiles) ...
 R=$DIR/results/tiny
 T=results/tiny/profiles/spheres_mup0.2  # targets are relative to --directory
-"$SM" "${args[@]}" "$T/H_phi0.500.h5" "$T/H_phi0.530.h5" "$T/H_phi0.560.h5" "$T/H_phi0.580.h5" \
+"$SM" "${args[@]}" "$T/H_phi0.500_s1.h5" "$T/H_phi0.530_s1.h5" "$T/H_phi0.560_s1.h5" "$T/H_phi0.580_s1.h5" \
     > "$DIR/run1.log" 2>&1 ||
   { tail -60 "$DIR/run1.log"; fail "partial run"; }
 grep -Eq "^simulate +4 " "$DIR/run1.log" || fail "partial run: expected four simulate jobs"
 # ... then the whole workflow, which must not redo them.
 "$SM" "${args[@]}" > "$DIR/run2.log" 2>&1 || { tail -60 "$DIR/run2.log"; fail "full run"; }
-grep -Eq "^simulate +3 " "$DIR/run2.log" || fail "full run: expected the three missing simulations only"
+grep -Eq "^simulate +10 " "$DIR/run2.log" || fail "full run: expected the ten missing simulations only"
 /usr/bin/python3 "$(dirname "$0")/check_report.py" "$R" || fail "report check"
 
 # A simulation cut off after its last checkpoint: its run file and everything after it were
 # never written (so remove them), the work file and checkpoint remain; the rerun resumes
 # instead of starting over.
-run=spheres_mup0.2/IH_phi0.550
+run=spheres_mup0.2/IH_phi0.550_s1
 rm -r "$R/runs/$run.h5" "$R/profiles/$run.h5" "$R/profiles/$run.csv" "$R/collapse" \
   "$R/predict" "$R/report"
 "$SM" "${args[@]}" > "$DIR/run3.log" 2>&1 || { tail -60 "$DIR/run3.log"; fail "rerun"; }

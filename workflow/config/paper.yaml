@@ -11,7 +11,7 @@ engine:
   integrator: implicit
   log_term: false
   threads_per_run: 4
-  seed: 1
+  seeds: [1]
 analysis:
   bin_width: 1.0
   phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer

@@ -7,7 +7,7 @@ engine:
   integrator: null   # the engine default
   log_term: false
   threads_per_run: 1
-  seed: 1
+  seeds: [1, 2]      # two seeds: the seed average (rule average) is exercised too
 analysis:
   bin_width: 1.0
   phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer

@@ -24,6 +24,20 @@ rule profiles:
         "--bin-width {ANALYSIS[bin_width]} --delta {params.delta} > {log} 2>&1"
 
 
+rule average:
+    """The profile of one state point averaged over its seeds (bins of equal width; errors:
+    the larger of the propagated block errors and the seed spread, docs/ANALYSIS.md §1b)."""
+    input:
+        lambda wc: [f"{OUT}/profiles/{k}.h5" for k in POINTS[f"{wc.system}/{wc.run}"]["runs"]],
+    output:
+        h5=OUT + "/average/{system}/{run}.h5",
+        csv=OUT + "/average/{system}/{run}.csv",
+    log:
+        OUT + "/logs/average/{system}/{run}.log",
+    shell:
+        "{ANALYZE} profiles {input} -o {output.h5} --csv {output.csv} > {log} 2>&1"
+
+
 rule fit:
     input:
         lambda wc: profiles_of(wc.system, "homogeneous"),
@@ -57,15 +71,16 @@ rule collapse:
 
 
 def _table(wc):
-    r = RUNS[f"{wc.system}/{wc.run}"]
+    r = POINTS[f"{wc.system}/{wc.run}"]
     return [OUT + f"/flows/{wc.system}/{wc.run}.csv"] if "two_harmonic" in r else []
 
 
 rule predict:
-    """Prediction of a run's profiles from its imposed U(y) alone; compared with the run."""
+    """Prediction of a state point's profiles from its imposed U(y) alone; compared with its
+    profile averaged over the seeds."""
     input:
         collapse=OUT + "/collapse/{system}.status",
-        measured=OUT + "/profiles/{system}/{run}.h5",
+        measured=OUT + "/average/{system}/{run}.h5",
         table=_table,
     output:
         status=OUT + "/predict/{system}/{run}.status",
@@ -75,7 +90,7 @@ rule predict:
         prefix=OUT + "/predict/{system}/{run}",
         relations=OUT + "/collapse/{system}.h5",
         table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
-        ly=lambda wc: RUNS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
     shell:
         "if grep -q '^ok' {input.collapse}; then "
         "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "

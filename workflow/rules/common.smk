@@ -1,9 +1,13 @@
 # Run table built from the config: every simulation is one entry, keyed "<system>/<run>".
-# Run names carry their parameters so that result files are self-describing:
-#   H_phi0.560            homogeneous simple shear (fit + collapse)
-#   IH_phi0.560           sinusoidal driving (collapse)
-#   KOL_phi0.580_k0.040   held-out sinusoidal run (prediction only)
-#   TH_phi0.560_k0.030_0.008  held-out two-harmonic run (prediction only)
+# Run names carry their parameters so that result files are self-describing; each state point
+# is run once per seed of engine.seeds, the seed the last part of the name:
+#   H_phi0.560_s1            homogeneous simple shear (fit + collapse)
+#   IH_phi0.560_s1           sinusoidal driving (collapse)
+#   KOL_phi0.580_k0.040_s1   held-out sinusoidal run (prediction only)
+#   TH_phi0.560_k0.030_0.008_s1  held-out two-harmonic run (prediction only)
+# Fit and collapse take every seed's profiles; the predictions are compared with the profile
+# averaged over the seeds (rule average: `densus-analyze profiles` of several profile files),
+# keyed by the state point without the seed ("<system>/<point>", table POINTS).
 import math
 from pathlib import Path
 
@@ -19,6 +23,9 @@ SCRIPTS = Path(workflow.basedir) / "scripts"
 OUT = config.get("results", "results") + "/" + config["name"]
 ENGINE = config["engine"]
 ANALYSIS = config["analysis"]
+if "seeds" in ENGINE and "seed" in ENGINE:
+    raise ValueError("engine: give seeds (a list) or seed (one), not both")
+SEEDS = [int(x) for x in ENGINE.get("seeds", [ENGINE.get("seed", 1)])]
 
 SPHERE_VOLUME = 4.0 / 3.0 * math.pi
 # Mean particle volume of the bidisperse spheres (radii 1 and 1.4, equal numbers), and the
@@ -77,9 +84,13 @@ def _runs():
                 rate=2 * math.pi * (abs(k1) + 2 * abs(k2)) / ih["box"][1],
                 members=_members(s, u["phi_bar"], vol),
                 two_harmonic=dict(kappa1=k1, kappa2=k2, ly=ih["box"][1]))
-    for r in runs.values():
+    seeded = {}
+    for key, r in runs.items():
+        for seed in SEEDS:
+            seeded[f"{key}_s{seed}"] = dict(r, point=key, seed=seed)
+    for r in seeded.values():
         s = config["systems"][r["system"]]
-        material = f"--phi {r['phi']} --mu-p {s['mu_p']} --seed {ENGINE['seed']}"
+        material = f"--phi {r['phi']} --mu-p {s['mu_p']} --seed {r['seed']}"
         if s["particles"] == "rods":
             material += f" --rods --aspect-ratio {s['aspect_ratio']}"
         if not ENGINE.get("log_term", True):
@@ -87,10 +98,14 @@ def _runs():
         if ENGINE.get("integrator"):
             material += f" --integrator {ENGINE['integrator']}"
         r["args"] = f"{material} {r['args']} --strain {r['strain']} --threads {ENGINE['threads_per_run']}"
-    return runs
+    return seeded
 
 
 RUNS = _runs()
+# state points: one entry per point with its runs (one per seed), for averages and predictions
+POINTS = {}
+for _k, _r in RUNS.items():
+    POINTS.setdefault(_r["point"], dict(_r, runs=[]))["runs"].append(_k)
 
 
 def runs_of(system, *roles):
@@ -107,4 +122,14 @@ def minutes(run):
 
 
 def profiles_of(system, *roles):
+    """Every seed's profile file of the runs of these roles."""
     return [f"{OUT}/profiles/{k}.h5" for k in runs_of(system, *roles)]
+
+
+def points_of(system, *roles):
+    return [k for k, r in POINTS.items() if r["system"] == system and r["role"] in roles]
+
+
+def averages_of(system, *roles):
+    """The seed-averaged profile file of every state point of these roles."""
+    return [f"{OUT}/average/{k}.h5" for k in points_of(system, *roles)]

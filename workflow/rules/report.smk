@@ -8,8 +8,8 @@ def _results(system):
     return dict(
         fit=OUT + f"/fit/{system}.status",
         collapse=OUT + f"/collapse/{system}.status",
-        predictions=[OUT + f"/predict/{k}.status" for k in runs_of(system, "unseen", "inhomogeneous")],
-        profiles=profiles_of(system, "inhomogeneous", "unseen"),
+        predictions=[OUT + f"/predict/{k}.status" for k in points_of(system, "unseen", "inhomogeneous")],
+        profiles=averages_of(system, "inhomogeneous", "unseen"),
     )
 
 
@@ -51,6 +51,8 @@ rule report:
     params:
         out=OUT,
         runs=RUNS,
+        points=POINTS,
+        seeds=SEEDS,
         systems=list(config["systems"]),
         kinds={s: v["particles"] for s, v in config["systems"].items()},
         name=config["name"],

@@ -5,12 +5,12 @@
 
 rule two_harmonic_flow:
     """U_x = kappa1 sin(2 pi y/Ly) + kappa2 sin(4 pi y/Ly), for the engine (--profile) and
-    for `densus-analyze predict --table`."""
+    for `densus-analyze predict --table`; one per state point, shared by its seeds."""
     output:
         engine=OUT + "/flows/{system}/{run}.txt",
         table=OUT + "/flows/{system}/{run}.csv",
     params:
-        th=lambda wc: RUNS[f"{wc.system}/{wc.run}"]["two_harmonic"],
+        th=lambda wc: POINTS[f"{wc.system}/{wc.run}"]["two_harmonic"],
     shell:
         "{PYTHON} {SCRIPTS}/two_harmonic.py --kappa1 {params.th[kappa1]} "
         "--kappa2 {params.th[kappa2]} --Ly {params.th[ly]} --samples 512 "
@@ -19,7 +19,7 @@ rule two_harmonic_flow:
 
 def _flow_input(wc):
     r = RUNS[f"{wc.system}/{wc.run}"]
-    return [OUT + f"/flows/{wc.system}/{wc.run}.txt"] if "two_harmonic" in r else []
+    return [OUT + f"/flows/{r['point']}.txt"] if "two_harmonic" in r else []
 
 
 rule simulate:

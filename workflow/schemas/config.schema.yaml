@@ -16,7 +16,10 @@ properties:
                    description: "--integrator of the scene scripts, which check the name (null: leave it out, engine default)"}
       log_term: {type: boolean, default: false}
       threads_per_run: {type: integer, minimum: 1, default: 1}
-      seed: {type: integer, default: 1}
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0},
+              description: "every state point is run once per seed (run names end in _s<seed>); fit and collapse use all, predictions the seed average"}
+      seed: {type: integer, minimum: 0,
+             description: "one seed, the same as seeds: [seed] (give one of the two; neither: seed 1)"}
       dt_estimate:
         type: object
         description: time step per integrator, only for run-time estimates (the engine picks dt)

@@ -301,6 +301,62 @@ def prediction(out, key):
     return st, err
 
 
+def _profile(path):
+    """Box P and the phi (overlap), J profiles with errors of one profile file, or None."""
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            p = f["profiles"]
+            return dict(P=float(f["summary"].attrs["P"]), P_err=float(f["summary"].attrs["P_err"]),
+                        homogeneous=bool(f.attrs.get("homogeneous", 0)),
+                        phi=p["phi_overlap"][()], phi_err=p["phi_overlap_err"][()],
+                        J=p["J"][()], J_err=p["J_err"][()])
+    except (OSError, KeyError, ImportError):
+        return None
+
+
+def seed_spread_section(out, points):
+    """How far the seeds of one state point differ, next to the runs' own (block) errors."""
+    rows = []
+    for key, pt in points.items():
+        if len(pt.get("runs", [])) < 2:
+            continue
+        prof = [_profile(f"{out}/profiles/{k}.h5") for k in pt["runs"]]
+        if any(p is None for p in prof):
+            continue
+        P = [p["P"] for p in prof]
+        mean = sum(P) / len(P)
+        sd = math.sqrt(sum((x - mean) ** 2 for x in P) / (len(P) - 1))
+        perr = math.sqrt(sum(p["P_err"] ** 2 for p in prof) / len(prof))
+        cells = [key, pt["role"], ", ".join(f"{x:.4g}" for x in P),
+                 f"{sd / mean:.3f}" if mean else "—", f"{perr / mean:.3f}" if mean else "—"]
+        if prof[0]["homogeneous"]:
+            cells += ["—", "—", "—"]
+        else:
+            a, b = prof[0], prof[1]
+            n = len(a["phi"])
+            dphi = math.sqrt(sum((a["phi"][i] - b["phi"][i]) ** 2 for i in range(n)) / n)
+            ephi = math.sqrt(sum(a["phi_err"][i] ** 2 + b["phi_err"][i] ** 2 for i in range(n)) / n)
+            rel = [abs(a["J"][i] - b["J"][i]) / (0.5 * (a["J"][i] + b["J"][i]))
+                   for i in range(n) if a["J"][i] + b["J"][i] > 0]
+            dj = math.sqrt(sum(r * r for r in rel) / len(rel)) if rel else float("nan")
+            cells += [f"{dphi:.4f}", f"{ephi:.4f}", f"{dj:.3f}"]
+        rows.append("| " + " | ".join(cells) + " |")
+    if not rows:
+        return []
+    return ["## Seed spread", "",
+            "Each state point was run with every seed; here is how far the seeds differ. P: the "
+            "box pressure of each seed, its relative standard deviation over the seeds and the "
+            "runs' own relative block error (rms). Sinusoidal runs: RMS over the bins of the "
+            "difference of φ (overlap) between the first two seeds, the RMS of its expected size "
+            "from the block errors (sqrt(e1² + e2²)), and the RMS relative difference of J. A "
+            "spread well above the block error is seed-to-seed variation (different packings, "
+            "layering) that one run per state point would hide.", "",
+            "| state point | role | P per seed | sd(P)/P | block error(P)/P | RMS Δφ seeds 1–2 | "
+            "expected from block errors | RMS ΔJ/J seeds 1–2 |",
+            "|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
 PRED_Q = ("phi", "J", "mu", "Theta_s")
 # "reasonably accurate" (the paper's words) made a test: RMS relative error of phi at most 5 %
 # and of J, mu, Theta_s at most 30 % (the measured profiles' own scatter is ~10-20 % per bin)
@@ -327,7 +383,8 @@ def predictions_section(out, runs):
         (held if r["role"] == "unseen" else train).append(row)
     lines = ["## Predictions from U(y) alone", "",
              "`densus-analyze predict --measured`: the profiles predicted from the imposed U(y) "
-             "alone (scaling relations of the collapse, paper weights) against the simulated ones; "
+             "alone (scaling relations of the collapse, paper weights) against the simulated ones "
+             "(each state point's profile averaged over its seeds, `average/`); "
              "RMS relative error sqrt(mean(((pred − meas)/meas)²)) over the bins, and the ratio of "
              "the predicted to the measured mean pressure.", "",
              "### Held-out runs (never used in fit or collapse)", "",
@@ -370,7 +427,9 @@ def prediction_findings(out, runs):
 
 def main(sm):
     out = sm.params.out
-    runs = sm.params.runs
+    # the predictions are per state point (compared with the profile averaged over its seeds)
+    runs = sm.params.points
+    seeds = list(sm.params.seeds)
     systems = sm.params.systems
     for s, v in sm.config["systems"].items():
         MU_P[s], AR[s] = v["mu_p"], v.get("aspect_ratio")
@@ -397,6 +456,9 @@ def main(sm):
              f"(`snakemake --cores N --configfile {_rel(sm.params.configfile)}`); every number below "
              "is read from the result files of this run. Methods: docs/ANALYSIS.md; physics: "
              "SPEC §6–8; paper: Bhowmik & Ness, J. Rheol. 69, 423 (2025).", "",
+             f"Every state point was run with {len(seeds)} seed(s) ({', '.join(map(str, seeds))}; "
+             "run names end in `_s<seed>`); fit and collapse use every seed's profiles, the "
+             "predictions are compared with the profiles averaged over the seeds.", "",
              "Files next to this report: `state_points.csv` (every state point: homogeneous runs "
              "one row, inhomogeneous runs one row per bin, values and errors), "
              "`steady_state.csv` (the averaging window of every run, chosen by MSER), one folder "
@@ -485,6 +547,8 @@ def main(sm):
     lines += findings(out, systems, sm.params.kinds, runs)
 
     lines += predictions_section(out, runs)
+
+    lines += seed_spread_section(out, runs)
 
     lines += ["## Run times", "",
               "Snakemake benchmarks (`benchmarks/`): wall time and CPU time of each simulation. "
