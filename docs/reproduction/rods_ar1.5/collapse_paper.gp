@@ -12,13 +12,15 @@ set title '(a) J/Θ_s^{1} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'J/Θ_s^{1}' @FL
 set tics @FS
-set yrange [0.01706508403:7.937984204]
+set yrange [0.01323209762:7.396964936]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_paper.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_paper.dat' index 1 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
      'collapse_paper.dat' index 2 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 3 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
+     'collapse_paper.dat' index 3 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 4 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 5 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -30,17 +32,19 @@ set title '(b) μ^{1.2} Θ_s^{0.8} = F_2(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'μ^{1.2} Θ_s^{0.8}' @FL
 set tics @FS
-set yrange [0.0006039950867:1.452069373]
+set yrange [0.0004166024488:1.452069373]
 set logscale x
 set format x '10^{%T}'
 set logscale y
 set format y '10^{%T}'
 set arrow from 0.02, graph 0 to 0.02, graph 1 nohead dt 2 lc rgb '#888888'
 set arrow from 0.0008, graph 0 to 0.0008, graph 1 nohead dt 2 lc rgb '#888888'
-plot 'collapse_paper.dat' index 4 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_paper.dat' index 5 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_paper.dat' index 6 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 7 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
+plot 'collapse_paper.dat' index 6 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_paper.dat' index 7 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_paper.dat' index 8 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_paper.dat' index 9 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 10 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 11 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -52,11 +56,13 @@ set title '(c) J/(μ^{0.5} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'J/(μ^{0.5} Θ_s)' @FL
 set tics @FS
-set yrange [0.04634552582:8.059133451]
+set yrange [0.03092166759:7.906570548]
 set logscale y
 set format y '10^{%T}'
-plot 'collapse_paper.dat' index 8 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_paper.dat' index 9 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_paper.dat' index 10 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 11 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
+plot 'collapse_paper.dat' index 12 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_paper.dat' index 13 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_paper.dat' index 14 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_paper.dat' index 15 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 16 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 17 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
 unset multiplot

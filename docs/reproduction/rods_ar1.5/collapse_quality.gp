@@ -8,14 +8,14 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F1b: optimum s = 1.1, paper 1' @FL
+set title 'F1b: optimum s = 1.15, paper 1' @FL
 set xlabel 's' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from 0.8524780272, graph 0 to 0.8524780272, graph 1 nohead dt 2 lc rgb '#888888'
-set arrow from 1.429540499, graph 0 to 1.429540499, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.9596629609, graph 0 to 0.9596629609, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 1.377577236, graph 0 to 1.377577236, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 1 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
      'collapse_quality.dat' index 2 using 1:2 with points pt 7 ps 0.6 lc rgb '#d62728' title 'paper' noenhanced
@@ -26,13 +26,13 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F2: optimum p = 1.49, paper 1.2' @FL
+set title 'F2: optimum p = 1.31, paper 1.2' @FL
 set xlabel 'p' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from 1.004600532, graph 0 to 1.004600532, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.8800079647, graph 0 to 0.8800079647, graph 1 nohead dt 2 lc rgb '#888888'
 set arrow from 2, graph 0 to 2, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 3 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 4 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
@@ -44,14 +44,14 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F3: optimum r = 0.331, paper 0.5' @FL
+set title 'F3: optimum r = 0.315, paper 0.5' @FL
 set xlabel 'r' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from -0.07812461749, graph 0 to -0.07812461749, graph 1 nohead dt 2 lc rgb '#888888'
-set arrow from 0.8650196077, graph 0 to 0.8650196077, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.05306766297, graph 0 to 0.05306766297, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.6623454875, graph 0 to 0.6623454875, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 6 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 7 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
      'collapse_quality.dat' index 8 using 1:2 with points pt 7 ps 0.6 lc rgb '#d62728' title 'paper' noenhanced

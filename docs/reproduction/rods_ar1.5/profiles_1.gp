@@ -1,6 +1,6 @@
 # densus-analyze figure; data in profiles_1.dat
 set encoding utf8
-set multiplot layout 3,3 title 'Profiles of results/small/runs/rods_ar1.5/IH_phi0.560.h5 (sinusoidal, 1194 snapshots)' @FT noenhanced
+set multiplot layout 3,3 title 'Profiles of mean of 2 runs (IH_phi0.560_s1.h5, IH_phi0.560_s2.h5) (sinusoidal, 5017 snapshots)' @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6

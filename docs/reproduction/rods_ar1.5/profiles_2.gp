@@ -1,6 +1,6 @@
 # densus-analyze figure; data in profiles_2.dat
 set encoding utf8
-set multiplot layout 3,3 title 'Profiles of results/small/runs/rods_ar1.5/IH_phi0.610.h5 (sinusoidal, 1275 snapshots)' @FT noenhanced
+set multiplot layout 3,3 title 'Profiles of mean of 2 runs (IH_phi0.610_s1.h5, IH_phi0.610_s2.h5) (sinusoidal, 4474 snapshots)' @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6

@@ -1,6 +1,6 @@
 # densus-analyze figure; data in profiles_3.dat
 set encoding utf8
-set multiplot layout 3,3 title 'Profiles of results/small/runs/rods_ar1.5/KOL_phi0.580_k0.048.h5 (sinusoidal, 518 snapshots)' @FT noenhanced
+set multiplot layout 3,3 title 'Profiles of mean of 2 runs (KOL_phi0.580_k0.048_s1.h5, KOL_phi0.580_k0.048_s2.h5) (sinusoidal, 1784 snapshots)' @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6

@@ -1,6 +1,6 @@
 # densus-analyze figure; data in profiles_3.dat
 set encoding utf8
-set multiplot layout 3,3 title 'Profiles of results/small/runs/spheres_mup0.2/IH_phi0.600.h5 (sinusoidal, 1987 snapshots)' @FT noenhanced
+set multiplot layout 3,3 title 'Profiles of mean of 2 runs (IH_phi0.600_s1.h5, IH_phi0.600_s2.h5) (sinusoidal, 4712 snapshots)' @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6

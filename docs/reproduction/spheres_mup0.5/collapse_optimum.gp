@@ -12,16 +12,19 @@ set title '(a) μ/J = F_{1a}(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'μ/J' @FL
 set tics @FS
-set yrange [1.470632226:9213.737596]
+set yrange [1.830265242:5190.550355]
 set logscale y
 set format y '10^{%T}'
-set arrow from 0.5941940393, graph 0 to 0.5941940393, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.6006632875, graph 0 to 0.6006632875, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_optimum.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_optimum.dat' index 1 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
      'collapse_optimum.dat' index 2 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
      'collapse_optimum.dat' index 3 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_optimum.dat' index 4 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1a_H' noenhanced, \
-     'collapse_optimum.dat' index 5 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'F1a_IH' noenhanced
+     'collapse_optimum.dat' index 4 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_optimum.dat' index 5 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_optimum.dat' index 6 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_optimum.dat' index 7 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1a_H' noenhanced, \
+     'collapse_optimum.dat' index 8 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'F1a_IH' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -29,18 +32,21 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J/Θ_s^{1.07} = F_{1b}(φ)' @FL
+set title '(b) J/Θ_s^{1.1} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/Θ_s^{1.07}' @FL
+set ylabel 'J/Θ_s^{1.1}' @FL
 set tics @FS
-set yrange [0.00121971385:5.861096099]
+set yrange [0.003577989482:6.449886723]
 set logscale y
 set format y '10^{%T}'
-plot 'collapse_optimum.dat' index 6 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_optimum.dat' index 7 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_optimum.dat' index 8 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_optimum.dat' index 9 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_optimum.dat' index 10 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
+plot 'collapse_optimum.dat' index 9 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 10 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_optimum.dat' index 11 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_optimum.dat' index 12 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_optimum.dat' index 13 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_optimum.dat' index 14 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_optimum.dat' index 15 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_optimum.dat' index 16 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -48,22 +54,25 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(c) μ^{1.37} Θ_s^{0.631} = F_2(J)' @FL
+set title '(c) μ^{1.4} Θ_s^{0.597} = F_2(J)' @FL
 set xlabel 'J' @FL
-set ylabel 'μ^{1.37} Θ_s^{0.631}' @FL
+set ylabel 'μ^{1.4} Θ_s^{0.597}' @FL
 set tics @FS
-set yrange [1.018788205e-05:3.34284185]
+set yrange [6.539865036e-05:2.83569328]
 set logscale x
 set format x '10^{%T}'
 set logscale y
 set format y '10^{%T}'
 set arrow from 0.01, graph 0 to 0.01, graph 1 nohead dt 2 lc rgb '#888888'
 set arrow from 0.0005, graph 0 to 0.0005, graph 1 nohead dt 2 lc rgb '#888888'
-plot 'collapse_optimum.dat' index 11 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_optimum.dat' index 12 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_optimum.dat' index 13 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_optimum.dat' index 14 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_optimum.dat' index 15 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
+plot 'collapse_optimum.dat' index 17 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 18 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_optimum.dat' index 19 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_optimum.dat' index 20 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_optimum.dat' index 21 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_optimum.dat' index 22 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_optimum.dat' index 23 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_optimum.dat' index 24 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -71,16 +80,19 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) J/(μ^{0.236} Θ_s) = F_3(φ)' @FL
+set title '(d) J/(μ^{0.288} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/(μ^{0.236} Θ_s)' @FL
+set ylabel 'J/(μ^{0.288} Θ_s)' @FL
 set tics @FS
-set yrange [0.001551381221:4.875691047]
+set yrange [0.004971854355:4.840431545]
 set logscale y
 set format y '10^{%T}'
-plot 'collapse_optimum.dat' index 16 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_optimum.dat' index 17 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_optimum.dat' index 18 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_optimum.dat' index 19 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_optimum.dat' index 20 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
+plot 'collapse_optimum.dat' index 25 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 26 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_optimum.dat' index 27 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_optimum.dat' index 28 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_optimum.dat' index 29 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_optimum.dat' index 30 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_optimum.dat' index 31 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_optimum.dat' index 32 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
 unset multiplot

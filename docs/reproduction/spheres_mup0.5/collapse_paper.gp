@@ -12,16 +12,19 @@ set title '(a) μ/J = F_{1a}(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'μ/J' @FL
 set tics @FS
-set yrange [1.470632226:9213.737596]
+set yrange [1.830265242:5190.550355]
 set logscale y
 set format y '10^{%T}'
-set arrow from 0.5941940393, graph 0 to 0.5941940393, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.6006632875, graph 0 to 0.6006632875, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_paper.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_paper.dat' index 1 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
      'collapse_paper.dat' index 2 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
      'collapse_paper.dat' index 3 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_paper.dat' index 4 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1a_H' noenhanced, \
-     'collapse_paper.dat' index 5 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'F1a_IH' noenhanced
+     'collapse_paper.dat' index 4 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 5 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_paper.dat' index 6 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_paper.dat' index 7 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1a_H' noenhanced, \
+     'collapse_paper.dat' index 8 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'F1a_IH' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -33,14 +36,17 @@ set title '(b) J/Θ_s^{1} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'J/Θ_s^{1}' @FL
 set tics @FS
-set yrange [0.0008898428012:5.167622547]
+set yrange [0.002235267243:5.102651822]
 set logscale y
 set format y '10^{%T}'
-plot 'collapse_paper.dat' index 6 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_paper.dat' index 7 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_paper.dat' index 8 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 9 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_paper.dat' index 10 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
+plot 'collapse_paper.dat' index 9 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_paper.dat' index 10 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_paper.dat' index 11 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_paper.dat' index 12 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 13 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 14 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_paper.dat' index 15 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_paper.dat' index 16 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -52,18 +58,21 @@ set title '(c) μ^{1.4} Θ_s^{0.6} = F_2(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'μ^{1.4} Θ_s^{0.6}' @FL
 set tics @FS
-set yrange [1.031803794e-05:3.610422544]
+set yrange [6.500639881e-05:2.81089454]
 set logscale x
 set format x '10^{%T}'
 set logscale y
 set format y '10^{%T}'
 set arrow from 0.01, graph 0 to 0.01, graph 1 nohead dt 2 lc rgb '#888888'
 set arrow from 0.0005, graph 0 to 0.0005, graph 1 nohead dt 2 lc rgb '#888888'
-plot 'collapse_paper.dat' index 11 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_paper.dat' index 12 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_paper.dat' index 13 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 14 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_paper.dat' index 15 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
+plot 'collapse_paper.dat' index 17 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_paper.dat' index 18 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_paper.dat' index 19 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_paper.dat' index 20 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 21 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 22 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_paper.dat' index 23 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_paper.dat' index 24 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -75,12 +84,15 @@ set title '(d) J/(μ^{1.1} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
 set ylabel 'J/(μ^{1.1} Θ_s)' @FL
 set tics @FS
-set yrange [0.01189500319:38.83260992]
+set yrange [0.0229565116:27.97907746]
 set logscale y
 set format y '10^{%T}'
-plot 'collapse_paper.dat' index 16 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'collapse_paper.dat' index 17 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'collapse_paper.dat' index 18 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'collapse_paper.dat' index 19 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'collapse_paper.dat' index 20 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
+plot 'collapse_paper.dat' index 25 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_paper.dat' index 26 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'collapse_paper.dat' index 27 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'collapse_paper.dat' index 28 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'collapse_paper.dat' index 29 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'collapse_paper.dat' index 30 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'collapse_paper.dat' index 31 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'collapse_paper.dat' index 32 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
 unset multiplot

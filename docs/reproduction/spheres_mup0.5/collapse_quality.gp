@@ -8,14 +8,14 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F1b: optimum s = 1.07, paper 1' @FL
+set title 'F1b: optimum s = 1.1, paper 1' @FL
 set xlabel 's' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from 0.869422689, graph 0 to 0.869422689, graph 1 nohead dt 2 lc rgb '#888888'
-set arrow from 1.305037524, graph 0 to 1.305037524, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.8842627417, graph 0 to 0.8842627417, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 1.351499017, graph 0 to 1.351499017, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 0 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 1 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
      'collapse_quality.dat' index 2 using 1:2 with points pt 7 ps 0.6 lc rgb '#d62728' title 'paper' noenhanced
@@ -26,14 +26,14 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F2: optimum p = 1.37, paper 1.4' @FL
+set title 'F2: optimum p = 1.4, paper 1.4' @FL
 set xlabel 'p' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from 1.035534187, graph 0 to 1.035534187, graph 1 nohead dt 2 lc rgb '#888888'
-set arrow from 1.891981516, graph 0 to 1.891981516, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 1.042071854, graph 0 to 1.042071854, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 1.984028083, graph 0 to 1.984028083, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 3 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 4 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
      'collapse_quality.dat' index 5 using 1:2 with points pt 7 ps 0.6 lc rgb '#d62728' title 'paper' noenhanced
@@ -44,14 +44,14 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title 'F3: optimum r = 0.236, paper 1.1' @FL
+set title 'F3: optimum r = 0.288, paper 1.1' @FL
 set xlabel 'r' @FL
 set ylabel 'S' @FL
 set tics @FS
 set logscale y
 set format y '10^{%T}'
-set arrow from -0.2366463213, graph 0 to -0.2366463213, graph 1 nohead dt 2 lc rgb '#888888'
-set arrow from 0.8071633304, graph 0 to 0.8071633304, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from -0.1989843646, graph 0 to -0.1989843646, graph 1 nohead dt 2 lc rgb '#888888'
+set arrow from 0.8885244744, graph 0 to 0.8885244744, graph 1 nohead dt 2 lc rgb '#888888'
 plot 'collapse_quality.dat' index 6 using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' title 'S' noenhanced, \
      'collapse_quality.dat' index 7 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'optimum' noenhanced, \
      'collapse_quality.dat' index 8 using 1:2 with points pt 7 ps 0.6 lc rgb '#d62728' title 'paper' noenhanced

@@ -12,14 +12,17 @@ set title '(a) μ(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'μ' @FL
 set tics @FS
-set yrange [-0.177269754:2.484291002]
+set yrange [-0.1398994161:2.228940778]
 set logscale x
 set format x '10^{%T}'
 plot 'laws.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'laws.dat' index 1 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
      'laws.dat' index 2 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
      'laws.dat' index 3 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'laws.dat' index 4 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: mu = mu_J + A J^alpha' noenhanced
+     'laws.dat' index 4 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'laws.dat' index 5 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'laws.dat' index 6 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'laws.dat' index 7 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: mu = mu_J + A J^alpha' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -31,14 +34,17 @@ set title '(b) φ(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'φ' @FL
 set tics @FS
-set yrange [0.4204587035:0.6840598332]
+set yrange [0.4002057027:0.6819357162]
 set logscale x
 set format x '10^{%T}'
-plot 'laws.dat' index 5 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'laws.dat' index 6 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'laws.dat' index 7 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'laws.dat' index 8 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'laws.dat' index 9 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - B J^beta' noenhanced
+plot 'laws.dat' index 8 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 9 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 10 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 11 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'laws.dat' index 12 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'laws.dat' index 13 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'laws.dat' index 14 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'laws.dat' index 15 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - B J^beta' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -50,16 +56,19 @@ set title '(c) Θ_s(J)' @FL
 set xlabel 'J' @FL
 set ylabel 'Θ_s' @FL
 set tics @FS
-set yrange [0.001034107803:0.5845573342]
+set yrange [0.001104598405:0.5387218068]
 set logscale x
 set format x '10^{%T}'
 set logscale y
 set format y '10^{%T}'
-plot 'laws.dat' index 10 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'laws.dat' index 11 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'laws.dat' index 12 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'laws.dat' index 13 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'laws.dat' index 14 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: Theta_s = G J^gamma' noenhanced
+plot 'laws.dat' index 16 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 17 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 18 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 19 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'laws.dat' index 20 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'laws.dat' index 21 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'laws.dat' index 22 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'laws.dat' index 23 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: Theta_s = G J^gamma' noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -71,12 +80,15 @@ set title '(d) φ(Θ_s)' @FL
 set xlabel 'Θ_s' @FL
 set ylabel 'φ' @FL
 set tics @FS
-set yrange [0.4204587035:0.6840598332]
+set yrange [0.4002057027:0.6819357162]
 set logscale x
 set format x '10^{%T}'
-plot 'laws.dat' index 15 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
-     'laws.dat' index 16 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
-     'laws.dat' index 17 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
-     'laws.dat' index 18 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
-     'laws.dat' index 19 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - D Theta_s^delta' noenhanced
+plot 'laws.dat' index 24 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'laws.dat' index 25 using 1:2 with points pt 6 ps 0.7 lc rgb '#1f77b4' title 'inhomogeneous (one colour per run)' noenhanced, \
+     'laws.dat' index 26 using 1:2 with points pt 4 ps 0.7 lc rgb '#d62728' title '' noenhanced, \
+     'laws.dat' index 27 using 1:2 with points pt 8 ps 0.7 lc rgb '#2ca02c' title '' noenhanced, \
+     'laws.dat' index 28 using 1:2 with points pt 10 ps 0.7 lc rgb '#9467bd' title '' noenhanced, \
+     'laws.dat' index 29 using 1:2 with points pt 12 ps 0.7 lc rgb '#ff7f0e' title '' noenhanced, \
+     'laws.dat' index 30 using 1:2 with points pt 14 ps 0.7 lc rgb '#17becf' title '' noenhanced, \
+     'laws.dat' index 31 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'fit: phi = phi_J^H - D Theta_s^delta' noenhanced
 unset multiplot
