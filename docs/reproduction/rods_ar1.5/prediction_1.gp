@@ -55,7 +55,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) Θ_s (RMS rel. error 0.31)' @FL
+set title '(d) Θ_s (RMS rel. error 0.26)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'Θ_s' @FL
 set tics @FS

@@ -23,7 +23,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J (RMS rel. error 0.44)' @FL
+set title '(b) J (RMS rel. error 0.45)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'J' @FL
 set tics @FS
@@ -40,7 +40,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(c) μ (RMS rel. error 0.17)' @FL
+set title '(c) μ (RMS rel. error 0.18)' @FL
 set xlabel 'y / a' @FL
 set ylabel '|μ|' @FL
 set tics @FS
