@@ -191,7 +191,11 @@ void PairForces::loop(Scene& scene) {
         sl = slb.data();
       }
     }
-    auto& squeeze = sq_buf_[static_cast<std::size_t>(tid)];
+    // This thread's squeeze list is filled in a local vector (its buffer moved in and out):
+    // the vector headers in sq_buf_ share a cache line, and push_back on them from two
+    // threads made the split pair loop slower on 2 threads than on 1 (false sharing).
+    std::vector<SqueezePair> squeeze;
+    squeeze.swap(sq_buf_[static_cast<std::size_t>(tid)]);
     squeeze.clear();
     // sum over pairs of d (x) f_i (= -W, W = r_ij (x) F_ij with F_ij = -f_i)
     double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -284,6 +288,7 @@ void PairForces::loop(Scene& scene) {
       contacts_total += contacts;
     }
     if (split && team == 1) squeeze_pairs_.swap(squeeze);  // no copy; buffers keep capacity
+    sq_buf_[static_cast<std::size_t>(tid)].swap(squeeze);
     if (team > 1) {
 #pragma omp barrier
       // The squeeze pairs of all threads in thread order, each thread copying its own part.
@@ -296,7 +301,8 @@ void PairForces::loop(Scene& scene) {
         }
         std::size_t at = 0;
         for (int b = 0; b < tid; ++b) at += sq_buf_[static_cast<std::size_t>(b)].size();
-        std::copy(squeeze.begin(), squeeze.end(),
+        const auto& mine = sq_buf_[static_cast<std::size_t>(tid)];
+        std::copy(mine.begin(), mine.end(),
                   squeeze_pairs_.begin() + static_cast<std::ptrdiff_t>(at));
       }
 #pragma omp for schedule(static)
