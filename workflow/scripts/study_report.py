@@ -90,6 +90,15 @@ def param_rows(kind, system, laws, source):
     return rows
 
 
+def bench_number(text):
+    """A number of a Snakemake benchmark file; NaN where Snakemake wrote NA (it does for a job
+    too short for its resource sampling: a timing-dependent case, seen in the tiny workflow)."""
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
 def bench_rows(out, rule):
     rows = []
     for p in sorted(glob.glob(f"{out}/benchmarks/{rule}/*/*.tsv")):
@@ -97,7 +106,7 @@ def bench_rows(out, rule):
             r = list(csv.DictReader(f, delimiter="\t"))
         if r:
             key = os.path.relpath(p, f"{out}/benchmarks/{rule}")[: -len(".tsv")]
-            rows.append((key, float(r[-1]["s"]), float(r[-1].get("cpu_time", "nan") or "nan")))
+            rows.append((key, bench_number(r[-1].get("s")), bench_number(r[-1].get("cpu_time"))))
     return rows
 
 
