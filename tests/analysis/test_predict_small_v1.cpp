@@ -10,13 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "closure_calibration.hpp"
 #include "collapse.hpp"
 #include "error.hpp"
 #include "fit_laws.hpp"
+#include "measured_run.hpp"
 #include "points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
@@ -52,39 +52,12 @@ Relations relations_of(const std::string& name, System sys, bool optimum = false
   return r;
 }
 
-struct Run {
-  PredictInput in;
-  double P = 0;
-};
+using Run = test::MeasuredRun;
 
 // sinusoidal U of a measured run, or the two-harmonic flow of the held-out run
 Run run_of(const std::string& file, bool two_harmonic = false) {
-  ProfileResult m;
-  ProfileRunInfo info;
-  read_profiles_h5(dir + "/" + file, m, info);
-  Run r;
-  const std::size_t nb = m.geometry.nbins;
-  r.in.ly = m.geometry.ly;
-  r.in.phi_bar = m.box.phi;
-  r.in.eta = m.eta;
-  r.in.a = m.a;
-  r.P = m.box.P;
-  const double k = 2 * std::numbers::pi / r.in.ly, dy = r.in.ly / static_cast<double>(nb);
-  auto U = [&](double y) {
-    return two_harmonic ? 0.026 * std::sin(k * y) + 0.006 * std::sin(2 * k * y)
-                        : info.kappa * std::sin(k * y);
-  };
-  auto dU = [&](double y) {
-    return two_harmonic ? 0.026 * std::cos(k * y) + 0.012 * std::cos(2 * k * y)
-                        : info.kappa * std::cos(k * y);
-  };
-  for (std::size_t l = 0; l < nb; ++l) {
-    const double y = (static_cast<double>(l) + 0.5) * dy;
-    r.in.U.push_back(U(y));
-    r.in.U_face.push_back(U(y + 0.5 * dy));
-    r.in.sign.push_back(dU(y) > 0 ? 1.0 : -1.0);
-  }
-  return r;
+  return two_harmonic ? test::measured_run(dir + "/" + file, 0.026, 0.006)
+                      : test::measured_run(dir + "/" + file);
 }
 
 Closure closure_of(const Relations& rel, const std::vector<LawFit>& laws, ClosureMode mode,
