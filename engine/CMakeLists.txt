@@ -4,6 +4,7 @@ add_library(densus_engine STATIC
   core/particles.cpp
   core/neighbour_list.cpp
   core/scene.cpp
+  core/spatial_order.cpp
   forces/pair_forces.cpp
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp

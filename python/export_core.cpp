@@ -95,6 +95,13 @@ void export_core(py::module_& m) {
       .def_property_readonly(
           "species", [](py::object s) { return scalar_view(s.cast<Particles&>().species, s); })
       .def_property_readonly(
+          "id",
+          [](const Particles& p) {  // a copy: ids are the engine's to keep
+            return py::array_t<Index>(static_cast<py::ssize_t>(p.id.size()), p.id.data());
+          },
+          "Index of each particle when it was added; follows the particle when the scene sorts "
+          "its particles (Scene.sort_every). Run files and checkpoints are in id order.")
+      .def_property_readonly(
           "stress_contact",
           [](py::object s) { return mat3_view(s.cast<Particles&>().stress_contact, s); })
       .def_property_readonly(
@@ -174,5 +181,13 @@ void export_core(py::module_& m) {
            "Sets dt to the smallest stability limit of the engines and returns the limits.")
       .def("run", &Scene::run, py::arg("steps"), py::call_guard<py::gil_scoped_release>(),
            "Runs `steps` steps (GIL released).")
-      .def("observables", &Scene::observables);
+      .def("observables", &Scene::observables)
+      .def_property("sort_every", &Scene::sort_every, &Scene::set_sort_every,
+                    "Sort the particles in spatial order (memory locality of the pair loop) at "
+                    "every step that is a multiple of this; 0 = never (default). Indices then "
+                    "change; Particles.id follows each particle.")
+      .def("sort_particles", &Scene::sort_particles,
+           "Sorts the particles in spatial order now (see sort_every).")
+      .def("reorder", &Scene::reorder, py::arg("order"),
+           "Reorders the particles: new index k holds the particle that was at order[k].");
 }

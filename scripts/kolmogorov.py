@@ -54,7 +54,7 @@ def main(argv=None):
         scene, pairs, params = scenes.kolmogorov_scene(
             phi=a.phi, mu_p=a.mu_p, kappa=a.kappa, box=a.box, seed=a.seed,
             log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
-            ambient_strain=a.ambient_strain, profile=profile, rods=a.rods,
+            ambient_strain=a.ambient_strain, sort_every=a.sort_every, profile=profile, rods=a.rods,
             aspect_ratio=a.aspect_ratio)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,

@@ -2,7 +2,10 @@
 // wall time on a shared machine cannot resolve (bench/README.md). Run under callgrind with
 // instrumentation off until the prepared state is ready:
 //   valgrind --tool=callgrind --instr-atstart=no build/bench/engine/count_instructions
-//       [N=1000] [implicit=1] [steps=200] [threads] [phi=0.55]
+//       [N=1000] [implicit=1] [steps=200] [threads] [phi=0.55] [order=packed]
+// order: packed (as the packing writes them, spatially sorted), scrambled (a random
+// permutation: a scene built elsewhere, or a long run's diffusion and migration) or sorted
+// (scrambled, then Scene::sort_particles, as the scene scripts do every 1000 steps).
 //   callgrind_annotate callgrind.out.<pid>
 // Natively it prints the wall and CPU time of the same steps. With DENSUS_BENCH_WAIT=FILE it
 // writes FILE.ready once the state is prepared and waits for FILE to exist before timing, so
@@ -16,12 +19,16 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <random>
+#include <string>
 #include <thread>
 
 #include "sheared_state.hpp"
@@ -33,16 +40,26 @@ int main(int argc, char** argv) {
   const Index steps = argc > 3 ? std::atol(argv[3]) : 200;
   const int threads = argc > 4 ? std::atoi(argv[4]) : omp_get_max_threads();
   const double phi = argc > 5 ? std::atof(argv[5]) : bench::kPhi;
-  if (n < 100 || steps < 1 || threads < 1 || !(phi >= 0.3 && phi <= 0.62)) {
+  const std::string order = argc > 6 ? argv[6] : "packed";
+  if (n < 100 || steps < 1 || threads < 1 || !(phi >= 0.3 && phi <= 0.62) ||
+      (order != "packed" && order != "scrambled" && order != "sorted")) {
     std::fprintf(stderr,
                  "usage: count_instructions [N >= 100] [implicit 0|1] [steps >= 1] "
-                 "[threads >= 1] [phi in 0.3..0.62]\n");
+                 "[threads >= 1] [phi in 0.3..0.62] [order packed|scrambled|sorted]\n");
     return 2;
   }
   // The state is prepared on one thread (cheap to run many preparations side by side), the
   // timed steps run on `threads`.
   omp_set_num_threads(1);
   bench::Copy c = bench::copy_of(bench::prepared(n, phi), implicit);
+  if (order != "packed") {
+    std::vector<Index> perm(static_cast<std::size_t>(n));
+    std::iota(perm.begin(), perm.end(), 0);
+    std::mt19937_64 rng(5);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    c.scene->reorder(perm);  // contact history and impulses follow the particles
+    if (order == "sorted") c.scene->sort_particles();
+  }
   c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
   omp_set_num_threads(threads);
   c.scene->reset_timing();
@@ -62,11 +79,12 @@ int main(int argc, char** argv) {
   // CPU time (all threads) next to wall time: on a shared machine the CPU time of a
   // one-thread run is the steadier number.
   std::printf(
-      "N %ld phi %.3f implicit %d threads %d steps %ld dt %.4g: %.3f us per particle-step wall, "
+      "N %ld phi %.3f implicit %d threads %d order %s steps %ld dt %.4g: %.3f us per particle-step "
+      "wall, "
       "%.3f "
       "CPU; %.2f s per strain unit wall\n",
-      static_cast<long>(n), phi, implicit ? 1 : 0, threads, static_cast<long>(steps), c.scene->dt(),
-      1e6 * s / per, 1e6 * cpu / per,
+      static_cast<long>(n), phi, implicit ? 1 : 0, threads, order.c_str(), static_cast<long>(steps),
+      c.scene->dt(), 1e6 * s / per, 1e6 * cpu / per,
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
   if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());
   const auto& sec = c.scene->engine_seconds();

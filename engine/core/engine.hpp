@@ -3,8 +3,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/time_step.hpp"
+#include "core/types.hpp"
 
 namespace densus {
 
@@ -19,6 +21,10 @@ class Engine {
   virtual bool wants_particle_stress(const Scene&) const { return false; }
   // Engines that apply forces add their stability limits.
   virtual void add_time_step_limits(const Scene&, TimeStepLimits&) const {}
+  // The scene's particles were reordered (Scene::reorder): the particle that was at index i
+  // is now at new_index[i]. Engines that keep per-particle or per-pair state between steps
+  // remap it here.
+  virtual void reorder_particles(const std::vector<Index>& /*new_index*/) {}
 };
 
 }  // namespace densus

@@ -174,6 +174,60 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   ++builds_;
 }
 
+void NeighbourList::permute(const std::vector<Index>& new_index) {
+  if (n_at_build_ < 0) return;  // nothing listed yet
+  const auto n = static_cast<std::size_t>(n_at_build_);
+  if (new_index.size() != n)
+    throw InputError("neighbour list: a reorder of " + std::to_string(new_index.size()) +
+                     " particles, the list has " + std::to_string(n));
+  // Count the pairs of each new row, then fill rows and sort each by partner.
+  std::vector<std::int64_t> offsets(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const Index a = new_index[i], b = new_index[static_cast<std::size_t>(partners_[k])];
+      ++offsets[static_cast<std::size_t>(std::min(a, b)) + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  struct Entry {
+    std::int32_t j;
+    std::int64_t from;  // index in the old list
+    bool swapped;
+  };
+  std::vector<Entry> entries(partners_.size());
+  std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const Index a = new_index[i], b = new_index[static_cast<std::size_t>(partners_[k])];
+      const auto row = static_cast<std::size_t>(std::min(a, b));
+      entries[static_cast<std::size_t>(fill[row]++)] = {static_cast<std::int32_t>(std::max(a, b)),
+                                                        k, a > b};
+    }
+  std::vector<std::int32_t> partners(entries.size());
+  std::vector<Vec3> state(entries.size());
+  std::vector<double> impulse(entries.size()), impulse_before(entries.size());
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto first = entries.begin() + offsets[r], last = entries.begin() + offsets[r + 1];
+    std::sort(first, last, [](const Entry& x, const Entry& y) { return x.j < y.j; });
+    for (auto e = first; e != last; ++e) {
+      const auto d = static_cast<std::size_t>(e - entries.begin());
+      const auto from = static_cast<std::size_t>(e->from);
+      partners[d] = e->j;
+      state[d] = e->swapped ? Vec3(-state_[from]) : state_[from];
+      impulse[d] = impulse_[from];
+      impulse_before[d] = impulse_before_[from];
+    }
+  }
+  std::vector<Vec3> x_at_build(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x_at_build[static_cast<std::size_t>(new_index[i])] = x_at_build_[i];
+  offsets_ = std::move(offsets);
+  partners_ = std::move(partners);
+  state_ = std::move(state);
+  impulse_ = std::move(impulse);
+  impulse_before_ = std::move(impulse_before);
+  x_at_build_ = std::move(x_at_build);
+}
+
 void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impulse,
                                    double impulse_before) {
   if (i > j) std::swap(i, j);

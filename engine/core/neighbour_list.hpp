@@ -42,6 +42,11 @@ class NeighbourList {
   std::vector<double>& pair_impulse_before() { return impulse_before_; }
   const std::vector<double>& pair_impulse_before() const { return impulse_before_; }
 
+  // The particles were reordered (particle i is now new_index[i]): relabels the listed pairs
+  // and their state, keeping i < j (a pair whose ends swap gets its spring negated, since the
+  // spring is j's displacement relative to i; the squeeze impulses are symmetric).
+  void permute(const std::vector<Index>& new_index);
+
   // Sets the state of pair (i, j), i != j; the pair must be listed (used by checkpoints).
   void set_pair_state(Index i, Index j, const Vec3& s, double impulse = 0.0,
                       double impulse_before = 0.0);

@@ -1,5 +1,7 @@
 #include "core/particles.hpp"
 
+#include <algorithm>
+
 #include "core/errors.hpp"
 
 namespace densus {
@@ -23,6 +25,7 @@ Index Particles::add(const Vec3& position, double a, double rho, int species_id)
   inv_inertia.push_back(1.0 / moment);
   species.push_back(species_id);
   body.push_back(-1);
+  id.push_back(size() - 1);
   stress_contact.push_back(Mat3::Zero());
   stress_lubrication.push_back(Mat3::Zero());
   return size() - 1;
@@ -35,8 +38,61 @@ void Particles::reserve(Index n) {
   for (auto* vec : {&radius, &mass, &inertia, &inv_mass, &inv_inertia}) vec->reserve(un);
   species.reserve(un);
   body.reserve(un);
+  id.reserve(un);
   stress_contact.reserve(un);
   stress_lubrication.reserve(un);
+}
+
+namespace {
+// Copied back rather than swapped: the arrays keep their buffers, so numpy views taken from
+// Python before a sort stay valid (and see the new order).
+template <class T>
+void gather(std::vector<T>& v, const std::vector<Index>& order, std::vector<T>& scratch) {
+  scratch.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[static_cast<std::size_t>(order[k])];
+  std::copy(scratch.begin(), scratch.end(), v.begin());
+}
+}  // namespace
+
+void Particles::permute(const std::vector<Index>& order) {
+  const auto n = static_cast<std::size_t>(size());
+  if (order.size() != n)
+    throw InputError("particle order has " + std::to_string(order.size()) +
+                     " entries, the scene has " + std::to_string(n) + " particles");
+  std::vector<char> seen(n, 0);
+  for (const Index k : order) {
+    if (k < 0 || static_cast<std::size_t>(k) >= n || seen[static_cast<std::size_t>(k)])
+      throw InputError("particle order is not a permutation of 0.." + std::to_string(n - 1));
+    seen[static_cast<std::size_t>(k)] = 1;
+  }
+  std::vector<Vec3> s3;
+  for (auto* vec : {&x, &v, &w, &f, &t}) gather(*vec, order, s3);
+  std::vector<Vec3i> si;
+  gather(image, order, si);
+  std::vector<double> sd;
+  for (auto* vec : {&radius, &mass, &inertia, &inv_mass, &inv_inertia}) gather(*vec, order, sd);
+  std::vector<int> ss;
+  gather(species, order, ss);
+  std::vector<std::int32_t> sb;
+  gather(body, order, sb);
+  std::vector<Mat3> sm;
+  gather(stress_contact, order, sm);
+  gather(stress_lubrication, order, sm);
+  std::vector<Index> sx;
+  gather(id, order, sx);
+}
+
+bool Particles::in_id_order() const {
+  for (std::size_t k = 0; k < id.size(); ++k)
+    if (id[k] != static_cast<Index>(k)) return false;
+  return true;
+}
+
+std::vector<Index> Particles::index_of_id() const {
+  std::vector<Index> where(id.size());
+  for (std::size_t k = 0; k < id.size(); ++k)
+    where[static_cast<std::size_t>(id[k])] = static_cast<Index>(k);
+  return where;
 }
 
 }  // namespace densus

@@ -23,12 +23,23 @@ struct Particles {
   // Per-particle stress S_i = -(1/2) sum_j r_ij (x) F_ij (force x length), split into the
   // contact and lubrication parts; filled only on steps where an engine asks for it.
   std::vector<Mat3> stress_contact, stress_lubrication;
+  // The particle's index when it was added. Scene::sort_particles() reorders the arrays
+  // (memory locality of the pair loop); id is what stays attached to a particle, and what
+  // writers, checkpoints and error messages use.
+  std::vector<Index> id;
 
   Index size() const { return static_cast<Index>(x.size()); }
 
   // Adds a sphere of radius a and density rho at rest; returns its index.
   Index add(const Vec3& position, double a, double rho, int species_id = 0);
   void reserve(Index n);
+  // Reorders every per-particle array: the particle at new index k is the one that was at
+  // order[k] (order: a permutation of 0..N-1).
+  void permute(const std::vector<Index>& order);
+  // True when particle k has id k for every k (no reordering since the particles were added).
+  bool in_id_order() const;
+  // where[id] = current index of the particle with that id.
+  std::vector<Index> index_of_id() const;
 };
 
 }  // namespace densus

@@ -62,7 +62,7 @@ void SanityCheck::apply(Scene& scene) {
                                           : nullptr;
       if (bad)
         fail(scene,
-             std::string("non-finite ") + bad + " on particle " + std::to_string(i) +
+             std::string("non-finite ") + bad + " on particle " + std::to_string(p.id[k]) +
                  " (position " + vec(p.x[k]) + ", force " + vec(p.f[k]) + ")",
              dt_cause);
     }
@@ -81,7 +81,7 @@ void SanityCheck::apply(Scene& scene) {
     if (slip2 * p.radius[k] * p.radius[k] <= c * c) continue;
     const double st = scene.rho() * p.radius[k] * std::sqrt(slip2) / scene.eta();
     std::ostringstream s;
-    s << "particle " << i << " has Stokes number " << st << " = " << st / nominal
+    s << "particle " << p.id[k] << " has Stokes number " << st << " = " << st / nominal
       << " x the run's St = " << nominal << " (limit " << stokes_factor_ << " x)";
     fail(scene, s.str(),
          "an inertial blow-up: " + dt_cause +
@@ -122,8 +122,9 @@ void SanityCheck::scan_overlaps(const Scene& scene, const std::string& dt_cause)
       budget = std::min(budget, r - closest);
       if (r >= closest) continue;
       std::ostringstream s;
-      s << "pair (" << i << ", " << j << ") overlaps by " << (ai + aj - r) / ap << " a' (limit "
-        << max_overlap_ << " a')";
+      s << "pair (" << p.id[static_cast<std::size_t>(i)] << ", "
+        << p.id[static_cast<std::size_t>(j)] << ") overlaps by " << (ai + aj - r) / ap
+        << " a' (limit " << max_overlap_ << " a')";
       fail(scene, s.str(),
            dt_cause +
                ", or contacts too soft for the stress (raise k_n or lower the "

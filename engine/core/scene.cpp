@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/spatial_order.hpp"
 
 namespace densus {
 
@@ -51,7 +52,44 @@ void Scene::run(Index steps) {
   for (Index s = 0; s < steps; ++s) step_once();
 }
 
+void Scene::set_sort_every(Index steps) {
+  require(steps >= 0, "sort_every", static_cast<double>(steps),
+          ">= 0 steps (0 = never sort the particles)");
+  sort_every_ = steps;
+}
+
+void Scene::reorder(const std::vector<Index>& order) {
+  const Index n = particles.size();
+  if (static_cast<Index>(order.size()) != n)
+    throw InputError("particle order has " + std::to_string(order.size()) +
+                     " entries, the scene has " + std::to_string(n) + " particles");
+  // Check everything before changing anything, so that a bad order leaves the scene intact.
+  std::vector<Index> new_index(static_cast<std::size_t>(n), -1);
+  for (Index k = 0; k < n; ++k) {
+    const Index old = order[static_cast<std::size_t>(k)];
+    if (old < 0 || old >= n || new_index[static_cast<std::size_t>(old)] >= 0)
+      throw InputError("particle order is not a permutation of 0.." + std::to_string(n - 1));
+    new_index[static_cast<std::size_t>(old)] = k;
+  }
+  std::vector<Index> first(static_cast<std::size_t>(bodies.size()));
+  for (Index b = 0; b < bodies.size(); ++b) {
+    first[b] = new_index[static_cast<std::size_t>(bodies.first[b])];
+    for (Index k = 1; k < bodies.count[b]; ++k)
+      if (new_index[static_cast<std::size_t>(bodies.first[b] + k)] != first[b] + k)
+        throw InputError("particle order splits the members of rigid body " + std::to_string(b) +
+                         ": members must stay contiguous and in order");
+  }
+  particles.permute(order);
+  for (Index b = 0; b < bodies.size(); ++b) bodies.first[b] = first[b];
+  for (const auto& e : engines) e->reorder_particles(new_index);
+}
+
+void Scene::sort_particles() {
+  if (particles.size() > 0) reorder(spatial_order(particles, bodies, box));
+}
+
 void Scene::step_once() {
+  if (sort_every_ > 0 && step_ % sort_every_ == 0) sort_particles();
   want_stress_ = std::any_of(engines.begin(), engines.end(),
                              [&](const auto& e) { return e->wants_particle_stress(*this); });
   std::fill(particles.f.begin(), particles.f.end(), Vec3::Zero());

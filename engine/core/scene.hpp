@@ -56,6 +56,18 @@ class Scene {
   }
   bool particle_stress_requested() const { return want_stress_; }
 
+  // Reorders the particles (new index k <- old order[k]; rigid-body members must stay
+  // contiguous and in order) and tells every engine. Particles::id follows the particles.
+  void reorder(const std::vector<Index>& order);
+  // Sorts the particles in spatial order (core/spatial_order.hpp) now.
+  void sort_particles();
+  // Sort at the start of every step that is a multiple of `steps` (0 = never, the default,
+  // so that indices stay those of Particles::add; the scene scripts sort every 1000 steps,
+  // as LAMMPS does). The schedule depends on the step only, so a run resumed from a
+  // checkpoint (which stores the order) continues exactly.
+  void set_sort_every(Index steps);
+  Index sort_every() const { return sort_every_; }
+
   // Limits of every engine; choose_time_step() sets dt to the smallest and returns them.
   TimeStepLimits time_step_limits() const;
   TimeStepLimits choose_time_step();
@@ -77,6 +89,7 @@ class Scene {
   double time_ = 0;
   Index step_ = 0;
   bool want_stress_ = false;
+  Index sort_every_ = 0;
   std::vector<double> engine_seconds_;
 };
 

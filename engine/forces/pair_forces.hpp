@@ -20,6 +20,8 @@ class PairForces final : public Engine {
   std::string name() const override { return "PairForces"; }
   void apply(Scene& scene) override;
   void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override;
+  // The contact history and warm-start impulses follow the particles.
+  void reorder_particles(const std::vector<Index>& new_index) override { list_.permute(new_index); }
 
   const std::optional<LubricationParams>& lubrication() const { return lub_; }
   const std::optional<ContactParams>& contact() const { return contact_; }

@@ -63,6 +63,7 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
   c.image = p.image;
   c.radius = p.radius;
   c.species = p.species;
+  c.id = p.id;
   const RigidBodies& B = scene.bodies;
   c.body_x = B.x;
   c.body_v = B.v;
@@ -108,6 +109,8 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.write("radius", c.radius.data(), {n});
     std::vector<std::int32_t> sp(c.species.begin(), c.species.end());
     g.write("species", sp.data(), {n});
+    std::vector<std::int64_t> ids(c.id.begin(), c.id.end());
+    g.write("particle_id", ids.data(), {n});
     const auto np = static_cast<hsize_t>(c.pair_i.size());
     std::vector<std::int64_t> ij;
     for (std::size_t k = 0; k < c.pair_i.size(); ++k)
@@ -171,6 +174,13 @@ Checkpoint load_checkpoint(const std::string& filename) {
   c.radius = g.open_dataset("radius").read_all<double>();
   const auto sp = g.open_dataset("species").read_all<std::int32_t>();
   c.species.assign(sp.begin(), sp.end());
+  if (g.exists("particle_id")) {
+    const auto ids = g.open_dataset("particle_id").read_all<std::int64_t>();
+    c.id.assign(ids.begin(), ids.end());
+  } else {
+    c.id.resize(c.x.size());
+    for (std::size_t i = 0; i < c.id.size(); ++i) c.id[i] = static_cast<Index>(i);
+  }
   const auto ij = g.open_dataset("contact_pairs").read_all<std::int64_t>();
   for (std::size_t k = 0; k + 1 < ij.size(); k += 2) {
     c.pair_i.push_back(ij[k]);
@@ -203,7 +213,7 @@ Checkpoint load_checkpoint(const std::string& filename) {
   }
   if (c.v.size() != c.x.size() || c.w.size() != c.x.size() || c.radius.size() != c.x.size() ||
       c.pair_xi.size() != c.pair_i.size() || c.pair_impulse.size() != c.pair_i.size() ||
-      c.pair_impulse_before.size() != c.pair_i.size())
+      c.pair_impulse_before.size() != c.pair_i.size() || c.id.size() != c.x.size())
     throw h5::Error("checkpoint " + filename + " is inconsistent (truncated?)");
   return c;
 }
@@ -213,6 +223,21 @@ void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
   if (static_cast<std::size_t>(p.size()) != c.x.size())
     throw InputError("checkpoint has " + std::to_string(c.x.size()) + " particles, the scene has " +
                      std::to_string(p.size()));
+  // The scene (built afresh, or running) takes the checkpoint's particle order first.
+  {
+    const auto n = static_cast<Index>(c.x.size());
+    std::vector<Index> order(c.x.size(), -1);
+    const std::vector<Index> where = p.index_of_id();
+    for (std::size_t k = 0; k < c.id.size(); ++k) {
+      if (c.id[k] < 0 || c.id[k] >= n)
+        throw InputError("checkpoint particle id " + std::to_string(c.id[k]) +
+                         " is out of range 0.." + std::to_string(n - 1));
+      order[k] = where[static_cast<std::size_t>(c.id[k])];
+    }
+    bool same = true;
+    for (std::size_t k = 0; k < order.size(); ++k) same = same && order[k] == static_cast<Index>(k);
+    if (!same) scene.reorder(order);  // throws, naming the problem, if not a permutation
+  }
   for (std::size_t i = 0; i < c.x.size(); ++i)
     if (p.radius[i] != c.radius[i])
       throw InputError("checkpoint radius of particle " + std::to_string(i) +

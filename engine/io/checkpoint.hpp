@@ -20,6 +20,10 @@ struct Checkpoint {
   std::vector<Vec3i> image;
   std::vector<double> radius;
   std::vector<int> species;
+  // Particles::id of each stored particle: the arrays are in the scene's (possibly sorted)
+  // order, which a restore reproduces so that the run continues exactly. Checkpoints
+  // written before sorting existed have none (id order).
+  std::vector<Index> id;
   std::vector<Index> pair_i, pair_j;  // pairs with a non-zero contact spring
   std::vector<Vec3> pair_xi;
   std::vector<double> pair_impulse;         // squeeze impulse of the last step (warm start)

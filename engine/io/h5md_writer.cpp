@@ -41,6 +41,28 @@ struct H5MDWriter::Impl {
   std::optional<h5::TimeSeries> b_position, b_image, b_orientation, b_velocity, b_angular_velocity,
       b_stress;
   std::vector<double> bbuf;
+  // Per-particle data go out in id order (Particles::id), so that a scene whose particles
+  // were sorted writes the same file as one that was not. where[id] = current index; empty
+  // while the particles are in id order.
+  std::vector<Index> where;
+  std::vector<Vec3> gbuf;
+  std::vector<Mat3> gsbuf;
+  void find_ids(const Particles& p) {
+    if (p.in_id_order())
+      where.clear();
+    else
+      where = p.index_of_id();
+  }
+  std::size_t index(std::size_t id) const {
+    return where.empty() ? id : static_cast<std::size_t>(where[id]);
+  }
+  template <class T>
+  const T* by_id(const std::vector<T>& v, std::vector<T>& buf) const {
+    if (where.empty()) return v.data();
+    buf.resize(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) buf[k] = v[static_cast<std::size_t>(where[k])];
+    return buf.data();
+  }
 
   static h5::TimeSeries series(const h5::Group& g, const std::string& name, const h5::Dims& d,
                                bool create, bool integer = false, const h5::Storage& st = {}) {
@@ -98,12 +120,17 @@ struct H5MDWriter::Impl {
       box.set_attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
       box.write("edges", scene.box.edges().data(), {3});
       const auto& p = scene.particles;
-      all.write("radius", p.radius.data(), {n});
-      all.write("mass", p.mass.data(), {n});
-      std::vector<std::int32_t> sp(p.species.begin(), p.species.end());
+      find_ids(p);
+      std::vector<double> dbuf;
+      all.write("radius", by_id(p.radius, dbuf), {n});
+      all.write("mass", by_id(p.mass, dbuf), {n});
+      std::vector<std::int32_t> sp, body;
+      for (std::size_t k = 0; k < p.species.size(); ++k) {
+        sp.push_back(p.species[index(k)]);
+        body.push_back(p.body[index(k)]);
+      }
       all.write("species", sp.data(), {n});
       if (scene.bodies.size() > 0) {
-        std::vector<std::int32_t> body(p.body.begin(), p.body.end());
         all.write("body", body.data(), {n});
         const RigidBodies& B = scene.bodies;
         const auto nb = static_cast<hsize_t>(B.size());
@@ -117,7 +144,8 @@ struct H5MDWriter::Impl {
         bg.write("inertia", B.inertia.data()->data(), {nb, 3});
         std::vector<std::int32_t> first, count;
         for (Index b = 0; b < B.size(); ++b) {
-          first.push_back(static_cast<std::int32_t>(B.first[b]));
+          // In id order a body's members are where they were added: from its first one's id.
+          first.push_back(static_cast<std::int32_t>(p.id[static_cast<std::size_t>(B.first[b])]));
           count.push_back(static_cast<std::int32_t>(B.count[b]));
         }
         bg.write("first_member", first.data(), {nb});
@@ -239,14 +267,15 @@ void H5MDWriter::apply(Scene& scene) {
     const double half = 0.5 * scene.dt();
     const std::size_t n = p.x.size();
     m.le_offset->append(step, time, std::vector<double>{scene.box.le_offset()}.data());
-    m.position->append(step, time, p.x.data()->data());
+    m.find_ids(p);
+    m.position->append(step, time, m.by_id(p.x, m.gbuf)->data());
     if (std::getenv("DENSUS_KILL_AT")) {  // test hook: a snapshot half on disk
       m.file().flush();
       kill_point("snapshot");
     }
     m.ibuf.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i)
-      for (int d = 0; d < 3; ++d) m.ibuf[3 * i + d] = p.image[i][d];
+      for (int d = 0; d < 3; ++d) m.ibuf[3 * i + d] = p.image[m.index(i)][d];
     m.image->append(step, time, m.ibuf.data());
     // Full-step velocities: the integrator keeps half-step ones (see velocity_verlet.hpp).
     m.vbuf.resize(n);
@@ -268,14 +297,14 @@ void H5MDWriter::apply(Scene& scene) {
         m.vbuf[i] = p.v[i] + (bv[b] - B.v[b]) + (bw[b] - B.w[b]).cross(arm);
       }
     }
-    m.velocity->append(step, time, m.vbuf.data()->data());
+    m.velocity->append(step, time, m.by_id(m.vbuf, m.gbuf)->data());
     for (std::size_t i = 0; i < n; ++i)
       m.vbuf[i] = p.body[i] >= 0 ? bw[static_cast<std::size_t>(p.body[i])]
                                  : Vec3(p.w[i] + p.t[i] * (half * p.inv_inertia[i]));
-    m.angular_velocity->append(step, time, m.vbuf.data()->data());
+    m.angular_velocity->append(step, time, m.by_id(m.vbuf, m.gbuf)->data());
     m.sbuf.resize(n);
     for (std::size_t i = 0; i < n; ++i) m.sbuf[i] = p.stress_contact[i] + p.stress_lubrication[i];
-    m.stress->append(step, time, m.sbuf.data()->data());
+    m.stress->append(step, time, m.by_id(m.sbuf, m.gsbuf)->data());
     if (m.has_bodies) {
       m.b_position->append(step, time, B.x.data()->data());
       m.ibuf.resize(3 * nb);
@@ -298,7 +327,7 @@ void H5MDWriter::apply(Scene& scene) {
           bs[b] += m.sbuf[static_cast<std::size_t>(B.first[b] + k)];
       m.b_stress->append(step, time, bs.data()->data());
     }
-    m.stress_contact->append(step, time, p.stress_contact.data()->data());
+    m.stress_contact->append(step, time, m.by_id(p.stress_contact, m.gsbuf)->data());
     wrote = true;
   }
   if (wrote) m.file().flush();

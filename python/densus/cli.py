@@ -4,6 +4,7 @@ import os
 import sys
 
 from . import _densus as core
+from .scenes import DEFAULT_SORT_EVERY
 
 
 def add_common_arguments(ap, out_default):
@@ -28,6 +29,9 @@ def add_common_arguments(ap, out_default):
     ap.add_argument("--observable-every", type=int, default=None, help="steps between observables")
     ap.add_argument("--checkpoint-every", type=int, default=None, help="steps between checkpoints")
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
+    ap.add_argument("--sort-every", type=int, default=DEFAULT_SORT_EVERY,
+                    help="steps between spatial sorts of the particles in memory (speed only; "
+                         f"0 = never; default {DEFAULT_SORT_EVERY})")
     ap.add_argument("--out", default=out_default)
     ap.add_argument("--resume", action="store_true", help="continue from <out>.checkpoint.h5")
     ap.add_argument("--compress", action="store_true",
@@ -44,6 +48,9 @@ def apply_common_arguments(a):
         print(warning, file=sys.stderr)
     if a.mu_p is None:
         a.mu_p = 0.0 if a.rods else 0.2
+    if a.sort_every < 0:
+        raise ValueError(f"--sort-every = {a.sort_every} is invalid: must be >= 0 (steps; "
+                         "0 = never sort)")
     for name in ("snapshot_every", "observable_every", "checkpoint_every"):
         v = getattr(a, name)
         if v is not None and v < 1:

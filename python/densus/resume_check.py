@@ -4,7 +4,9 @@ import math
 import os
 
 # Recorded but allowed to differ on resume: the command line itself, and how long to run.
-_MAY_DIFFER = {"command", "total_strain", "total_steps", "engines", "checkpoint_every"}
+# sort_every only changes where particles sit in memory (the physics is the same).
+_MAY_DIFFER = {"command", "total_strain", "total_steps", "engines", "checkpoint_every",
+               "sort_every"}
 
 
 _OPTIONS = {"flow": "scene script", "phi_target": "--phi", "mu_p": "--mu-p",

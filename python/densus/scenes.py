@@ -43,10 +43,14 @@ def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
 
 INTEGRATORS = ("implicit", "shardlow", "explicit")
 DEFAULT_INTEGRATOR = "implicit"
+# Steps between spatial sorts of the particles (Scene.sort_every; LAMMPS' atom_modify sort
+# default): keeps neighbours close in memory over long runs. Run files are in id order.
+DEFAULT_SORT_EVERY = 1000
 
 
 def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
-                integrator=DEFAULT_INTEGRATOR, ambient_strain=False):
+                integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
+                sort_every=DEFAULT_SORT_EVERY):
     """Scene of the packing's spheres in `flow`, starting with the streaming velocity.
 
     integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
@@ -55,7 +59,10 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
            "a finite number >= 0")
     _check("integrator", integrator, integrator in INTEGRATORS, "one of " + ", ".join(INTEGRATORS))
+    _check("sort_every", sort_every, isinstance(sort_every, int) and sort_every >= 0,
+           "an integer >= 0 (steps; 0 = never sort)")
     scene = core.Scene(packing.box, flow)
+    scene.sort_every = sort_every
     rods = isinstance(packing, core.RodPacking)
     if rods:
         # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
@@ -92,6 +99,7 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
         dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
         packing_min_gap=float(packing.min_gap), max_shear_rate=flow.max_shear_rate,
         integrator=integrator, ambient_strain=bool(ambient_strain),
+        sort_every=int(sort_every),
     )
     if rods:
         parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
@@ -103,7 +111,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
 def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
                 log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
                 dt=None, packing=None, rods=False, aspect_ratio=2.0,
-                integrator=DEFAULT_INTEGRATOR, ambient_strain=False):
+                integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
+                sort_every=DEFAULT_SORT_EVERY):
     """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5); with
     rods=True, rigid rods of aspect_ratio (1.5, 2, 3, ...: n_s = 2 AR - 1 spheres of radius a
     at spacing a, SPEC §3.4; the paper's rods are frictionless, mu_p = 0).
@@ -122,7 +131,7 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
         packing = core.random_packing(phi=phi, n=n, box=box, aspect=list(aspect), seed=seed)
     flow = core.SimpleShear(shear_rate, packing.box.edges[1])
     scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
-                                           skin, dt, integrator, ambient_strain)
+                                           skin, dt, integrator, ambient_strain, sort_every)
     parameters.update(shear_rate=float(shear_rate), kappa=0.0, phi_target=float(phi),
                       seed=int(seed))
     return scene, pairs, parameters
@@ -131,7 +140,7 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
 def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k_t=7000.0,
                      h_c=1e-3, h_out=0.5, skin=0.3, dt=None, profile=None, packing=None,
                      rods=False, aspect_ratio=2.0, integrator=DEFAULT_INTEGRATOR,
-                     ambient_strain=False):
+                     ambient_strain=False, sort_every=DEFAULT_SORT_EVERY):
     """Spheres (or, rods=True, rigid rods of aspect_ratio) in the sinusoidal flow
     U_x = kappa sin(2 pi y / Ly) (fixed periodic box), or in a tabulated periodic profile
     (`profile`: U_x samples at y_k = k Ly / n)."""
@@ -145,7 +154,7 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     ly = packing.box.edges[1]
     flow = core.Sinusoidal(kappa, ly) if profile is None else core.TabulatedFlow(list(profile), ly)
     scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
-                                           skin, dt, integrator, ambient_strain)
+                                           skin, dt, integrator, ambient_strain, sort_every)
     parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
                       seed=int(seed))
     return scene, pairs, parameters

@@ -42,6 +42,7 @@ CASES = [
     ("snapshot_every_zero", "shear.py", ["--snapshot-every", "0", "--n", "50"], None),
     ("checkpoint_every_negative", "shear.py", ["--checkpoint-every", "-5", "--n", "50"], None),
     ("threads_negative", "shear.py", ["--threads", "-2", "--n", "50"], None),
+    ("sort_every_negative", "shear.py", ["--sort-every", "-1", "--n", "50"], None),
     ("rods_aspect_ratio", "shear.py", ["--rods", "--aspect-ratio", "0.7", "--n", "20"], None),
     ("box_negative", "shear.py", ["--box", "10", "-10", "10"], None),
     ("unknown_option", "shear.py", ["--frobnicate"],
@@ -74,6 +75,9 @@ CASES = [
     ("api_writer_snapshot_zero", "python",
      "s, p, par = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=20); "
      "densus.H5MDWriter(s, 'w.h5', 0, 1, par)", None),
+    ("api_reorder_not_permutation", "python",
+     "s, p, _ = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=20); "
+     "s.reorder([0] * 20)", None),
     # ---- densus-analyze: missing, foreign and truncated files, bad options ----
     ("analyze_missing_file", "densus-analyze", ["profiles", "missing.h5", "-o", "p.h5"], None),
     ("analyze_not_hdf5", "densus-analyze", ["profiles", "words.txt", "-o", "p.h5"], None),

@@ -54,8 +54,11 @@ def test_overlap_beyond_a_tenth_of_a_prime_names_the_pair():
 
 def test_stokes_number_far_above_the_chosen_one():
     scene, _ = small_scene()
-    y = scene.particles.x[11, 1]
-    scene.particles.v[11] = [scene.flow.ux(y) + 5.0, 0.0, 0.0]  # slip 5 = 500 gammadot a
+    # The scene sorted its particles at step 0: particle id 11 is found by its id, and the
+    # message names the id.
+    k = int(np.flatnonzero(scene.particles.id == 11)[0])
+    y = scene.particles.x[k, 1]
+    scene.particles.v[k] = [scene.flow.ux(y) + 5.0, 0.0, 0.0]  # slip 5 = 500 gammadot a
     with pytest.raises(densus.BlowUpError, match=r"particle 11 has Stokes number .* x the run's St"):
         scene.run(1)
 

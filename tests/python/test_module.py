@@ -77,3 +77,26 @@ def test_flows_by_name_and_unknown_flow():
         scenes.make_flow("couette", 10.0)
     with pytest.raises(ValueError, match="tabulated profile length"):
         densus.TabulatedFlow([0.0, 1.0], 10.0)
+
+
+def test_sorting_moves_particles_in_memory_and_ids_follow():
+    scene, pairs, params = small_scene()
+    assert params["sort_every"] == scenes.DEFAULT_SORT_EVERY and scene.sort_every == 1000
+    p = scene.particles
+    x = p.x  # a view taken before the sort stays valid and sees the new order
+    start = p.x.copy()
+    assert np.array_equal(p.id, np.arange(200))
+    order = np.random.default_rng(1).permutation(200)
+    scene.reorder(order.tolist())
+    assert np.array_equal(p.id, order)
+    np.testing.assert_array_equal(p.x, start[order])
+    scene.sort_particles()
+    assert sorted(p.id) == list(range(200)) and not np.array_equal(p.id, np.arange(200))
+    np.testing.assert_array_equal(x, p.x)
+    np.testing.assert_array_equal(p.x[np.argsort(p.id)], start)  # by id: the same particles
+    with pytest.raises(ValueError, match="not a permutation"):
+        scene.reorder([0] * 200)
+    with pytest.raises(ValueError, match="sort_every"):
+        scene.sort_every = -5
+    with pytest.raises(ValueError, match="sort_every"):
+        small_scene(sort_every=-1)

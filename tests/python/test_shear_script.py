@@ -77,6 +77,32 @@ def test_resume_after_kill_matches_uninterrupted(tmp_path):
                                        rtol=1e-9, atol=1e-9)
 
 
+def test_sorted_run_writes_the_same_file_in_id_order(tmp_path):
+    # One run never sorted, one scrambled in memory at the start and sorted every 30 steps.
+    # Explicit integrator: sorting changes only the summation order, so the files agree to
+    # rounding (the implicit passes would differ at their tolerance).
+    from densus import scenes
+    files = {}
+    for name, sort_every in (("plain", 0), ("sorted", 30)):
+        scene, pairs, params = scenes.shear_scene(phi=0.55, mu_p=0.2, shear_rate=0.01, n=150,
+                                                  seed=2, integrator="explicit",
+                                                  sort_every=sort_every)
+        if sort_every:
+            scene.reorder(np.random.default_rng(4).permutation(150).tolist())
+        files[name] = str(tmp_path / f"{name}.h5")
+        scenes.run(scene, pairs, params, files[name], 0.01, 1000, quiet=True)
+        assert np.array_equal(scene.particles.id, np.arange(150)) == (sort_every == 0)
+    with h5py.File(files["plain"], "r") as a, h5py.File(files["sorted"], "r") as b:
+        assert a["parameters"].attrs["sort_every"] == 0 and b["parameters"].attrs["sort_every"] == 30
+        for name in ["radius", "species", "mass"]:
+            np.testing.assert_array_equal(a["particles/all/" + name][...], b["particles/all/" + name][...])
+        for name in ["position", "velocity", "angular_velocity", "stress", "image"]:
+            va, vb = a[f"particles/all/{name}/value"][...], b[f"particles/all/{name}/value"][...]
+            np.testing.assert_allclose(va, vb, rtol=1e-9, atol=1e-9 * np.abs(va).max(), err_msg=name)
+    r = run_script("--sort-every", "-1", "--out", str(tmp_path / "x.h5"), check=False)
+    assert r.returncode == 2 and "--sort-every = -1" in r.stderr
+
+
 def test_bad_input_exits_with_message(tmp_path):
     r = run_script("--phi", "0.75", "--out", str(tmp_path / "x.h5"), check=False)
     assert r.returncode == 2

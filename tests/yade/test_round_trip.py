@@ -72,13 +72,17 @@ def main():
             continue
         ref.close(f"body {b.id} pos, vel, angVel, ori", s1, s0, 1e-12, 1e-12)
 
-    # densus runs it, YADE goes on.
+    # densus runs it (sorting its particles in memory, which from_densus must undo by id),
+    # YADE goes on.
     scene.choose_time_step()
+    scene.sort_every = 50
     scene.run(200)
+    if np.array_equal(scene.particles.id, np.arange(len(scene.particles))):
+        raise AssertionError("the sort did not reorder the particles: the test checks nothing")
     off0 = O.cell.hSize[0, 1]
     dy.from_densus(scene, O)
     ref.close("cell shear advanced", O.cell.hSize[0, 1] - off0, g * L[1] * scene.time, 1e-12)
-    x_d = scene.particles.x
+    x_d = scene.particles.x[np.argsort(scene.particles.id)]
     for k, b in enumerate([b for b in O.bodies if not b.isClump and not b.isClumpMember]):
         # YADE's position is an image of densus' wrapped one.
         p = np.array(b.state.pos)

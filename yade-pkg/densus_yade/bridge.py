@@ -234,7 +234,9 @@ def from_densus(scene, O=None, clear_interactions=True):
     O.cell.hSize = h
     cell = cell_of(O)
     P = scene.particles
-    x, v, w = P.x, P.v, P.w
+    # By particle id: the densus scene may have sorted its particles in memory (sort_every).
+    where = np.argsort(P.id)
+    x, v, w = P.x[where], P.v[where], P.w[where]
     for i, bid in enumerate(mp.sphere_ids):
         st = O.bodies[bid].state
         p_new, v_new = _nearest_image(x[i], v[i], list(st.pos), cell)
