@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
   omp_set_num_threads(threads);
   c.scene->reset_timing();
+  const auto builds0 = c.pairs->neighbours().builds();
   if (const char* wait = std::getenv("DENSUS_BENCH_WAIT")) {
     std::ofstream(std::string(wait) + ".ready") << n << "\n";
     while (!std::filesystem::exists(wait))
@@ -86,6 +87,9 @@ int main(int argc, char** argv) {
       static_cast<long>(n), phi, implicit ? 1 : 0, threads, order.c_str(), static_cast<long>(steps),
       c.scene->dt(), 1e6 * s / per, 1e6 * cpu / per,
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
+  std::printf("  neighbour-list builds per 1000 steps %.2f\n",
+              1000.0 * static_cast<double>(c.pairs->neighbours().builds() - builds0) /
+                  static_cast<double>(steps));
   if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());
   const auto& sec = c.scene->engine_seconds();
   for (std::size_t k = 0; k < sec.size(); ++k)
