@@ -20,15 +20,30 @@ raise the exception shown), stderr ends with exactly the message shown, there is
 traceback, and no output file is left looking complete (a run file carries
 `run_status = "complete"` only after its last step). The commands run in a folder holding
 `good.h5` (a finished 40-particle run: `scripts/shear.py {good}`), its checkpoint,
-`cut.h5` (a copy whose checkpoint is cut in half), `foreign.h5` (an HDF5 file of another
-program, with a densus checkpoint beside it), `truncated.h5` (the first half of good.h5),
-`words.txt` (`0.1`, `fast`) and a folder `adir`.
+`other.h5` (the same run at phi 0.45: another state point), `cut.h5` (a copy whose
+checkpoint is cut in half), `foreign.h5` (an HDF5 file of another program, with a densus
+checkpoint beside it), `truncated.h5` (the first half of good.h5), `words.txt` (`0.1`,
+`fast`) and a folder `adir`.
 
 Scripts run as `/usr/bin/python3 scripts/NAME ARGS`; `@good` stands for the options of
 good.h5. Python rows run after `import densus; from densus import scenes`.
 
 | # | where | input | message (last line of stderr) |
 |---|---|---|---|
+"""
+
+
+# Refusals this tool cannot run in its folder (they need a workflow config or a study's collapse);
+# each is checked by the test named with it.
+FOOTER = """
+## Refused elsewhere (checked by the tests named)
+
+| where | input | message | test |
+|---|---|---|---|
+| workflow config | `engine: {seed: 1, seeds: [1, 2]}` | `ValueError: engine: give seeds (a list) or seed (one), not both` | ctest `workflow_seed_and_seeds` |
+| `densus-analyze predict` | a balance with no solution where the closure's J rises above phi_bar (spheres mu_p 0.2 of results/small, two-harmonic run, optimised weights) | `... above phi_bar the closure's J has a minimum, 0.00046, at phi = 0.6226 and rises beyond it to 0.01 at phi = 0.7188 (its range ends at 0.7359): no state it allows gives the bins next to the stagnation planes a smaller J, and this flow needs one (allowed: flows whose slowest bins need J above 0.00046: a smaller phi_bar or kappa; or other --weights); the cause: F3's jamming point (0.7408) lies at F1b's (0.7359), so mu stays finite where J/Theta_s -> 0, and with F2's slopes above the closure's coefficient J rises towards it ...` | `PredictSmall.FoldedClosureIsRefusedWithTheReason` |
+| `densus-analyze predict` | a balance with no solution on the measured run's bins that has one on bins twice as wide (results/small, two-harmonic run, paper weights) | `... on bins twice as wide the balance has a solution (P = 0.248): --nbins 20, compared with the measured profile averaged in pairs` | ctest `analysis_cli_predict_small_seeds_two_harmonic` |
+| `densus-analyze predict` | `--nbins 30` with a measured run of 40 bins | `--nbins 30 does not divide the 40 bins of --measured ... (the comparison averages the measured bins in groups)` | ctest `analysis_cli_predict_nbins_not_dividing` |
 """
 
 
@@ -52,7 +67,7 @@ def main():
             rows.append(f"| {k} | `{where}` | `{shown}` | `{last}` |  <!-- {cid} -->")
     good = " ".join(ec.GOOD_RUN[:-2])
     with open(os.path.join(ROOT, "docs", "ERRORS.md"), "w") as f:
-        f.write(HEADER.format(good=good) + "\n".join(rows) + "\n")
+        f.write(HEADER.format(good=good) + "\n".join(rows) + "\n" + FOOTER)
     print(f"docs/ERRORS.md: {len(rows)} rows")
 
 

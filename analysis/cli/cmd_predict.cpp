@@ -22,7 +22,20 @@ struct PredictArgs {
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
   std::string calibrate = "yes", closure_table;
+  bool probe = false;  // only solve (no bands, no output, no warnings): see coarser_bins_note
 };
+
+// The measured profile on bins k times as wide: means of k neighbours, errors combined as for
+// a mean of independent values.
+std::vector<double> coarsen(const std::vector<double>& v, std::size_t k, bool error = false) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i + k <= v.size(); i += k) {
+    double s = 0;
+    for (std::size_t j = i; j < i + k; ++j) s += error ? v[j] * v[j] : v[j];
+    out.push_back(error ? std::sqrt(s) / static_cast<double>(k) : s / static_cast<double>(k));
+  }
+  return out;
+}
 
 double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
@@ -57,7 +70,8 @@ double periodic_interp(const std::vector<double>& y, const std::vector<double>& 
   return U[lo] + t * (U[hi] - U[lo]);
 }
 
-void run_predict(const PredictArgs& a) {
+// Returns the predicted P.
+double run_predict(const PredictArgs& a) {
   using namespace densus::analysis;
   const auto col = read_collapse_h5(a.relations);
   const System sys = col.system == "rods" ? System::rods : System::spheres;
@@ -83,8 +97,9 @@ void run_predict(const PredictArgs& a) {
                        " master curves have parameters the data do not constrain:" + lines(bad) +
                        "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
                        "the closure (--calibrate yes), or pass --allow-unconstrained");
-    std::cerr << "warning: master-curve parameters the collapse does not constrain:" << lines(bad)
-              << "\n";
+    if (!a.probe)
+      std::cerr << "warning: master-curve parameters the collapse does not constrain:"
+                << lines(bad) << "\n";
     notes.push_back("collapse: " + std::to_string(bad.size()) +
                     " master-curve parameters not constrained by the data (see collapse.txt)");
   }
@@ -107,6 +122,10 @@ void run_predict(const PredictArgs& a) {
                        "inhomogeneous profile");
     if (!std::isfinite(ly)) ly = meas.geometry.ly;
     if (nb == 0) nb = meas.geometry.nbins;
+    if (meas.geometry.nbins % nb != 0)
+      throw InputError("--nbins " + std::to_string(nb) + " does not divide the " +
+                       std::to_string(meas.geometry.nbins) + " bins of --measured " + a.measured +
+                       " (the comparison averages the measured bins in groups)");
     if (!std::isfinite(kappa) && minfo.flow == "sinusoidal") kappa = minfo.kappa;
     if (!std::isfinite(phi_bar)) phi_bar = meas.box.phi;
     in.eta = meas.eta;
@@ -217,11 +236,19 @@ void run_predict(const PredictArgs& a) {
       chk("mu", "F2/F3", cf.rms_lnmu);
       chk("Theta_s", a.closure == "f1a" ? "F3" : "F1b", cf.rms_lntheta);
       if (!miss.empty()) {
-        const std::string w = "warning: the " + a.closure + " closure misses the " +
-                              std::to_string(cf.n) + " IH points it was built from: " + miss +
-                              " (J at given phi differs between runs: the scaling relations do "
-                              "not collapse these data; expect errors of that size)";
-        std::cerr << w << "\n";
+        // what no function of phi can do better: the points' own scatter at given phi
+        const auto fl = phi_function_floor(col.points);
+        const std::string w =
+            "warning: the " + a.closure + " closure misses the " + std::to_string(cf.n) +
+            " IH points it was built from: " + miss +
+            "; no closure can do much better: at given phi (bins of 0.01) the points "
+            "themselves scatter by a typical factor " +
+            format_number(std::exp(fl.rms_lnJ)) + " in J, " +
+            format_number(std::exp(fl.rms_lntheta)) + " in Theta_s, " +
+            format_number(std::exp(fl.rms_lnmu)) +
+            " in mu (J at given phi differs between runs: the scaling relations do not "
+            "collapse these data; expect errors of that size)";
+        if (!a.probe) std::cerr << w << "\n";
         an.push_back(w);
       }
     }
@@ -309,6 +336,7 @@ void run_predict(const PredictArgs& a) {
   out.closure_rms_lnJ = at.cons;
   out.closure_n = at.n_cons;
   out.root_rule = at.largest_root ? "largest" : "smallest";
+  if (a.probe) return out.result.P;
   in.phi_start.clear();
   out.notes = notes;
   // bands: draws from the calibration's covariance; uncalibrated, bootstrap refits of the
@@ -319,23 +347,27 @@ void run_predict(const PredictArgs& a) {
                   : prediction_bands(col.points, fitted, sys, at.mode, col.phi_JH, a.blend, in,
                                      out.result, a.bands, false);
   if (!a.measured.empty()) {
-    if (meas.geometry.nbins != nb)
-      throw InputError("--measured has " + std::to_string(meas.geometry.nbins) +
-                       " bins, the prediction " + std::to_string(nb) + "; leave --nbins out");
     out.has_measured = true;
     out.measured_source = a.measured;
     out.measured_P = meas.box.P;
+    // on coarser bins (--nbins dividing the measured number) against the measured profile
+    // averaged over groups of neighbouring bins
+    const std::size_t k = meas.geometry.nbins / nb;
+    if (k > 1)
+      out.notes.push_back("compared with the measured profile averaged over groups of " +
+                          std::to_string(k) + " bins");
     const Column& phi = a.phi == "overlap" ? meas.phi_overlap : meas.phi;
-    out.m_y = meas.y;
-    out.m_phi = phi.value;
-    out.m_phi_err = phi.error;
-    out.m_J = meas.J.value;
-    out.m_J_err = meas.J.error;
-    out.m_mu = meas.mu.value;
-    for (double& m : out.m_mu) m = std::abs(m);
-    out.m_mu_err = meas.mu.error;
-    out.m_theta = meas.theta.value;
-    out.m_theta_err = meas.theta.error;
+    std::vector<double> mu_abs = meas.mu.value;
+    for (double& m : mu_abs) m = std::abs(m);
+    out.m_y = coarsen(meas.y, k);
+    out.m_phi = coarsen(phi.value, k);
+    out.m_phi_err = coarsen(phi.error, k, true);
+    out.m_J = coarsen(meas.J.value, k);
+    out.m_J_err = coarsen(meas.J.error, k, true);
+    out.m_mu = coarsen(mu_abs, k);
+    out.m_mu_err = coarsen(meas.mu.error, k, true);
+    out.m_theta = coarsen(meas.theta.value, k);
+    out.m_theta_err = coarsen(meas.theta.error, k, true);
     out.rms_phi = rms_relative_error(out.result.phi, out.m_phi);
     out.rms_abs_phi = rms_abs(out.result.phi, out.m_phi);
     out.rms_J = rms_relative_error(out.result.J, out.m_J);
@@ -357,6 +389,38 @@ void run_predict(const PredictArgs& a) {
   const auto text = prediction_text(out);
   write_text(a.output + ".txt", text);
   std::cout << text << "wrote " << a.output << ".{h5,csv,txt}\n";
+  return out.result.P;
+}
+
+// Where the balance has no solution on the measured run's bins, whether it has one on bins
+// twice as wide, said in the refusal (what the user can run instead). Measured on the held-out
+// two-harmonic run (spheres mu_p 0.2, paper weights): on bins of a the continuation in the
+// stress-gradient term stalls at lambda 0.88 with the bins beside the stagnation planes at the
+// jamming end; on bins of 2a it converges; on a/2 it stalls at lambda 0.26. The discrete stress
+// jump across a stagnation plane, (mu_l + mu_{l+1})/dy, grows as the bins narrow unless mu
+// vanishes beside the plane, which this closure allows only at its jamming point.
+std::string coarser_bins_note(const PredictArgs& a, const std::string& why) {
+  if (a.probe || a.nbins != 0 || why.find("did not converge") == std::string::npos) return "";
+  std::size_t nb = 100;
+  if (!a.measured.empty()) {
+    densus::analysis::ProfileResult m;
+    densus::analysis::ProfileRunInfo info;
+    densus::analysis::read_profiles_h5(a.measured, m, info);
+    nb = m.geometry.nbins;
+  }
+  if (nb % 2 != 0 || nb / 2 < 8) return "";
+  PredictArgs c = a;
+  c.nbins = nb / 2;
+  c.bands = 0;
+  c.probe = true;
+  try {
+    const double P = run_predict(c);
+    return "\n  on bins twice as wide the balance has a solution (P = " +
+           densus::analysis::format_number(P) + "): --nbins " + std::to_string(nb / 2) +
+           (a.measured.empty() ? "" : ", compared with the measured profile averaged in pairs");
+  } catch (const densus::analysis::InputError&) {
+    return "\n  (on bins twice as wide it has none either)";
+  }
 }
 }  // namespace
 
@@ -406,5 +470,11 @@ void setup_predict(CLI::App& app) {
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
                 "predict even when master-curve parameters are not constrained by the data");
   sub->add_option("-o,--output", args->output, "output prefix (default: prediction)");
-  sub->callback([args] { run_predict(*args); });
+  sub->callback([args] {
+    try {
+      run_predict(*args);
+    } catch (const densus::analysis::InputError& e) {
+      throw densus::analysis::InputError(e.what() + coarser_bins_note(*args, e.what()));
+    }
+  });
 }

@@ -19,6 +19,7 @@ struct Param {
   double edge = 0;
   double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
   bool moved = false;              // unconstrained jamming point: prior just above the data
+  bool slope_bound = false;        // F2 slope kept above the F1b closure's bound (edge)
 };
 
 constexpr double kFailResidual = 5.0;
@@ -30,7 +31,7 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
     const auto& c = coords[k];
     // a jamming point above another coordinate's (F3's above F1b's) moves with it
     const double edge = c.above < k ? L[coords[c.above].law].value[coords[c.above].index] : c.edge;
-    L[c.law].value[c.index] = c.jam ? edge + std::exp(q[k]) : q[k];
+    L[c.law].value[c.index] = c.bounded ? edge + std::exp(q[k]) : q[k];
   }
   for (std::size_t k = 0; k < L.size(); ++k)
     if (L[k].name == "F2") {
@@ -41,7 +42,53 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
 }  // ln units: a point the closure cannot evaluate
 
 constexpr double kMaxLogPriorWidth = 3.0;
+// An F2 slope is held above the F1b closure's bound only if its collapse value lies within this
+// many prior widths of it.
+constexpr double kMaxSlopeShift = 3.0;
+// The calibrated closure's J(phi) must fall with phi from the loosest IH point to the end of its
+// range: a rise there is a state the flow cannot pass (the stagnation bins need J below the
+// minimum). Fitting ln J, ln mu, ln Theta_s of the IH points alone, the calibration did not see
+// it: on the reduced-scale spheres at mu_p 0.2 (paper weights) it moved F2's slopes to 0.90,
+// 0.88, 0.91 (collapse: 1.02, 0.73, 0.62) with F3's jamming point on F1b's, and J rose from
+// 1.7e-4 at phi 0.675 to 4e16 at the jamming point, where the densest IH bins have 1e-5 to
+// 1e-4. Each rise of ln J between neighbours of a grid of kMonotoneGrid steps is a residual,
+// times kMonotoneWeight (a rise of 0.1 in ln J costs as much as a prior off by one width).
+constexpr std::size_t kMonotoneGrid = 80;
+constexpr double kMonotoneWeight = 10.0;
+constexpr double kMaxRise = 5.0;  // a single step's penalty is capped (J -> infinity at phi_J)
+// The grid ends this far above the densest IH point (or at the closure's range end): the rise
+// that stopped the study's dense runs lay 0.675-0.72 with the data ending at 0.695; further out
+// the closure is an extrapolation of jamming points the data do not place (small_v1: phi_J^IH
+// 0.85-1.27), and a penalty there cost that study's calibration its fit to the IH points.
+constexpr double kRiseBeyondData = 0.03;
+// A rise of ln J between grid neighbours above this calls for the penalised stage.
+constexpr double kRiseToPenalise = 0.1;
 constexpr double kJamAboveEdge = 0.01;
+
+// The rises of ln J between neighbours of a grid from `lo` to the end of the closure's range
+// (0 where it falls or has no answer), each capped at kMaxRise; only where the closure is F1b's
+// alone: a rise across the auto blend (F1a's J below F1b's at the hand-over) is another matter,
+// which `predict` meets by falling back to F1b alone (penalised here, it cost the reduced-scale
+// study small_v1 its held-out runs: the calibration gave up fitting the IH points to flatten it).
+std::vector<double> lnJ_rises(const Closure& cl, double lo, double hi, bool ok = true) {
+  std::vector<double> out;
+  lo = std::max(lo, cl.f1b_alone_above());
+  hi = std::min(hi, cl.phi_max());
+  double prev = std::nan("");
+  for (std::size_t k = 0; k <= kMonotoneGrid; ++k) {
+    const double u =
+        1e-4 + (1 - 2e-4) * static_cast<double>(k) / static_cast<double>(kMonotoneGrid);
+    double J, mu, th;
+    const double x = lo + (hi - lo) * u;
+    const double lj =
+        ok && lo < cl.phi_max() && cl.eval(x, J, mu, th) && J > 0 ? std::log(J) : std::nan("");
+    if (k > 0)
+      out.push_back(std::isfinite(lj) && std::isfinite(prev) ? std::clamp(lj - prev, 0.0, kMaxRise)
+                                                             : 0.0);
+    prev = lj;
+  }
+  return out;
+}
 
 bool is_log_amplitude(const std::string& law, std::size_t index) {
   return ((law == "F1b" || law == "F3") && index < 2) || (law == "F1a_IH" && index == 0) ||
@@ -58,6 +105,26 @@ double floor_of(const std::string& law, std::size_t index) {
 }
 }  // namespace
 
+double f1b_closure_coefficient(const std::vector<LawFit>& laws) {
+  return f1b_closure_slope_min(laws, std::numeric_limits<double>::infinity());
+}
+
+double f1b_closure_slope_min(const std::vector<LawFit>& laws, double max_exponent) {
+  const LawFit *b = nullptr, *f2 = nullptr, *f3 = nullptr;
+  for (const auto& l : laws) {
+    if (l.name == "F1b") b = &l;
+    if (l.name == "F2") f2 = &l;
+    if (l.name == "F3") f3 = &l;
+  }
+  if (!b || !f2 || !f3) return std::nan("");
+  const double p = f2->get("p"), q = f2->get("q"), r = f3->get("r"), s = b->get("s");
+  const double e = b->get("e");
+  if (!(r > 0 && s > 0 && p > r * q)) return std::nan("");
+  // det_k = p (1 - s) - r q + s r alpha_k; alpha_k = base + det_k / (s r)
+  const double base = (p * (s - 1) + r * q) / (s * r);
+  return base + (p - r * q) * e / (max_exponent * s * r);
+}
+
 CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
                                     System system, ClosureMode mode, double phi_JH,
                                     double blend_width) {
@@ -69,11 +136,12 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   out.before = closure_fit(c0, pts);
 
   std::vector<const Point*> ih;
-  double edge_all = 0, edge_below = 0;
+  double edge_all = 0, edge_below = 0, edge_min = 1;
   for (const auto& p : pts) {
     if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0)) continue;
     ih.push_back(&p);
     edge_all = std::max(edge_all, p.phi);
+    edge_min = std::min(edge_min, p.phi);
     if (!std::isfinite(phi_JH) || p.phi < phi_JH) edge_below = std::max(edge_below, p.phi);
   }
   // which relations the closure uses (as Closure: rods and spheres without F1a_IH use F1b)
@@ -82,6 +150,7 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   const bool auto_f1b = system == System::rods || !has_f1a || !std::isfinite(phi_JH);
   const bool use_f1a = mode == ClosureMode::f1a || (mode == ClosureMode::automatic && !auto_f1b);
   const bool use_f1b = mode != ClosureMode::f1a;
+  const double slope_min = use_f1b ? f1b_closure_slope_min(laws) : std::nan("");
 
   std::vector<Param> par;
   for (std::size_t k = 0; k < laws.size(); ++k) {
@@ -94,7 +163,17 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       if (l.name == "F2" && (i == 1 || i == 3) && l.value[i] == l.value[2]) continue;
       Param p{k, i};
       p.jam = l.name != "F2" && i == 2;
-      p.edge = l.name == "F1a_IH" ? edge_below : edge_all;
+      if (l.name == "F2" && i > 0 && use_f1b && std::isfinite(slope_min)) {
+        const double e = i < l.error.size() ? l.error[i] : std::nan("");
+        const double sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
+        // bounded only where the data allow it (within kMaxSlopeShift prior widths); beyond,
+        // the data say this closure is not invertible: left free, and predict says so
+        if (l.value[i] > slope_min - kMaxSlopeShift * sd && l.value[i] < slope_min + sd) {
+          p.slope_bound = true;
+          p.edge = slope_min;
+        }
+      }
+      if (!p.slope_bound) p.edge = l.name == "F1a_IH" ? edge_below : edge_all;
       p.prior = l.value[i];
       const double e = i < l.error.size() ? l.error[i] : std::nan("");
       p.prior_sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
@@ -148,17 +227,21 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
     return out;
   }
 
-  for (const auto& p : par) out.coords.push_back({p.law, p.index, p.jam, p.edge});
+  for (const auto& p : par) out.coords.push_back({p.law, p.index, p.jam || p.slope_bound, p.edge});
   if (ordered) out.coords[jam_f3].above = jam_f1b;
   auto apply = [&](const double* q, std::vector<LawFit>& L) { set_coords(out.coords, q, laws, L); };
   LmProblem prob;
-  prob.n_residuals = 3 * ih.size() + par.size();
+  prob.n_residuals = 3 * ih.size() + par.size();  // + kMonotoneGrid in the second stage
   prob.max_iterations = 300;
   for (const auto& p : par)
-    prob.start.push_back(p.jam ? std::log(std::max(p.prior - p.edge, 1e-3)) : p.prior);
+    prob.start.push_back(p.jam || p.slope_bound
+                             ? std::log(std::max(p.prior - p.edge, p.slope_bound ? 0.01 : 1e-3))
+                             : p.prior);
   if (ordered)
     prob.start[jam_f3] = std::log(std::max(par[jam_f3].prior - par[jam_f1b].prior, 1e-3));
   std::vector<LawFit> work = laws;
+  bool penalise = false;   // the second stage (see below)
+  bool penalised = false;  // its result was taken
   prob.residuals = [&](const double* q, double* r) {
     apply(q, work);
     std::size_t m = 0;
@@ -176,10 +259,45 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       const double v = work[par[k].law].value[par[k].index];
       r[m++] = (v - par[k].prior) / par[k].prior_sd;
     }
+    // J(phi) must not rise with phi on the closure's range (see kMonotoneWeight)
+    if (penalise)
+      for (double rise : lnJ_rises(cl, edge_min, edge_all + kRiseBeyondData, ok))
+        r[m++] = kMonotoneWeight * rise;
+  };
+  // the largest rise of the closure's J at the coordinates q
+  const auto max_rise = [&](const std::vector<double>& q) {
+    apply(q.data(), work);
+    Closure cl(work, system, mode, phi_JH, blend_width);
+    cl.set_largest_root(out.largest_root);
+    double m = 0;
+    for (double rise : lnJ_rises(cl, edge_min, edge_all + kRiseBeyondData)) m = std::max(m, rise);
+    return m;
   };
   LmResult res;
   try {
     res = levmar(prob, true);
+    // Two stages: the fit to the points alone, then, only where its J rises, the fit with the
+    // rises penalised, started from the first. Penalised from the start, the fit ended in a worse
+    // optimum where the first had no rise at all (small_v1's held-out runs: a rise of 0.17
+    // where there was none, and its fit to the points worse than the collapse fits)
+    // (not where an F2 slope lies below the closure's coefficient, det < 0: that rise is a fold's,
+    // which no smooth closure removes; flattening it cost spheres mu_p 0.2 with the optimised
+    // weights its fit of phi_bar 0.55, J error 0.46 -> 4.1, and `predict` names the fold)
+    bool folded = false;
+    apply(res.p.data(), work);
+    for (const auto& l : work)
+      if (l.name == "F2")
+        for (std::size_t k = 1; k < l.value.size(); ++k)
+          folded = folded || l.value[k] < f1b_closure_coefficient(work);
+    const double rise1 = max_rise(res.p);
+    if (rise1 > kRiseToPenalise && !folded) {
+      penalise = true;
+      prob.start = res.p;
+      prob.n_residuals += kMonotoneGrid;
+      const auto res2 = levmar(prob, true);
+      if (max_rise(res2.p) < rise1) res = res2, penalised = true;
+      penalise = false;
+    }
   } catch (const InputError& e) {
     out.after = out.before;
     out.coords.clear();
@@ -192,7 +310,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
     auto& l = out.laws[p.law];
     const double sd = res.err.size() > k ? res.err[k] : std::nan("");
     if (l.error.size() > p.index)
-      l.error[p.index] = p.jam ? std::exp(res.p[k]) * sd : sd;  // delta method for the map
+      l.error[p.index] =
+          p.jam || p.slope_bound ? std::exp(res.p[k]) * sd : sd;  // delta method for the map
     const auto a = out.coords[k].above;  // plus the error of the point it sits above
     if (a < k && l.error.size() > p.index) {
       const double ea = out.laws[par[a].law].error[par[a].index];
@@ -219,11 +338,18 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       out.message += "; " + out.laws[p.law].name + " phi_J^IH, unconstrained in the collapse (" +
                      format_number(laws[p.law].value[p.index]) + "), started just above the data";
 
-  // calibration must not make the closure worse than the collapse fits it started from
-  const auto sum = [](const ClosureFit& f) {
-    return f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta;
+  // calibration must not make the closure worse than the collapse fits it started from: on the
+  // points, and where the second stage was taken also in the rises of J it penalises (the
+  // collapse fits may fit the points better with a J that rises)
+  const auto objective = [&](const ClosureFit& f, const Closure& c) {
+    double o = static_cast<double>(f.n) *
+               (f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta);
+    if (penalised)
+      for (double rise : lnJ_rises(c, edge_min, edge_all + kRiseBeyondData))
+        o += kMonotoneWeight * kMonotoneWeight * rise * rise;
+    return o;
   };
-  if (out.before.n == out.after.n && !(sum(out.after) <= sum(out.before))) {
+  if (out.before.n == out.after.n && !(objective(out.after, c1) <= objective(out.before, c0))) {
     out.laws = laws;
     out.after = out.before;
     out.coords.clear();

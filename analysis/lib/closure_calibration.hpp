@@ -47,7 +47,7 @@ struct CalibrationResult {
   // noise) and where each goes; empty when not calibrated
   struct Coord {
     std::size_t law = 0, index = 0;
-    bool jam = false;
+    bool bounded = false;  // value = edge + exp(q): a jamming point or a bounded F2 slope
     double edge = 0;
     // jamming point mapped as (value of coordinate `above`) + exp(q) (F3's phi_J^IH above
     // F1b's) instead of edge + exp(q); npos: none
@@ -56,6 +56,31 @@ struct CalibrationResult {
   std::vector<Coord> coords;
   std::vector<double> q, cov;  // cov row-major, coords.size() squared
 };
+
+// The F1b closure is invertible -- J(phi) single-valued and falling to zero at F1b's jamming
+// point -- only where the determinant of its three relations in (ln J, ln mu, ln Theta_s),
+//   det_k = p (1 - s) - r q + s r alpha_k     (F1b: J/Theta_s^s, F3: J/(mu^r Theta_s),
+//                                              F2: mu^p Theta_s^q with slope alpha_k),
+// is positive on every branch k of F2. Where det_k < 0 on a branch J(phi) folds at its break
+// (the closure's J has a minimum and cannot go lower); where det_k -> 0+ it plunges: near the
+// jamming point J ~ (phi_J - phi)^beta with beta = (p - r q) e / det_k (e: F1b's exponent).
+// Measured on the reduced-scale study (results/small, spheres mu_p 0.2, paper weights):
+// alpha_3 = 0.617 +- 0.114 against q = 0.6 gives det_3 = 0.019, beta = 78, a closure J falling
+// to 6e-40 within the data's phi range, and the calibration moved alpha_3 to either side of q
+// from one mode to the next (F1b alone: a fold with J >= 1.7e-4). The calibration therefore keeps
+// an F2 slope above the value where beta = kMaxJammingExponent (returned here; NaN when the
+// relations are missing or r q >= p) where its collapse value lies within 3 prior widths below
+// to 1 above it (further below, the data say the closure folds with these weights, and predict
+// names the fold; well above, the bound would only distort the covariance of the bands).
+// Second, where the calibrated closure's J still rises with phi between the F1b hand-over and
+// 0.03 above the densest IH point (by more than 0.1 in ln J between grid neighbours) and no
+// slope lies below the coefficient, it is calibrated again with the rises penalised, from the
+// first result (closure_calibration.cpp: kMonotoneWeight).
+inline constexpr double kMaxJammingExponent = 20;
+double f1b_closure_slope_min(const std::vector<LawFit>& laws,
+                             double max_exponent = kMaxJammingExponent);
+// The F1b closure's coefficient p am + q at: the slope where det_k = 0 (no bound on beta).
+double f1b_closure_coefficient(const std::vector<LawFit>& laws);
 
 // The calibrated laws with the fit coordinates set to q (q.size() == coords.size()); F2 slopes
 // tied to alpha_2 follow it. Used to draw parameter sets from the covariance (bands).

@@ -3,8 +3,10 @@
 #include <gsl/gsl_multiroots.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "error.hpp"
 #include "levmar.hpp"
@@ -53,6 +55,11 @@ Closure::Closure(const std::vector<LawFit>& laws, System system, ClosureMode mod
   if (mode_ == ClosureMode::automatic)
     blend_centre_ = std::min(phi_JH_, f1a_copy_.value[2] - 3 * width_);
   phi_max_ -= 1e-9;
+}
+
+double Closure::f1b_alone_above() const {
+  if (mode_ == ClosureMode::f1a) return std::numeric_limits<double>::infinity();
+  return mode_ == ClosureMode::automatic ? blend_centre_ + 2 * width_ : 0.0;
 }
 
 double Closure::f1a_weight(double phi) const {
@@ -143,6 +150,22 @@ std::string Closure::fold_note() const {
   return out;
 }
 
+std::string Closure::rise_note() const {
+  // Near a jamming point shared by F1b and F3 (within a few 1e-3), mu^r = F1b/F3 stays finite
+  // while J/Theta_s^s = F1b -> 0; F2 then has Theta_s^q ~ J^alpha, so J rises there wherever the
+  // F1b closure's determinant det = p (1 - s) - r q + s r alpha is positive (s = 1: J ~
+  // F1b^(-q/det)).
+  if (mode_ == ClosureMode::f1a) return "";
+  const double gap = f3_.value[2] - f1b_.value[2];
+  if (!(std::abs(gap) < 0.005)) return "";
+  return "; the cause: F3's jamming point (" + format_number(f3_.value[2]) + ") lies at F1b's (" +
+         format_number(f1b_.value[2]) +
+         "), so mu stays finite where J/Theta_s -> 0, and with F2's slopes above the closure's "
+         "coefficient J rises towards it (a shared jamming point needs F2's lowest slope below "
+         "that coefficient, as the paper's alpha_3 = 0.55 < q = 0.6; these data, with few points "
+         "below J_lo, put it above): add dense runs with J below J_lo, or try the other --weights";
+}
+
 double Closure::z_of(double phi) const {
   const double f = std::clamp((phi - phi_min_) / (phi_max_ - phi_min_), 1e-9, 1 - 1e-9);
   return -std::log(1 / f - 1);
@@ -228,6 +251,32 @@ ClosureFit closure_fit(const Closure& cl, const std::vector<Point>& pts) {
   return f;
 }
 
+ClosureFit phi_function_floor(const std::vector<Point>& pts, double width) {
+  require(width > 0, "phi bin width", width, "> 0");
+  std::map<long, std::vector<std::array<double, 3>>> bins;  // bin -> (ln J, ln mu, ln Theta_s)
+  for (const auto& p : pts)
+    if (!p.homogeneous && p.J > 0 && p.mu > 0 && p.theta > 0 && std::isfinite(p.phi))
+      bins[std::lround(std::floor(p.phi / width))].push_back(
+          {std::log(p.J), std::log(p.mu), std::log(p.theta)});
+  ClosureFit f;
+  double s[3] = {0, 0, 0};
+  for (const auto& [k, v] : bins) {
+    double m[3] = {0, 0, 0};
+    for (const auto& x : v)
+      for (int i = 0; i < 3; ++i) m[i] += x[i] / static_cast<double>(v.size());
+    for (const auto& x : v)
+      for (int i = 0; i < 3; ++i) s[i] += (x[i] - m[i]) * (x[i] - m[i]);
+    f.n += v.size();
+  }
+  if (f.n) {
+    const double n = static_cast<double>(f.n);
+    f.rms_lnJ = std::sqrt(s[0] / n);
+    f.rms_lnmu = std::sqrt(s[1] / n);
+    f.rms_lntheta = std::sqrt(s[2] / n);
+  }
+  return f;
+}
+
 double closure_lnJ_rms(const Closure& cl, const std::vector<Point>& pts, std::size_t* used) {
   const auto f = closure_fit(cl, pts);
   if (used) *used = f.n;
@@ -256,6 +305,13 @@ struct System_ {
   double lambda = 1;  // continuation factor on the stress-gradient term
 };
 
+// A bin's state from its solver coordinate z: phi = phi_min + (phi_max - phi_min)/(1 + e^-z);
+// false where the closure has no answer.
+bool state_of(const System_& s, double z, double& phi, double& J, double& mu, double& th) {
+  phi = s.cl->phi_min() + (s.cl->phi_max() - s.cl->phi_min()) / (1 + std::exp(-z));
+  return s.cl->eval(phi, J, mu, th);
+}
+
 // Face values of U (between bins l and l+1): given, or the mean of the neighbouring centres.
 std::vector<double> faces_of(const PredictInput& in) {
   const std::size_t n = in.U.size();
@@ -278,9 +334,8 @@ bool residuals(const System_& s, const double* x, double* R,
   std::vector<double> phi(n), Js(n), ms(n);
   bool ok = true;
   for (std::size_t l = 0; l < n; ++l) {
-    phi[l] = s.cl->phi_min() + (s.cl->phi_max() - s.cl->phi_min()) / (1 + std::exp(-x[l]));
     double J, mu, th;
-    if (!s.cl->eval(phi[l], J, mu, th)) {
+    if (!state_of(s, x[l], phi[l], J, mu, th)) {
       ok = false;
       J = mu = 0;
     }
@@ -664,31 +719,44 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
                format_number(lam_reached) + " with the bins at y = " + bins +
                (n_edge > 6 ? ", ..." : "") +
                " at the dense end of the closure's range (phi = " + format_number(phi_edge) +
-               ", J = " + format_number(J_edge) +
-               "): the balance needs a smaller J there than "
-               "the closure gives" +
-               "; allowed are flows whose slowest bins need J above that (a smaller phi_bar or "
-               "a weaker stress gradient)";
+               ", J = " + format_number(J_edge) + ")" +
+               (J_edge < 1e-12
+                    ? std::string(": J and mu vanish there already, and the balance needs a "
+                                  "smaller stress jump across the stagnation planes than the "
+                                  "closure's mu beside them allows (the continuation cannot pass "
+                                  "it); allowed are a weaker stress gradient (a "
+                                  "smaller kappa or phi_bar) or coarser bins")
+                    : std::string(": the balance needs a smaller J there than the closure "
+                                  "gives; allowed are flows whose slowest bins need J above "
+                                  "that (a smaller phi_bar or a weaker stress gradient)"));
     }
     {  // a closure whose J has its smallest value below the jamming point and rises beyond it
       // cannot give the stagnation bins a smaller J (reduced-scale spheres at mu_p 0.2 with the
       // optimised weights: the smallest root of the F1b closure has its minimum 1.0e-4 at phi
-      // 0.680, rises to 2.2e-3 at 0.696 and vanishes at 0.70, F2's slopes straddling it)
-      double Jm = std::numeric_limits<double>::infinity(), phm = in.phi_bar, Jend = 0;
+      // 0.680, rises to 2.2e-3 at 0.696 and vanishes at 0.70, F2's slopes straddling it). With
+      // F3's jamming point at F1b's the rise comes before a plunge at the very end (results/small,
+      // paper weights: 1.7e-4 at 0.676, 4e-2 at 0.713, then 5e-21 within 5e-4 of phi_J): the
+      // peak, not the end of the range, is what the stagnation bins cannot pass.
+      // the largest rise J(phi_2)/J(phi_1), phi_bar <= phi_1 < phi_2 (running minimum)
+      double run = std::numeric_limits<double>::infinity(), ph_run = in.phi_bar;
+      double Jm = std::numeric_limits<double>::infinity(), phm = in.phi_bar;
+      double Jpk = 0, phpk = in.phi_bar;
       for (int k = 0; k <= 400; ++k) {
         const double ph = in.phi_bar + (cl.phi_max() - in.phi_bar) * k / 400.0;
         double Jk, mk, tk;
         if (!cl.eval(ph, Jk, mk, tk)) continue;
-        if (Jk < Jm) Jm = Jk, phm = ph;
-        Jend = Jk;
+        if (Jk < run) run = Jk, ph_run = ph;
+        if (!(Jpk > 0) || Jk / run > Jpk / Jm) Jm = run, phm = ph_run, Jpk = Jk, phpk = ph;
       }
-      if (std::isfinite(Jm) && phm < cl.phi_max() - 0.005 && Jend > 2 * Jm)
-        why += "; above phi_bar the closure's J is smallest, " + format_number(Jm) +
+      if (std::isfinite(Jm) && phm < cl.phi_max() - 0.005 && Jpk > 2 * Jm)
+        why += "; above phi_bar the closure's J has a minimum, " + format_number(Jm) +
                ", at phi = " + format_number(phm) + " and rises beyond it to " +
-               format_number(Jend) + " at the end of its range (" + format_number(cl.phi_max()) +
+               format_number(Jpk) + " at phi = " + format_number(phpk) + " (its range ends at " +
+               format_number(cl.phi_max()) +
                "): no state it allows gives the bins next to the stagnation planes a smaller J, "
                "and this flow needs one (allowed: flows whose slowest bins need J above " +
-               format_number(Jm) + ": a smaller phi_bar or kappa; or other --weights)";
+               format_number(Jm) + ": a smaller phi_bar or kappa; or other --weights)" +
+               cl.rise_note();
     }
     throw InputError(
         "predict: the momentum balance did not converge (" +
@@ -714,8 +782,8 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   out.phi = phi;
   for (std::size_t l = 0; l < n; ++l) {
     out.y.push_back((static_cast<double>(l) + 0.5) * dy);
-    double J, mu, th;
-    cl.eval(phi[l], J, mu, th);
+    double J, mu, th, ph;
+    state_of(sys, xs[l], ph, J, mu, th);
     out.J.push_back(J);
     out.mu.push_back(mu);
     out.theta.push_back(th);

@@ -62,6 +62,10 @@ class Closure {
   // Non-empty when F2's slopes straddle the closure's coefficient at a break, so that J(phi)
   // folds there and cannot cross it (the reason a balance needing smaller J fails).
   std::string fold_note() const;
+  // Non-empty when F3's jamming point lies at F1b's: why the F1b closure's J rises before it.
+  std::string rise_note() const;
+  // Where the closure is F1b's alone: above the auto blend (0 for f1b; infinity for f1a).
+  double f1b_alone_above() const;
   // Solver coordinate: phi = phi_min + (phi_max - phi_min) / (1 + exp(-z)).
   double z_of(double phi) const;
   void set_largest_root(bool largest) { largest_root_ = largest; }
@@ -92,6 +96,12 @@ struct ClosureFit {
   std::size_t n = 0;
 };
 ClosureFit closure_fit(const Closure& cl, const std::vector<Point>& pts);
+// The floor under any closure: RMS of ln J, ln mu, ln Theta_s of the IH points about their means
+// in phi bins of `width`. A closure makes them functions of phi alone, so it cannot miss the
+// points by less (up to the bins' own spread). Reduced-scale study, spheres mu_p 0.2: J 1.41
+// (factor 4.1), Theta_s 1.22, mu 0.63 with bins of 0.01, against the calibrated closure's 1.45,
+// 1.31, 0.69: its factor-4 miss is the data's (J at given phi differs between runs).
+ClosureFit phi_function_floor(const std::vector<Point>& pts, double width = 0.01);
 // Sets the root rule (smallest or largest J) that reproduces the points better; returns its RMS.
 double choose_root_rule(Closure& cl, const std::vector<Point>& pts);
 

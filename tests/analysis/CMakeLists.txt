@@ -1,7 +1,7 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_predict_runs test_predict_small_v1 test_predict_small test_errors
-    test_figures)
+    test_predict test_predict_runs test_predict_small_v1 test_predict_small
+    test_predict_small_seeds test_errors test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
@@ -10,7 +10,8 @@ foreach(t ${DENSUS_ANALYSIS_TESTS})
     target_compile_definitions(${t} PRIVATE
       DENSUS_ISSUE11_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/issue11"
       DENSUS_SMALL_V1_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1"
-      DENSUS_SMALL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small")
+      DENSUS_SMALL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small"
+      DENSUS_SMALL_SEEDS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/small_seeds")
     gtest_discover_tests(${t})
   endif()
 endforeach()
@@ -135,6 +136,32 @@ endmacro()
 small_test(predict_small_two_harmonic "prediction: tabulated flow.*measured P" predict
   --relations ${CLI_DIR}/sm.h5 --measured ${SM}/TH_phi0.575_k0.044_0.008.h5
   --table ${SM}/TH_flow.csv --Ly 40 --bands 0 -o ${CLI_DIR}/sm_th)
-small_test(predict_small_folded_refused "closure's J is smallest.*folds at the F2 break" predict
+# (refused as folded until the calibration kept J(phi) falling above the data: converges now)
+small_test(predict_small_ih060_optimum "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/sm.h5 --measured ${SM}/IH_phi0.600.h5 --weights optimum --bands 0
   -o ${CLI_DIR}/sm_ih060)
+
+# the study with two seeds per state point (results/small, seed-averaged profiles): the held-out
+# two-harmonic run (paper weights) has no solution on bins of a and one on bins of 2a, which the
+# refusal says; with --nbins 20 it converges against the measured profile averaged in pairs
+set(SS ${CMAKE_CURRENT_SOURCE_DIR}/data/small_seeds)
+add_test(NAME analysis_cli_collapse_small_seeds COMMAND densus-analyze collapse
+  ${SS}/spheres_mup0.2_points.csv -o ${CLI_DIR}/ss --system spheres --bootstrap 4)
+set_tests_properties(analysis_cli_collapse_small_seeds PROPERTIES FIXTURES_SETUP
+  analysis_small_seeds)
+macro(small_seeds_test name regex)
+  add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_small_seeds
+    PASS_REGULAR_EXPRESSION "${regex}")
+endmacro()
+small_seeds_test(predict_small_seeds_two_harmonic
+  "did not converge.*on bins twice as wide the balance has a solution.*--nbins 20" predict
+  --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SS}/TH_flow.csv --Ly 40 --bands 0 -o ${CLI_DIR}/ss_th)
+small_seeds_test(predict_small_seeds_two_harmonic_2a
+  "max \\|residual\\| = [0-9.e-]+ after.*averaged over groups of 2 bins.*measured P" predict
+  --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SS}/TH_flow.csv --Ly 40 --nbins 20 --bands 0 -o ${CLI_DIR}/ss_th_2a)
+small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 bins" predict
+  --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --nbins 30 --bands 0
+  -o ${CLI_DIR}/ss_30)

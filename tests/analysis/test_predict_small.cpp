@@ -189,19 +189,28 @@ TEST(PredictSmall, FoldedClosureIsRefusedWithTheReason) {
   // slopes alpha_1 = 1.07 and alpha_2 = 0.70 straddle the F1b closure's coefficient 0.84, so its
   // smallest root has a minimum (J = 1.0e-4 at phi 0.68), rises beyond it and vanishes at the
   // J_hi break near 0.70; the stagnation bins need a smaller J (measured 1e-5 to 2e-4). No state
-  // solves the balance: `predict` refuses, naming the minimum and the fold
+  // solves the balance: `predict` refuses, naming the minimum and the fold. Since the
+  // calibration keeps the closure's J falling above the data (docs/predict.md §8), phi_bar 0.60
+  // converges; the two-harmonic run is still refused, now at the stagnation planes' stress jump
   const auto rel = relations_of("spheres_mup0.2", System::spheres, true);
-  for (const bool th : {false, true}) {
-    const auto run = th ? run_of("TH_phi0.575_k0.044_0.008.h5", true) : run_of("IH_phi0.600.h5");
+  {
+    const auto run = run_of("IH_phi0.600.h5");
     const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
-    try {
-      predict_profiles(run.in, cl);
-      FAIL() << "expected a refusal";
-    } catch (const InputError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("the closure's J is smallest"), std::string::npos) << m;
-      EXPECT_NE(m.find("folds at the F2 break J_hi"), std::string::npos) << m;
-    }
+    const auto r = predict_profiles(run.in, cl);
+    EXPECT_LT(r.residual, 1e-9);
+    const auto v = physical_violations(r, data_range(rel.set.points), cl.phi_max(), run.P);
+    EXPECT_TRUE(v.empty()) << v.front();
+  }
+  const auto run = run_of("TH_phi0.575_k0.044_0.008.h5", true);
+  const auto cl = calibrated(rel, ClosureMode::automatic, run.in.phi_bar);
+  try {
+    predict_profiles(run.in, cl);
+    FAIL() << "expected a refusal";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    // the stagnation bins at the jamming end with J ~ 1e-33: the stress jump is what fails
+    EXPECT_NE(m.find("J and mu vanish there already"), std::string::npos) << m;
+    EXPECT_NE(m.find("folds at the F2 break J_hi"), std::string::npos) << m;
   }
 }
 

@@ -197,7 +197,9 @@ TEST(PredictSmallV1, CovarianceBandsBracketTheHeldOutPrediction) {
   const auto b = prediction_bands_cov(cal, rel.set.points, System::spheres, ClosureMode::automatic,
                                       rel.phi_JH, 0.005, run.in, r, 20);
   EXPECT_EQ(b.n_requested, 20u);
-  EXPECT_GE(b.n_ok, 14u) << b.note;
+  // 12 of 20 since the calibration keeps F2's slopes above the F1b closure's invertible bound
+  // (alpha_2, alpha_3 here), drawn in ln(alpha - bound): 14 before
+  EXPECT_GE(b.n_ok, 12u) << b.note;
   EXPECT_LT(b.P_lo, r.P);
   EXPECT_GT(b.P_hi, r.P);
   for (std::size_t l = 0; l < r.phi.size(); ++l) EXPECT_LT(b.phi_lo[l], b.phi_hi[l]);

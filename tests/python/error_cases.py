@@ -82,6 +82,11 @@ CASES = [
     ("analyze_bad_bin_width", "densus-analyze", ["profiles", "good.h5", "-o", "p.h5",
                                                  "--bin-width", "-1"], None),
     ("analyze_unknown_subcommand", "densus-analyze", ["frobnicate"], None),
+    # ---- densus-analyze profiles: the average of several runs of one state point ----
+    ("analyze_average_same_file", "densus-analyze",
+     ["profiles", "good.h5", "good.h5", "-o", "p.h5"], None),
+    ("analyze_average_other_state", "densus-analyze",
+     ["profiles", "good.h5", "other.h5", "-o", "p.h5"], None),
 ]
 
 # The run every "@good" case repeats (and which make_fixtures writes as good.h5).
@@ -99,6 +104,10 @@ def make_fixtures(folder):
     with open(os.path.join(folder, "words.txt"), "w") as f:
         f.write("0.1\nfast\n")
     rc, _, err = run_shear(GOOD_RUN + ["--out", "good.h5"], folder)
+    assert rc == 0, err
+    # Another state point (phi 0.45): profiles refuses to average it with good.h5.
+    other = [("0.45" if a == "0.4" else a) for a in GOOD_RUN]
+    rc, _, err = run_shear(other + ["--out", "other.h5"], folder)
     assert rc == 0, err
     # A checkpoint cut in half, next to a copy of the run.
     shutil.copy(os.path.join(folder, "good.h5"), os.path.join(folder, "cut.h5"))
