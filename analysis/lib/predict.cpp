@@ -155,7 +155,7 @@ std::string Closure::rise_note() const {
   // while J/Theta_s^s = F1b -> 0; F2 then has Theta_s^q ~ J^alpha, so J rises there wherever the
   // F1b closure's determinant det = p (1 - s) - r q + s r alpha is positive (s = 1: J ~
   // F1b^(-q/det)).
-  if (mode_ == ClosureMode::f1a) return "";
+  if (mode_ == ClosureMode::f1a || !fold_note().empty()) return "";  // a fold says it all
   const double gap = f3_.value[2] - f1b_.value[2];
   if (!(std::abs(gap) < 0.005)) return "";
   return "; the cause: F3's jamming point (" + format_number(f3_.value[2]) + ") lies at F1b's (" +

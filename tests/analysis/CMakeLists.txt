@@ -165,3 +165,9 @@ small_seeds_test(predict_small_seeds_two_harmonic_2a
 small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 bins" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --nbins 30 --bands 0
   -o ${CLI_DIR}/ss_30)
+# optimised weights: the F1b closure folds at J_hi, its J has a minimum above phi_bar; refused
+# with both, and with the coarser bins that solve
+small_seeds_test(predict_small_seeds_two_harmonic_optimum
+  "closure's J has a minimum.*rises beyond it.*folds at the F2 break J_hi.*on bins twice as wide the balance has a solution"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SS}/TH_flow.csv --Ly 40 --weights optimum --bands 0 -o ${CLI_DIR}/ss_th_opt)
