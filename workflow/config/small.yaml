@@ -71,7 +71,10 @@ systems:
     inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.60], box: [10, 40, 10], kappa: 0.06, strain: 24}
     unseen:
       kolmogorov: [{phi_bar: 0.54, kappa: 0.045, strain: 20}]
-      two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008, strain: 20}]
+      # predict_nbins 20: the momentum balance has no solution on bins of a here (the stress
+      # jump across the stagnation planes, docs/predict.md §8.1); on bins of 2a it has, with
+      # both weight sets; predict says so itself when refused.
+      two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008, strain: 20, predict_nbins: 20}]
   spheres_mup0.5:
     particles: spheres
     mu_p: 0.5

@@ -91,11 +91,14 @@ rule predict:
         relations=OUT + "/collapse/{system}.h5",
         table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
         ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+        # predict_nbins (config, per unseen run): solve and compare on coarser bins
+        nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
     shell:
         "if grep -q '^ok' {input.collapse}; then "
         "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
         "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
         "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
+        "$( [ -n '{params.nbins}' ] && echo --nbins {params.nbins} ) "
         "--weights {ANALYSIS[weights]} --closure {ANALYSIS[closure]} --phi {ANALYSIS[phi]} "
         "-o {params.prefix}; "
         "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "

@@ -73,7 +73,8 @@ def _runs():
             runs[f"{sname}/KOL_phi{u['phi_bar']:.3f}_k{k:.3f}"] = dict(
                 system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
                 args=f"--kappa {k} --box {box}", strain=u.get("strain", ih["strain"]),
-                rate=2 * math.pi * k / ih["box"][1], members=_members(s, u["phi_bar"], vol))
+                rate=2 * math.pi * k / ih["box"][1], members=_members(s, u["phi_bar"], vol),
+                predict_nbins=u.get("predict_nbins"))
         for u in unseen.get("two_harmonic", []):
             k1, k2 = u["kappa1"], u["kappa2"]
             name = f"TH_phi{u['phi_bar']:.3f}_k{k1:.3f}_{k2:.3f}"
@@ -83,7 +84,8 @@ def _runs():
                 strain=u.get("strain", ih["strain"]),
                 rate=2 * math.pi * (abs(k1) + 2 * abs(k2)) / ih["box"][1],
                 members=_members(s, u["phi_bar"], vol),
-                two_harmonic=dict(kappa1=k1, kappa2=k2, ly=ih["box"][1]))
+                two_harmonic=dict(kappa1=k1, kappa2=k2, ly=ih["box"][1]),
+                predict_nbins=u.get("predict_nbins"))
     seeded = {}
     for key, r in runs.items():
         for seed in SEEDS:

@@ -8,7 +8,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(a) φ (RMS rel. error 0.045)' @FL
+set title '(a) φ (RMS rel. error 0.044)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'φ' @FL
 set tics @FS
@@ -40,7 +40,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(c) μ (RMS rel. error 0.18)' @FL
+set title '(c) μ (RMS rel. error 0.17)' @FL
 set xlabel 'y / a' @FL
 set ylabel '|μ|' @FL
 set tics @FS

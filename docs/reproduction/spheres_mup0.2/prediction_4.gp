@@ -1,6 +1,6 @@
 # densus-analyze figure; data in prediction_4.dat
 set encoding utf8
-set multiplot layout 2,2 title 'Prediction from the imposed flow (sinusoidal, φ̄ = 0.538)' @FT noenhanced
+set multiplot layout 2,2 title 'Prediction from the imposed flow (sinusoidal, φ̄ = 0.6)' @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -23,7 +23,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J (RMS rel. error 0.39)' @FL
+set title '(b) J (RMS rel. error 6.6)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'J' @FL
 set tics @FS
@@ -40,7 +40,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(c) μ (RMS rel. error 0.13)' @FL
+set title '(c) μ (RMS rel. error 0.69)' @FL
 set xlabel 'y / a' @FL
 set ylabel '|μ|' @FL
 set tics @FS
@@ -55,7 +55,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) Θ_s (RMS rel. error 0.32)' @FL
+set title '(d) Θ_s (RMS rel. error 8.5)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'Θ_s' @FL
 set tics @FS

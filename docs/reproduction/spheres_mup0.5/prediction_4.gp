@@ -8,7 +8,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(a) φ (RMS rel. error 0.041)' @FL
+set title '(a) φ (RMS rel. error 0.044)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'φ' @FL
 set tics @FS
@@ -23,7 +23,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J (RMS rel. error 0.39)' @FL
+set title '(b) J (RMS rel. error 0.54)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'J' @FL
 set tics @FS
@@ -55,7 +55,7 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) Θ_s (RMS rel. error 0.29)' @FL
+set title '(d) Θ_s (RMS rel. error 0.24)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'Θ_s' @FL
 set tics @FS
