@@ -26,14 +26,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED)
 
-# Code version stored in every run file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE DENSUS_GIT_VERSION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DENSUS_GIT_VERSION)
-  set(DENSUS_GIT_VERSION "unknown")
-endif()
-set(DENSUS_VERSION_STRING "${PROJECT_VERSION}+${DENSUS_GIT_VERSION}")
+# Code version stored in every run file: written at every build by cmake/write_version.cmake
+# (engine/CMakeLists.txt), so that it is the commit that was built.
 
 add_subdirectory(common)
 if(DENSUS_ENGINE)

@@ -20,7 +20,15 @@ add_library(densus_engine STATIC
   core/sanity_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
 )
-configure_file(core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+set(_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_custom_target(densus_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
+          -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/core/version.cpp.in -DOUTPUT=${_version_cpp}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${_version_cpp}
+  COMMENT "densus version"
+  VERBATIM)
+add_dependencies(densus_engine densus_version)
 target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(GSL REQUIRED)
 target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 GSL::gsl
