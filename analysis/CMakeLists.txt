@@ -21,6 +21,7 @@ add_library(densus_analysis STATIC
   lib/predict.cpp
   lib/predict_bands.cpp
   lib/closure_calibration.cpp
+  lib/closure_weights.cpp
   lib/plot_gnuplot.cpp
   lib/figures.cpp
   lib/report.cpp)

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "closure_weights.hpp"
 #include "collapse.hpp"
 #include "fit_laws.hpp"
 #include "points.hpp"
@@ -38,7 +39,8 @@ void run_collapse(const CollapseArgs& a) {
   spec.phi_JIH = a.phi_JIH;
   out.laws_paper = fit_master_curves(set.points, spec, out.phi_JH);
   auto opt_spec = spec;
-  for (const auto& rel : relations(spec)) {
+  const auto rels = relations(spec);
+  for (const auto& rel : rels) {
     const auto o = optimise_relation(rel, set.points, a.bootstrap);
     out.optima.push_back(o);
     if (o.relation == "F2") {
@@ -51,6 +53,17 @@ void run_collapse(const CollapseArgs& a) {
     }
   }
   out.laws_optimum = fit_master_curves(set.points, opt_spec, out.phi_JH);
+  // predict inverts F1b, F2 and F3 together: weights optimised one relation at a time can make
+  // that inversion fold; the constrained weights are the ones predict --weights optimum uses
+  out.closure_constraint =
+      constrain_closure_weights(rels, set.points, out.optima, out.laws_optimum);
+  const auto& k = out.closure_constraint;
+  if (k.moved && k.feasible) {
+    out.laws_optimum_free = out.laws_optimum;
+    opt_spec.f3_r = k.constrained.r;
+    opt_spec.f1b_s = k.constrained.s;
+    out.laws_optimum = fit_master_curves(set.points, opt_spec, out.phi_JH);
+  }
   write_collapse_h5(a.output + ".h5", out);
   write_text(a.output + ".json", collapse_json(out));
   const auto text = collapse_text(out);

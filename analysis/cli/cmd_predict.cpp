@@ -75,11 +75,21 @@ double run_predict(const PredictArgs& a) {
   using namespace densus::analysis;
   const auto col = read_collapse_h5(a.relations);
   const System sys = col.system == "rods" ? System::rods : System::spheres;
-  const auto& fitted = a.weights == "optimum" ? col.laws_optimum : col.laws_paper;
+  // optimum: the optimised weights under the F1b closure's invertibility (what collapse puts
+  // in laws_optimum); optimum-free: the relations' own optima, where the constraint moved them
+  const auto& fitted = a.weights == "paper" ? col.laws_paper
+                       : a.weights == "optimum" || col.laws_optimum_free.empty()
+                           ? col.laws_optimum
+                           : col.laws_optimum_free;
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
   std::vector<std::string> notes;
+  const auto& cc = col.closure_constraint;
+  if (a.weights == "optimum" && cc.checked && !cc.feasible) {
+    if (!a.probe) std::cerr << "warning: collapse: " << cc.note << "\n";
+    notes.push_back("collapse: " + cc.note);
+  }
   // master curves the data do not constrain would make the closure an extrapolation: with
   // calibration the closure's own fit to the IH points pins them, and every solution is checked
   // against the data's ranges, so they are reported; only `--calibrate no` refuses them
@@ -98,8 +108,8 @@ double run_predict(const PredictArgs& a) {
                        "\n  add data there, fix the jamming point (collapse --phi-JIH), calibrate "
                        "the closure (--calibrate yes), or pass --allow-unconstrained");
     if (!a.probe)
-      std::cerr << "warning: master-curve parameters the collapse does not constrain:"
-                << lines(bad) << "\n";
+      std::cerr << "warning: master-curve parameters the collapse does not constrain:" << lines(bad)
+                << "\n";
     notes.push_back("collapse: " + std::to_string(bad.size()) +
                     " master-curve parameters not constrained by the data (see collapse.txt)");
   }
@@ -432,8 +442,11 @@ void setup_predict(CLI::App& app) {
       "mu, Theta_s and P from the imposed U(y)");
   sub->add_option("--relations", args->relations, "collapse result (.h5) from `collapse`")
       ->required();
-  sub->add_option("--weights", args->weights, "master curves with paper or optimum weights")
-      ->check(CLI::IsMember({"paper", "optimum"}));
+  sub->add_option("--weights", args->weights,
+                  "master curves with the paper's weights, the optimised ones (optimum: kept where "
+                  "the F1b closure is invertible, see collapse.txt) or the relations' own optima "
+                  "(optimum-free)")
+      ->check(CLI::IsMember({"paper", "optimum", "optimum-free"}));
   sub->add_option("--closure", args->closure,
                   "auto (spheres: F1a below phi_J^H, F1b above, blended; rods: F1b), f1a, f1b")
       ->check(CLI::IsMember({"auto", "f1a", "f1b"}));

@@ -42,9 +42,6 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
 }  // ln units: a point the closure cannot evaluate
 
 constexpr double kMaxLogPriorWidth = 3.0;
-// An F2 slope is held above the F1b closure's bound only if its collapse value lies within this
-// many prior widths of it.
-constexpr double kMaxSlopeShift = 3.0;
 // The calibrated closure's J(phi) must fall with phi from the loosest IH point to the end of its
 // range: a rise there is a state the flow cannot pass (the stagnation bins need J below the
 // minimum). Fitting ln J, ln mu, ln Theta_s of the IH points alone, the calibration did not see
@@ -99,7 +96,7 @@ double floor_of(const std::string& law, std::size_t index) {
   // prior widths never below these: amplitudes are logarithms (0.1: 10 %), slopes and exponents
   // dimensionless, jamming points in phi
   if ((law == "F1b" || law == "F3" || law == "F1a_IH") && index == 2) return 0.005;
-  if (law == "F2" && index > 0) return 0.05;
+  if (law == "F2" && index > 0) return kSlopePriorFloor;
   if (law == "F1a_IH" && index == 1) return 0.05;
   return 0.1;
 }
@@ -110,19 +107,14 @@ double f1b_closure_coefficient(const std::vector<LawFit>& laws) {
 }
 
 double f1b_closure_slope_min(const std::vector<LawFit>& laws, double max_exponent) {
-  const LawFit *b = nullptr, *f2 = nullptr, *f3 = nullptr;
+  bool b = false, f2 = false, f3 = false;
   for (const auto& l : laws) {
-    if (l.name == "F1b") b = &l;
-    if (l.name == "F2") f2 = &l;
-    if (l.name == "F3") f3 = &l;
+    b = b || l.name == "F1b";
+    f2 = f2 || l.name == "F2";
+    f3 = f3 || l.name == "F3";
   }
   if (!b || !f2 || !f3) return std::nan("");
-  const double p = f2->get("p"), q = f2->get("q"), r = f3->get("r"), s = b->get("s");
-  const double e = b->get("e");
-  if (!(r > 0 && s > 0 && p > r * q)) return std::nan("");
-  // det_k = p (1 - s) - r q + s r alpha_k; alpha_k = base + det_k / (s r)
-  const double base = (p * (s - 1) + r * q) / (s * r);
-  return base + (p - r * q) * e / (max_exponent * s * r);
+  return f1b_slope_min(closure_weights_of(laws), max_exponent);
 }
 
 CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "closure_weights.hpp"
 #include "collapse.hpp"
 #include "fit_laws.hpp"
 #include "points.hpp"
@@ -76,7 +77,6 @@ struct CalibrationResult {
 // 0.03 above the densest IH point (by more than 0.1 in ln J between grid neighbours) and no
 // slope lies below the coefficient, it is calibrated again with the rises penalised, from the
 // first result (closure_calibration.cpp: kMonotoneWeight).
-inline constexpr double kMaxJammingExponent = 20;
 double f1b_closure_slope_min(const std::vector<LawFit>& laws,
                              double max_exponent = kMaxJammingExponent);
 // The F1b closure's coefficient p am + q at: the slope where det_k = 0 (no bound on beta).

@@ -217,6 +217,26 @@ void write_collapse_h5(const std::string& filename, const CollapseOutput& c) {
     g.write("scan_weight", o.scan_w.data(), {o.scan_w.size()});
     g.write("scan_S", o.scan_S.data(), {o.scan_S.size()});
   }
+  const auto& k = c.closure_constraint;
+  if (k.checked) {
+    const auto g = root.create_group("closure_constraint");
+    g.set_attr("moved", k.moved);
+    g.set_attr("feasible", k.feasible);
+    g.set_attr("outside_S1", k.outside_S1);
+    g.set_attr("r_free", k.free.r);
+    g.set_attr("s_free", k.free.s);
+    g.set_attr("r", k.constrained.r);
+    g.set_attr("s", k.constrained.s);
+    g.set_attr("S_F3_min", k.S_F3_min);
+    g.set_attr("S_F1b_min", k.S_F1b_min);
+    g.set_attr("S_F3", k.S_F3);
+    g.set_attr("S_F1b", k.S_F1b);
+    g.set_attr("margin_free", k.margin_free);
+    g.set_attr("margin", k.margin);
+    g.set_attr("note", k.note);
+  }
+  if (!c.laws_optimum_free.empty())
+    write_laws_group(root, "laws_optimum_free", c.laws_optimum_free);
 }
 
 CollapseOutput read_collapse_h5(const std::string& filename) {
@@ -250,6 +270,27 @@ CollapseOutput read_collapse_h5(const std::string& filename) {
     o.scan_S = g.open_dataset("scan_S").read_all<double>();
     c.optima.push_back(o);
   }
+  if (root.exists("closure_constraint")) {
+    const auto g = root.open_group("closure_constraint");
+    auto& k = c.closure_constraint;
+    k.checked = true;
+    k.moved = g.attr_int("moved") != 0;
+    k.feasible = g.attr_int("feasible") != 0;
+    k.outside_S1 = g.attr_int("outside_S1") != 0;
+    k.free.r = g.attr_double("r_free");
+    k.free.s = g.attr_double("s_free");
+    k.constrained.r = g.attr_double("r");
+    k.constrained.s = g.attr_double("s");
+    k.S_F3_min = g.attr_double("S_F3_min");
+    k.S_F1b_min = g.attr_double("S_F1b_min");
+    k.S_F3 = g.attr_double("S_F3");
+    k.S_F1b = g.attr_double("S_F1b");
+    k.margin_free = g.attr_doubles("margin_free");
+    k.margin = g.attr_doubles("margin");
+    k.note = g.attr_string("note");
+  }
+  if (root.exists("laws_optimum_free"))
+    c.laws_optimum_free = read_laws_h5(filename, "laws_optimum_free");
   return c;
 }
 
@@ -276,7 +317,28 @@ std::string collapse_text(const CollapseOutput& c) {
         << ", " << o.scan_w.back() << "]: the collapse does not constrain " << o.weight_name
         << "\n";
   }
-  s << "\nmaster curves with the optimised weights:\n" << laws_text(c.laws_optimum);
+  const auto& k = c.closure_constraint;
+  auto margins = [](const std::vector<double>& m) {
+    std::string t;
+    for (const double x : m) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%s%.3f", t.empty() ? "" : ", ", x);
+      t += b;
+    }
+    return t;
+  };
+  if (k.checked) {
+    // margins >= 0 on every F2 branch: the calibrated F1b closure is invertible
+    s << "  F1b closure: F2 slope margins (>= 0: invertible, closure_weights.hpp) paper weights "
+      << margins(f1b_invertibility_margins(c.laws_paper)) << "; optimised "
+      << margins(k.margin_free) << "\n";
+    if (k.moved)
+      s << "  F1b closure: " << k.note
+        << (k.feasible ? "; margins " + margins(k.margin) : std::string()) << "\n";
+  }
+  s << "\nmaster curves with the optimised weights"
+    << (k.moved && k.feasible ? " (constrained: the F1b closure invertible)" : "") << ":\n"
+    << laws_text(c.laws_optimum);
   bool any = false;
   for (const auto* laws : {&c.laws_paper, &c.laws_optimum})
     for (const auto& l : *laws)
@@ -312,6 +374,21 @@ std::string collapse_json(const CollapseOutput& c) {
     opt.obj(o.relation, j);
   }
   root.obj("optimised_weights", opt);
+  const auto& k = c.closure_constraint;
+  if (k.checked) {
+    Json j;
+    j.num("moved", k.moved ? 1 : 0)
+        .num("feasible", k.feasible ? 1 : 0)
+        .num("outside_S_plus_1", k.outside_S1 ? 1 : 0)
+        .nums("r_s_free", {k.free.r, k.free.s})
+        .nums("r_s", {k.constrained.r, k.constrained.s})
+        .num("S_F3_over_S_min", k.S_F3 / k.S_F3_min)
+        .num("S_F1b_over_S_min", k.S_F1b / k.S_F1b_min)
+        .nums("slope_margins_free", k.margin_free)
+        .nums("slope_margins", k.margin)
+        .str("note", k.note);
+    root.obj("closure_constraint", j);
+  }
   return root.dump() + "\n";
 }
 

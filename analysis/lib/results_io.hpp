@@ -30,6 +30,7 @@ std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, boo
 
 }  // namespace densus::analysis
 
+#include "closure_weights.hpp"
 #include "collapse.hpp"
 
 namespace densus::analysis {
@@ -41,6 +42,11 @@ struct CollapseOutput {
   std::vector<LawFit> laws_paper;    // master curves with the paper's weights
   std::vector<LawFit> laws_optimum;  // master curves with the optimised weights
   std::vector<OptimumResult> optima;
+  // the optimised weights under the F1b closure's invertibility (closure_weights.hpp):
+  // laws_optimum uses the constrained weights; laws_optimum_free the free optima, kept only
+  // when the constraint moved them (empty otherwise, and in files written before it existed)
+  ConstrainedWeights closure_constraint;
+  std::vector<LawFit> laws_optimum_free;
 };
 void write_collapse_h5(const std::string& filename, const CollapseOutput& c);
 CollapseOutput read_collapse_h5(const std::string& filename);

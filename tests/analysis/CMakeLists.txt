@@ -1,7 +1,7 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
     test_predict test_predict_runs test_predict_small_v1 test_predict_small
-    test_predict_small_seeds test_errors test_figures)
+    test_predict_small_seeds test_closure_weights test_errors test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
@@ -147,8 +147,10 @@ small_test(predict_small_ih060_optimum "prediction: sinusoidal flow.*measured P"
 set(SS ${CMAKE_CURRENT_SOURCE_DIR}/data/small_seeds)
 add_test(NAME analysis_cli_collapse_small_seeds COMMAND densus-analyze collapse
   ${SS}/spheres_mup0.2_points.csv -o ${CLI_DIR}/ss --system spheres --bootstrap 4)
+# collapse reports the free optimum, why it was moved and what the constraint costs
 set_tests_properties(analysis_cli_collapse_small_seeds PROPERTIES FIXTURES_SETUP
-  analysis_small_seeds)
+  analysis_small_seeds PASS_REGULAR_EXPRESSION
+  "free optimum \\(r = 0.2536, s = 1.0731\\) folds the F1b closure; constrained: r = 0.389[0-9] \\(S = 1.10x S_min\\), s = 0.99[0-9]+ \\(S = 1.14x S_min\\)")
 macro(small_seeds_test name regex)
   add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
   set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_small_seeds
@@ -165,9 +167,40 @@ small_seeds_test(predict_small_seeds_two_harmonic_2a
 small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 bins" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --nbins 30 --bands 0
   -o ${CLI_DIR}/ss_30)
-# optimised weights: the F1b closure folds at J_hi, its J has a minimum above phi_bar; refused
-# with both, and with the coarser bins that solve
+# the relations' own optimised weights (optimum-free): the F1b closure folds at J_hi, its J has
+# a minimum above phi_bar; refused, with the coarser bins that solve
 small_seeds_test(predict_small_seeds_two_harmonic_optimum
   "closure's J has a minimum.*rises beyond it.*folds at the F2 break J_hi.*on bins twice as wide the balance has a solution"
   predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
-  --table ${SS}/TH_flow.csv --Ly 40 --weights optimum --bands 0 -o ${CLI_DIR}/ss_th_opt)
+  --table ${SS}/TH_flow.csv --Ly 40 --weights optimum-free --bands 0 -o ${CLI_DIR}/ss_th_opt)
+# optimised weights kept where the F1b closure is invertible (closure_weights.hpp): the nearly
+# jammed run (refused as folded with the free optimum, max residual 0.22) and the held-out
+# two-harmonic run on bins of 2a converge
+small_seeds_test(predict_small_seeds_ih060_optimum "prediction: sinusoidal flow.*measured P"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --weights optimum
+  --bands 0 -o ${CLI_DIR}/ss_ih060_opt)
+small_seeds_test(predict_small_seeds_ih060_optimum_free "did not converge"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --weights optimum-free
+  --bands 0 -o ${CLI_DIR}/ss_ih060_free)
+small_seeds_test(predict_small_seeds_two_harmonic_optimum_2a
+  "max \\|residual\\| = [0-9.e-]+ after.*averaged over groups of 2 bins.*measured P" predict
+  --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SS}/TH_flow.csv --Ly 40 --nbins 20 --weights optimum --bands 0
+  -o ${CLI_DIR}/ss_th_opt_2a)
+# rods: the held-out Kolmogorov run, refused with the free optimum ("the closure cannot carry
+# the flow", max residual 0.061), converges with the constrained weights
+add_test(NAME analysis_cli_collapse_small_seeds_rods COMMAND densus-analyze collapse
+  ${SS}/rods_ar1.5_points.csv -o ${CLI_DIR}/ss_rods --system rods --bootstrap 4)
+set_tests_properties(analysis_cli_collapse_small_seeds_rods PROPERTIES FIXTURES_SETUP
+  analysis_small_seeds_rods)
+macro(small_seeds_rods_test name regex)
+  add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
+  set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED
+    analysis_small_seeds_rods PASS_REGULAR_EXPRESSION "${regex}")
+endmacro()
+small_seeds_rods_test(predict_small_seeds_rods_kol_optimum "prediction: sinusoidal flow.*measured P"
+  predict --relations ${CLI_DIR}/ss_rods.h5 --measured ${SS}/rods_KOL_phi0.580_k0.048.h5
+  --weights optimum --bands 0 -o ${CLI_DIR}/ss_rods_kol_opt)
+small_seeds_rods_test(predict_small_seeds_rods_kol_optimum_free "the closure cannot carry the flow"
+  predict --relations ${CLI_DIR}/ss_rods.h5 --measured ${SS}/rods_KOL_phi0.580_k0.048.h5
+  --weights optimum-free --bands 0 -o ${CLI_DIR}/ss_rods_kol_free)

@@ -1,0 +1,192 @@
+#include "closure_weights.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <tuple>
+
+namespace densus::analysis {
+
+namespace {
+// the constrained pair is put this far inside the condition, so that the refitted laws (whose
+// slopes are F2's, unchanged) meet it despite rounding
+constexpr double kInside = 1e-3;
+constexpr std::size_t kGrid = 200;  // s values scanned before the golden-section refinement
+
+const LawFit* find(const std::vector<LawFit>& laws, const std::string& name) {
+  for (const auto& l : laws)
+    if (l.name == name) return &l;
+  return nullptr;
+}
+
+const OptimumResult* find(const std::vector<OptimumResult>& o, const std::string& name) {
+  for (const auto& x : o)
+    if (x.relation == name) return &x;
+  return nullptr;
+}
+
+// F2's slopes raised by the calibration's reach, alpha_k + kMaxSlopeShift sd_k
+std::vector<double> reach(const LawFit& f2) {
+  std::vector<double> a;
+  for (std::size_t i = 1; i < f2.value.size(); ++i) {
+    const double e = i < f2.error.size() ? f2.error[i] : std::nan("");
+    a.push_back(f2.value[i] +
+                kMaxSlopeShift * std::max(std::isfinite(e) ? e : 0.0, kSlopePriorFloor));
+  }
+  return a;
+}
+}  // namespace
+
+double f1b_slope_min(const ClosureWeights& w, double max_exponent) {
+  if (!(w.r > 0 && w.s > 0 && w.p > w.r * w.q)) return std::nan("");
+  // det = p (1 - s) - r q + s r alpha, so alpha = base + det / (s r)
+  const double base = (w.p * (w.s - 1) + w.r * w.q) / (w.s * w.r);
+  return base + (w.p - w.r * w.q) * w.e / (max_exponent * w.s * w.r);
+}
+
+double f1b_determinant(const ClosureWeights& w, double alpha) {
+  return w.p * (1 - w.s) - w.r * w.q + w.s * w.r * alpha;
+}
+
+ClosureWeights closure_weights_of(const std::vector<LawFit>& laws) {
+  ClosureWeights w;
+  const auto *b = find(laws, "F1b"), *f2 = find(laws, "F2"), *f3 = find(laws, "F3");
+  if (!b || !f2 || !f3) return w;
+  w.p = f2->get("p");
+  w.q = f2->get("q");
+  w.r = f3->get("r");
+  w.s = b->get("s");
+  w.e = b->get("e");
+  return w;
+}
+
+std::vector<double> f1b_invertibility_margins(const std::vector<LawFit>& laws) {
+  const auto* f2 = find(laws, "F2");
+  if (!f2 || !find(laws, "F1b") || !find(laws, "F3")) return {};
+  const double smin = f1b_slope_min(closure_weights_of(laws));
+  std::vector<double> m;
+  for (const double a : reach(*f2)) m.push_back(a - smin);
+  return m;
+}
+
+ConstrainedWeights constrain_closure_weights(const std::vector<Relation>& rels,
+                                             const std::vector<Point>& pts,
+                                             const std::vector<OptimumResult>& optima,
+                                             const std::vector<LawFit>& laws_free) {
+  ConstrainedWeights out;
+  const auto* f2 = find(laws_free, "F2");
+  const auto *o3 = find(optima, "F3"), *ob = find(optima, "F1b");
+  const Relation *r3 = nullptr, *rb = nullptr;
+  for (const auto& r : rels) {
+    if (r.name == "F3") r3 = &r;
+    if (r.name == "F1b") rb = &r;
+  }
+  if (!f2 || !o3 || !ob || !r3 || !rb || !find(laws_free, "F1b") || !find(laws_free, "F3"))
+    return out;
+  out.checked = true;
+  out.free = out.constrained = closure_weights_of(laws_free);
+  out.S_F3_min = out.S_F3 = o3->S_min;
+  out.S_F1b_min = out.S_F1b = ob->S_min;
+  out.margin_free = out.margin = f1b_invertibility_margins(laws_free);
+  bool ok = !out.margin.empty();
+  for (const double m : out.margin) ok = ok && m >= 0;
+  if (ok) return out;
+
+  const auto A = reach(*f2);
+  const auto& w0 = out.free;
+  const double M = kMaxJammingExponent;
+  // For given s the condition is linear in r on each branch (slope_min times s r):
+  //   r c_k >= d,  c_k = s (A_k - kInside) - q (1 - e/M),  d = p (s - 1 + e/M),
+  // with r q < p; so r lies in an interval, and the S of F3 is taken at the point of that
+  // interval nearest its free optimum (S rises away from its minimum over the scanned ranges)
+  auto r_for = [&](double s, double* r) {
+    double lo = std::max(r3->lo, 0.0), hi = std::min(r3->hi, w0.p / w0.q);
+    const double d = w0.p * (s - 1 + w0.e / M);
+    for (const double a : A) {
+      const double c = s * (a - kInside) - w0.q * (1 - w0.e / M);
+      if (c > 0)
+        lo = std::max(lo, d / c);
+      else if (c < 0)
+        hi = std::min(hi, d / c);
+      else if (d > 0)
+        return false;
+    }
+    // open at r = 0 and r q = p: the closure has no jamming exponent there
+    lo = std::max(lo, 1e-6);
+    hi = std::min(hi, w0.p / w0.q * (1 - 1e-6));
+    if (lo > hi) return false;
+    *r = std::clamp(w0.r, lo, hi);
+    return true;
+  };
+  auto S_of = [&](const Relation& rel, double w) { return quality_hh(rel.transform(pts, w)); };
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cost = [&](double s, double* r) {
+    if (!r_for(s, r)) return inf;
+    const double c = S_of(*rb, s) - ob->S_min + S_of(*r3, *r) - o3->S_min;
+    return std::isfinite(c) ? c : inf;
+  };
+  const double s_lo = std::max(rb->lo, 1e-3), s_hi = rb->hi;
+  double best = inf, s_best = w0.s, r_best = w0.r;
+  std::size_t k_best = 0;
+  for (std::size_t k = 0; k <= kGrid; ++k) {
+    const double s = s_lo + (s_hi - s_lo) * static_cast<double>(k) / kGrid;
+    double r = 0;
+    const double c = cost(s, &r);
+    if (c < best) {
+      best = c;
+      s_best = s;
+      r_best = r;
+      k_best = k;
+    }
+  }
+  out.moved = true;
+  if (!std::isfinite(best)) {
+    out.feasible = false;
+    out.note =
+        "no weights r (F3) and s (F1b) in the search ranges keep the F1b closure invertible "
+        "with F2's slopes at p = " +
+        std::to_string(w0.p) + ": predict --weights optimum uses the free optimum";
+    return out;
+  }
+  // golden section between the grid neighbours of the best grid point
+  const double h = (s_hi - s_lo) / kGrid;
+  double a = std::max(s_lo, s_lo + h * (static_cast<double>(k_best) - 1)),
+         b = std::min(s_hi, s_lo + h * (static_cast<double>(k_best) + 1));
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 30; ++it) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double r1 = 0, r2 = 0;
+    const double c1 = cost(x1, &r1), c2 = cost(x2, &r2);
+    for (const auto& [c, x, r] : {std::tuple{c1, x1, r1}, std::tuple{c2, x2, r2}})
+      if (c < best) {
+        best = c;
+        s_best = x;
+        r_best = r;
+      }
+    if (c1 < c2)
+      b = x2;
+    else
+      a = x1;
+  }
+  out.constrained.r = r_best;
+  out.constrained.s = s_best;
+  out.S_F3 = S_of(*r3, r_best);
+  out.S_F1b = S_of(*rb, s_best);
+  out.outside_S1 =
+      r_best < o3->lo_S1 || r_best > o3->hi_S1 || s_best < ob->lo_S1 || s_best > ob->hi_S1;
+  const double smin = f1b_slope_min(out.constrained);
+  out.margin.clear();
+  for (const double x : A) out.margin.push_back(x - smin);
+  char buf[300];
+  std::snprintf(
+      buf, sizeof buf,
+      "the free optimum (r = %.4f, s = %.4f) folds the F1b closure; constrained: "
+      "r = %.4f (S = %.2fx S_min), s = %.4f (S = %.2fx S_min), total S increase %.3g%s",
+      w0.r, w0.s, r_best, out.S_F3 / o3->S_min, s_best, out.S_F1b / ob->S_min, best,
+      out.outside_S1 ? " (outside the S+1 interval: the data prefer a folding closure)" : "");
+  out.note = buf;
+  return out;
+}
+
+}  // namespace densus::analysis
