@@ -492,7 +492,7 @@ def main(sm):
               "(`collapse`, Eqs. 9–20). Errors are one standard deviation (fit covariance, "
               "scaled by sqrt(χ²/dof) where that exceeds 1). Amplitudes are logarithms.", "",
               "| system | from | law | parameter | value | paper |", "|---|---|---|---|---|---|"]
-    ratio_rows, weight_rows, notes = [], [], []
+    ratio_rows, weight_rows, notes, constraint_notes = [], [], [], []
     for s in systems:
         kind = sm.params.kinds[s]
         fs = status(f"{out}/fit/{s}.status")
@@ -520,6 +520,9 @@ def main(sm):
                 f"| {s} | {rel} | {o['weight']} | {fmt(o['optimum'])} | [{fmt(lo)}, {fmt(hi)}] | "
                 f"{fmt(o['bootstrap_sd'])} | {fmt(o['S_min'])} | {fmt(o['paper_value'])} | "
                 f"{fmt(o['S_at_paper_value'])} |")
+        cc = col.get("closure_constraint")
+        if cc and cc.get("note"):
+            constraint_notes.append(f"- {s}: {cc['note']}")
     lines.append("")
     if notes:
         lines += ["Steps that did not succeed:", ""] + notes + [""]
@@ -552,6 +555,10 @@ def main(sm):
                   "`J/Θ_s^s`. Interval: S ≤ S_min + 1; sd: bootstrap over runs.", "",
                   "| system | relation | weight | optimum | S+1 interval | bootstrap sd | S_min | "
                   "paper | S(paper) |", "|---|---|---|---|---|---|---|---|---|"] + weight_rows + [""]
+        if constraint_notes:
+            lines += ["The predictions with `--weights optimum` use the optimised weights moved, "
+                      "where the free optimum would fold the F1b closure, to the nearest (r, s) "
+                      "that keeps it invertible (docs/predict.md §9):", ""] + constraint_notes + [""]
 
     lines += findings(out, systems, sm.params.kinds, runs)
 

@@ -8,11 +8,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(a) J/Θ_s^{1.15} = F_{1b}(φ)' @FL
+set title '(a) J/Θ_s^{1.08} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/Θ_s^{1.15}' @FL
+set ylabel 'J/Θ_s^{1.08}' @FL
 set tics @FS
-set yrange [0.0267253208:12.2633687]
+set yrange [0.01932337773:9.284655726]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 0 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
@@ -52,11 +52,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(c) J/(μ^{0.315} Θ_s) = F_3(φ)' @FL
+set title '(c) J/(μ^{0.447} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/(μ^{0.315} Θ_s)' @FL
+set ylabel 'J/(μ^{0.447} Θ_s)' @FL
 set tics @FS
-set yrange [0.02259293472:7.252795546]
+set yrange [0.0282528176:7.712710036]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 12 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \

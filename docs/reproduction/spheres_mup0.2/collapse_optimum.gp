@@ -34,11 +34,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J/Θ_s^{1.07} = F_{1b}(φ)' @FL
+set title '(b) J/Θ_s^{0.995} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/Θ_s^{1.07}' @FL
+set ylabel 'J/Θ_s^{0.995}' @FL
 set tics @FS
-set yrange [0.001571349845:5.876525701]
+set yrange [0.001156912716:4.963513948]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 11 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
@@ -86,11 +86,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) J/(μ^{0.254} Θ_s) = F_3(φ)' @FL
+set title '(d) J/(μ^{0.389} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/(μ^{0.254} Θ_s)' @FL
+set ylabel 'J/(μ^{0.389} Θ_s)' @FL
 set tics @FS
-set yrange [0.002167197196:7.825664693]
+set yrange [0.002912289859:13.40359025]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 31 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \

@@ -32,11 +32,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(b) J/Θ_s^{1.1} = F_{1b}(φ)' @FL
+set title '(b) J/Θ_s^{1.02} = F_{1b}(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/Θ_s^{1.1}' @FL
+set ylabel 'J/Θ_s^{1.02}' @FL
 set tics @FS
-set yrange [0.003577989482:6.449886723]
+set yrange [0.002403146514:5.290052305]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 9 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
@@ -80,11 +80,11 @@ set mxtics
 set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
-set title '(d) J/(μ^{0.288} Θ_s) = F_3(φ)' @FL
+set title '(d) J/(μ^{0.46} Θ_s) = F_3(φ)' @FL
 set xlabel 'φ' @FL
-set ylabel 'J/(μ^{0.288} Θ_s)' @FL
+set ylabel 'J/(μ^{0.46} Θ_s)' @FL
 set tics @FS
-set yrange [0.004971854355:4.840431545]
+set yrange [0.006931339972:5.022642132]
 set logscale y
 set format y '10^{%T}'
 plot 'collapse_optimum.dat' index 25 using 1:2 with points pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
