@@ -18,6 +18,7 @@ analysis:
   delta: 0.1
   bootstrap: 200
   weights: paper
+  weights_also: [optimum]  # the same predictions with the optimised weights, as a report table
   closure: auto
 sphere_series: &spheres
   particles: spheres

@@ -59,6 +59,7 @@ analysis:
   delta: 0.4
   bootstrap: 50
   weights: paper         # master curves used by the predictions: paper | optimum
+  weights_also: [optimum]  # the same predictions again with these, as a table in the report
   closure: auto
 systems:
   spheres_mup0.2:

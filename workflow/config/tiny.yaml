@@ -14,6 +14,7 @@ analysis:
   delta: 0.1
   bootstrap: 5
   weights: paper
+  weights_also: [optimum]  # the same predictions with the optimised weights, as a report table
   closure: auto
 systems:
   spheres_mup0.2:

@@ -103,3 +103,34 @@ rule predict:
         "-o {params.prefix}; "
         "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
         "echo 'collapse failed, see its status' > {log}; fi"
+
+rule predict_weights:
+    """The same prediction with another weight set (config analysis.weights_also, e.g.
+    optimum), for the report's comparison of the two."""
+    wildcard_constraints:
+        weights="paper|optimum|optimum-free",
+    input:
+        collapse=OUT + "/collapse/{system}.status",
+        measured=OUT + "/average/{system}/{run}.h5",
+        table=_table,
+    output:
+        status=OUT + "/predict_weights/{weights}/{system}/{run}.status",
+    log:
+        OUT + "/logs/predict_weights/{weights}/{system}/{run}.log",
+    params:
+        prefix=OUT + "/predict_weights/{weights}/{system}/{run}",
+        relations=OUT + "/collapse/{system}.h5",
+        table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
+        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+        # predict_nbins (config, per unseen run): solve and compare on coarser bins
+        nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
+    shell:
+        "if grep -q '^ok' {input.collapse}; then "
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
+        "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
+        "$( [ -n '{params.nbins}' ] && echo --nbins {params.nbins} ) "
+        "--weights {wildcards.weights} --closure {ANALYSIS[closure]} --phi {ANALYSIS[phi]} "
+        "-o {params.prefix}; "
+        "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
+        "echo 'collapse failed, see its status' > {log}; fi"

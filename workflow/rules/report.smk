@@ -44,6 +44,10 @@ rule state_points:
 rule report:
     input:
         figures=[f"{OUT}/report/{s}/report.md" for s in config["systems"]],
+        # predictions with the other weight sets (analysis.weights_also), for comparison
+        other_weights=[f"{OUT}/predict_weights/{w}/{k}.status"
+                       for w in ANALYSIS.get("weights_also", [])
+                       for s in config["systems"] for k in points_of(s, "unseen", "inhomogeneous")],
         points=OUT + "/report/state_points.csv",
         windows=OUT + "/report/steady_state.csv",
     output:
@@ -53,6 +57,8 @@ rule report:
         runs=RUNS,
         points=POINTS,
         seeds=SEEDS,
+        weights=ANALYSIS["weights"],
+        weights_also=ANALYSIS.get("weights_also", []),
         systems=list(config["systems"]),
         kinds={s: v["particles"] for s, v in config["systems"].items()},
         name=config["name"],

@@ -285,13 +285,14 @@ def flow_of(r):
     return f"Kolmogorov κ {float(k.group(1)):g}" if k else "—"
 
 
-def prediction(out, key):
-    """(status, errors) of one prediction; errors: dict phi, J, mu, Theta_s, P_ratio or None."""
-    st = status(f"{out}/predict/{key}.status")
+def prediction(out, key, folder="predict"):
+    """(status, errors) of one prediction; errors: dict phi, J, mu, Theta_s, P_ratio or None.
+    folder: predict (the config's weights) or predict_weights/<set> (analysis.weights_also)."""
+    st = status(f"{out}/{folder}/{key}.status")
     if st != "ok":
         return st, None
     try:
-        with open(f"{out}/predict/{key}.txt") as f:
+        with open(f"{out}/{folder}/{key}.txt") as f:
             txt = f.read()
     except OSError:
         return "ok, but no text output", None
@@ -372,7 +373,7 @@ PRED_Q = ("phi", "J", "mu", "Theta_s")
 PRED_TOL = {"phi": 0.05, "J": 0.3, "mu": 0.3, "Theta_s": 0.3}
 
 
-def predictions_section(out, runs):
+def predictions_section(out, runs, weights="paper", weights_also=()):
     head = ["| system | run | flow | φ̄ | status | P pred / meas | φ | J | μ | Θ_s | measured inside "
             "the 68 % band |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     held, train, done = [], [], []
@@ -392,7 +393,8 @@ def predictions_section(out, runs):
         (held if r["role"] == "unseen" else train).append(row)
     lines = ["## Predictions from U(y) alone", "",
              "`densus-analyze predict --measured`: the profiles predicted from the imposed U(y) "
-             "alone (scaling relations of the collapse, paper weights) against the simulated ones "
+             f"alone (scaling relations of the collapse, `--weights {weights}`) against the "
+             "simulated ones "
              "(each state point's profile averaged over its seeds, `average/`); "
              "RMS relative error sqrt(mean(((pred − meas)/meas)²)) over the bins, and the ratio of "
              "the predicted to the measured mean pressure.", "",
@@ -412,6 +414,26 @@ def predictions_section(out, runs):
                   + (f" ({', '.join(ok)})" if ok else "") + ".", ""]
     if train:
         lines += ["### Runs of the collapse (in-sample, for reference)", ""] + head + train + [""]
+    for w in weights_also:
+        rows, n_ok, n = [], 0, 0
+        for key, r in runs.items():
+            if r["role"] not in ("unseen", "inhomogeneous"):
+                continue
+            n += 1
+            st, err = prediction(out, key, f"predict_weights/{w}")
+            sys_, run = key.split("/", 1)
+            role = "held out" if r["role"] == "unseen" else "in-sample"
+            if err:
+                n_ok += 1
+                rows.append(f"| {sys_} | {run} | {role} | ok | {fmt(err['P_ratio'])} | "
+                            + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + " |")
+            else:
+                rows.append(f"| {sys_} | {run} | {role} | {st.replace('|', '/')} | | | | | |")
+        lines += [f"### The same runs with `--weights {w}` (the main tables: `--weights {weights}`)",
+                  "", f"{n_ok} of {n} converge (the optimised weights: report section \"Optimised "
+                  "weights\", moved where needed so that the F1b closure stays invertible).", "",
+                  "| system | run | role | status | P pred / meas | φ | J | μ | Θ_s |",
+                  "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
     return lines
 
 
@@ -562,7 +584,7 @@ def main(sm):
 
     lines += findings(out, systems, sm.params.kinds, runs)
 
-    lines += predictions_section(out, runs)
+    lines += predictions_section(out, runs, sm.params.weights, list(sm.params.weights_also))
 
     lines += seed_spread_section(out, runs)
 
