@@ -24,6 +24,7 @@
 
 #include "closure_calibration.hpp"
 #include "collapse.hpp"
+#include "collapse_relations.hpp"
 #include "error.hpp"
 #include "fit_laws.hpp"
 #include "measured_run.hpp"
@@ -36,21 +37,13 @@ using namespace densus::analysis;
 
 namespace {
 const std::string dir = DENSUS_SMALL_DATA;
-
-struct Relations {
-  PointSet set;
-  double phi_JH = std::nan("");
-  std::vector<LawFit> laws;
-  System sys = System::spheres;
-};
+using test::calibrated;
+using test::law;
+using test::Relations;
 
 // as `collapse`: phi_J^H from the homogeneous points, master curves with the paper's weights or
 // the optimised ones `collapse` found on these points
 Relations relations_of(const std::string& name, System sys, bool optimum = false) {
-  Relations r;
-  r.sys = sys;
-  r.set = load_points({dir + "/" + name + "_points.csv"}, PhiEstimator::overlap);
-  r.phi_JH = fit_homogeneous_laws(r.set.homogeneous(), true)[1].value[0];
   auto spec = paper_spec(sys);
   if (optimum && sys == System::spheres) {
     spec.f2_p = 1.37201171875;   // as `collapse` found them (to the last digit: the calibration
@@ -62,8 +55,7 @@ Relations relations_of(const std::string& name, System sys, bool optimum = false
     spec.f1b_s = 1.10291015625;
   }
   spec.f2_q = 2 - spec.f2_p;
-  r.laws = fit_master_curves(r.set.points, spec, r.phi_JH);
-  return r;
+  return test::relations_from(dir + "/" + name + "_points.csv", sys, spec);
 }
 
 using Run = test::MeasuredRun;
@@ -73,22 +65,6 @@ using Run = test::MeasuredRun;
 Run run_of(const std::string& file, bool two_harmonic = false) {
   return two_harmonic ? test::measured_run(dir + "/" + file, 0.044, 0.008)
                       : test::measured_run(dir + "/" + file);
-}
-
-Closure calibrated(const Relations& rel, ClosureMode mode, double phi_bar,
-                   CalibrationResult* out = nullptr) {
-  const auto cal = calibrate_closure(rel.laws, rel.set.points, rel.sys, mode, rel.phi_JH, 0.005);
-  if (out) *out = cal;
-  Closure cl(cal.laws, rel.sys, mode, rel.phi_JH);
-  cl.set_largest_root(cal.largest_root);
-  cl.restrict_to_data(data_range(rel.set.points).phi_lo, phi_bar);
-  return cl;
-}
-
-const LawFit& law(const std::vector<LawFit>& laws, const std::string& name) {
-  for (const auto& l : laws)
-    if (l.name == name) return l;
-  throw InputError("no law " + name);
 }
 
 double densest_ih(const Relations& rel) {

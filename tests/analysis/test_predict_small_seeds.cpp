@@ -20,6 +20,7 @@
 
 #include "closure_calibration.hpp"
 #include "collapse.hpp"
+#include "collapse_relations.hpp"
 #include "error.hpp"
 #include "fit_laws.hpp"
 #include "measured_run.hpp"
@@ -32,39 +33,14 @@ using namespace densus::analysis;
 
 namespace {
 const std::string dir = DENSUS_SMALL_SEEDS_DATA;
-
-struct Relations {
-  PointSet set;
-  double phi_JH = std::nan("");
-  std::vector<LawFit> laws;
-  System sys = System::spheres;
-};
+using test::calibrated;
+using test::law;
+using test::Relations;
 
 // as `collapse` with the paper's weights: phi_J^H from the homogeneous points, then the master
 // curves
 Relations relations_of(const std::string& name, System sys) {
-  Relations r;
-  r.sys = sys;
-  r.set = load_points({dir + "/" + name + "_points.csv"}, PhiEstimator::overlap);
-  r.phi_JH = fit_homogeneous_laws(r.set.homogeneous(), true)[1].value[0];
-  r.laws = fit_master_curves(r.set.points, paper_spec(sys), r.phi_JH);
-  return r;
-}
-
-const LawFit& law(const std::vector<LawFit>& laws, const std::string& name) {
-  for (const auto& l : laws)
-    if (l.name == name) return l;
-  throw InputError("no law " + name);
-}
-
-Closure calibrated(const Relations& rel, ClosureMode mode, double phi_bar,
-                   CalibrationResult* out = nullptr) {
-  const auto cal = calibrate_closure(rel.laws, rel.set.points, rel.sys, mode, rel.phi_JH, 0.005);
-  if (out) *out = cal;
-  Closure cl(cal.laws, rel.sys, mode, rel.phi_JH);
-  cl.set_largest_root(cal.largest_root);
-  cl.restrict_to_data(data_range(rel.set.points).phi_lo, phi_bar);
-  return cl;
+  return test::relations_from(dir + "/" + name + "_points.csv", sys, paper_spec(sys));
 }
 
 std::vector<double> measured_J(const std::string& file) {
