@@ -23,6 +23,10 @@ SCRIPTS = Path(workflow.basedir) / "scripts"
 OUT = config.get("results", "results") + "/" + config["name"]
 ENGINE = config["engine"]
 ANALYSIS = config["analysis"]
+for _w in ANALYSIS.get("weights_also", []):
+    if _w not in ("paper", "optimum", "optimum-free"):
+        raise ValueError(f"analysis.weights_also: {_w!r} is invalid: must be paper, optimum "
+                         "or optimum-free")
 if "seeds" in ENGINE and "seed" in ENGINE:
     raise ValueError("engine: give seeds (a list) or seed (one), not both")
 SEEDS = [int(x) for x in ENGINE.get("seeds", [ENGINE.get("seed", 1)])]
