@@ -6,6 +6,7 @@ add_library(densus_engine STATIC
   core/scene.cpp
   core/spatial_order.cpp
   forces/pair_forces.cpp
+  forces/pair_batch.cpp
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
   integrate/lubrication_splitting.cpp
@@ -40,3 +41,8 @@ if(DENSUS_NATIVE)
   # GCC 12 reports a false maybe-uninitialized inside its own avx512fintrin.h (Eigen code).
   target_compile_options(densus_engine PUBLIC -march=native -Wno-maybe-uninitialized)
 endif()
+# The vectorised pair loop (forces/pair_batch.cpp): sqrt without errno and selects of values
+# that may be inf or NaN (no FP traps are used) so that it vectorises,
+# and glibc's vector maths library for its logarithm.
+set_source_files_properties(forces/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+target_link_libraries(densus_engine PUBLIC mvec)

@@ -172,6 +172,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   offset_at_build_ = box.unwrapped_offset();
   n_at_build_ = n;
   ++builds_;
+  ++generation_;
 }
 
 void NeighbourList::permute(const std::vector<Index>& new_index) {
@@ -226,6 +227,7 @@ void NeighbourList::permute(const std::vector<Index>& new_index) {
   impulse_ = std::move(impulse);
   impulse_before_ = std::move(impulse_before);
   x_at_build_ = std::move(x_at_build);
+  ++generation_;
 }
 
 void NeighbourList::set_pair_state(Index i, Index j, const Vec3& s, double impulse,

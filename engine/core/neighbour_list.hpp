@@ -26,7 +26,13 @@ class NeighbourList {
   double skin() const { return skin_; }
   double gap_rel() const { return gap_rel_; }
   std::int64_t builds() const { return builds_; }
+  // Changes whenever the listed pairs or their indices change (a build or a permute), so
+  // that structures derived from the list (forces/pair_batch.hpp) know to rebuild.
+  std::int64_t generation() const { return generation_; }
   std::size_t pair_count() const { return partners_.size(); }
+  // Positions and Lees-Edwards offset at the last build (what needs_rebuild compares with).
+  const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
+  double offset_at_build() const { return offset_at_build_; }
 
   // CSR half list: partners of i (all > i, ascending) are partners()[offsets()[i] ..
   // offsets()[i+1]).
@@ -60,6 +66,7 @@ class NeighbourList {
   std::vector<Vec3> x_at_build_;
   double offset_at_build_ = 0;
   std::int64_t builds_ = 0;
+  std::int64_t generation_ = 0;
   Index n_at_build_ = -1;
 };
 

@@ -41,10 +41,13 @@ inline double squeeze_coefficient(double eta, double ai, double aj, double h_eff
 // Log shear resistance. SPEC: 6 pi eta a_i * 4 b (2 + b + 2 b^2) / (15 (1 + b)^3), b = a_j/a_i.
 // Multiplied out this is 6 pi eta * 4 a_i a_j (2 a_i^2 + a_i a_j + 2 a_j^2) / (15 (a_i+a_j)^3),
 // symmetric in i and j, so the pair force obeys Newton's third law for unequal radii.
-inline double shear_log_coefficient(double eta, double ai, double aj, double a_min, double h_eff) {
+// shear_log_shape is the coefficient without its ln(a'/h_eff) factor.
+inline double shear_log_shape(double eta, double ai, double aj) {
   const double s = ai + aj;
-  const double shape = 4 * ai * aj * (2 * ai * ai + ai * aj + 2 * aj * aj) / (15 * s * s * s);
-  return 6 * pi * eta * shape * std::log(a_min / h_eff);
+  return 6 * pi * eta * 4 * ai * aj * (2 * ai * ai + ai * aj + 2 * aj * aj) / (15 * s * s * s);
+}
+inline double shear_log_coefficient(double eta, double ai, double aj, double a_min, double h_eff) {
+  return shear_log_shape(eta, ai, aj) * std::log(a_min / h_eff);
 }
 
 // True when the pair is within the lubrication range h <= h_out a'.

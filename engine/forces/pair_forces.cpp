@@ -66,7 +66,10 @@ struct FastImage {
 
 PairForces::PairForces(std::optional<LubricationParams> lubrication,
                        std::optional<ContactParams> contact, double skin)
-    : lub_(lubrication), contact_(contact), list_(skin, max_gap_rel(lubrication)) {
+    : lub_(lubrication),
+      contact_(contact),
+      list_(skin, max_gap_rel(lubrication)),
+      batch_(lubrication, contact) {
   if (lub_) lub_->validate();
   if (contact_) contact_->validate();
 }
@@ -124,6 +127,11 @@ void PairForces::apply(Scene& scene) {
         "LubricationSplitting ran after it last step: add it to scene.engines after the force "
         "engines and before VelocityVerlet");
   squeeze_taken_ = !(squeeze_split_ && lub_);
+  if (fast_path_ && batch_.handles(scene, squeeze_split_)) {
+    squeeze_pairs_.clear();
+    batch_.apply(scene, list_);  // it keeps the list up to date
+    return;
+  }
   update_neighbours(scene);
   const bool stress = scene.particle_stress_requested();
   if (lub_ && contact_) {

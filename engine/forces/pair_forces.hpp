@@ -9,6 +9,7 @@
 #include "core/neighbour_list.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/pair_batch.hpp"
 #include "forces/squeeze_pair.hpp"
 
 namespace densus {
@@ -44,6 +45,13 @@ class PairForces final : public Engine {
   // Marks this step's squeeze pairs as integrated (checked at the next step).
   void take_squeeze_pairs() { squeeze_taken_ = true; }
 
+  // The vectorised loop over active pairs (forces/pair_batch.hpp) computes the steps it
+  // handles; off = the generic loop always (same results to rounding; for tests and
+  // benchmarks).
+  void set_fast_path(bool on) { fast_path_ = on; }
+  bool fast_path() const { return fast_path_; }
+  const PairBatch& batch() const { return batch_; }
+
  private:
   template <bool Lub, bool Contact, bool Stress>
   void loop(Scene& scene);
@@ -58,6 +66,8 @@ class PairForces final : public Engine {
   bool squeeze_taken_ = true;
   std::vector<SqueezePair> squeeze_pairs_;
   std::vector<std::vector<SqueezePair>> sq_buf_;  // per thread, concatenated in thread order
+  PairBatch batch_;
+  bool fast_path_ = true;
 };
 
 }  // namespace densus

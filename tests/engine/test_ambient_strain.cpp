@@ -40,6 +40,9 @@ std::array<Vec3, 2> pair_forces(std::shared_ptr<Flow> flow, const Pair& q, bool 
   lub.log_term = false;
   lub.ambient_strain = ambient;
   auto pairs = std::make_shared<PairForces>(lub, std::nullopt);
+  // Both forms from the same (generic) loop, so that where they agree they agree exactly; the
+  // fast loop of the default form is checked against it in test_pair_batch.cpp.
+  pairs->set_fast_path(false);
   s.engines = {pairs};
   if (path == Path::Implicit) s.engines.push_back(std::make_shared<LubricationSplitting>(pairs));
   s.set_dt(dt);

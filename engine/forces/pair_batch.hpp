@@ -1,0 +1,95 @@
+// The explicit step's fast pair loop (issue 7 point 5): the same two built-in laws as the
+// generic loop of PairForces (regularised lubrication, SPEC §3.2; Hookean contact with a
+// Coulomb-capped spring, SPEC §3.3), computed on a compact list of the pairs that can
+// interact, in a loop without branches that the compiler vectorises.
+//
+// Why it is faster than the generic loop:
+// - Active pairs. The neighbour list holds every pair within reach + skin; a third to a half of
+//   them are beyond the lubrication cut-off at any step, and each costs a minimum image and an
+//   unpredictable branch. ActivePairs keeps only the pairs within reach + margin (margin much
+//   smaller than the skin), rebuilt from the neighbour list when particles may have moved
+//   margin/2 (same criterion as the list's own, a pass over the listed pairs: no cell binning).
+// - Structure of arrays and no branches. Each chunk of active pairs is computed with selects
+//   instead of ifs (in range, touching, sliding), so `#pragma omp simd` vectorises it, and the
+//   forces are scattered to the particles in a second, scalar pass.
+// - Vector units chosen at run time (GCC target_clones: x86-64-v4, v3 or baseline), so
+//   binaries stay portable.
+//
+// It covers what the explicit integrator needs on steps without per-particle stress: the
+// explicit squeeze, the log term on or off, contact with or without friction. PairForces uses
+// the generic loop for everything else (split squeeze, ambient strain, per-particle stress).
+// Results agree with the generic loop to rounding (tests/engine/test_pair_batch.cpp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/neighbour_list.hpp"
+#include "core/particles.hpp"
+#include "core/types.hpp"
+#include "forces/hookean_contact.hpp"
+#include "forces/lubrication.hpp"
+
+namespace densus {
+
+class Scene;
+
+// The listed pairs within interaction reach + margin, as arrays, with each pair's constants.
+class ActivePairs {
+ public:
+  explicit ActivePairs(double margin);
+  // Brings the neighbour list (when due: NeighbourList::needs_rebuild) and then this list up
+  // to date. This list is rebuilt when the neighbour list changed (generation) or when a pair
+  // may have come from beyond reach + margin into reach: 2 max|displacement| + 3 |Lees-Edwards
+  // offset change| > margin since its last build. Returns true when it rebuilt.
+  bool update(NeighbourList& list, const Particles& p, const Box& box,
+              const std::optional<LubricationParams>& lub);
+  std::size_t size() const { return count_; }  // the arrays hold kChunk padding pairs more
+  std::int64_t builds() const { return builds_; }
+  double margin() const { return margin_; }
+
+  std::vector<std::int32_t> i, j;  // particles, i < j
+  std::vector<std::int64_t> k;     // the pair's index in the neighbour list (its spring)
+  std::vector<double> reach2;      // (a_i + a_j + h_out a')^2: interaction range squared
+  std::vector<double> zeta_h;      // squeeze coefficient times h_eff (SPEC §3.2)
+  std::vector<double> log_shape;   // log shear coefficient / ln(a'/h_eff) (shear_log_shape)
+  std::vector<double> h_floor;     // h_c a' (1 without lubrication)
+  std::vector<double> a_min;       // a'
+
+ private:
+  void build(const NeighbourList& list, const Particles& p, const Box& box,
+             const std::optional<LubricationParams>& lub);
+  double margin_;
+  std::size_t count_ = 0;
+  std::int64_t generation_ = -1;
+  std::int64_t builds_ = 0;
+  std::vector<Vec3> x_at_build_;
+  double offset_at_build_ = 0;
+  // At the last build: largest displacement and offset change since the neighbour list's.
+  double moved_before_ = 0, offset_before_ = 0;
+};
+
+class PairBatch {
+ public:
+  PairBatch(std::optional<LubricationParams> lub, std::optional<ContactParams> contact,
+            double margin = 0.06);
+  // True when this loop computes the step as the generic one would: explicit squeeze, no
+  // ambient-strain form, no per-particle stress requested.
+  bool handles(const Scene& scene, bool squeeze_split) const;
+  // Adds the pair forces and torques to the particles, the virials and contact count to
+  // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
+  void apply(Scene& scene, NeighbourList& list);
+  const ActivePairs& active() const { return active_; }
+
+ private:
+  template <bool Log>
+  void run(Scene& scene, NeighbourList& list);
+  std::optional<LubricationParams> lub_;
+  std::optional<ContactParams> contact_;
+  ActivePairs active_;
+  std::vector<std::vector<Vec3>> f_buf_, t_buf_;  // threads > 0 scatter here
+};
+
+}  // namespace densus

@@ -1,0 +1,160 @@
+// The vectorised explicit pair loop (forces/pair_batch.hpp) against the generic loop of
+// PairForces: the same forces, torques, virials, contact count and springs, step after step,
+// in every case it handles (log term, friction, Lees-Edwards images, bidisperse radii), and
+// its active-pair list kept complete as particles move.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "helpers.hpp"
+
+using namespace densus;
+
+namespace {
+
+struct Snapshot {
+  std::vector<Vec3> f, t, springs;
+  Mat3 wc, wl;
+  Index contacts;
+};
+
+// One evaluation of the pair laws of `laws` on a copy of the scene's state, with the fast
+// path on or off, starting from the springs of `history` (the scene's running pair loop).
+Snapshot forces_of(const Scene& s, const PairForces& laws, const PairForces& history, bool fast) {
+  Scene c = s;  // shares nothing that the evaluation changes: a fresh PairForces below
+  auto p = std::make_shared<PairForces>(laws.lubrication(), laws.contact(), 0.3);
+  p->set_fast_path(fast);
+  p->update_neighbours(c);
+  // Carry the springs over, so that the contact history is the same in both.
+  const auto& from = history.neighbours();
+  for (Index i = 0; i < c.particles.size(); ++i)
+    for (std::int64_t k = from.offsets()[i]; k < from.offsets()[i + 1]; ++k)
+      if (from.pair_state()[k].squaredNorm() > 0)
+        p->neighbours().set_pair_state(i, from.partners()[k], from.pair_state()[k]);
+  std::fill(c.particles.f.begin(), c.particles.f.end(), Vec3::Zero());
+  std::fill(c.particles.t.begin(), c.particles.t.end(), Vec3::Zero());
+  c.sums.clear();
+  p->apply(c);
+  Snapshot out{c.particles.f,  c.particles.t, {}, c.sums.virial_contact, c.sums.virial_lubrication,
+               c.sums.contacts};
+  const auto& nl = p->neighbours();
+  for (Index i = 0; i < c.particles.size(); ++i)
+    for (std::int64_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k)
+      out.springs.push_back(nl.pair_state()[k]);
+  return out;
+}
+
+double max_abs(const std::vector<Vec3>& a) {
+  double m = 0;
+  for (const Vec3& v : a) m = std::max(m, v.cwiseAbs().maxCoeff());
+  return m;
+}
+
+double max_diff(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double m = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  return m;
+}
+
+void expect_same(const Snapshot& fast, const Snapshot& generic) {
+  ASSERT_EQ(fast.f.size(), generic.f.size());
+  // Rounding only: the two loops sum in different orders and factor the coefficients
+  // differently (libmvec's log is within 4 ulp).
+  const double tol = 1e-11;
+  EXPECT_LE(max_diff(fast.f, generic.f), tol * max_abs(generic.f));
+  EXPECT_LE(max_diff(fast.t, generic.t), tol * std::max(1.0, max_abs(generic.t)));
+  EXPECT_LE((fast.wc - generic.wc).cwiseAbs().maxCoeff(),
+            tol * generic.wc.cwiseAbs().maxCoeff() + 1e-300);
+  EXPECT_LE((fast.wl - generic.wl).cwiseAbs().maxCoeff(),
+            tol * generic.wl.cwiseAbs().maxCoeff() + 1e-300);
+  EXPECT_EQ(fast.contacts, generic.contacts);
+  ASSERT_EQ(fast.springs.size(), generic.springs.size());
+  EXPECT_LE(max_diff(fast.springs, generic.springs),
+            tol * std::max(1e-12, max_abs(generic.springs)));
+}
+
+}  // namespace
+
+TEST(PairBatch, SameForcesAsTheGenericLoopAlongAShearedRun) {
+  // Dense, frictional and frictionless, log term on and off: after every few steps of a
+  // sheared run (springs loading, sliding at the Coulomb cap, pairs entering and leaving
+  // range, images across the sheared boundary) both loops give the same step.
+  for (const double mu_p : {0.0, 0.5}) {
+    for (const bool log_term : {false, true}) {
+      SCOPED_TRACE("mu_p " + std::to_string(mu_p) + " log " + std::to_string(log_term));
+      // A fast shear (Stokes number 0.5) so that contacts form within the test's few steps.
+      auto sys = test::sheared_packing(300, 0.58, mu_p, 0.5, 7, log_term);
+      Index springs_seen = 0, contacts_seen = 0;
+      for (int round = 0; round < 6; ++round) {
+        sys.scene.run(400);
+        const Snapshot fast = forces_of(sys.scene, *sys.pairs, *sys.pairs, true);
+        const Snapshot generic = forces_of(sys.scene, *sys.pairs, *sys.pairs, false);
+        expect_same(fast, generic);
+        contacts_seen += generic.contacts;
+        for (const Vec3& s : generic.springs) springs_seen += s.squaredNorm() > 0 ? 1 : 0;
+      }
+      // The comparison must have covered contacts and, with friction, loaded springs.
+      EXPECT_GT(contacts_seen, 100) << contacts_seen;
+      if (mu_p > 0) {
+        EXPECT_GT(springs_seen, 50);
+      }
+    }
+  }
+}
+
+TEST(PairBatch, TheSceneUsesItAndTheActiveListStaysComplete) {
+  // A run with the fast path gives the same trajectory as one with the generic loop (to the
+  // growth of rounding over the run), which fails if the active list ever missed a pair
+  // that came into range: the margin test would then drop a force at O(1).
+  auto a = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true);
+  auto b = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true);
+  b.pairs->set_fast_path(false);
+  const Index steps = 3000;
+  a.scene.run(steps);
+  b.scene.run(steps);
+  // The fast path ran, and rebuilt its active list more often than the neighbour list.
+  EXPECT_GT(a.pairs->batch().active().builds(), a.pairs->neighbours().builds());
+  EXPECT_GT(a.pairs->batch().active().size(), 0u);
+  double dx = 0;
+  for (Index i = 0; i < a.scene.particles.size(); ++i) {
+    Vec3 d = a.scene.particles.x[i] - b.scene.particles.x[i];
+    a.scene.box.minimum_image(d);
+    dx = std::max(dx, d.norm());
+  }
+  EXPECT_LT(dx, 1e-6) << "largest position difference after " << steps << " steps";
+  const auto oa = a.scene.observables(), ob = b.scene.observables();
+  EXPECT_NEAR(oa.pressure, ob.pressure, 1e-6 * std::abs(ob.pressure));
+  EXPECT_NEAR(oa.shear_stress, ob.shear_stress, 1e-6 * std::abs(ob.shear_stress));
+}
+
+TEST(PairBatch, BidisperseAndContactOnlyAndLubricationOnly) {
+  // Radii 1 and 1.4 (the paper's bidisperse packings): pair constants per pair type.
+  for (const int laws : {0, 1, 2}) {  // both, contact only, lubrication only
+    SCOPED_TRACE("laws " + std::to_string(laws));
+    auto sys = test::sheared_packing(300, 0.55, 0.3, 0.05, 5, true);
+    ASSERT_GT(
+        *std::max_element(sys.scene.particles.radius.begin(), sys.scene.particles.radius.end()),
+        *std::min_element(sys.scene.particles.radius.begin(), sys.scene.particles.radius.end()));
+    sys.scene.run(600);
+    std::optional<LubricationParams> lub = sys.pairs->lubrication();
+    std::optional<ContactParams> con = sys.pairs->contact();
+    if (laws == 1) lub.reset();
+    if (laws == 2) con.reset();
+    const PairForces only(lub, con, 0.3);
+    expect_same(forces_of(sys.scene, only, *sys.pairs, true),
+                forces_of(sys.scene, only, *sys.pairs, false));
+  }
+}
+
+TEST(PairBatch, NotUsedWhereItDoesNotApply) {
+  // Per-particle stress, the split squeeze and the ambient-strain form stay with the generic
+  // loop (the fast path computes none of them).
+  auto sys = test::sheared_packing(200, 0.5, 0.2, 0.05, 3);
+  EXPECT_TRUE(sys.pairs->batch().handles(sys.scene, false));
+  EXPECT_FALSE(sys.pairs->batch().handles(sys.scene, true));
+  LubricationParams amb;
+  amb.ambient_strain = true;
+  const PairForces ambient(amb, ContactParams{}, 0.3);
+  EXPECT_FALSE(ambient.batch().handles(sys.scene, false));
+}
