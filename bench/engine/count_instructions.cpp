@@ -7,7 +7,8 @@
 // permutation: a scene built elsewhere, or a long run's diffusion and migration) or sorted
 // (scrambled, then Scene::sort_particles, as the scene scripts do every 1000 steps).
 //   callgrind_annotate callgrind.out.<pid>
-// Natively it prints the wall and CPU time of the same steps. With DENSUS_BENCH_WAIT=FILE it
+// Natively it prints the wall and CPU time of the same steps. DENSUS_GENERIC_PAIR_LOOP=1 runs
+// the generic pair loop instead of the vectorised explicit one. With DENSUS_BENCH_WAIT=FILE it
 // writes FILE.ready once the state is prepared and waits for FILE to exist before timing, so
 // that several sizes prepared in parallel can be timed one after another on an idle machine.
 #if __has_include(<valgrind/callgrind.h>)
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
     c.scene->reorder(perm);  // contact history and impulses follow the particles
     if (order == "sorted") c.scene->sort_particles();
   }
+  // DENSUS_GENERIC_PAIR_LOOP=1: the generic pair loop on every step (PairForces::set_fast_path),
+  // for before/after comparisons of the vectorised explicit loop (forces/pair_batch.hpp).
+  const bool generic = std::getenv("DENSUS_GENERIC_PAIR_LOOP") != nullptr;
+  c.pairs->set_fast_path(!generic);
   c.scene->run(50);  // warm-start impulses and the squeeze pair list settle
   omp_set_num_threads(threads);
   c.scene->reset_timing();
@@ -87,6 +92,8 @@ int main(int argc, char** argv) {
       static_cast<long>(n), phi, implicit ? 1 : 0, threads, order.c_str(), static_cast<long>(steps),
       c.scene->dt(), 1e6 * s / per, 1e6 * cpu / per,
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
+  std::printf("  pair loop %s\n", generic ? "generic (DENSUS_GENERIC_PAIR_LOOP)"
+                                          : "vectorised where it applies (pair_batch)");
   std::printf("  neighbour-list builds per 1000 steps %.2f\n",
               1000.0 * static_cast<double>(c.pairs->neighbours().builds() - builds0) /
                   static_cast<double>(steps));

@@ -39,6 +39,9 @@ struct ChunkOut {
   double ax[kChunk], ay[kChunk], az[kChunk];     // n x (tangential force): torque_i = a_i arm
   double sx[kChunk], sy[kChunk], sz[kChunk];     // the spring after this step
   double touch[kChunk];                          // 1 for a pair in contact, else 0
+  // Split squeeze only (the SqueezePair of each pair in range):
+  double nx[kChunk], ny[kChunk], nz[kChunk], r[kChunk], zeta[kChunk], shift[kChunk];
+  double in[kChunk];  // 1 within interaction range, else 0
 };
 
 // One chunk [q0, q0 + kChunk) of active pairs (the arrays are padded: the pairs past the end
@@ -47,7 +50,7 @@ struct ChunkOut {
 // zero spring's direction) without harm: no floating-point traps are on. The trip count is a
 // multiple of every vector width, so there is no scalar remainder loop: each pair goes through
 // the same instructions wherever it sits in the list (the same rounding, the same log).
-template <bool Log>
+template <bool Log, bool Split>
 [[gnu::always_inline]] inline void chunk_body(const ActivePairs& a, std::size_t q0, const double* x,
                                               const double* v, const double* w, const double* rad,
                                               const double* state, const KernelParams& kp,
@@ -93,7 +96,8 @@ template <bool Log>
     const double floor = h_floor[p];  // a value, not std::max's reference: a plain load
     const double h_eff = h > floor ? h : floor;
     const double zeta = kp.lub * zeta_h[p] / h_eff;
-    const double squeeze = in ? zeta * vn : 0.0;
+    // Split: the squeeze is left to the splitting integrator (its SqueezePair below).
+    const double squeeze = (in && !Split) ? zeta * vn : 0.0;
     double tlx = 0, tly = 0, tlz = 0;
     if constexpr (Log) {
       const double c_all = kp.lub * log_shape[p] * std::log(a_min[p] / h_eff);
@@ -149,21 +153,47 @@ template <bool Log>
     out.sx[p] = sx;
     out.sy[p] = sy;
     out.sz[p] = sz;
+    if constexpr (Split) {
+      out.nx[p] = nx;
+      out.ny[p] = ny;
+      out.nz[p] = nz;
+      out.r[p] = r;
+      out.zeta[p] = zeta;
+      out.shift[p] = -ky * kp.le_velocity * nx;  // j's image velocity along n
+      out.in[p] = in ? 1.0 : 0.0;
+    }
   }
 }
 
-// One clone per vector width, picked at load time for the CPU it runs on.
-[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_with_log(
+// One clone per vector width, picked at load time for the CPU it runs on; one kernel per
+// case (log term on/off, squeeze explicit/split).
+[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_explicit(
     const ActivePairs& a, std::size_t q0, const double* x, const double* v, const double* w,
     const double* rad, const double* state, const KernelParams& kp, ChunkOut& out) {
-  chunk_body<true>(a, q0, x, v, w, rad, state, kp, out);
+  chunk_body<false, false>(a, q0, x, v, w, rad, state, kp, out);
 }
 
-[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_without_log(
+[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_explicit_log(
     const ActivePairs& a, std::size_t q0, const double* x, const double* v, const double* w,
     const double* rad, const double* state, const KernelParams& kp, ChunkOut& out) {
-  chunk_body<false>(a, q0, x, v, w, rad, state, kp, out);
+  chunk_body<true, false>(a, q0, x, v, w, rad, state, kp, out);
 }
+
+[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_split(
+    const ActivePairs& a, std::size_t q0, const double* x, const double* v, const double* w,
+    const double* rad, const double* state, const KernelParams& kp, ChunkOut& out) {
+  chunk_body<false, true>(a, q0, x, v, w, rad, state, kp, out);
+}
+
+[[gnu::target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")]] void chunk_split_log(
+    const ActivePairs& a, std::size_t q0, const double* x, const double* v, const double* w,
+    const double* rad, const double* state, const KernelParams& kp, ChunkOut& out) {
+  chunk_body<true, true>(a, q0, x, v, w, rad, state, kp, out);
+}
+
+using ChunkKernel = void (*)(const ActivePairs&, std::size_t, const double*, const double*,
+                             const double*, const double*, const double*, const KernelParams&,
+                             ChunkOut&);
 
 }  // namespace
 
@@ -271,20 +301,25 @@ PairBatch::PairBatch(std::optional<LubricationParams> lub, std::optional<Contact
                      double margin)
     : lub_(lub), contact_(contact), active_(margin) {}
 
-bool PairBatch::handles(const Scene& scene, bool squeeze_split) const {
-  return !squeeze_split && !(lub_ && lub_->ambient_strain) && !scene.particle_stress_requested() &&
+bool PairBatch::handles(const Scene& scene) const {
+  return !(lub_ && lub_->ambient_strain) && !scene.particle_stress_requested() &&
          (lub_ || contact_);
 }
 
-void PairBatch::apply(Scene& scene, NeighbourList& list) {
+void PairBatch::apply(Scene& scene, NeighbourList& list, std::vector<SqueezePair>* squeeze) {
   // Rebuilds the neighbour list too when it is due (so PairForces does not test it again).
   active_.update(list, scene.particles, scene.box, lub_);
   const bool log = lub_ && lub_->log_term;
-  log ? run<true>(scene, list) : run<false>(scene, list);
+  const bool split = squeeze != nullptr && lub_;
+  if (squeeze) squeeze->clear();
+  split ? run<true>(scene, list, log, squeeze) : run<false>(scene, list, log, squeeze);
 }
 
-template <bool Log>
-void PairBatch::run(Scene& scene, NeighbourList& list) {
+template <bool Split>
+void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
+                    std::vector<SqueezePair>* squeeze_out) {
+  const ChunkKernel kernel =
+      Split ? (log ? chunk_split_log : chunk_split) : (log ? chunk_explicit_log : chunk_explicit);
   Particles& p = scene.particles;
   const Box& box = scene.box;
   KernelParams kp{};
@@ -311,6 +346,7 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
   const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
   f_buf_.resize(static_cast<std::size_t>(nthreads));
   t_buf_.resize(static_cast<std::size_t>(nthreads));
+  sq_buf_.resize(static_cast<std::size_t>(nthreads));
   if (pairs == 0) return;
   // Vec3 is three packed doubles: the kernel reads the particle arrays as flat arrays.
   const auto* x = reinterpret_cast<const double*>(p.x.data());
@@ -318,6 +354,8 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
   const auto* w = reinterpret_cast<const double*>(p.w.data());
   const double* rad = p.radius.data();
   auto* state = reinterpret_cast<double*>(list.pair_state().data());
+  auto& impulse = list.pair_impulse();
+  auto& impulse_before = list.pair_impulse_before();
   const auto& I = active_.i;
   const auto& J = active_.j;
   const auto& K = active_.k;
@@ -358,14 +396,17 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
     double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     double contacts = 0;
     ChunkOut out;
+    // Split: this thread's squeeze pairs, in pair order (a local vector: see PairForces).
+    std::vector<SqueezePair> squeeze;
+    if (Split) {
+      squeeze.swap(sq_buf_[static_cast<std::size_t>(tid)]);
+      squeeze.clear();
+    }
     std::size_t cur = lo < hi ? static_cast<std::size_t>(I[lo]) : 0;
     Vec3 f_cur = Vec3::Zero(), arm_cur = Vec3::Zero();  // i's sums while i does not change
     for (std::size_t q0 = lo; q0 < hi; q0 += kChunk) {
       const int m = static_cast<int>(std::min<std::size_t>(kChunk, hi - q0));
-      if (Log)
-        chunk_with_log(active_, q0, x, v, w, rad, state, kp, out);
-      else
-        chunk_without_log(active_, q0, x, v, w, rad, state, kp, out);
+      kernel(active_, q0, x, v, w, rad, state, kp, out);
       // Scatter: forces and torques to the particles, springs to the neighbour list.
       for (int q = 0; q < m; ++q) {
         const std::size_t s = q0 + static_cast<std::size_t>(q);
@@ -398,6 +439,15 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
           sp[1] = out.sy[q];
           sp[2] = out.sz[q];
         }
+        if constexpr (Split) {
+          if (out.in[q] != 0) {
+            squeeze.push_back(SqueezePair{I[s], J[s], K[s], Vec3(out.nx[q], out.ny[q], out.nz[q]),
+                                          out.r[q], out.zeta[q], out.shift[q]});
+          } else {  // out of range: no warm start later
+            impulse[static_cast<std::size_t>(K[s])] = 0;
+            impulse_before[static_cast<std::size_t>(K[s])] = 0;
+          }
+        }
       }
     }
     if (lo < hi) {
@@ -410,6 +460,7 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
       wl_total -= Eigen::Map<const Mat3>(wl);
       contacts_total += contacts;
     }
+    if (Split) sq_buf_[static_cast<std::size_t>(tid)].swap(squeeze);
     if (team > 1) {
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -419,6 +470,10 @@ void PairBatch::run(Scene& scene, NeighbourList& list) {
           p.t[q] += t_buf_[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
         }
     }
+  }
+  if (Split) {  // the squeeze pairs of all threads in thread order: the order of the pairs
+    for (const auto& part : sq_buf_)
+      squeeze_out->insert(squeeze_out->end(), part.begin(), part.end());
   }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;

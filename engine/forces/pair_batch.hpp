@@ -31,6 +31,7 @@
 #include "core/types.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/squeeze_pair.hpp"
 
 namespace densus {
 
@@ -75,21 +76,25 @@ class PairBatch {
  public:
   PairBatch(std::optional<LubricationParams> lub, std::optional<ContactParams> contact,
             double margin = 0.06);
-  // True when this loop computes the step as the generic one would: explicit squeeze, no
-  // ambient-strain form, no per-particle stress requested.
-  bool handles(const Scene& scene, bool squeeze_split) const;
+  // True when this loop computes the step as the generic one would: no ambient-strain form,
+  // no per-particle stress requested.
+  bool handles(const Scene& scene) const;
   // Adds the pair forces and torques to the particles, the virials and contact count to
   // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
-  void apply(Scene& scene, NeighbourList& list);
+  // squeeze != nullptr: split squeeze (PairForces::set_squeeze_split): the squeeze force is
+  // not applied, the pairs in lubrication range are listed in *squeeze instead, in pair
+  // order, and the warm-start impulses of the pairs out of range are zeroed.
+  void apply(Scene& scene, NeighbourList& list, std::vector<SqueezePair>* squeeze = nullptr);
   const ActivePairs& active() const { return active_; }
 
  private:
-  template <bool Log>
-  void run(Scene& scene, NeighbourList& list);
+  template <bool Split>
+  void run(Scene& scene, NeighbourList& list, bool log, std::vector<SqueezePair>* squeeze);
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   ActivePairs active_;
   std::vector<std::vector<Vec3>> f_buf_, t_buf_;  // threads > 0 scatter here
+  std::vector<std::vector<SqueezePair>> sq_buf_;  // split: per thread, joined in thread order
 };
 
 }  // namespace densus

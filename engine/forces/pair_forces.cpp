@@ -127,9 +127,10 @@ void PairForces::apply(Scene& scene) {
         "LubricationSplitting ran after it last step: add it to scene.engines after the force "
         "engines and before VelocityVerlet");
   squeeze_taken_ = !(squeeze_split_ && lub_);
-  if (fast_path_ && batch_.handles(scene, squeeze_split_)) {
-    squeeze_pairs_.clear();
-    batch_.apply(scene, list_);  // it keeps the list up to date
+  if (fast_path_ && batch_.handles(scene)) {
+    // It keeps the list up to date; split: it lists the squeeze pairs instead of the force.
+    batch_.apply(scene, list_, squeeze_split_ && lub_ ? &squeeze_pairs_ : nullptr);
+    if (!(squeeze_split_ && lub_)) squeeze_pairs_.clear();
     return;
   }
   update_neighbours(scene);

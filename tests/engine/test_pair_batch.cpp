@@ -17,14 +17,17 @@ struct Snapshot {
   std::vector<Vec3> f, t, springs;
   Mat3 wc, wl;
   Index contacts;
+  std::vector<SqueezePair> squeeze;  // split mode
 };
 
 // One evaluation of the pair laws of `laws` on a copy of the scene's state, with the fast
 // path on or off, starting from the springs of `history` (the scene's running pair loop).
-Snapshot forces_of(const Scene& s, const PairForces& laws, const PairForces& history, bool fast) {
+Snapshot forces_of(const Scene& s, const PairForces& laws, const PairForces& history, bool fast,
+                   bool split = false) {
   Scene c = s;  // shares nothing that the evaluation changes: a fresh PairForces below
   auto p = std::make_shared<PairForces>(laws.lubrication(), laws.contact(), 0.3);
   p->set_fast_path(fast);
+  p->set_squeeze_split(split);
   p->update_neighbours(c);
   // Carry the springs over, so that the contact history is the same in both.
   const auto& from = history.neighbours();
@@ -36,8 +39,9 @@ Snapshot forces_of(const Scene& s, const PairForces& laws, const PairForces& his
   std::fill(c.particles.t.begin(), c.particles.t.end(), Vec3::Zero());
   c.sums.clear();
   p->apply(c);
-  Snapshot out{c.particles.f,  c.particles.t, {}, c.sums.virial_contact, c.sums.virial_lubrication,
-               c.sums.contacts};
+  Snapshot out{
+      c.particles.f,   c.particles.t,     {}, c.sums.virial_contact, c.sums.virial_lubrication,
+      c.sums.contacts, p->squeeze_pairs()};
   const auto& nl = p->neighbours();
   for (Index i = 0; i < c.particles.size(); ++i)
     for (std::int64_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k)
@@ -72,6 +76,17 @@ void expect_same(const Snapshot& fast, const Snapshot& generic) {
   ASSERT_EQ(fast.springs.size(), generic.springs.size());
   EXPECT_LE(max_diff(fast.springs, generic.springs),
             tol * std::max(1e-12, max_abs(generic.springs)));
+  ASSERT_EQ(fast.squeeze.size(), generic.squeeze.size());
+  for (std::size_t q = 0; q < fast.squeeze.size(); ++q) {
+    const SqueezePair &a = fast.squeeze[q], &b = generic.squeeze[q];
+    ASSERT_EQ(a.i, b.i);
+    ASSERT_EQ(a.j, b.j);
+    ASSERT_EQ(a.slot, b.slot);
+    EXPECT_LE((a.n - b.n).cwiseAbs().maxCoeff(), tol);
+    EXPECT_NEAR(a.r, b.r, tol * b.r);
+    EXPECT_NEAR(a.zeta, b.zeta, tol * b.zeta);
+    EXPECT_NEAR(a.shift, b.shift, tol * (1 + std::abs(b.shift)));
+  }
 }
 
 }  // namespace
@@ -105,27 +120,33 @@ TEST(PairBatch, SameForcesAsTheGenericLoopAlongAShearedRun) {
 
 TEST(PairBatch, TheSceneUsesItAndTheActiveListStaysComplete) {
   // A run with the fast path gives the same trajectory as one with the generic loop (to the
-  // growth of rounding over the run), which fails if the active list ever missed a pair
-  // that came into range: the margin test would then drop a force at O(1).
-  auto a = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true);
-  auto b = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true);
-  b.pairs->set_fast_path(false);
-  const Index steps = 3000;
-  a.scene.run(steps);
-  b.scene.run(steps);
-  // The fast path ran, and rebuilt its active list more often than the neighbour list.
-  EXPECT_GT(a.pairs->batch().active().builds(), a.pairs->neighbours().builds());
-  EXPECT_GT(a.pairs->batch().active().size(), 0u);
-  double dx = 0;
-  for (Index i = 0; i < a.scene.particles.size(); ++i) {
-    Vec3 d = a.scene.particles.x[i] - b.scene.particles.x[i];
-    a.scene.box.minimum_image(d);
-    dx = std::max(dx, d.norm());
+  // growth of rounding over the run; implicit: to the Gauss-Seidel tolerance), which fails if
+  // the active list ever missed a pair that came into range: the margin test would then drop
+  // a force at O(1).
+  for (const std::string integrator : {"explicit", "implicit"}) {
+    SCOPED_TRACE(integrator);
+    auto a = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true, integrator);
+    auto b = test::sheared_packing(300, 0.56, 0.5, 0.05, 11, true, integrator);
+    b.pairs->set_fast_path(false);
+    const Index steps = integrator == "explicit" ? 3000 : 600;
+    a.scene.run(steps);
+    b.scene.run(steps);
+    // The fast path ran, and rebuilt its active list more often than the neighbour list.
+    EXPECT_GT(a.pairs->batch().active().builds(), a.pairs->neighbours().builds());
+    EXPECT_GT(a.pairs->batch().active().size(), 0u);
+    EXPECT_EQ(b.pairs->batch().active().builds(), 0);
+    double dx = 0;
+    for (Index i = 0; i < a.scene.particles.size(); ++i) {
+      Vec3 d = a.scene.particles.x[i] - b.scene.particles.x[i];
+      a.scene.box.minimum_image(d);
+      dx = std::max(dx, d.norm());
+    }
+    const double tol = integrator == "explicit" ? 1e-6 : 1e-4;
+    EXPECT_LT(dx, tol) << "largest position difference after " << steps << " steps";
+    const auto oa = a.scene.observables(), ob = b.scene.observables();
+    EXPECT_NEAR(oa.pressure, ob.pressure, tol * std::abs(ob.pressure));
+    EXPECT_NEAR(oa.shear_stress, ob.shear_stress, tol * std::abs(ob.shear_stress));
   }
-  EXPECT_LT(dx, 1e-6) << "largest position difference after " << steps << " steps";
-  const auto oa = a.scene.observables(), ob = b.scene.observables();
-  EXPECT_NEAR(oa.pressure, ob.pressure, 1e-6 * std::abs(ob.pressure));
-  EXPECT_NEAR(oa.shear_stress, ob.shear_stress, 1e-6 * std::abs(ob.shear_stress));
 }
 
 TEST(PairBatch, BidisperseAndContactOnlyAndLubricationOnly) {
@@ -148,13 +169,33 @@ TEST(PairBatch, BidisperseAndContactOnlyAndLubricationOnly) {
 }
 
 TEST(PairBatch, NotUsedWhereItDoesNotApply) {
-  // Per-particle stress, the split squeeze and the ambient-strain form stay with the generic
-  // loop (the fast path computes none of them).
+  // Per-particle stress and the ambient-strain form stay with the generic loop (the fast
+  // path computes neither).
   auto sys = test::sheared_packing(200, 0.5, 0.2, 0.05, 3);
-  EXPECT_TRUE(sys.pairs->batch().handles(sys.scene, false));
-  EXPECT_FALSE(sys.pairs->batch().handles(sys.scene, true));
+  EXPECT_TRUE(sys.pairs->batch().handles(sys.scene));
   LubricationParams amb;
   amb.ambient_strain = true;
   const PairForces ambient(amb, ContactParams{}, 0.3);
-  EXPECT_FALSE(ambient.batch().handles(sys.scene, false));
+  EXPECT_FALSE(ambient.batch().handles(sys.scene));
+}
+
+TEST(PairBatch, SplitSqueezeListsTheSamePairsAsTheGenericLoop) {
+  // The implicit integrator's pair loop: no squeeze force, the pairs in lubrication range
+  // listed for the splitting passes (with their normal, gap resistance and Lees-Edwards
+  // image velocity), the log term and contacts applied as forces.
+  for (const bool log_term : {false, true}) {
+    SCOPED_TRACE("log " + std::to_string(log_term));
+    auto sys = test::sheared_packing(300, 0.58, 0.5, 0.5, 9, log_term, "implicit");
+    Index listed = 0, across = 0;
+    for (int round = 0; round < 4; ++round) {
+      sys.scene.run(100);
+      const Snapshot fast = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, true);
+      const Snapshot generic = forces_of(sys.scene, *sys.pairs, *sys.pairs, false, true);
+      expect_same(fast, generic);
+      listed += static_cast<Index>(generic.squeeze.size());
+      for (const SqueezePair& q : generic.squeeze) across += q.shift != 0 ? 1 : 0;
+    }
+    EXPECT_GT(listed, 1000);
+    EXPECT_GT(across, 10);  // pairs across the sheared boundary were compared too
+  }
 }

@@ -100,3 +100,20 @@ def test_sorting_moves_particles_in_memory_and_ids_follow():
         scene.sort_every = -5
     with pytest.raises(ValueError, match="sort_every"):
         small_scene(sort_every=-1)
+
+
+def test_fast_pair_loop_is_the_default_and_matches_the_generic_one():
+    # The vectorised explicit loop (engine/forces/pair_batch.hpp) and the generic one give the
+    # same run to rounding; switching it off from Python takes effect.
+    runs = []
+    for fast in (True, False):
+        scene, pairs, _ = small_scene(phi=0.56, log_term=True)
+        assert pairs.fast_path
+        pairs.fast_path = fast
+        scene.run(1500)
+        runs.append((scene.observables(), pairs.active_pair_builds, scene.particles.x.copy()))
+    (fast_obs, fast_builds, fast_x), (gen_obs, gen_builds, gen_x) = runs
+    assert fast_builds > 0 and gen_builds == 0
+    assert fast_obs.pressure == pytest.approx(gen_obs.pressure, rel=1e-7)
+    assert fast_obs.shear_stress == pytest.approx(gen_obs.shear_stress, rel=1e-7)
+    assert np.max(np.abs(fast_x - gen_x)) < 1e-8
