@@ -30,6 +30,14 @@ add_custom_target(densus_version ALL
   VERBATIM)
 add_dependencies(densus_engine densus_version)
 target_include_directories(densus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The pair loop's translation unit instantiates the generic loop (forces/pair_loop.hpp) for
+# every set of built-in laws: with GCC's default unit-growth budget (40 %) the inliner stops
+# short of small Eigen helpers there (an out-of-line Vec3 += in the contact kernel: +1.6 %
+# instructions per explicit step).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(forces/pair_forces.cpp PROPERTIES
+    COMPILE_OPTIONS "--param=inline-unit-growth=100")
+endif()
 find_package(GSL REQUIRED)
 target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 GSL::gsl
   PRIVATE densus_warnings)

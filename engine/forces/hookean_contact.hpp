@@ -2,10 +2,14 @@
 // spring xi is passed in and out; the pair loop stores it between steps.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/errors.hpp"
+#include "core/time_step.hpp"
 #include "forces/pair_geometry.hpp"
+#include "forces/pair_law.hpp"
 
 namespace densus {
 
@@ -53,5 +57,33 @@ inline bool hookean_contact_force(const ContactParams& p, const PairGeometry& g,
   out.torque_j += g.aj * arm;
   return true;
 }
+
+// The contact law of the pair loop (forces/pair_law.hpp): the spring is the pair's history.
+struct HookeanContactLaw {
+  ContactParams p;
+  double dt_factor = 1.0;  // scales the contact limit of the time step (split squeeze)
+
+  static constexpr PairRange kRange = PairRange::touching;
+  static constexpr StressPart kStress = StressPart::contact;
+  static constexpr bool kHistory = true;
+  static constexpr bool kContact = true;
+  bool needs_velocity() const { return true; }
+  bool torques() const { return true; }
+
+  DENSUS_PAIR_KERNEL bool force(const PairGeometry& g, const PairSite& s, Vec3& xi,
+                                PairForce& out) const {
+    hookean_contact_force(p, g, s.step.dt, xi, out);
+    return true;
+  }
+
+  // radii: the distinct radii present, ascending.
+  void add_time_step_limits(const std::vector<double>& radii, double rho,
+                            TimeStepLimits& lim) const {
+    const double m_min = sphere_mass(rho, radii.front());
+    lim.contact =
+        std::min(lim.contact, dt_factor * TimeStepConstants::c_contact * std::sqrt(m_min / p.k_n));
+  }
+};
+static_assert(PairLaw<HookeanContactLaw>);
 
 }  // namespace densus

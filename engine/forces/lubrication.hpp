@@ -6,10 +6,15 @@
 // stiff squeeze part pair by pair, unconditionally stable.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/errors.hpp"
+#include "core/flow.hpp"
+#include "core/time_step.hpp"
 #include "forces/pair_geometry.hpp"
+#include "forces/pair_law.hpp"
 
 namespace densus {
 
@@ -92,5 +97,79 @@ inline bool lubrication_force(const LubricationParams& p, const PairGeometry& g,
   if (p.log_term) log_shear_force(p, g, h_eff, out);
   return true;
 }
+
+// The lubrication law of the pair loop (forces/pair_law.hpp): squeeze and log shear, or, with
+// the squeeze split (split = true: LubricationSplitting integrates it), the log shear alone
+// while the lubricated pairs are listed as SqueezePairs (the law's integrator coupling).
+struct LubricationLaw {
+  LubricationParams p;
+  bool split = false;
+
+  static constexpr PairRange kRange = PairRange::gap;
+  static constexpr StressPart kStress = StressPart::lubrication;
+  static constexpr bool kHistory = false;
+  static constexpr bool kContact = false;
+  double reach() const { return p.h_out; }
+  // A split squeeze needs only the pair's shape: a lubricated pair that is not in contact
+  // costs only its shape when the log term is off (the common case of the implicit integrator).
+  bool needs_velocity() const { return !split || p.log_term; }
+  bool torques() const { return p.log_term; }
+  // The integrator coupling: in split mode the loop lists the pair for LubricationSplitting
+  // (squeeze_pair) instead of applying the squeeze force, and sums a force only with the log
+  // term.
+  bool lists_squeeze_pairs() const { return split; }
+  bool applies_force() const { return !split || p.log_term; }
+  SqueezePair squeeze_pair(const PairGeometry& g, const PairSite& s) const {
+    const double h_eff = effective_gap(p, g);
+    const double shift =
+        -s.ky * s.step.le_velocity * g.n.x() - (p.ambient_strain ? g.h * strain_rate(g, s) : 0.0);
+    return SqueezePair{s.i,  s.j, s.slot, g.n, g.r, squeeze_coefficient(p.eta, g.ai, g.aj, h_eff),
+                       shift};
+  }
+
+  DENSUS_PAIR_KERNEL bool force(const PairGeometry& g, const PairSite& s, PairForce& out) const {
+    const double h_eff = effective_gap(p, g);
+    if (!split) squeeze_force(p, g, h_eff, p.ambient_strain ? strain_rate(g, s) : 0.0, out);
+    if (p.log_term) log_shear_force(p, g, h_eff, out);
+    return true;
+  }
+  // n.E.n of the imposed flow at the pair's mid-point (ambient-strain form only).
+  static double strain_rate(const PairGeometry& g, const PairSite& s) {
+    return normal_strain_rate(g.n, s.step.flow->dux_dy(s.xi.y() + 0.5 * s.d.y()));
+  }
+  // Beyond the range: no warm start for the pair's squeeze later.
+  void forget(std::int64_t slot, const PairStep& step) const {
+    if (split) step.impulse[slot] = step.impulse_before[slot] = 0;
+  }
+
+  // radii: the distinct radii present (bidisperse scenes have two): the limits depend on the
+  // pair types.
+  void add_time_step_limits(const std::vector<double>& radii, double rho,
+                            TimeStepLimits& lim) const {
+    for (double ai : radii)
+      for (double aj : radii) {
+        const double h_c = p.h_c * std::min(ai, aj);
+        const double mi = sphere_mass(rho, ai), mj = sphere_mass(rho, aj);
+        if (!split) {
+          // Explicit squeeze: the relaxation of the normal relative velocity at h_c.
+          const double m_eff = mi * mj / (mi + mj);
+          const double zeta = squeeze_coefficient(p.eta, ai, aj, h_c);
+          lim.lubrication =
+              std::min(lim.lubrication, TimeStepConstants::c_lubrication * m_eff / zeta);
+        }
+        if (p.log_term) {
+          // The log shear term stays explicit in every scheme: relaxation of the tangential
+          // relative surface velocity, whose inverse effective mass counts the spins too
+          // (1/m + a^2/I = 3.5/m for a solid sphere). About 2.5x above the implicit contact limit.
+          const double inv_m_t =
+              1 / mi + 1 / mj + ai * ai / (0.4 * mi * ai * ai) + aj * aj / (0.4 * mj * aj * aj);
+          const double zeta_t = shear_log_coefficient(p.eta, ai, aj, std::min(ai, aj), h_c);
+          lim.lubrication =
+              std::min(lim.lubrication, TimeStepConstants::c_lubrication / (inv_m_t * zeta_t));
+        }
+      }
+  }
+};
+static_assert(PairLaw<LubricationLaw>);
 
 }  // namespace densus

@@ -1,5 +1,16 @@
-// The generic pair loop: owns the neighbour list, the contact history (as the list's pair
-// state) and the stress sums, and applies the enabled pair kernels to every listed pair.
+// The pair-force engine: owns the neighbour list, the contact history (as the list's pair
+// state) and the stress sums, and applies the enabled built-in pair laws to every listed pair
+// through the generic pair loop (forces/pair_loop.hpp).
+//
+// Pair-law registry. A pair law is a kernel plus its traits (forces/pair_law.hpp: reach,
+// velocity need, history, stress part), and the loop is instantiated for a compile-time list
+// of laws (no run-time dispatch per pair). The built-in laws are registered in one line of
+// PairForces::apply,
+//   apply_pair_laws(scene, list_, buf_, stress, lubrication_law(), contact_law());
+// (their order is the order in which their forces are summed). A new law is a kernel type and
+// one entry in such a list: here (with its parameters and a binding), or, without touching
+// PairForces, as `PairLawEngine<HookeanContactLaw, MyLaw>` (forces/pair_law_engine.hpp).
+// Details: docs/pair_laws.md; an example: tests/engine/test_pair_laws.cpp.
 #pragma once
 
 #include <optional>
@@ -9,6 +20,7 @@
 #include "core/neighbour_list.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/pair_loop.hpp"
 #include "forces/squeeze_pair.hpp"
 
 namespace densus {
@@ -40,24 +52,22 @@ class PairForces final : public Engine {
     contact_dt_factor_ = contact_dt_factor;
   }
   bool squeeze_split() const { return squeeze_split_; }
-  const std::vector<SqueezePair>& squeeze_pairs() const { return squeeze_pairs_; }
+  const std::vector<SqueezePair>& squeeze_pairs() const { return buf_.squeeze_pairs; }
   // Marks this step's squeeze pairs as integrated (checked at the next step).
   void take_squeeze_pairs() { squeeze_taken_ = true; }
 
+  // The built-in laws as the loop applies them (disengaged when their parameters are unset).
+  std::optional<LubricationLaw> lubrication_law() const;
+  std::optional<HookeanContactLaw> contact_law() const;
+
  private:
-  template <bool Lub, bool Contact, bool Stress>
-  void loop(Scene& scene);
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   NeighbourList list_;
-  // Per-thread force/torque/stress buffers (thread 0 writes straight into the particles).
-  std::vector<std::vector<Vec3>> f_buf_, t_buf_;
-  std::vector<std::vector<Mat3>> sc_buf_, sl_buf_;
+  PairLoopBuffers buf_;  // per-thread buffers and the squeeze pairs
   bool squeeze_split_ = false;
   double contact_dt_factor_ = 1.0;
   bool squeeze_taken_ = true;
-  std::vector<SqueezePair> squeeze_pairs_;
-  std::vector<std::vector<SqueezePair>> sq_buf_;  // per thread, concatenated in thread order
 };
 
 }  // namespace densus

@@ -1,0 +1,108 @@
+// The interface of a pair law: what the generic pair loop (forces/pair_loop.hpp) needs to
+// know of a law to apply it, all of it known at compile time but the law's parameters.
+//
+// A pair law is a small value type (its parameters as members) with
+//   static constexpr PairRange kRange;    // touching: acts on overlapping pairs (h < 0) only;
+//                                         // gap: on pairs with h < reach() a', a' = min radius
+//   double reach() const;                 // gap laws: the reach in units of a' (> 0); it sets
+//                                         // the neighbour list's range (max over the laws)
+//   static constexpr StressPart kStress;  // which virial / per-particle stress it adds to
+//   static constexpr bool kHistory;       // keeps the list's per-pair Vec3 (at most one law)
+//   static constexpr bool kContact;       // a pair it acts on counts as a contact (Z)
+//   bool needs_velocity() const;          // reads g.vn / g.vt (else they are left unset)
+//   bool torques() const;                 // may add torques (else torque_i/j are not read)
+//   bool force(const PairGeometry& g, const PairSite& s, PairForce& out) const;
+//   bool force(const PairGeometry& g, const PairSite& s, Vec3& history, PairForce& out) const;
+//                                         // (the second form for kHistory laws): the kernel,
+//                                         // called for the pairs within the law's range; adds
+//                                         // to out and returns whether it did (false: the
+//                                         // pair's force is not summed). Mark it
+//                                         // DENSUS_PAIR_KERNEL: GCC does not inline a kernel
+//                                         // of the lubrication's size by itself, and the call
+//                                         // costs ~8 % of the explicit step.
+// and optionally
+//   void forget(std::int64_t slot, const PairStep& step) const;
+//                                         // the pair (list slot) is beyond the law's range
+//                                         // (the loop zeroes a kHistory law's history)
+//   bool lists_squeeze_pairs() const;     // the lubrication law's integrator coupling: when
+//   SqueezePair squeeze_pair(g, s) const; // true (split mode) the loop lists squeeze_pair()
+//                                         // of each pair in range for LubricationSplitting
+//   bool applies_force() const;           // false: the kernel is not called (default true;
+//                                         // the split squeeze without the log term)
+//   void add_time_step_limits(const std::vector<double>& radii, double rho,
+//                             TimeStepLimits& lim) const;  // radii: the distinct radii present
+// The PairLaw concept below checks the required part.
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+#include <vector>
+
+#include "core/types.hpp"
+#include "forces/pair_geometry.hpp"
+#include "forces/squeeze_pair.hpp"
+
+// Forces the kernel into the loop (see force above).
+#if defined(__GNUC__)
+#define DENSUS_PAIR_KERNEL [[gnu::always_inline]] inline
+#else
+#define DENSUS_PAIR_KERNEL inline
+#endif
+
+namespace densus {
+
+class Flow;
+
+enum class PairRange { touching, gap };
+enum class StressPart { contact, lubrication };
+
+// What is the same for all pairs of one application of the loop.
+struct PairStep {
+  double dt = 0;  // time step
+  const Flow* flow = nullptr;
+  double le_velocity = 0;            // Lees-Edwards velocity of the image above the box
+  double* impulse = nullptr;         // the list's per-pair squeeze impulses (this step's and
+  double* impulse_before = nullptr;  // the one before): LubricationSplitting's warm start
+};
+
+// One pair in range as the loop sees it, besides its geometry.
+struct PairSite {
+  std::int32_t i, j;  // particles, i < j
+  std::int64_t slot;  // the pair's index in the neighbour list
+  const Vec3& d;      // r_j - r_i (minimum image)
+  double ky;          // Lees-Edwards y periods subtracted from d
+  const Vec3& xi;     // position of i
+  const PairStep& step;
+};
+
+template <class L>
+concept PairLaw = requires(const L& law) {
+  { L::kRange } -> std::convertible_to<PairRange>;
+  { L::kStress } -> std::convertible_to<StressPart>;
+  { L::kHistory } -> std::convertible_to<bool>;
+  { L::kContact } -> std::convertible_to<bool>;
+  { law.needs_velocity() } -> std::convertible_to<bool>;
+  { law.torques() } -> std::convertible_to<bool>;
+}
+&& (L::kRange == PairRange::touching || requires(const L& law) {
+  { law.reach() } -> std::convertible_to<double>;
+}) && (L::kHistory ? requires(const L& law, const PairGeometry& g, const PairSite& s, Vec3& h,
+                               PairForce& out) {
+  { law.force(g, s, h, out) } -> std::convertible_to<bool>;
+} : requires(const L& law, const PairGeometry& g, const PairSite& s, PairForce& out) {
+  { law.force(g, s, out) } -> std::convertible_to<bool>;
+});
+
+// Mass of a sphere of radius a and density rho (the time-step limits of the laws).
+inline double sphere_mass(double rho, double a) { return rho * 4.0 / 3.0 * pi * a * a * a; }
+
+// The reach of a law in units of a' (0 for touching laws).
+template <PairLaw L>
+double law_reach(const L& law) {
+  if constexpr (L::kRange == PairRange::gap)
+    return law.reach();
+  else
+    return 0.0;
+}
+
+}  // namespace densus

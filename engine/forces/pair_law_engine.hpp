@@ -1,0 +1,78 @@
+// A pair-force engine for any list of pair laws (forces/pair_law.hpp), e.g.
+//   using SoftPairs = PairLawEngine<HookeanContactLaw, SoftRepulsion>;  // the registration
+//   scene.engines = {std::make_shared<SoftPairs>(HookeanContactLaw{con}, SoftRepulsion{...}),
+//                    ...};
+// The same generic loop as PairForces (forces/pair_loop.hpp), for laws that PairForces does
+// not know: a disengaged law (std::nullopt) is not applied. No split squeeze (PairForces and
+// LubricationSplitting do that); see docs/pair_laws.md.
+#pragma once
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/errors.hpp"
+#include "core/neighbour_list.hpp"
+#include "core/scene.hpp"
+#include "forces/pair_loop.hpp"
+
+namespace densus {
+
+template <PairLaw... Laws>
+class PairLawEngine final : public Engine {
+ public:
+  explicit PairLawEngine(std::optional<Laws>... laws, double skin = 0.3)
+      : laws_(laws...), list_(skin, max_reach(laws...)) {
+    const bool split = ((laws && pair_loop_detail::lists_squeeze(*laws)) || ...);
+    if (split)
+      throw InputError("PairLawEngine: a split squeeze needs PairForces and LubricationSplitting");
+  }
+  std::string name() const override { return "PairLawEngine"; }
+
+  void apply(Scene& scene) override {
+    if (list_.needs_rebuild(scene.particles, scene.box)) list_.build(scene.particles, scene.box);
+    std::apply(
+        [&](const auto&... law) {
+          apply_pair_laws(scene, list_, buf_, scene.particle_stress_requested(), law...);
+        },
+        laws_);
+  }
+
+  // The limits of the engaged laws that have any (add_time_step_limits, see pair_law.hpp).
+  void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override {
+    const auto& p = scene.particles;
+    if (p.size() == 0) return;
+    std::vector<double> radii(p.radius);
+    std::sort(radii.begin(), radii.end());
+    radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+    std::apply(
+        [&](const auto&... law) {
+          (
+              [&] {
+                if constexpr (requires { law->add_time_step_limits(radii, scene.rho(), lim); })
+                  if (law) law->add_time_step_limits(radii, scene.rho(), lim);
+              }(),
+              ...);
+        },
+        laws_);
+  }
+
+  void reorder_particles(const std::vector<Index>& new_index) override { list_.permute(new_index); }
+
+  template <class L>
+  const std::optional<L>& law() const {
+    return std::get<std::optional<L>>(laws_);
+  }
+  NeighbourList& neighbours() { return list_; }
+  const NeighbourList& neighbours() const { return list_; }
+
+ private:
+  std::tuple<std::optional<Laws>...> laws_;
+  NeighbourList list_;
+  PairLoopBuffers buf_;
+};
+
+}  // namespace densus
