@@ -63,18 +63,24 @@ template <bool Log, bool Split>
   const double* log_shape = a.log_shape.data() + q0;
   const double* h_floor = a.h_floor.data() + q0;
   const double* a_min = a.a_min.data() + q0;
+  // The parameters as values: a select between a struct member and 0 would be a masked load,
+  // which the vectoriser does not do.
+  const double lx = kp.lx, ly = kp.ly, lz = kp.lz, hx = kp.hx, hy = kp.hy, hz = kp.hz;
+  const double offset = kp.offset, le_velocity = kp.le_velocity, dt = kp.dt, lub = kp.lub;
+  const double contact = kp.contact, k_n = kp.k_n, k_t = kp.k_t, mu_p = kp.mu_p;
+  const double friction = kp.friction;
 #pragma omp simd
   for (int p = 0; p < kChunk; ++p) {
     const std::int64_t i3 = 3 * static_cast<std::int64_t>(I[p]);
     const std::int64_t j3 = 3 * static_cast<std::int64_t>(J[p]);
     // Minimum image by conditional shifts (positions are wrapped: |d| < 2 L before them).
     double dx = x[j3] - x[i3], dy = x[j3 + 1] - x[i3 + 1], dz = x[j3 + 2] - x[i3 + 2];
-    const double ky = (dy > kp.hy ? 1.0 : 0.0) - (dy < -kp.hy ? 1.0 : 0.0);
-    dy -= ky * kp.ly;
-    dx -= ky * kp.offset;
-    dx += (dx < -kp.hx ? kp.lx : 0.0) - (dx > kp.hx ? kp.lx : 0.0);
-    dx += (dx < -kp.hx ? kp.lx : 0.0) - (dx > kp.hx ? kp.lx : 0.0);
-    dz += (dz < -kp.hz ? kp.lz : 0.0) - (dz > kp.hz ? kp.lz : 0.0);
+    const double ky = (dy > hy ? 1.0 : 0.0) - (dy < -hy ? 1.0 : 0.0);
+    dy -= ky * ly;
+    dx -= ky * offset;
+    dx += (dx < -hx ? lx : 0.0) - (dx > hx ? lx : 0.0);
+    dx += (dx < -hx ? lx : 0.0) - (dx > hx ? lx : 0.0);
+    dz += (dz < -hz ? lz : 0.0) - (dz > hz ? lz : 0.0);
     const double r2 = dx * dx + dy * dy + dz * dz;
     const bool in = r2 < reach2[p];
     const double r = std::sqrt(r2);
@@ -86,7 +92,7 @@ template <bool Log, bool Split>
     // Relative velocity of j's surface w.r.t. i's at the contact point (pair_geometry.hpp).
     const double ox = ai * w[i3] + aj * w[j3], oy = ai * w[i3 + 1] + aj * w[j3 + 1],
                  oz = ai * w[i3 + 2] + aj * w[j3 + 2];
-    const double ux = v[j3] - v[i3] - ky * kp.le_velocity - (oy * nz - oz * ny);
+    const double ux = v[j3] - v[i3] - ky * le_velocity - (oy * nz - oz * ny);
     const double uy = v[j3 + 1] - v[i3 + 1] - (oz * nx - ox * nz);
     const double uz = v[j3 + 2] - v[i3 + 2] - (ox * ny - oy * nx);
     const double vn = ux * nx + uy * ny + uz * nz;
@@ -95,12 +101,12 @@ template <bool Log, bool Split>
     // Lubrication (SPEC §3.2): squeeze along n, and the log term along v_t.
     const double floor = h_floor[p];  // a value, not std::max's reference: a plain load
     const double h_eff = h > floor ? h : floor;
-    const double zeta = kp.lub * zeta_h[p] / h_eff;
+    const double zeta = lub * zeta_h[p] / h_eff;
     // Split: the squeeze is left to the splitting integrator (its SqueezePair below).
     const double squeeze = (in && !Split) ? zeta * vn : 0.0;
     double tlx = 0, tly = 0, tlz = 0;
     if constexpr (Log) {
-      const double c_all = kp.lub * log_shape[p] * std::log(a_min[p] / h_eff);
+      const double c_all = lub * log_shape[p] * std::log(a_min[p] / h_eff);
       const double c = in ? c_all : 0.0;
       tlx = c * vtx;
       tly = c * vty;
@@ -109,9 +115,9 @@ template <bool Log, bool Split>
     const double flx = squeeze * nx + tlx, fly = squeeze * ny + tly, flz = squeeze * nz + tlz;
 
     // Hookean contact (SPEC §3.3, forces/hookean_contact.hpp, step by step).
-    const bool touch = in & (h < 0) & (kp.contact > 0);
+    const bool touch = in & (h < 0) & (contact > 0);
     const double delta = -h;
-    const double fn = touch ? -kp.k_n * delta : 0.0;
+    const double fn = touch ? -k_n * delta : 0.0;
     const std::int64_t k3 = 3 * K[p];
     double sx = state[k3], sy = state[k3 + 1], sz = state[k3 + 2];
     const double len2 = sx * sx + sy * sy + sz * sz;
@@ -122,18 +128,18 @@ template <bool Log, bool Split>
     const double now2 = sx * sx + sy * sy + sz * sz;
     const double keep_all = std::sqrt(len2 / (now2 > 0 ? now2 : 1.0));
     const double keep = now2 > 0 ? keep_all : 1.0;
-    sx = sx * keep + vtx * kp.dt;
-    sy = sy * keep + vty * kp.dt;
-    sz = sz * keep + vtz * kp.dt;
-    const double cap = kp.mu_p * kp.k_n * delta;
-    const double ft_norm = kp.k_t * std::sqrt(sx * sx + sy * sy + sz * sz);
+    sx = sx * keep + vtx * dt;
+    sy = sy * keep + vty * dt;
+    sz = sz * keep + vtz * dt;
+    const double cap = mu_p * k_n * delta;
+    const double ft_norm = k_t * std::sqrt(sx * sx + sy * sy + sz * sz);
     const double slide_all = cap / (ft_norm > 0 ? ft_norm : 1.0);
     const double slide = ft_norm > cap ? slide_all : 1.0;
-    const double spring = (touch & (kp.friction > 0)) ? slide : 0.0;
+    const double spring = (touch & (friction > 0)) ? slide : 0.0;
     sx *= spring;
     sy *= spring;
     sz *= spring;
-    const double tcx = kp.k_t * sx, tcy = kp.k_t * sy, tcz = kp.k_t * sz;
+    const double tcx = k_t * sx, tcy = k_t * sy, tcz = k_t * sz;
     const double fcx = fn * nx + tcx, fcy = fn * ny + tcy, fcz = fn * nz + tcz;
     out.touch[p] = touch ? 1.0 : 0.0;
 
@@ -159,7 +165,7 @@ template <bool Log, bool Split>
       out.nz[p] = nz;
       out.r[p] = r;
       out.zeta[p] = zeta;
-      out.shift[p] = -ky * kp.le_velocity * nx;  // j's image velocity along n
+      out.shift[p] = -ky * le_velocity * nx;  // j's image velocity along n
       out.in[p] = in ? 1.0 : 0.0;
     }
   }

@@ -77,7 +77,8 @@ class PairBatch {
   PairBatch(std::optional<LubricationParams> lub, std::optional<ContactParams> contact,
             double margin = 0.06);
   // True when this loop computes the step as the generic one would: no ambient-strain form,
-  // no per-particle stress requested.
+  // no per-particle stress requested. It knows only the two built-in laws: a law added to
+  // PairForces must make this false while engaged (docs/pair_laws.md).
   bool handles(const Scene& scene) const;
   // Adds the pair forces and torques to the particles, the virials and contact count to
   // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
