@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   omp_set_num_threads(threads);
   c.scene->reset_timing();
   const auto builds0 = c.pairs->neighbours().builds();
+  const auto active0 = c.pairs->batch().active().builds();
   if (const char* wait = std::getenv("DENSUS_BENCH_WAIT")) {
     std::ofstream(std::string(wait) + ".ready") << n << "\n";
     while (!std::filesystem::exists(wait))
@@ -94,6 +95,10 @@ int main(int argc, char** argv) {
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
   std::printf("  pair loop %s\n", generic ? "generic (DENSUS_GENERIC_PAIR_LOOP)"
                                           : "vectorised where it applies (pair_batch)");
+  std::printf("  active-pair list: %.2f builds per 1000 steps, margin now %.3f\n",
+              1000.0 * static_cast<double>(c.pairs->batch().active().builds() - active0) /
+                  static_cast<double>(steps),
+              c.pairs->batch().active().margin());
   std::printf("  neighbour-list builds per 1000 steps %.2f\n",
               1000.0 * static_cast<double>(c.pairs->neighbours().builds() - builds0) /
                   static_cast<double>(steps));

@@ -203,7 +203,7 @@ using ChunkKernel = void (*)(const ActivePairs&, std::size_t, const double*, con
 
 }  // namespace
 
-ActivePairs::ActivePairs(double margin) : margin_(margin) {
+ActivePairs::ActivePairs(double margin) : margin_(margin), min_margin_(0.5 * margin) {
   require(std::isfinite(margin) && margin > 0, "active-pair margin", margin,
           "finite and > 0 (units of a)");
 }
@@ -231,6 +231,7 @@ double max_displacement(const std::vector<Vec3>& x, const std::vector<Vec3>& x0,
 
 bool ActivePairs::update(NeighbourList& list, const Particles& p, const Box& box,
                          const std::optional<LubricationParams>& lub) {
+  ++steps_since_build_;
   const bool same_list = list.generation() == generation_ && x_at_build_.size() == p.x.size();
   if (same_list) {
     // One pass over the particles decides for both lists. Since the active build, particles
@@ -243,6 +244,14 @@ bool ActivePairs::update(NeighbourList& list, const Particles& p, const Box& box
         2 * (moved + moved_before_) + 3 * (doff + offset_before_) <= list.skin();
     if (list_fresh && 2 * moved + 3 * doff <= margin_) return false;
     if (!list_fresh && list.needs_rebuild(p, box)) list.build(p, box);
+    // The margin adapts to how fast the particles move: a rebuild costs about a third of a
+    // step, a pair beyond reach in the list a few percent of a pair in reach. Rebuilt within
+    // a few steps (the implicit integrator's large step, a fast rattler in a large box):
+    // twice the margin, up to the list's skin; lasting long: half, down to a floor.
+    if (list.generation() == generation_) {
+      if (steps_since_build_ < kFewSteps) margin_ = std::min(2 * margin_, list.skin());
+      if (steps_since_build_ > kManySteps) margin_ = std::max(0.5 * margin_, min_margin_);
+    }
   } else if (list.needs_rebuild(p, box)) {
     list.build(p, box);
   }
@@ -301,6 +310,7 @@ void ActivePairs::build(const NeighbourList& list, const Particles& p, const Box
   offset_before_ = std::abs(offset_at_build_ - list.offset_at_build());
   generation_ = list.generation();
   ++builds_;
+  steps_since_build_ = 0;
 }
 
 PairBatch::PairBatch(std::optional<LubricationParams> lub, std::optional<ContactParams> contact,

@@ -44,7 +44,8 @@ class ActivePairs {
   // Brings the neighbour list (when due: NeighbourList::needs_rebuild) and then this list up
   // to date. This list is rebuilt when the neighbour list changed (generation) or when a pair
   // may have come from beyond reach + margin into reach: 2 max|displacement| + 3 |Lees-Edwards
-  // offset change| > margin since its last build. Returns true when it rebuilt.
+  // offset change| > margin since its last build. Returns true when it rebuilt. The margin
+  // starts at the constructor's and adapts to the rebuild interval (kFewSteps, kManySteps).
   bool update(NeighbourList& list, const Particles& p, const Box& box,
               const std::optional<LubricationParams>& lub);
   std::size_t size() const { return count_; }  // the arrays hold kChunk padding pairs more
@@ -62,7 +63,9 @@ class ActivePairs {
  private:
   void build(const NeighbourList& list, const Particles& p, const Box& box,
              const std::optional<LubricationParams>& lub);
-  double margin_;
+  static constexpr std::int64_t kFewSteps = 10, kManySteps = 80;
+  double margin_, min_margin_;  // the margin now (adaptive) and its floor
+  std::int64_t steps_since_build_ = 0;
   std::size_t count_ = 0;
   std::int64_t generation_ = -1;
   std::int64_t builds_ = 0;
