@@ -203,7 +203,8 @@ using ChunkKernel = void (*)(const ActivePairs&, std::size_t, const double*, con
 
 }  // namespace
 
-ActivePairs::ActivePairs(double margin) : margin_(margin), min_margin_(0.5 * margin) {
+ActivePairs::ActivePairs(double margin, bool adaptive)
+    : margin_(margin), min_margin_(0.5 * margin), adaptive_(adaptive) {
   require(std::isfinite(margin) && margin > 0, "active-pair margin", margin,
           "finite and > 0 (units of a)");
 }
@@ -248,7 +249,7 @@ bool ActivePairs::update(NeighbourList& list, const Particles& p, const Box& box
     // step, a pair beyond reach in the list a few percent of a pair in reach. Rebuilt within
     // a few steps (the implicit integrator's large step, a fast rattler in a large box):
     // twice the margin, up to the list's skin; lasting long: half, down to a floor.
-    if (list.generation() == generation_) {
+    if (adaptive_ && list.generation() == generation_) {
       if (steps_since_build_ < kFewSteps) margin_ = std::min(2 * margin_, list.skin());
       if (steps_since_build_ > kManySteps) margin_ = std::max(0.5 * margin_, min_margin_);
     }

@@ -40,7 +40,8 @@ class Scene;
 // The listed pairs within interaction reach + margin, as arrays, with each pair's constants.
 class ActivePairs {
  public:
-  explicit ActivePairs(double margin);
+  // adaptive = false keeps the margin fixed (tests of the rebuild criterion).
+  explicit ActivePairs(double margin, bool adaptive = true);
   // Brings the neighbour list (when due: NeighbourList::needs_rebuild) and then this list up
   // to date. This list is rebuilt when the neighbour list changed (generation) or when a pair
   // may have come from beyond reach + margin into reach: 2 max|displacement| + 3 |Lees-Edwards
@@ -65,6 +66,7 @@ class ActivePairs {
              const std::optional<LubricationParams>& lub);
   static constexpr std::int64_t kFewSteps = 10, kManySteps = 80;
   double margin_, min_margin_;  // the margin now (adaptive) and its floor
+  bool adaptive_;
   std::int64_t steps_since_build_ = 0;
   std::size_t count_ = 0;
   std::int64_t generation_ = -1;

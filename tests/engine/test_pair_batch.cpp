@@ -199,3 +199,51 @@ TEST(PairBatch, SplitSqueezeListsTheSamePairsAsTheGenericLoop) {
     EXPECT_GT(across, 10);  // pairs across the sheared boundary were compared too
   }
 }
+
+TEST(PairBatch, ActiveListHoldsEveryPairInReachAsParticlesMove) {
+  // The rebuild criterion itself, at a fixed margin: particles random-walk (steps of 0.0005
+  // or 0.01 a, every 17th 3x faster: rattlers) while the Lees-Edwards offset advances 0.01 a
+  // per step; after every update the active list must hold every listed pair within
+  // interaction reach. Fails if the test drops its offset term, or allows 10x the margin
+  // (both checked by hand; 3x passes: 2 max|displacement| is a worst case that random
+  // walks rarely reach).
+  auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 13);
+  Scene& s = sys.scene;
+  const auto lub = sys.pairs->lubrication();
+  NeighbourList nl(0.3, lub->h_out);
+  ActivePairs act(0.06, /*adaptive=*/false);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  s.box.set_le_velocity(1.0);
+  Index checked = 0;
+  for (int step = 0; step < 600; ++step) {
+    const double size = step % 100 < 70 ? 0.0005 : 0.01;  // slow: the offset dominates
+    for (Index i = 0; i < s.particles.size(); ++i) {
+      const Vec3 v(gauss(rng), gauss(rng), gauss(rng));
+      s.particles.x[i] += (i % 17 == 0 ? 3.0 : 1.0) * size * v;
+      s.box.wrap(s.particles.x[i], s.particles.v[i], s.particles.image[i]);
+    }
+    s.box.advance(0.01);
+    act.update(nl, s.particles, s.box, lub);
+    for (Index i = 0; i < s.particles.size(); ++i)
+      for (std::int64_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+        const Index j = nl.partners()[k];
+        Vec3 d = s.particles.x[j] - s.particles.x[i];
+        s.box.minimum_image(d);
+        const double ai = s.particles.radius[i], aj = s.particles.radius[j];
+        const double reach = ai + aj + lub->h_out * std::min(ai, aj);
+        if (d.squaredNorm() >= reach * reach) continue;
+        ++checked;
+        const auto first = act.i.begin(), last = act.i.begin() + static_cast<long>(act.size());
+        bool found = false;
+        for (auto it = std::lower_bound(first, last, static_cast<std::int32_t>(i));
+             it != last && *it == i && !found; ++it)
+          found = act.j[static_cast<std::size_t>(it - act.i.begin())] == j;
+        ASSERT_TRUE(found) << "pair (" << i << ", " << j << ") in reach but not active, step "
+                           << step;
+      }
+  }
+  EXPECT_GT(checked, 100000);
+  EXPECT_GT(act.builds(), 50);  // rebuilt many times, by both terms
+  EXPECT_GT(nl.builds(), 5);    // and the neighbour list through it
+}
