@@ -387,10 +387,12 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
                                     I.begin());
   };
 
+  int team_size = 1;  // the threads the runtime gave (sq_buf_ beyond them is stale)
 #pragma omp parallel num_threads(nthreads)
   {
     const int tid = omp_get_thread_num();
     const int team = omp_get_num_threads();
+    if (tid == 0) team_size = team;
     Vec3* f = p.f.data();
     Vec3* t = p.t.data();
     if (tid > 0) {
@@ -489,8 +491,14 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
     }
   }
   if (Split) {  // the squeeze pairs of all threads in thread order: the order of the pairs
-    for (const auto& part : sq_buf_)
-      squeeze_out->insert(squeeze_out->end(), part.begin(), part.end());
+    if (team_size == 1) {
+      squeeze_out->swap(sq_buf_[0]);  // no copy (64 bytes a pair); both keep their capacity
+    } else {
+      for (int b = 0; b < team_size; ++b) {
+        const auto& part = sq_buf_[static_cast<std::size_t>(b)];
+        squeeze_out->insert(squeeze_out->end(), part.begin(), part.end());
+      }
+    }
   }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;
