@@ -3,6 +3,7 @@
 // in every case it handles (log term, friction, Lees-Edwards images, bidisperse radii), and
 // its active-pair list kept complete as particles move.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <random>
@@ -246,4 +247,25 @@ TEST(PairBatch, ActiveListHoldsEveryPairInReachAsParticlesMove) {
   EXPECT_GT(checked, 100000);
   EXPECT_GT(act.builds(), 50);  // rebuilt many times, by both terms
   EXPECT_GT(nl.builds(), 5);    // and the neighbour list through it
+}
+
+TEST(PairBatch, TwoThreadsGiveTheSameForcesAsOne) {
+  // Above kMinParallel particles the loop splits the particles between threads (per-thread
+  // force buffers, squeeze lists joined in thread order): the same step as on one thread.
+  for (const std::string integrator : {"explicit", "implicit"}) {
+    SCOPED_TRACE(integrator);
+    auto sys = test::sheared_packing(1200, 0.56, 0.5, 0.5, 4, true, integrator);
+    sys.scene.run(200);
+    const bool split = integrator != "explicit";
+    omp_set_num_threads(2);
+    const Snapshot two = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, split);
+    omp_set_num_threads(1);
+    const Snapshot one = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, split);
+    const Snapshot generic = forces_of(sys.scene, *sys.pairs, *sys.pairs, false, split);
+    expect_same(two, one);
+    expect_same(two, generic);
+    if (split) {
+      EXPECT_GT(two.squeeze.size(), 1000u);
+    }
+  }
 }
