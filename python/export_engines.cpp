@@ -61,9 +61,11 @@ void export_engines(py::module_& m) {
       .def_property_readonly("neighbour_pairs",
                              [](const PairForces& p) { return p.neighbours().pair_count(); })
       .def_property_readonly("squeeze_split", &PairForces::squeeze_split)
-      .def_property("fast_path", &PairForces::fast_path, &PairForces::set_fast_path,
-                    "Vectorised loop over active pairs for the explicit steps it handles "
-                    "(default True); False = the generic loop always (same results to rounding)")
+      .def_property(
+          "fast_path", &PairForces::fast_path, &PairForces::set_fast_path,
+          "Vectorised loop over active pairs for the steps it handles (explicit and split "
+          "squeeze) "
+          "(default True); False = the generic loop always (same results to rounding)")
       .def_property_readonly(
           "active_pair_builds", [](const PairForces& p) { return p.batch().active().builds(); },
           "Rebuilds of the vectorised loop's active-pair list (pairs within reach + margin)");

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/scene.hpp"
+#include "forces/pair_loop.hpp"
 
 // libmvec's vector logarithm (glibc), so that the log-term loop vectorises: glibc's <math.h>
 // declares its SIMD variants only under -ffast-math, which this code does not use. libmvec's
@@ -323,18 +324,17 @@ bool PairBatch::handles(const Scene& scene) const {
          (lub_ || contact_);
 }
 
-void PairBatch::apply(Scene& scene, NeighbourList& list, std::vector<SqueezePair>* squeeze) {
+void PairBatch::apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, bool split_squeeze) {
   // Rebuilds the neighbour list too when it is due (so PairForces does not test it again).
   active_.update(list, scene.particles, scene.box, lub_);
   const bool log = lub_ && lub_->log_term;
-  const bool split = squeeze != nullptr && lub_;
-  if (squeeze) squeeze->clear();
-  split ? run<true>(scene, list, log, squeeze) : run<false>(scene, list, log, squeeze);
+  const bool split = split_squeeze && lub_;
+  buf.squeeze_pairs.clear();  // filled below in split mode
+  split ? run<true>(scene, list, log, buf) : run<false>(scene, list, log, buf);
 }
 
 template <bool Split>
-void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
-                    std::vector<SqueezePair>* squeeze_out) {
+void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers& buf) {
   const ChunkKernel kernel =
       Split ? (log ? chunk_split_log : chunk_split) : (log ? chunk_explicit_log : chunk_explicit);
   Particles& p = scene.particles;
@@ -361,9 +361,9 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
   const auto un = static_cast<std::size_t>(n);
   const std::size_t pairs = active_.size();
   const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
-  f_buf_.resize(static_cast<std::size_t>(nthreads));
-  t_buf_.resize(static_cast<std::size_t>(nthreads));
-  sq_buf_.resize(static_cast<std::size_t>(nthreads));
+  buf.f.resize(static_cast<std::size_t>(nthreads));
+  buf.t.resize(static_cast<std::size_t>(nthreads));
+  buf.sq.resize(static_cast<std::size_t>(nthreads));
   if (pairs == 0) return;
   // Vec3 is three packed doubles: the kernel reads the particle arrays as flat arrays.
   const auto* x = reinterpret_cast<const double*>(p.x.data());
@@ -387,7 +387,7 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
                                     I.begin());
   };
 
-  int team_size = 1;  // the threads the runtime gave (sq_buf_ beyond them is stale)
+  int team_size = 1;  // the threads the runtime gave (buf.sq beyond them is stale)
 #pragma omp parallel num_threads(nthreads)
   {
     const int tid = omp_get_thread_num();
@@ -396,8 +396,8 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
     Vec3* f = p.f.data();
     Vec3* t = p.t.data();
     if (tid > 0) {
-      auto& fb = f_buf_[static_cast<std::size_t>(tid)];
-      auto& tb = t_buf_[static_cast<std::size_t>(tid)];
+      auto& fb = buf.f[static_cast<std::size_t>(tid)];
+      auto& tb = buf.t[static_cast<std::size_t>(tid)];
       fb.assign(un, Vec3::Zero());
       tb.assign(un, Vec3::Zero());
       f = fb.data();
@@ -418,7 +418,7 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
     // Split: this thread's squeeze pairs, in pair order (a local vector: see PairForces).
     std::vector<SqueezePair> squeeze;
     if (Split) {
-      squeeze.swap(sq_buf_[static_cast<std::size_t>(tid)]);
+      squeeze.swap(buf.sq[static_cast<std::size_t>(tid)]);
       squeeze.clear();
     }
     std::size_t cur = lo < hi ? static_cast<std::size_t>(I[lo]) : 0;
@@ -479,24 +479,24 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log,
       wl_total -= Eigen::Map<const Mat3>(wl);
       contacts_total += contacts;
     }
-    if (Split) sq_buf_[static_cast<std::size_t>(tid)].swap(squeeze);
+    if (Split) buf.sq[static_cast<std::size_t>(tid)].swap(squeeze);
     if (team > 1) {
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (Index q = 0; q < n; ++q)
         for (int b = 1; b < team; ++b) {
-          p.f[q] += f_buf_[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
-          p.t[q] += t_buf_[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
+          p.f[q] += buf.f[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
+          p.t[q] += buf.t[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
         }
     }
   }
   if (Split) {  // the squeeze pairs of all threads in thread order: the order of the pairs
     if (team_size == 1) {
-      squeeze_out->swap(sq_buf_[0]);  // no copy (64 bytes a pair); both keep their capacity
+      buf.squeeze_pairs.swap(buf.sq[0]);  // no copy (64 bytes a pair); both keep their capacity
     } else {
       for (int b = 0; b < team_size; ++b) {
-        const auto& part = sq_buf_[static_cast<std::size_t>(b)];
-        squeeze_out->insert(squeeze_out->end(), part.begin(), part.end());
+        const auto& part = buf.sq[static_cast<std::size_t>(b)];
+        buf.squeeze_pairs.insert(buf.squeeze_pairs.end(), part.begin(), part.end());
       }
     }
   }

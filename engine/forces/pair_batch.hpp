@@ -1,4 +1,4 @@
-// The explicit step's fast pair loop (issue 7 point 5): the same two built-in laws as the
+// The fast pair loop (issue 7 point 5): the same two built-in laws as the
 // generic loop of PairForces (regularised lubrication, SPEC §3.2; Hookean contact with a
 // Coulomb-capped spring, SPEC §3.3), computed on a compact list of the pairs that can
 // interact, in a loop without branches that the compiler vectorises.
@@ -7,17 +7,19 @@
 // - Active pairs. The neighbour list holds every pair within reach + skin; a third to a half of
 //   them are beyond the lubrication cut-off at any step, and each costs a minimum image and an
 //   unpredictable branch. ActivePairs keeps only the pairs within reach + margin (margin much
-//   smaller than the skin), rebuilt from the neighbour list when particles may have moved
-//   margin/2 (same criterion as the list's own, a pass over the listed pairs: no cell binning).
+//   smaller than the skin, adapted to the rebuild interval), rebuilt from the neighbour list
+//   when particles may have moved margin/2 (the list's own criterion; a pass over the listed
+//   pairs, no cell binning).
 // - Structure of arrays and no branches. Each chunk of active pairs is computed with selects
 //   instead of ifs (in range, touching, sliding), so `#pragma omp simd` vectorises it, and the
 //   forces are scattered to the particles in a second, scalar pass.
 // - Vector units chosen at run time (GCC target_clones: x86-64-v4, v3 or baseline), so
 //   binaries stay portable.
 //
-// It covers what the explicit integrator needs on steps without per-particle stress: the
-// explicit squeeze, the log term on or off, contact with or without friction. PairForces uses
-// the generic loop for everything else (split squeeze, ambient strain, per-particle stress).
+// It covers the steps without per-particle stress of both integrators: the explicit squeeze,
+// or the split squeeze of the implicit one (it lists the SqueezePairs), the log term on or
+// off, contact with or without friction. PairForces uses the generic loop for the rest
+// (ambient-strain form, per-particle stress).
 // Results agree with the generic loop to rounding (tests/engine/test_pair_batch.cpp).
 #pragma once
 
@@ -36,6 +38,7 @@
 namespace densus {
 
 class Scene;
+struct PairLoopBuffers;  // forces/pair_loop.hpp
 
 // The listed pairs within interaction reach + margin, as arrays, with each pair's constants.
 class ActivePairs {
@@ -87,20 +90,19 @@ class PairBatch {
   bool handles(const Scene& scene) const;
   // Adds the pair forces and torques to the particles, the virials and contact count to
   // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
-  // squeeze != nullptr: split squeeze (PairForces::set_squeeze_split): the squeeze force is
-  // not applied, the pairs in lubrication range are listed in *squeeze instead, in pair
+  // buf: the per-thread buffers it shares with the generic loop; buf.squeeze_pairs is cleared.
+  // split_squeeze (PairForces::set_squeeze_split, with lubrication): the squeeze force is not
+  // applied, the pairs in lubrication range are listed in buf.squeeze_pairs instead, in pair
   // order, and the warm-start impulses of the pairs out of range are zeroed.
-  void apply(Scene& scene, NeighbourList& list, std::vector<SqueezePair>* squeeze = nullptr);
+  void apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, bool split_squeeze);
   const ActivePairs& active() const { return active_; }
 
  private:
   template <bool Split>
-  void run(Scene& scene, NeighbourList& list, bool log, std::vector<SqueezePair>* squeeze);
+  void run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers& buf);
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   ActivePairs active_;
-  std::vector<std::vector<Vec3>> f_buf_, t_buf_;  // threads > 0 scatter here
-  std::vector<std::vector<SqueezePair>> sq_buf_;  // split: per thread, joined in thread order
 };
 
 }  // namespace densus

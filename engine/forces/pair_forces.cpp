@@ -52,8 +52,7 @@ void PairForces::apply(Scene& scene) {
   squeeze_taken_ = !(squeeze_split_ && lub_);
   if (fast_path_ && batch_.handles(scene)) {
     // It keeps the list up to date; split: it lists the squeeze pairs instead of the force.
-    batch_.apply(scene, list_, squeeze_split_ && lub_ ? &buf_.squeeze_pairs : nullptr);
-    if (!(squeeze_split_ && lub_)) buf_.squeeze_pairs.clear();
+    batch_.apply(scene, list_, buf_, squeeze_split_);
     return;
   }
   update_neighbours(scene);
