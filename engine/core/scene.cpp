@@ -92,8 +92,18 @@ void Scene::step_once() {
   if (sort_every_ > 0 && step_ % sort_every_ == 0) sort_particles();
   want_stress_ = std::any_of(engines.begin(), engines.end(),
                              [&](const auto& e) { return e->wants_particle_stress(*this); });
-  std::fill(particles.f.begin(), particles.f.end(), Vec3::Zero());
-  std::fill(particles.t.begin(), particles.t.end(), Vec3::Zero());
+  {
+    // Cleared by the threads that write them next (the engines' loops split the particles
+    // the same way), so that each thread's share of the force arrays stays in its own cache.
+    const Index n = particles.size();
+    Vec3* f = particles.f.data();
+    Vec3* t = particles.t.data();
+#pragma omp parallel for schedule(static) if (n >= kMinParallel)
+    for (Index i = 0; i < n; ++i) {
+      f[i].setZero();
+      t[i].setZero();
+    }
+  }
   if (want_stress_) {
     std::fill(particles.stress_contact.begin(), particles.stress_contact.end(), Mat3::Zero());
     std::fill(particles.stress_lubrication.begin(), particles.stress_lubrication.end(),

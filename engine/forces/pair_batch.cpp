@@ -3,7 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "core/scene.hpp"
 #include "forces/pair_loop.hpp"
@@ -202,6 +204,116 @@ using ChunkKernel = void (*)(const ActivePairs&, std::size_t, const double*, con
                              const double*, const double*, const double*, const KernelParams&,
                              ChunkOut&);
 
+// What one range of pairs needs: its pairs [lo, hi), the particle arrays it reads and writes,
+// and (Outside) where its partners' forces go.
+struct RangeJob {
+  ChunkKernel kernel;
+  const ActivePairs* active;
+  KernelParams kp;
+  const double *x, *v, *w, *rad;
+  double* state;  // springs, in neighbour-list order
+  double *impulse, *impulse_before;
+  Vec3 *f, *t;                  // the particles' forces and torques
+  const std::int32_t* dst;      // per pair: j, or -1 - slot (Outside)
+  Vec3 *f_outside, *t_outside;  // the range's slots (Outside)
+  bool springs;
+  std::size_t lo, hi;
+};
+
+// The pairs of a contiguous range of particles i, as the generic loop takes them. Every sum
+// runs in pair order with the out-of-range pairs adding exact zeros: so the result does not
+// depend on which pairs the active list holds (a run resumed from a checkpoint, whose lists
+// are built afresh, continues bit for bit). sum: contact virial (9), lubrication virial (9),
+// contacts. Outside: some partners lie in other ranges; their forces go to the range's slots.
+// A plain function with its arguments in locals: in the threaded region's closure they would
+// be reloaded after every store.
+template <bool Split, bool Outside>
+void pairs_of_range(const RangeJob& job, std::vector<SqueezePair>& squeeze, double* sum) {
+  const ChunkKernel kernel = job.kernel;
+  const ActivePairs& active = *job.active;
+  const KernelParams kp = job.kp;
+  const double *x = job.x, *v = job.v, *w = job.w, *rad = job.rad;
+  double* const state = job.state;
+  Vec3* const f = job.f;
+  Vec3* const t = job.t;
+  const std::int32_t* const dst = job.dst;
+  Vec3* const fo = job.f_outside;
+  Vec3* const to = job.t_outside;
+  const bool springs = job.springs;
+  const std::size_t lo = job.lo, hi = job.hi;
+  const std::int32_t* I = active.i.data();
+  const std::int32_t* J = active.j.data();
+  const std::int64_t* K = active.k.data();
+  double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double contacts = 0;
+  ChunkOut out;
+  std::size_t cur = lo < hi ? static_cast<std::size_t>(I[lo]) : 0;
+  Vec3 f_cur = Vec3::Zero(), arm_cur = Vec3::Zero();  // i's sums while i does not change
+  for (std::size_t q0 = lo; q0 < hi; q0 += kChunk) {
+    const int m = static_cast<int>(std::min<std::size_t>(kChunk, hi - q0));
+    kernel(active, q0, x, v, w, rad, state, kp, out);
+    // Scatter: forces and torques to the particles, springs to the neighbour list.
+    for (int q = 0; q < m; ++q) {
+      const std::size_t s = q0 + static_cast<std::size_t>(q);
+      const auto a = static_cast<std::size_t>(I[s]), b = static_cast<std::size_t>(J[s]);
+      if (a != cur) {
+        f[cur] += f_cur;
+        t[cur] += rad[cur] * arm_cur;
+        f_cur.setZero();
+        arm_cur.setZero();
+        cur = a;
+      }
+      contacts += out.touch[q];
+      const double d[3] = {out.dx[q], out.dy[q], out.dz[q]};
+      const double fc[3] = {out.fcx[q], out.fcy[q], out.fcz[q]};
+      const double fl[3] = {out.flx[q], out.fly[q], out.flz[q]};
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          wc[3 * r + c] += d[r] * fc[c];
+          wl[3 * r + c] += d[r] * fl[c];
+        }
+      const Vec3 fq(fl[0] + fc[0], fl[1] + fc[1], fl[2] + fc[2]);
+      const Vec3 arm(out.ax[q], out.ay[q], out.az[q]);
+      f_cur += fq;
+      arm_cur += arm;
+      if constexpr (Outside) {
+        const std::int32_t to_j = dst[s];
+        Vec3& fj = to_j >= 0 ? f[to_j] : fo[-1 - to_j];
+        Vec3& tj = to_j >= 0 ? t[to_j] : to[-1 - to_j];
+        fj -= fq;
+        tj += rad[b] * arm;
+      } else {
+        f[b] -= fq;
+        t[b] += rad[b] * arm;
+      }
+      if (springs) {  // without the contact law the history is left as it is
+        double* sp = state + 3 * K[s];
+        sp[0] = out.sx[q];
+        sp[1] = out.sy[q];
+        sp[2] = out.sz[q];
+      }
+      if constexpr (Split) {
+        if (out.in[q] != 0) {
+          squeeze.push_back(SqueezePair{I[s], J[s], K[s], Vec3(out.nx[q], out.ny[q], out.nz[q]),
+                                        out.r[q], out.zeta[q], out.shift[q]});
+        } else {  // out of range: no warm start later
+          job.impulse[K[s]] = 0;
+          job.impulse_before[K[s]] = 0;
+        }
+      }
+    }
+  }
+  if (lo < hi) {
+    f[cur] += f_cur;
+    t[cur] += rad[cur] * arm_cur;
+  }
+  for (int c = 0; c < 9; ++c) {
+    sum[c] = wc[c];
+    sum[9 + c] = wl[c];
+  }
+  sum[18] = contacts;
+}
+
 }  // namespace
 
 ActivePairs::ActivePairs(double margin, bool adaptive)
@@ -218,6 +330,8 @@ double max_displacement(const std::vector<Vec3>& x, const std::vector<Vec3>& x0,
   const double off = box.le_offset();
   double max2 = 0;
   const auto n = static_cast<std::ptrdiff_t>(x.size());
+  // Threaded as the engines' particle loops are, so each thread reads its own share.
+#pragma omp parallel for reduction(max : max2) schedule(static) if (n >= kMinParallel)
   for (std::ptrdiff_t q = 0; q < n; ++q) {
     double dx = x[q].x() - x0[q].x(), dy = x[q].y() - x0[q].y(), dz = x[q].z() - x0[q].z();
     const double ky = (dy > 0.5 * ly ? 1.0 : 0.0) - (dy < -0.5 * ly ? 1.0 : 0.0);
@@ -333,6 +447,60 @@ void PairBatch::apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, b
   split ? run<true>(scene, list, log, buf) : run<false>(scene, list, log, buf);
 }
 
+void PairBatch::split_for(int ranges, Index n) {
+  ThreadSplit& sp = split_;
+  if (sp.ranges == ranges && sp.active_build == active_.builds() &&
+      sp.first.size() == static_cast<std::size_t>(ranges) + 1 && sp.first.back() == n)
+    return;
+  sp.ranges = ranges;
+  sp.active_build = active_.builds();
+  const auto R = static_cast<std::size_t>(ranges);
+  const std::size_t pairs = active_.size();
+  const auto& I = active_.i;
+  const auto& J = active_.j;
+  sp.first.resize(R + 1);
+  sp.begin.resize(R + 1);
+  // Ranges of about equal numbers of pairs, not of particles: with i < j the particles late
+  // in the order hold fewer pairs (their partners across the periodic boundary come first
+  // and hold the pair), so equal particle ranges would leave the last thread idle for a
+  // tenth of the loop at N 1000.
+  for (std::size_t r = 0; r <= R; ++r) {
+    sp.first[r] = r == 0 ? 0 : r == R ? n : static_cast<Index>(I[pairs * r / R]);
+    // The first active pair of particle first[r] or above (pairs are sorted by i).
+    sp.begin[r] = static_cast<std::size_t>(
+        std::lower_bound(I.begin(), I.begin() + static_cast<std::ptrdiff_t>(pairs),
+                         static_cast<std::int32_t>(sp.first[r])) -
+        I.begin());
+  }
+  auto owner = [&](std::int32_t b) {  // the range holding particle b
+    return static_cast<std::size_t>(
+        std::upper_bound(sp.first.begin() + 1, sp.first.end() - 1, static_cast<Index>(b)) -
+        (sp.first.begin() + 1));
+  };
+  sp.dst.assign(pairs, 0);
+  sp.outside.resize(R);
+  sp.by_owner.resize(R);
+  for (std::size_t r = 0; r < R; ++r) {
+    auto& out = sp.outside[r];
+    out.clear();
+    for (std::size_t s = sp.begin[r]; s < sp.begin[r + 1]; ++s)
+      if (owner(J[s]) != r) out.push_back(J[s]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    for (std::size_t s = sp.begin[r]; s < sp.begin[r + 1]; ++s)
+      sp.dst[s] = owner(J[s]) == r
+                      ? J[s]
+                      : -1 - static_cast<std::int32_t>(
+                                 std::lower_bound(out.begin(), out.end(), J[s]) - out.begin());
+    auto& bo = sp.by_owner[r];
+    bo.resize(R + 1);
+    for (std::size_t o = 0; o <= R; ++o)
+      bo[o] = static_cast<std::size_t>(
+          std::lower_bound(out.begin(), out.end(), static_cast<std::int32_t>(sp.first[o])) -
+          out.begin());
+  }
+}
+
 template <bool Split>
 void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers& buf) {
   const ChunkKernel kernel =
@@ -358,147 +526,91 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
     kp.friction = (contact_->mu_p > 0 && contact_->k_t > 0) ? 1.0 : 0.0;
   }
   const Index n = p.size();
-  const auto un = static_cast<std::size_t>(n);
-  const std::size_t pairs = active_.size();
-  const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
-  buf.f.resize(static_cast<std::size_t>(nthreads));
-  buf.t.resize(static_cast<std::size_t>(nthreads));
-  buf.sq.resize(static_cast<std::size_t>(nthreads));
-  if (pairs == 0) return;
+  if (active_.size() == 0) return;
+  const int ranges = n >= kMinParallel ? omp_get_max_threads() : 1;
+  split_for(ranges, n);
+  const auto R = static_cast<std::size_t>(ranges);
+  // Per range: the forces and torques on its outside partners, its virials and contacts, and
+  // (split) its squeeze pairs; combined in range order below, so that the sums do not depend
+  // on the threads' timing.
+  buf.f.resize(R);
+  buf.t.resize(R);
+  buf.sq.resize(R);
+  for (std::size_t r = 0; r < R; ++r) {
+    buf.f[r].assign(split_.outside[r].size(), Vec3::Zero());
+    buf.t[r].assign(split_.outside[r].size(), Vec3::Zero());
+  }
+  std::vector<std::array<double, 19>> sums(R);  // virial contact (9), lubrication (9), contacts
+  RangeJob job{};
+  job.kernel = kernel;
+  job.active = &active_;
+  job.kp = kp;
   // Vec3 is three packed doubles: the kernel reads the particle arrays as flat arrays.
-  const auto* x = reinterpret_cast<const double*>(p.x.data());
-  const auto* v = reinterpret_cast<const double*>(p.v.data());
-  const auto* w = reinterpret_cast<const double*>(p.w.data());
-  const double* rad = p.radius.data();
-  auto* state = reinterpret_cast<double*>(list.pair_state().data());
-  auto& impulse = list.pair_impulse();
-  auto& impulse_before = list.pair_impulse_before();
-  const auto& I = active_.i;
-  const auto& J = active_.j;
-  const auto& K = active_.k;
-  Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
-  double contacts_total = 0;
-  const bool springs = contact_.has_value();
-  // The first active pair of particle i or above (pairs are sorted by i).
-  auto row_start = [&](std::size_t i) {
-    return static_cast<std::size_t>(std::lower_bound(I.begin(),
-                                                     I.begin() + static_cast<std::ptrdiff_t>(pairs),
-                                                     static_cast<std::int32_t>(i)) -
-                                    I.begin());
-  };
+  job.x = reinterpret_cast<const double*>(p.x.data());
+  job.v = reinterpret_cast<const double*>(p.v.data());
+  job.w = reinterpret_cast<const double*>(p.w.data());
+  job.rad = p.radius.data();
+  job.state = reinterpret_cast<double*>(list.pair_state().data());
+  job.impulse = list.pair_impulse().data();
+  job.impulse_before = list.pair_impulse_before().data();
+  job.f = p.f.data();
+  job.t = p.t.data();
+  job.dst = split_.dst.data();
+  job.springs = contact_.has_value();
+  Vec3* const f = p.f.data();
+  Vec3* const t = p.t.data();
 
-  int team_size = 1;  // the threads the runtime gave (buf.sq beyond them is stale)
-#pragma omp parallel num_threads(nthreads)
+#pragma omp parallel num_threads(ranges) if (ranges > 1)
   {
-    const int tid = omp_get_thread_num();
-    const int team = omp_get_num_threads();
-    if (tid == 0) team_size = team;
-    Vec3* f = p.f.data();
-    Vec3* t = p.t.data();
-    if (tid > 0) {
-      auto& fb = buf.f[static_cast<std::size_t>(tid)];
-      auto& tb = buf.t[static_cast<std::size_t>(tid)];
-      fb.assign(un, Vec3::Zero());
-      tb.assign(un, Vec3::Zero());
-      f = fb.data();
-      t = tb.data();
-    }
-    // Each thread takes the pairs of a contiguous range of particles i, as the generic loop
-    // does, and every sum below runs in pair order with the out-of-range pairs adding exact
-    // zeros: so the result does not depend on which pairs the active list holds (a run
-    // resumed from a checkpoint, whose lists are built afresh, continues bit for bit).
-    const std::size_t lo = row_start(static_cast<std::size_t>(n) * static_cast<std::size_t>(tid) /
-                                     static_cast<std::size_t>(team));
-    const std::size_t hi =
-        row_start(static_cast<std::size_t>(n) * static_cast<std::size_t>(tid + 1) /
-                  static_cast<std::size_t>(team));
-    double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    double contacts = 0;
-    ChunkOut out;
-    // Split: this thread's squeeze pairs, in pair order (a local vector: see PairForces).
-    std::vector<SqueezePair> squeeze;
-    if (Split) {
-      squeeze.swap(buf.sq[static_cast<std::size_t>(tid)]);
-      squeeze.clear();
-    }
-    std::size_t cur = lo < hi ? static_cast<std::size_t>(I[lo]) : 0;
-    Vec3 f_cur = Vec3::Zero(), arm_cur = Vec3::Zero();  // i's sums while i does not change
-    for (std::size_t q0 = lo; q0 < hi; q0 += kChunk) {
-      const int m = static_cast<int>(std::min<std::size_t>(kChunk, hi - q0));
-      kernel(active_, q0, x, v, w, rad, state, kp, out);
-      // Scatter: forces and torques to the particles, springs to the neighbour list.
-      for (int q = 0; q < m; ++q) {
-        const std::size_t s = q0 + static_cast<std::size_t>(q);
-        const auto a = static_cast<std::size_t>(I[s]), b = static_cast<std::size_t>(J[s]);
-        if (a != cur) {
-          f[cur] += f_cur;
-          t[cur] += rad[cur] * arm_cur;
-          f_cur.setZero();
-          arm_cur.setZero();
-          cur = a;
-        }
-        contacts += out.touch[q];
-        const double d[3] = {out.dx[q], out.dy[q], out.dz[q]};
-        const double fc[3] = {out.fcx[q], out.fcy[q], out.fcz[q]};
-        const double fl[3] = {out.flx[q], out.fly[q], out.flz[q]};
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) {
-            wc[3 * r + c] += d[r] * fc[c];
-            wl[3 * r + c] += d[r] * fl[c];
-          }
-        const Vec3 fq(fl[0] + fc[0], fl[1] + fc[1], fl[2] + fc[2]);
-        const Vec3 arm(out.ax[q], out.ay[q], out.az[q]);
-        f_cur += fq;
-        arm_cur += arm;
-        f[b] -= fq;
-        t[b] += rad[b] * arm;
-        if (springs) {  // without the contact law the history is left as it is
-          double* sp = state + 3 * K[s];
-          sp[0] = out.sx[q];
-          sp[1] = out.sy[q];
-          sp[2] = out.sz[q];
-        }
-        if constexpr (Split) {
-          if (out.in[q] != 0) {
-            squeeze.push_back(SqueezePair{I[s], J[s], K[s], Vec3(out.nx[q], out.ny[q], out.nz[q]),
-                                          out.r[q], out.zeta[q], out.shift[q]});
-          } else {  // out of range: no warm start later
-            impulse[static_cast<std::size_t>(K[s])] = 0;
-            impulse_before[static_cast<std::size_t>(K[s])] = 0;
-          }
-        }
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t rr = tid; rr < R; rr += team) {
+      RangeJob mine = job;
+      mine.lo = split_.begin[rr];
+      mine.hi = split_.begin[rr + 1];
+      mine.f_outside = buf.f[rr].data();
+      mine.t_outside = buf.t[rr].data();
+      // Split: this range's squeeze pairs, in pair order (a local vector: see PairForces).
+      std::vector<SqueezePair> squeeze;
+      if (Split) {
+        squeeze.swap(buf.sq[rr]);
+        squeeze.clear();
       }
+      if (R > 1) {
+        pairs_of_range<Split, true>(mine, squeeze, sums[rr].data());
+      } else {
+        pairs_of_range<Split, false>(mine, squeeze, sums[rr].data());
+      }
+      if (Split) buf.sq[rr].swap(squeeze);
     }
-    if (lo < hi) {
-      f[cur] += f_cur;
-      t[cur] += rad[cur] * arm_cur;
-    }
-#pragma omp critical
-    {
-      wc_total -= Eigen::Map<const Mat3>(wc);
-      wl_total -= Eigen::Map<const Mat3>(wl);
-      contacts_total += contacts;
-    }
-    if (Split) buf.sq[static_cast<std::size_t>(tid)].swap(squeeze);
-    if (team > 1) {
+    if (R > 1) {
+      // Each range adds what the other ranges left for its particles, in range order.
 #pragma omp barrier
-#pragma omp for schedule(static)
-      for (Index q = 0; q < n; ++q)
-        for (int b = 1; b < team; ++b) {
-          p.f[q] += buf.f[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
-          p.t[q] += buf.t[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)];
+      for (std::size_t o = tid; o < R; o += team)
+        for (std::size_t r = 0; r < R; ++r) {
+          if (r == o) continue;
+          const auto& targets = split_.outside[r];
+          for (std::size_t e = split_.by_owner[r][o]; e < split_.by_owner[r][o + 1]; ++e) {
+            f[targets[e]] += buf.f[r][e];
+            t[targets[e]] += buf.t[r][e];
+          }
         }
     }
   }
-  if (Split) {  // the squeeze pairs of all threads in thread order: the order of the pairs
-    if (team_size == 1) {
+  if (Split) {  // the squeeze pairs of all ranges in range order: the order of the pairs
+    if (R == 1) {
       buf.squeeze_pairs.swap(buf.sq[0]);  // no copy (64 bytes a pair); both keep their capacity
     } else {
-      for (int b = 0; b < team_size; ++b) {
-        const auto& part = buf.sq[static_cast<std::size_t>(b)];
-        buf.squeeze_pairs.insert(buf.squeeze_pairs.end(), part.begin(), part.end());
-      }
+      for (std::size_t r = 0; r < R; ++r)
+        buf.squeeze_pairs.insert(buf.squeeze_pairs.end(), buf.sq[r].begin(), buf.sq[r].end());
     }
+  }
+  Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
+  double contacts_total = 0;
+  for (const auto& sum : sums) {
+    wc_total -= Eigen::Map<const Mat3>(sum.data());
+    wl_total -= Eigen::Map<const Mat3>(sum.data() + 9);
+    contacts_total += sum[18];
   }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;

@@ -250,22 +250,28 @@ TEST(PairBatch, ActiveListHoldsEveryPairInReachAsParticlesMove) {
 }
 
 TEST(PairBatch, TwoThreadsGiveTheSameForcesAsOne) {
-  // Above kMinParallel particles the loop splits the particles between threads (per-thread
-  // force buffers, squeeze lists joined in thread order): the same step as on one thread.
+  // Above kMinParallel particles the loop splits the particles into one range per thread
+  // (forces on partners outside a range held back and added by the range that owns them,
+  // squeeze lists joined in range order): the same step as on one thread. Three threads: a
+  // range whose outside partners lie in two other ranges.
   for (const std::string integrator : {"explicit", "implicit"}) {
     SCOPED_TRACE(integrator);
     auto sys = test::sheared_packing(1200, 0.56, 0.5, 0.5, 4, true, integrator);
     sys.scene.run(200);
     const bool split = integrator != "explicit";
-    omp_set_num_threads(2);
-    const Snapshot two = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, split);
     omp_set_num_threads(1);
     const Snapshot one = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, split);
     const Snapshot generic = forces_of(sys.scene, *sys.pairs, *sys.pairs, false, split);
-    expect_same(two, one);
-    expect_same(two, generic);
-    if (split) {
-      EXPECT_GT(two.squeeze.size(), 1000u);
+    expect_same(one, generic);
+    for (const int threads : {2, 3}) {
+      SCOPED_TRACE(threads);
+      omp_set_num_threads(threads);
+      const Snapshot many = forces_of(sys.scene, *sys.pairs, *sys.pairs, true, split);
+      omp_set_num_threads(1);
+      expect_same(many, one);
+      if (split) {
+        EXPECT_GT(many.squeeze.size(), 1000u);
+      }
     }
   }
 }
