@@ -380,45 +380,71 @@ void ActivePairs::build(const NeighbourList& list, const Particles& p, const Box
   const double gap_rel = lub ? lub->h_out : 0.0;
   const auto& offsets = list.offsets();
   const auto& partners = list.partners();
-  for (auto* v : {&reach2, &zeta_h, &log_shape, &h_floor, &a_min}) v->clear();
-  i.clear();
-  j.clear();
-  k.clear();
   const Index n = p.size();
-  for (Index a = 0; a < n; ++a) {
-    const double ai = p.radius[a];
-    for (std::int64_t q = offsets[a]; q < offsets[a + 1]; ++q) {
-      const Index b = partners[q];
-      const double aj = p.radius[b];
-      Vec3 d = p.x[b] - p.x[a];
-      box.minimum_image(d);
+  // Threads take contiguous ranges of particles (static schedule) and keep their pairs in
+  // order; joined in thread order the list is sorted by i, whatever the thread count.
+  const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
+  kept_.resize(static_cast<std::size_t>(nthreads));
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    auto& mine = kept_[tid];
+    mine.clear();
+#pragma omp for schedule(static)
+    for (Index a = 0; a < n; ++a) {
+      const double ai = p.radius[a];
+      for (std::int64_t q = offsets[a]; q < offsets[a + 1]; ++q) {
+        const Index b = partners[q];
+        const double aj = p.radius[b];
+        Vec3 d = p.x[b] - p.x[a];
+        box.minimum_image(d);
+        const double reach = ai + aj + gap_rel * std::min(ai, aj);
+        if (d.squaredNorm() < (reach + margin_) * (reach + margin_))
+          mine.push_back(Kept{static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), q});
+      }
+    }
+    // (the loop's implicit barrier: every thread's pairs are counted)
+#pragma omp single
+    {
+      std::size_t total = 0;
+      for (std::size_t t = 0; t < team; ++t) total += kept_[t].size();
+      count_ = total;
+      // Resized, not cleared: only what grows is initialised. kChunk padding pairs follow.
+      for (auto* v : {&i, &j}) v->resize(total + kChunk);
+      k.resize(total + kChunk);
+      for (auto* v : {&reach2, &zeta_h, &log_shape, &h_floor, &a_min}) v->resize(total + kChunk);
+    }
+    std::size_t at = 0;
+    for (std::size_t t = 0; t < tid; ++t) at += kept_[t].size();
+    for (const Kept& e : mine) {
+      const double ai = p.radius[e.i], aj = p.radius[e.j];
       const double amin = std::min(ai, aj);
       const double reach = ai + aj + gap_rel * amin;
-      if (d.squaredNorm() >= (reach + margin_) * (reach + margin_)) continue;
-      i.push_back(static_cast<std::int32_t>(a));
-      j.push_back(static_cast<std::int32_t>(b));
-      k.push_back(q);
-      reach2.push_back(reach * reach);
+      i[at] = e.i;
+      j[at] = e.j;
+      k[at] = e.k;
+      reach2[at] = reach * reach;
       // The coefficients of forces/lubrication.hpp with h_eff (resp. ln(a'/h_eff)) factored
       // out; 0 without lubrication (the kernel multiplies by its on/off flag as well).
-      zeta_h.push_back(lub ? squeeze_coefficient(lub->eta, ai, aj, 1.0) : 0.0);
-      log_shape.push_back(lub ? shear_log_shape(lub->eta, ai, aj) : 0.0);
+      zeta_h[at] = lub ? squeeze_coefficient(lub->eta, ai, aj, 1.0) : 0.0;
+      log_shape[at] = lub ? shear_log_shape(lub->eta, ai, aj) : 0.0;
       // Without lubrication any positive floor: it keeps the unused h_eff away from 0 (0/0).
-      h_floor.push_back(lub ? lub->h_c * amin : 1.0);
-      a_min.push_back(amin);
+      h_floor[at] = lub ? lub->h_c * amin : 1.0;
+      a_min[at] = amin;
+      ++at;
     }
   }
   // Padding for the last chunk: pairs of particle 0 with itself, out of range.
-  count_ = i.size();
-  for (int q = 0; q < kChunk; ++q) {
-    i.push_back(0);
-    j.push_back(0);
-    k.push_back(0);
-    reach2.push_back(0.0);
-    zeta_h.push_back(0.0);
-    log_shape.push_back(0.0);
-    h_floor.push_back(1.0);
-    a_min.push_back(1.0);
+  for (std::size_t q = count_; q < count_ + kChunk; ++q) {
+    i[q] = 0;
+    j[q] = 0;
+    k[q] = 0;
+    reach2[q] = 0.0;
+    zeta_h[q] = 0.0;
+    log_shape[q] = 0.0;
+    h_floor[q] = 1.0;
+    a_min[q] = 1.0;
   }
   x_at_build_ = p.x;
   offset_at_build_ = box.unwrapped_offset();
@@ -443,7 +469,9 @@ void PairBatch::apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, b
   active_.update(list, scene.particles, scene.box, lub_);
   const bool log = lub_ && lub_->log_term;
   const bool split = split_squeeze && lub_;
-  buf.squeeze_pairs.clear();  // filled below in split mode
+  // Split: run() replaces the list (resized, not cleared: a resize to about the last step's
+  // length initialises only what it adds).
+  if (!split || active_.size() == 0) buf.squeeze_pairs.clear();
   split ? run<true>(scene, list, log, buf) : run<false>(scene, list, log, buf);
 }
 
@@ -586,6 +614,20 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
     if (R > 1) {
       // Each range adds what the other ranges left for its particles, in range order.
 #pragma omp barrier
+      if (Split) {  // and copies its squeeze pairs into place (the order of the pairs)
+#pragma omp single
+        {
+          std::size_t total = 0;
+          for (std::size_t r = 0; r < R; ++r) total += buf.sq[r].size();
+          buf.squeeze_pairs.resize(total);
+        }
+        for (std::size_t rr = tid; rr < R; rr += team) {
+          std::size_t at = 0;
+          for (std::size_t r = 0; r < rr; ++r) at += buf.sq[r].size();
+          std::copy(buf.sq[rr].begin(), buf.sq[rr].end(),
+                    buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
+        }
+      }
       for (std::size_t o = tid; o < R; o += team)
         for (std::size_t r = 0; r < R; ++r) {
           if (r == o) continue;
@@ -597,14 +639,8 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
         }
     }
   }
-  if (Split) {  // the squeeze pairs of all ranges in range order: the order of the pairs
-    if (R == 1) {
-      buf.squeeze_pairs.swap(buf.sq[0]);  // no copy (64 bytes a pair); both keep their capacity
-    } else {
-      for (std::size_t r = 0; r < R; ++r)
-        buf.squeeze_pairs.insert(buf.squeeze_pairs.end(), buf.sq[r].begin(), buf.sq[r].end());
-    }
-  }
+  // One range: its squeeze pairs are the list (no copy, 64 bytes a pair; both keep capacity).
+  if (Split && R == 1) buf.squeeze_pairs.swap(buf.sq[0]);
   Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
   double contacts_total = 0;
   for (const auto& sum : sums) {

@@ -74,6 +74,11 @@ class ActivePairs {
   std::size_t count_ = 0;
   std::int64_t generation_ = -1;
   std::int64_t builds_ = 0;
+  struct Kept {  // a pair kept at a build: particles and neighbour-list index
+    std::int32_t i, j;
+    std::int64_t k;
+  };
+  std::vector<std::vector<Kept>> kept_;  // per thread, reused
   std::vector<Vec3> x_at_build_;
   double offset_at_build_ = 0;
   // At the last build: largest displacement and offset change since the neighbour list's.

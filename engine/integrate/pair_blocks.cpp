@@ -1,7 +1,11 @@
 #include "integrate/pair_blocks.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+
+#include "core/types.hpp"
 
 namespace densus {
 
@@ -44,10 +48,6 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
   cell_y_.resize(n);
   cell_z_.resize(n);
   const double sy = nb_[0] / ly, sz = nb_[1] / lz;
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_y_[i] = std::clamp(static_cast<int>(p.x[i].y() * sy), 0, nb_[0] - 1);
-    cell_z_[i] = std::clamp(static_cast<int>(p.x[i].z() * sz), 0, nb_[1] - 1);
-  }
   number_.resize(static_cast<std::size_t>(nb_[0] * nb_[1]));
   for (int by = 0; by < nb_[0]; ++by)
     for (int bz = 0; bz < nb_[1]; ++bz) {
@@ -56,19 +56,49 @@ void PairBlocks::order(const std::vector<SqueezePair>& pairs, const Particles& p
           colour * blocks_per_colour_ + (by / py) * cz + bz / pz;
     }
   key_.resize(np);
-  start_.assign(static_cast<std::size_t>(blocks()) + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    const auto i = static_cast<std::size_t>(pairs[k].i), j = static_cast<std::size_t>(pairs[k].j);
-    const int by = lower_block(cell_y_[i], cell_y_[j], nb_[0]);
-    const int bz = lower_block(cell_z_[i], cell_z_[j], nb_[1]);
-    const int b = number_[static_cast<std::size_t>(by * nb_[1] + bz)];
-    key_[k] = b;
-    ++start_[static_cast<std::size_t>(b) + 1];
+  const auto nblocks = static_cast<std::size_t>(blocks());
+  start_.assign(nblocks + 1, 0);
+  // A counting sort, stable (within a block the list's order): each thread counts the blocks
+  // of a contiguous part of the list, and its pairs of block b go after those of the parts
+  // before it. The result does not depend on the thread count.
+  const int nthreads = static_cast<Index>(n) >= kMinParallel ? omp_get_max_threads() : 1;
+  counts_.assign(static_cast<std::size_t>(nthreads) * nblocks, 0);
+#pragma omp parallel num_threads(nthreads)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_y_[i] = std::clamp(static_cast<int>(p.x[i].y() * sy), 0, nb_[0] - 1);
+      cell_z_[i] = std::clamp(static_cast<int>(p.x[i].z() * sz), 0, nb_[1] - 1);
+    }
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t k0 = np * tid / team, k1 = np * (tid + 1) / team;
+    std::size_t* mine = counts_.data() + tid * nblocks;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const auto i = static_cast<std::size_t>(pairs[k].i), j = static_cast<std::size_t>(pairs[k].j);
+      const int by = lower_block(cell_y_[i], cell_y_[j], nb_[0]);
+      const int bz = lower_block(cell_z_[i], cell_z_[j], nb_[1]);
+      const int b = number_[static_cast<std::size_t>(by * nb_[1] + bz)];
+      key_[k] = b;
+      ++mine[b];
+    }
+#pragma omp barrier
+#pragma omp single
+    {  // counts become each part's first position in each block
+      std::size_t at = 0;
+      for (std::size_t b = 0; b < nblocks; ++b) {
+        start_[b] = at;
+        for (std::size_t t = 0; t < team; ++t) {
+          const std::size_t c = counts_[t * nblocks + b];
+          counts_[t * nblocks + b] = at;
+          at += c;
+        }
+      }
+      start_[nblocks] = at;
+    }
+    for (std::size_t k = k0; k < k1; ++k)
+      source_[mine[static_cast<std::size_t>(key_[k])]++] = static_cast<std::int32_t>(k);
   }
-  for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
-  fill_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t k = 0; k < np; ++k)
-    source_[fill_[static_cast<std::size_t>(key_[k])]++] = static_cast<std::int32_t>(k);
 }
 
 }  // namespace densus

@@ -43,7 +43,8 @@ class PairBlocks {
  private:
   int nb_[2] = {1, 1};  // blocks in y and z: 1 or an even number >= 4
   int colours_ = 1, blocks_per_colour_ = 1;
-  std::vector<std::size_t> start_, fill_;      // blocks() + 1; scatter positions
+  std::vector<std::size_t> start_;             // blocks() + 1
+  std::vector<std::size_t> counts_;            // per thread and block: count, then position
   std::vector<std::int32_t> key_;              // block of each input pair
   std::vector<std::int32_t> source_;           // input index of the d-th pair of the order
   std::vector<int> cell_y_, cell_z_, number_;  // block of each particle; number of a (y, z) block

@@ -84,11 +84,15 @@ TEST(PairBlocks, ThreadedPassesGiveTheOneThreadResultBitForBit) {
     split->apply(s);
     return std::make_pair(split->impulses(), s.particles.f);
   };
+  // Three threads: the blocks' counting sort splits the list into three parts.
   const auto [j1, f1] = split_on(1);
-  const auto [j2, f2] = split_on(2);
+  for (const int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    const auto [j2, f2] = split_on(threads);
+    ASSERT_GT(j1.size(), 1000u);
+    ASSERT_EQ(j1.size(), j2.size());
+    for (std::size_t k = 0; k < j1.size(); ++k) ASSERT_EQ(j1[k], j2[k]) << k;
+    for (std::size_t i = 0; i < f1.size(); ++i) ASSERT_EQ(f1[i], f2[i]) << i;
+  }
   omp_set_num_threads(threads_before);
-  ASSERT_GT(j1.size(), 1000u);
-  ASSERT_EQ(j1.size(), j2.size());
-  for (std::size_t k = 0; k < j1.size(); ++k) ASSERT_EQ(j1[k], j2[k]) << k;
-  for (std::size_t i = 0; i < f1.size(); ++i) ASSERT_EQ(f1[i], f2[i]) << i;
 }
