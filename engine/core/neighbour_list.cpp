@@ -140,34 +140,59 @@ void NeighbourList::build(const Particles& p, const Box& box) {
 
   std::vector<std::int64_t> offsets(static_cast<std::size_t>(n) + 1, 0);
   for (Index i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + counts[i + 1];
+  const auto total = static_cast<std::size_t>(offsets[n]);
+  // The new arrays are sized here and every entry written below, by the threads: a vector
+  // constructed with its values would be filled twice, on one thread.
   std::vector<std::int32_t> partners;
-  partners.reserve(static_cast<std::size_t>(offsets[n]));
-  for (const auto& c : chunk) partners.insert(partners.end(), c.begin(), c.end());
-
-  // Carry the per-pair state over: both lists are sorted by (i, j), so merge row by row.
-  std::vector<Vec3> state(partners.size(), Vec3::Zero());
-  std::vector<double> impulse(partners.size(), 0.0), impulse_before(partners.size(), 0.0);
-  if (n_at_build_ == n) {
+  std::vector<Vec3> state;
+  std::vector<double> impulse, impulse_before;
+  partners.swap(spare_partners_);
+  state.swap(spare_state_);
+  impulse.swap(spare_impulse_);
+  impulse_before.swap(spare_impulse_before_);
+  partners.resize(total);
+  state.resize(total);
+  impulse.resize(total);
+  impulse_before.resize(total);
+  const bool carry = n_at_build_ == n;
+#pragma omp parallel num_threads(nthreads)
+  {
+    // Each thread's partners (its static range of i, in order) go after the earlier threads'.
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    std::size_t at = 0;
+    for (std::size_t t = 0; t < tid; ++t) at += chunk[t].size();
+    std::copy(chunk[tid].begin(), chunk[tid].end(),
+              partners.begin() + static_cast<std::ptrdiff_t>(at));
+#pragma omp barrier
+    // Carry the per-pair state over: both lists are sorted by (i, j), so merge row by row.
+#pragma omp for schedule(static)
     for (Index i = 0; i < n; ++i) {
-      std::int64_t a = offsets_[i], b = offsets[i];
-      while (a < offsets_[i + 1] && b < offsets[i + 1]) {
-        if (partners_[a] < partners[b]) {
-          ++a;
-        } else if (partners_[a] > partners[b]) {
-          ++b;
-        } else {
+      std::int64_t a = carry ? offsets_[i] : 0;
+      const std::int64_t a_end = carry ? offsets_[i + 1] : 0;
+      for (std::int64_t b = offsets[i]; b < offsets[i + 1]; ++b) {
+        while (a < a_end && partners_[a] < partners[b]) ++a;
+        if (a < a_end && partners_[a] == partners[b]) {
           impulse[b] = impulse_[a];
           impulse_before[b] = impulse_before_[a];
-          state[b++] = state_[a++];
+          state[b] = state_[a++];
+        } else {
+          impulse[b] = 0;
+          impulse_before[b] = 0;
+          state[b].setZero();
         }
       }
     }
   }
+  // The old arrays are kept, with their capacity, for the next build.
+  spare_partners_.swap(partners_);
+  spare_state_.swap(state_);
+  spare_impulse_.swap(impulse_);
+  spare_impulse_before_.swap(impulse_before_);
+  partners_.swap(partners);
+  state_.swap(state);
+  impulse_.swap(impulse);
+  impulse_before_.swap(impulse_before);
   offsets_ = std::move(offsets);
-  partners_ = std::move(partners);
-  state_ = std::move(state);
-  impulse_ = std::move(impulse);
-  impulse_before_ = std::move(impulse_before);
   x_at_build_ = p.x;
   offset_at_build_ = box.unwrapped_offset();
   n_at_build_ = n;

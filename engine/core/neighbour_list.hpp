@@ -63,6 +63,10 @@ class NeighbourList {
   std::vector<std::int32_t> partners_;
   std::vector<Vec3> state_;
   std::vector<double> impulse_, impulse_before_;
+  // The arrays of the build before, reused by the next build (no allocation, no fill).
+  std::vector<std::int32_t> spare_partners_;
+  std::vector<Vec3> spare_state_;
+  std::vector<double> spare_impulse_, spare_impulse_before_;
   std::vector<Vec3> x_at_build_;
   double offset_at_build_ = 0;
   std::int64_t builds_ = 0;
