@@ -30,6 +30,10 @@ struct KernelParams {
   double lx, ly, lz, hx, hy, hz, offset, le_velocity;
   double dt;
   double lub;      // 1 with lubrication, 0 without
+  double eta;      // viscosity (lubrication)
+  double h_out;    // lubrication reach, units of a' (0 without lubrication)
+  double h_c;      // gap floor, units of a' (1 without lubrication: any positive floor keeps
+                   // the unused h_eff away from 0, 0/0)
   double contact;  // 1 with contact, 0 without
   double k_n, k_t, mu_p;
   double friction;  // 1 with a tangential spring (mu_p > 0 and k_t > 0), else 0
@@ -61,15 +65,11 @@ template <bool Log, bool Split>
   const std::int32_t* I = a.i.data() + q0;
   const std::int32_t* J = a.j.data() + q0;
   const std::int64_t* K = a.k.data() + q0;
-  const double* reach2 = a.reach2.data() + q0;
-  const double* zeta_h = a.zeta_h.data() + q0;
-  const double* log_shape = a.log_shape.data() + q0;
-  const double* h_floor = a.h_floor.data() + q0;
-  const double* a_min = a.a_min.data() + q0;
   // The parameters as values: a select between a struct member and 0 would be a masked load,
   // which the vectoriser does not do.
   const double lx = kp.lx, ly = kp.ly, lz = kp.lz, hx = kp.hx, hy = kp.hy, hz = kp.hz;
   const double offset = kp.offset, le_velocity = kp.le_velocity, dt = kp.dt, lub = kp.lub;
+  const double six_pi_eta = 6 * pi * kp.eta, h_out = kp.h_out, h_c = kp.h_c;
   const double contact = kp.contact, k_n = kp.k_n, k_t = kp.k_t, mu_p = kp.mu_p;
   const double friction = kp.friction;
 #pragma omp simd
@@ -84,13 +84,17 @@ template <bool Log, bool Split>
     dx += (dx < -hx ? lx : 0.0) - (dx > hx ? lx : 0.0);
     dx += (dx < -hx ? lx : 0.0) - (dx > hx ? lx : 0.0);
     dz += (dz < -hz ? lz : 0.0) - (dz > hz ? lz : 0.0);
+    // The pair's constants from its radii (computed, not stored: at large N the pair arrays
+    // stream from memory, the radii are gathered anyway).
+    const double ai = rad[I[p]], aj = rad[J[p]];
+    const double a_min = ai < aj ? ai : aj, sum = ai + aj, prod = ai * aj;
+    const double reach = sum + h_out * a_min;
     const double r2 = dx * dx + dy * dy + dz * dz;
-    const bool in = r2 < reach2[p];
+    const bool in = r2 < reach * reach;
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-    const double ai = rad[I[p]], aj = rad[J[p]];
-    const double h = r - ai - aj;
+    const double h = r - sum;
 
     // Relative velocity of j's surface w.r.t. i's at the contact point (pair_geometry.hpp).
     const double ox = ai * w[i3] + aj * w[j3], oy = ai * w[i3 + 1] + aj * w[j3 + 1],
@@ -102,14 +106,18 @@ template <bool Log, bool Split>
     const double vtx = ux - vn * nx, vty = uy - vn * ny, vtz = uz - vn * nz;
 
     // Lubrication (SPEC §3.2): squeeze along n, and the log term along v_t.
-    const double floor = h_floor[p];  // a value, not std::max's reference: a plain load
+    const double floor = h_c * a_min;
     const double h_eff = h > floor ? h : floor;
-    const double zeta = lub * zeta_h[p] / h_eff;
+    // squeeze_coefficient (forces/lubrication.hpp), the same operations in the same order
+    const double zeta = lub * (six_pi_eta * prod * prod / (sum * sum * h_eff));
     // Split: the squeeze is left to the splitting integrator (its SqueezePair below).
     const double squeeze = (in && !Split) ? zeta * vn : 0.0;
     double tlx = 0, tly = 0, tlz = 0;
     if constexpr (Log) {
-      const double c_all = lub * log_shape[p] * std::log(a_min[p] / h_eff);
+      // shear_log_shape (forces/lubrication.hpp) times ln(a'/h_eff)
+      const double shape =
+          six_pi_eta * 4 * ai * aj * (2 * ai * ai + ai * aj + 2 * aj * aj) / (15 * sum * sum * sum);
+      const double c_all = lub * shape * std::log(a_min / h_eff);
       const double c = in ? c_all : 0.0;
       tlx = c * vtx;
       tly = c * vty;
@@ -413,38 +421,21 @@ void ActivePairs::build(const NeighbourList& list, const Particles& p, const Box
       // Resized, not cleared: only what grows is initialised. kChunk padding pairs follow.
       for (auto* v : {&i, &j}) v->resize(total + kChunk);
       k.resize(total + kChunk);
-      for (auto* v : {&reach2, &zeta_h, &log_shape, &h_floor, &a_min}) v->resize(total + kChunk);
     }
     std::size_t at = 0;
     for (std::size_t t = 0; t < tid; ++t) at += kept_[t].size();
     for (const Kept& e : mine) {
-      const double ai = p.radius[e.i], aj = p.radius[e.j];
-      const double amin = std::min(ai, aj);
-      const double reach = ai + aj + gap_rel * amin;
       i[at] = e.i;
       j[at] = e.j;
       k[at] = e.k;
-      reach2[at] = reach * reach;
-      // The coefficients of forces/lubrication.hpp with h_eff (resp. ln(a'/h_eff)) factored
-      // out; 0 without lubrication (the kernel multiplies by its on/off flag as well).
-      zeta_h[at] = lub ? squeeze_coefficient(lub->eta, ai, aj, 1.0) : 0.0;
-      log_shape[at] = lub ? shear_log_shape(lub->eta, ai, aj) : 0.0;
-      // Without lubrication any positive floor: it keeps the unused h_eff away from 0 (0/0).
-      h_floor[at] = lub ? lub->h_c * amin : 1.0;
-      a_min[at] = amin;
       ++at;
     }
   }
-  // Padding for the last chunk: pairs of particle 0 with itself, out of range.
+  // Padding for the last chunk: pairs of particle 0 with itself (computed, never used).
   for (std::size_t q = count_; q < count_ + kChunk; ++q) {
     i[q] = 0;
     j[q] = 0;
     k[q] = 0;
-    reach2[q] = 0.0;
-    zeta_h[q] = 0.0;
-    log_shape[q] = 0.0;
-    h_floor[q] = 1.0;
-    a_min[q] = 1.0;
   }
   x_at_build_ = p.x;
   offset_at_build_ = box.unwrapped_offset();
@@ -546,6 +537,9 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
   kp.le_velocity = box.le_velocity();
   kp.dt = scene.dt();
   kp.lub = lub_ ? 1.0 : 0.0;
+  kp.eta = lub_ ? lub_->eta : 0.0;
+  kp.h_out = lub_ ? lub_->h_out : 0.0;
+  kp.h_c = lub_ ? lub_->h_c : 1.0;
   kp.contact = contact_ ? 1.0 : 0.0;
   if (contact_) {
     kp.k_n = contact_->k_n;

@@ -40,7 +40,7 @@ namespace densus {
 class Scene;
 struct PairLoopBuffers;  // forces/pair_loop.hpp
 
-// The listed pairs within interaction reach + margin, as arrays, with each pair's constants.
+// The listed pairs within interaction reach + margin, as arrays.
 class ActivePairs {
  public:
   // adaptive = false keeps the margin fixed (tests of the rebuild criterion).
@@ -58,11 +58,8 @@ class ActivePairs {
 
   std::vector<std::int32_t> i, j;  // particles, i < j
   std::vector<std::int64_t> k;     // the pair's index in the neighbour list (its spring)
-  std::vector<double> reach2;      // (a_i + a_j + h_out a')^2: interaction range squared
-  std::vector<double> zeta_h;      // squeeze coefficient times h_eff (SPEC §3.2)
-  std::vector<double> log_shape;   // log shear coefficient / ln(a'/h_eff) (shear_log_shape)
-  std::vector<double> h_floor;     // h_c a' (1 without lubrication)
-  std::vector<double> a_min;       // a'
+  // (The pairs' constants, reach and lubrication coefficients, are computed from the radii
+  // in the kernel: stored, they were 40 of the ~100 bytes a pair streams per step.)
 
  private:
   void build(const NeighbourList& list, const Particles& p, const Box& box,
