@@ -248,23 +248,32 @@ void LubricationSplitting::apply(Scene& scene) {
   auto& warm_before = pairs_->neighbours().pair_impulse_before();
 
   // Runs fn(begin, end, forward) on the pairs of every block, colour by colour (in reverse
-  // for a backward pass); the blocks of one colour are shared among the threads.
+  // for a backward pass); the blocks of one colour are shared among the threads. wait_last =
+  // false: no barrier after the last colour (the caller synchronises).
   const PairBlocks& blk = blocks_;
-  auto by_blocks = [&blk](bool forward, auto&& fn) {
+  auto by_blocks = [&blk](bool forward, auto&& fn, bool wait_last = true) {
     const int nc = blk.colours();
     for (int sc = 0; sc < nc; ++sc) {
       const int c = forward ? sc : nc - 1 - sc;
       const int b0 = blk.first_block(c), b1 = blk.first_block(c + 1);
-#pragma omp for schedule(static)
-      for (int sb = b0; sb < b1; ++sb) {
+      auto block = [&](int sb) {
         const int b = forward ? sb : b0 + b1 - 1 - sb;
         fn(blk.pair_begin(b), blk.pair_begin(b + 1), forward);
+      };
+      if (wait_last || sc + 1 < nc) {
+#pragma omp for schedule(static)
+        for (int sb = b0; sb < b1; ++sb) block(sb);
+      } else {
+#pragma omp for schedule(static) nowait
+        for (int sb = b0; sb < b1; ++sb) block(sb);
       }
     }
   };
   auto run_sweeps = [&](auto& mob) {
     SweepPair* w = work_.data();
-    std::vector<PassResult> part(static_cast<std::size_t>(nthreads));
+    // Per thread, for even and odd passes: a thread may write the next pass's entry while
+    // another still reads this pass's, so one barrier per pass suffices.
+    std::vector<PassResult> part(2 * static_cast<std::size_t>(nthreads));
     int passes = 0;
 #pragma omp parallel num_threads(nthreads)
     {
@@ -311,20 +320,24 @@ void LubricationSplitting::apply(Scene& scene) {
       for (int s = 0; s < most; ++s) {
         PassResult mine;
         const bool forward = (s + parity) % 2 == 0;
-        by_blocks(forward, [&](std::size_t b, std::size_t e, bool fwd) {
-          const PassResult r = sweep(w, mob, b, e, fwd);
-          mine.change = std::max(mine.change, r.change);
-          mine.largest = std::max(mine.largest, r.largest);
-        });
-        part[tid] = mine;
+        by_blocks(
+            forward,
+            [&](std::size_t b, std::size_t e, bool fwd) {
+              const PassResult r = sweep(w, mob, b, e, fwd);
+              mine.change = std::max(mine.change, r.change);
+              mine.largest = std::max(mine.largest, r.largest);
+            },
+            false);
+        const std::size_t half =
+            static_cast<std::size_t>(s % 2) * static_cast<std::size_t>(nthreads);
+        part[half + tid] = mine;
 #pragma omp barrier
         PassResult all;  // every thread takes the same decision from the same numbers
-        for (const PassResult& r : part) {
-          all.change = std::max(all.change, r.change);
-          all.largest = std::max(all.largest, r.largest);
+        for (std::size_t t = 0; t < static_cast<std::size_t>(nthreads); ++t) {
+          all.change = std::max(all.change, part[half + t].change);
+          all.largest = std::max(all.largest, part[half + t].largest);
         }
         const bool done = implicit && s >= kMinSweeps - 1 && all.change <= tolerance_ * all.largest;
-#pragma omp barrier
         if (done || s == most - 1) {
 #pragma omp single
           passes = s + 1;
