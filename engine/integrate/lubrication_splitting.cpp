@@ -248,24 +248,39 @@ void LubricationSplitting::apply(Scene& scene) {
   auto& warm_before = pairs_->neighbours().pair_impulse_before();
 
   // Runs fn(begin, end, forward) on the pairs of every block, colour by colour (in reverse
-  // for a backward pass); the blocks of one colour are shared among the threads. wait_last =
-  // false: no barrier after the last colour (the caller synchronises).
+  // for a backward pass); the blocks of one colour are shared among the threads.
   const PairBlocks& blk = blocks_;
-  auto by_blocks = [&blk](bool forward, auto&& fn, bool wait_last = true) {
+  auto by_blocks = [&blk](bool forward, auto&& fn) {
     const int nc = blk.colours();
     for (int sc = 0; sc < nc; ++sc) {
       const int c = forward ? sc : nc - 1 - sc;
       const int b0 = blk.first_block(c), b1 = blk.first_block(c + 1);
-      auto block = [&](int sb) {
+#pragma omp for schedule(static)
+      for (int sb = b0; sb < b1; ++sb) {
         const int b = forward ? sb : b0 + b1 - 1 - sb;
         fn(blk.pair_begin(b), blk.pair_begin(b + 1), forward);
-      };
-      if (wait_last || sc + 1 < nc) {
+      }
+    }
+  };
+  // The same without the barrier after the last colour, for the passes (whose convergence
+  // test synchronises). A separate lambda: GCC inlines fn into by_blocks only with one loop.
+  auto by_blocks_then_test = [&blk](bool forward, auto&& fn) {
+    const int nc = blk.colours();
+    for (int sc = 0; sc < nc; ++sc) {
+      const int c = forward ? sc : nc - 1 - sc;
+      const int b0 = blk.first_block(c), b1 = blk.first_block(c + 1);
+      if (sc + 1 < nc) {
 #pragma omp for schedule(static)
-        for (int sb = b0; sb < b1; ++sb) block(sb);
+        for (int sb = b0; sb < b1; ++sb) {
+          const int b = forward ? sb : b0 + b1 - 1 - sb;
+          fn(blk.pair_begin(b), blk.pair_begin(b + 1), forward);
+        }
       } else {
 #pragma omp for schedule(static) nowait
-        for (int sb = b0; sb < b1; ++sb) block(sb);
+        for (int sb = b0; sb < b1; ++sb) {
+          const int b = forward ? sb : b0 + b1 - 1 - sb;
+          fn(blk.pair_begin(b), blk.pair_begin(b + 1), forward);
+        }
       }
     }
   };
@@ -320,14 +335,11 @@ void LubricationSplitting::apply(Scene& scene) {
       for (int s = 0; s < most; ++s) {
         PassResult mine;
         const bool forward = (s + parity) % 2 == 0;
-        by_blocks(
-            forward,
-            [&](std::size_t b, std::size_t e, bool fwd) {
-              const PassResult r = sweep(w, mob, b, e, fwd);
-              mine.change = std::max(mine.change, r.change);
-              mine.largest = std::max(mine.largest, r.largest);
-            },
-            false);
+        by_blocks_then_test(forward, [&](std::size_t b, std::size_t e, bool fwd) {
+          const PassResult r = sweep(w, mob, b, e, fwd);
+          mine.change = std::max(mine.change, r.change);
+          mine.largest = std::max(mine.largest, r.largest);
+        });
         const std::size_t half =
             static_cast<std::size_t>(s % 2) * static_cast<std::size_t>(nthreads);
         part[half + tid] = mine;
