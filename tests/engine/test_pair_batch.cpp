@@ -275,3 +275,24 @@ TEST(PairBatch, TwoThreadsGiveTheSameForcesAsOne) {
     }
   }
 }
+
+TEST(PairBatch, ThreadedVirialsRepeatBitForBit) {
+  // The ranges' virials are summed in range order, not in the order the threads finish
+  // (with three or more terms that order changes the rounding): repeated evaluations on
+  // three threads agree to the last bit.
+  auto sys = test::sheared_packing(1200, 0.56, 0.5, 0.5, 4, true, "explicit");
+  sys.scene.run(100);
+  omp_set_num_threads(3);
+  const Snapshot first = forces_of(sys.scene, *sys.pairs, *sys.pairs, true);
+  for (int k = 0; k < 8; ++k) {
+    const Snapshot again = forces_of(sys.scene, *sys.pairs, *sys.pairs, true);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        ASSERT_EQ(again.wc(a, b), first.wc(a, b)) << k;
+        ASSERT_EQ(again.wl(a, b), first.wl(a, b)) << k;
+      }
+    ASSERT_EQ(again.f, first.f) << k;
+  }
+  omp_set_num_threads(1);
+  EXPECT_NE(first.wc(0, 1), 0.0);
+}
