@@ -468,9 +468,8 @@ void PairBatch::apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, b
 
 void PairBatch::split_for(int ranges, Index n) {
   ThreadSplit& sp = split_;
-  if (sp.ranges == ranges && sp.active_build == active_.builds() &&
-      sp.first.size() == static_cast<std::size_t>(ranges) + 1 && sp.first.back() == n)
-    return;
+  // (A change of N rebuilds the active list, so its build count covers that too.)
+  if (sp.ranges == ranges && sp.active_build == active_.builds()) return;
   sp.ranges = ranges;
   sp.active_build = active_.builds();
   const auto R = static_cast<std::size_t>(ranges);
@@ -496,9 +495,14 @@ void PairBatch::split_for(int ranges, Index n) {
         std::upper_bound(sp.first.begin() + 1, sp.first.end() - 1, static_cast<Index>(b)) -
         (sp.first.begin() + 1));
   };
-  sp.dst.assign(pairs, 0);
   sp.outside.resize(R);
   sp.by_owner.resize(R);
+  if (R == 1) {  // no outside partners: the loop writes every force straight (no dst)
+    sp.outside[0].clear();
+    sp.by_owner[0].assign(2, 0);
+    return;
+  }
+  sp.dst.assign(pairs, 0);
   for (std::size_t r = 0; r < R; ++r) {
     auto& out = sp.outside[r];
     out.clear();

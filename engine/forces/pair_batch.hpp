@@ -113,7 +113,7 @@ class PairBatch {
     std::int64_t active_build = -1;  // ActivePairs::builds() it was made for
     std::vector<Index> first;        // ranges + 1: each range's first particle
     std::vector<std::size_t> begin;  // ranges + 1: each range's first active pair
-    std::vector<std::int32_t> dst;   // per pair: j, or -1 - slot for an outside partner
+    std::vector<std::int32_t> dst;  // per pair: j, or -1 - slot for an outside partner (ranges > 1)
     std::vector<std::vector<std::int32_t>> outside;  // per range: its slots' particles, sorted
     // per range r: outside[r] slots [by_owner[r][o], by_owner[r][o + 1]) lie in range o
     std::vector<std::vector<std::size_t>> by_owner;
