@@ -9,6 +9,11 @@
 # same N share nothing: each process prepares its own state. Output: each case's report, in
 # the order given.
 set -euo pipefail
+case "${1:-}" in -h | --help)
+  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  exit 0
+  ;;
+esac
 build=build
 if [ "${1:-}" != "--" ]; then build=$1; shift; fi
 [ "${1:-}" = "--" ] || { echo "usage: $0 [BUILD] -- \"ARGS\" [\"ARGS\" ...]" >&2; exit 2; }
@@ -17,6 +22,8 @@ exe=$build/bench/engine/count_instructions
 [ -x "$exe" ] || { echo "$exe not found: build first (cmake --build $build)" >&2; exit 2; }
 dir=$(mktemp -d /tmp/densus_time_sizes.XXXXXX)
 pids=()
+# On any exit (a case that fails, Ctrl-C): stop the waiting cases, remove the folder.
+trap 'kill "${pids[@]}" 2> /dev/null || true; rm -rf "$dir"' EXIT
 k=0
 for spec in "$@"; do
   envs=()
@@ -51,4 +58,3 @@ for ((q = 0; q < k; q++)); do
   echo "# case $q: $(sed -n "$((q + 1))p" <(printf "%s\n" "$@"))"
   cat "$dir/out.$q"
 done
-rm -rf "$dir"
