@@ -11,3 +11,6 @@ target_link_libraries(count_instructions PRIVATE densus_bench_state densus_warni
 # Rods against spheres: cost per body-step and per member-step (issue 3).
 add_executable(bench_rods bench_rods.cpp)
 target_link_libraries(bench_rods PRIVATE densus_engine benchmark::benchmark densus_warnings)
+# Cost of an OpenMP region, barrier and short loop on this machine (bench/README.md).
+add_executable(omp_overhead omp_overhead.cpp)
+target_link_libraries(omp_overhead PRIVATE OpenMP::OpenMP_CXX densus_warnings)
