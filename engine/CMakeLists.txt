@@ -7,6 +7,7 @@ add_library(densus_engine STATIC
   core/spatial_order.cpp
   forces/pair_forces.cpp
   forces/pair_batch.cpp
+  forces/range_split.cpp
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
   integrate/lubrication_splitting.cpp

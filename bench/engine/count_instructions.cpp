@@ -95,10 +95,14 @@ int main(int argc, char** argv) {
       s / (static_cast<double>(steps) * c.scene->dt() * bench::kRate));
   std::printf("  pair loop %s\n", generic ? "generic (DENSUS_GENERIC_PAIR_LOOP)"
                                           : "vectorised where it applies (pair_batch)");
-  std::printf("  active-pair list: %.2f builds per 1000 steps, margin now %.3f\n",
-              1000.0 * static_cast<double>(c.pairs->batch().active().builds() - active0) /
-                  static_cast<double>(steps),
-              c.pairs->batch().active().margin());
+  std::printf(
+      "  active-pair list: %.2f builds per 1000 steps, margin now %.3f, %.2f pairs per particle "
+      "(neighbour list %.2f)\n",
+      1000.0 * static_cast<double>(c.pairs->batch().active().builds() - active0) /
+          static_cast<double>(steps),
+      c.pairs->batch().active().margin(),
+      static_cast<double>(c.pairs->batch().active().size()) / static_cast<double>(n),
+      static_cast<double>(c.pairs->neighbours().pair_count()) / static_cast<double>(n));
   std::printf("  neighbour-list builds per 1000 steps %.2f\n",
               1000.0 * static_cast<double>(c.pairs->neighbours().builds() - builds0) /
                   static_cast<double>(steps));

@@ -467,61 +467,16 @@ void PairBatch::apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, b
 }
 
 void PairBatch::split_for(int ranges, Index n) {
-  ThreadSplit& sp = split_;
   // (A change of N rebuilds the active list, so its build count covers that too.)
-  if (sp.ranges == ranges && sp.active_build == active_.builds()) return;
-  sp.ranges = ranges;
-  sp.active_build = active_.builds();
-  const auto R = static_cast<std::size_t>(ranges);
+  if (split_.ranges == ranges && split_build_ == active_.builds()) return;
+  split_build_ = active_.builds();
   const std::size_t pairs = active_.size();
-  const auto& I = active_.i;
-  const auto& J = active_.j;
-  sp.first.resize(R + 1);
-  sp.begin.resize(R + 1);
-  // Ranges of about equal numbers of pairs, not of particles: with i < j the particles late
-  // in the order hold fewer pairs (their partners across the periodic boundary come first
-  // and hold the pair), so equal particle ranges would leave the last thread idle for a
-  // tenth of the loop at N 1000.
-  for (std::size_t r = 0; r <= R; ++r) {
-    sp.first[r] = r == 0 ? 0 : r == R ? n : static_cast<Index>(I[pairs * r / R]);
-    // The first active pair of particle first[r] or above (pairs are sorted by i).
-    sp.begin[r] = static_cast<std::size_t>(
-        std::lower_bound(I.begin(), I.begin() + static_cast<std::ptrdiff_t>(pairs),
-                         static_cast<std::int32_t>(sp.first[r])) -
-        I.begin());
-  }
-  auto owner = [&](std::int32_t b) {  // the range holding particle b
-    return static_cast<std::size_t>(
-        std::upper_bound(sp.first.begin() + 1, sp.first.end() - 1, static_cast<Index>(b)) -
-        (sp.first.begin() + 1));
-  };
-  sp.outside.resize(R);
-  sp.by_owner.resize(R);
-  if (R == 1) {  // no outside partners: the loop writes every force straight (no dst)
-    sp.outside[0].clear();
-    sp.by_owner[0].assign(2, 0);
-    return;
-  }
-  sp.dst.assign(pairs, 0);
-  for (std::size_t r = 0; r < R; ++r) {
-    auto& out = sp.outside[r];
-    out.clear();
-    for (std::size_t s = sp.begin[r]; s < sp.begin[r + 1]; ++s)
-      if (owner(J[s]) != r) out.push_back(J[s]);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    for (std::size_t s = sp.begin[r]; s < sp.begin[r + 1]; ++s)
-      sp.dst[s] = owner(J[s]) == r
-                      ? J[s]
-                      : -1 - static_cast<std::int32_t>(
-                                 std::lower_bound(out.begin(), out.end(), J[s]) - out.begin());
-    auto& bo = sp.by_owner[r];
-    bo.resize(R + 1);
-    for (std::size_t o = 0; o <= R; ++o)
-      bo[o] = static_cast<std::size_t>(
-          std::lower_bound(out.begin(), out.end(), static_cast<std::int32_t>(sp.first[o])) -
-          out.begin());
-  }
+  const std::int32_t* I = active_.i.data();
+  split_.build(
+      ranges, n, pairs, active_.j.data(), [&](std::size_t s) { return I[s]; },
+      [&](Index a) {  // pairs are sorted by i
+        return std::lower_bound(I, I + pairs, static_cast<std::int32_t>(a)) - I;
+      });
 }
 
 template <bool Split>
@@ -626,15 +581,10 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
                     buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
         }
       }
-      for (std::size_t o = tid; o < R; o += team)
-        for (std::size_t r = 0; r < R; ++r) {
-          if (r == o) continue;
-          const auto& targets = split_.outside[r];
-          for (std::size_t e = split_.by_owner[r][o]; e < split_.by_owner[r][o + 1]; ++e) {
-            f[targets[e]] += buf.f[r][e];
-            t[targets[e]] += buf.t[r][e];
-          }
-        }
+      for (std::size_t o = tid; o < R; o += team) {
+        split_.add_outside(o, f, buf.f);
+        split_.add_outside(o, t, buf.t);
+      }
     }
   }
   // One range: its squeeze pairs are the list (no copy, 64 bytes a pair; both keep capacity).

@@ -33,6 +33,7 @@
 #include "core/types.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/range_split.hpp"
 #include "forces/squeeze_pair.hpp"
 
 namespace densus {
@@ -92,7 +93,7 @@ class PairBatch {
   bool handles(const Scene& scene) const;
   // Adds the pair forces and torques to the particles, the virials and contact count to
   // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
-  // buf: the per-thread buffers it shares with the generic loop; buf.squeeze_pairs is cleared.
+  // buf: the per-range buffers it shares with the generic loop; buf.squeeze_pairs is cleared.
   // split_squeeze (PairForces::set_squeeze_split, with lubrication): the squeeze force is not
   // applied, the pairs in lubrication range are listed in buf.squeeze_pairs instead, in pair
   // order, and the warm-start impulses of the pairs out of range are zeroed.
@@ -100,31 +101,16 @@ class PairBatch {
   const ActivePairs& active() const { return active_; }
 
  private:
-  // The active pairs split among `ranges` contiguous ranges of particles i, one thread's
-  // work each. A pair's force on j goes straight into the particle arrays when j is in the
-  // pair's own range (no other range writes there: the other ranges' forces on it wait in
-  // their own buffers); otherwise into a slot of the range's small buffer of outside
-  // partners, added to the particles after the loop by the range that owns them. With
-  // particles in spatial order the outside partners are those across the one or two range
-  // boundaries, O(N^2/3), where per-thread copies of the whole force array cost O(N) per
-  // thread and step to clear and to sum.
-  struct ThreadSplit {
-    int ranges = 0;
-    std::int64_t active_build = -1;  // ActivePairs::builds() it was made for
-    std::vector<Index> first;        // ranges + 1: each range's first particle
-    std::vector<std::size_t> begin;  // ranges + 1: each range's first active pair
-    std::vector<std::int32_t> dst;  // per pair: j, or -1 - slot for an outside partner (ranges > 1)
-    std::vector<std::vector<std::int32_t>> outside;  // per range: its slots' particles, sorted
-    // per range r: outside[r] slots [by_owner[r][o], by_owner[r][o + 1]) lie in range o
-    std::vector<std::vector<std::size_t>> by_owner;
-  };
+  // The active pairs split among `ranges` ranges of particles, one thread's work each
+  // (forces/range_split.hpp); remade when the active list or the thread count changes.
   void split_for(int ranges, Index n);
   template <bool Split>
   void run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers& buf);
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   ActivePairs active_;
-  ThreadSplit split_;
+  RangeSplit split_;
+  std::int64_t split_build_ = -1;  // ActivePairs::builds() split_ was made for
 };
 
 }  // namespace densus

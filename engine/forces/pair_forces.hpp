@@ -72,7 +72,7 @@ class PairForces final : public Engine {
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   NeighbourList list_;
-  PairLoopBuffers buf_;  // per-thread buffers and the squeeze pairs
+  PairLoopBuffers buf_;  // per-range buffers and the squeeze pairs
   bool squeeze_split_ = false;
   double contact_dt_factor_ = 1.0;
   bool squeeze_taken_ = true;

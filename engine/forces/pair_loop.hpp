@@ -25,17 +25,21 @@
 #include "core/neighbour_list.hpp"
 #include "core/scene.hpp"
 #include "forces/pair_law.hpp"
+#include "forces/range_split.hpp"
 #include "forces/squeeze_pair.hpp"
 
 namespace densus {
 
-// What the loop keeps between steps: per-thread force/torque/stress buffers (thread 0 writes
-// straight into the particles) and the squeeze pairs of the last step (split mode).
+// What the loops keep between steps: per range of particles (forces/range_split.hpp), the
+// forces, torques and stresses on its outside partners and its squeeze pairs; the squeeze
+// pairs of the last step (split mode); and the generic loop's split of the neighbour list.
 struct PairLoopBuffers {
   std::vector<std::vector<Vec3>> f, t;
   std::vector<std::vector<Mat3>> sc, sl;
   std::vector<SqueezePair> squeeze_pairs;
-  std::vector<std::vector<SqueezePair>> sq;  // per thread, concatenated in thread order
+  std::vector<std::vector<SqueezePair>> sq;  // per range, concatenated in range order
+  RangeSplit split;                          // the generic loop's
+  std::int64_t split_generation = -1;        // NeighbourList::generation() it was made for
 };
 
 namespace pair_loop_detail {
@@ -130,17 +134,37 @@ void loop(std::index_sequence<I...>, Scene& scene, NeighbourList& list, PairLoop
   const auto& offsets = list.offsets();
   const auto& partners = list.partners();
   Vec3* state = list.pair_state().data();
-  // Threads pay off only for larger systems; small ones run on one thread.
-  const int nthreads = n >= kMinParallel ? omp_get_max_threads() : 1;
-  const auto un = static_cast<std::size_t>(n);
-  buf.f.resize(static_cast<std::size_t>(nthreads));
-  buf.t.resize(static_cast<std::size_t>(nthreads));
+  // Threads pay off only for larger systems; small ones run on one thread. Each thread takes
+  // a range of particles i (forces/range_split.hpp), cut anew when the list changes.
+  const int ranges = n >= kMinParallel ? omp_get_max_threads() : 1;
+  const auto R = static_cast<std::size_t>(ranges);
+  RangeSplit& sp = buf.split;
+  if (sp.ranges != ranges || buf.split_generation != list.generation()) {
+    const std::int64_t* off = offsets.data();
+    sp.build(
+        ranges, n, list.pair_count(), partners.data(),
+        [&](std::size_t k) {  // the particle whose partners hold pair k
+          return std::upper_bound(off, off + n + 1, static_cast<std::int64_t>(k)) - off - 1;
+        },
+        [&](Index i) { return off[i]; });
+    buf.split_generation = list.generation();
+  }
+  buf.f.resize(R);
+  buf.t.resize(R);
+  for (std::size_t r = 0; r < R; ++r) {
+    buf.f[r].assign(sp.outside[r].size(), Vec3::Zero());
+    buf.t[r].assign(sp.outside[r].size(), Vec3::Zero());
+  }
   if (Stress) {
-    buf.sc.resize(static_cast<std::size_t>(nthreads));
-    buf.sl.resize(static_cast<std::size_t>(nthreads));
+    buf.sc.resize(R);
+    buf.sl.resize(R);
+    for (std::size_t r = 0; r < R; ++r) {
+      buf.sc[r].assign(sp.outside[r].size(), Mat3::Zero());
+      buf.sl[r].assign(sp.outside[r].size(), Mat3::Zero());
+    }
   }
   const bool split = (lists_squeeze(laws_in) || ...);
-  buf.sq.resize(static_cast<std::size_t>(nthreads));
+  buf.sq.resize(R);
   // Interaction range of a pair: the largest reach of the laws (contact alone: touching pairs).
   const double gap_rel = std::max({0.0, law_reach(laws_in)...});
   if (gap_rel > list.gap_rel())
@@ -151,132 +175,127 @@ void loop(std::index_sequence<I...>, Scene& scene, NeighbourList& list, PairLoop
                              list.pair_impulse().data(), list.pair_impulse_before().data()};
   const FastImage image(box);
   const double le_velocity = box.le_velocity();
+  // Per range: sum over its pairs of d (x) f_i (= -W, W = r_ij (x) F_ij with F_ij = -f_i),
+  // contact and lubrication parts, and its contacts; summed in range order below.
+  struct RangeSums {
+    double wc[9], wl[9];
+    Index contacts;
+  };
+  std::vector<RangeSums> sums(
+      R, RangeSums{{0, 0, 0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}, 0});
+  Vec3* const f = p.f.data();
+  Vec3* const t = p.t.data();
+  Mat3* const sc = p.stress_contact.data();
+  Mat3* const sl = p.stress_lubrication.data();
+  const std::int32_t* const dst = R > 1 ? sp.dst.data() : nullptr;
 
-  Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
-  Index contacts_total = 0;
-
-#pragma omp parallel num_threads(nthreads)
+#pragma omp parallel num_threads(ranges) if (ranges > 1)
   {
-    const int tid = omp_get_thread_num();
-    const int team = omp_get_num_threads();
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
     const std::tuple<Laws...> laws{laws_in...};  // this thread's copies
     const PairStep step = step_shared;
-    Vec3* f = p.f.data();
-    Vec3* t = p.t.data();
-    Mat3* sc = p.stress_contact.data();
-    Mat3* sl = p.stress_lubrication.data();
-    if (tid > 0) {
-      auto& fb = buf.f[static_cast<std::size_t>(tid)];
-      auto& tb = buf.t[static_cast<std::size_t>(tid)];
-      fb.assign(un, Vec3::Zero());
-      tb.assign(un, Vec3::Zero());
-      f = fb.data();
-      t = tb.data();
-      if (Stress) {
-        auto& scb = buf.sc[static_cast<std::size_t>(tid)];
-        auto& slb = buf.sl[static_cast<std::size_t>(tid)];
-        scb.assign(un, Mat3::Zero());
-        slb.assign(un, Mat3::Zero());
-        sc = scb.data();
-        sl = slb.data();
-      }
-    }
-    // This thread's squeeze list is filled in a local vector (its buffer moved in and out):
-    // the vector headers in buf.sq share a cache line, and push_back on them from two
-    // threads made the split pair loop slower on 2 threads than on 1 (false sharing).
-    std::vector<SqueezePair> squeeze;
-    squeeze.swap(buf.sq[static_cast<std::size_t>(tid)]);
-    squeeze.clear();
-    // sum over pairs of d (x) f_i (= -W, W = r_ij (x) F_ij with F_ij = -f_i)
-    double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    Index contacts = 0;
-
-#pragma omp for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      const Vec3 xi = p.x[i], vi = p.v[i], wi = p.w[i];
-      const double ai = p.radius[i];
-      Vec3 fi_sum = Vec3::Zero(), ti_sum = Vec3::Zero();
-      for (std::int64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const Index j = partners[k];
-        const double aj = p.radius[j];
-        Vec3 d = p.x[j] - xi;
-        const double ky = image(d);
-        const double r2 = d.squaredNorm();
-        const double reach = ai + aj + gap_rel * std::min(ai, aj);
-        if (r2 >= reach * reach) {
-          (forget(std::get<I>(laws), k, step, state), ...);
-          continue;
+    for (std::size_t rr = tid; rr < R; rr += team) {
+      Vec3* const fo = buf.f[rr].data();
+      Vec3* const to = buf.t[rr].data();
+      Mat3* const sco = Stress ? buf.sc[rr].data() : nullptr;
+      Mat3* const slo = Stress ? buf.sl[rr].data() : nullptr;
+      // This range's squeeze list is filled in a local vector (its buffer moved in and out):
+      // the vector headers in buf.sq share a cache line, and push_back on them from two
+      // threads made the split pair loop slower on 2 threads than on 1 (false sharing).
+      std::vector<SqueezePair> squeeze;
+      squeeze.swap(buf.sq[rr]);
+      squeeze.clear();
+      double wc[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, wl[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      Index contacts = 0;
+      for (Index i = sp.first[rr]; i < sp.first[rr + 1]; ++i) {
+        const Vec3 xi = p.x[i], vi = p.v[i], wi = p.w[i];
+        const double ai = p.radius[i];
+        Vec3 fi_sum = Vec3::Zero(), ti_sum = Vec3::Zero();
+        for (std::int64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+          const Index j = partners[k];
+          const double aj = p.radius[j];
+          Vec3 d = p.x[j] - xi;
+          const double ky = image(d);
+          const double r2 = d.squaredNorm();
+          const double reach = ai + aj + gap_rel * std::min(ai, aj);
+          if (r2 >= reach * reach) {
+            (forget(std::get<I>(laws), k, step, state), ...);
+            continue;
+          }
+          PairGeometry g = pair_shape(d, std::sqrt(r2), ai, aj);
+          const PairSite site{
+              static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), k, d, ky, xi, step};
+          // Which laws act on the pair: touching laws on overlaps, a gap law within its reach
+          // (the list's test above when it reaches farthest).
+          const std::array<bool, sizeof...(Laws)> in{[&]() DENSUS_INLINE_LAMBDA {
+            using L = std::tuple_element_t<I, std::tuple<Laws...>>;
+            if constexpr (L::kRange == PairRange::touching)
+              return g.h < 0;
+            else if constexpr (kGapLaws == 1)
+              return true;
+            else
+              return outer[I] || g.h < std::get<I>(laws).reach() * g.a_min;
+          }()...};
+          if (((in[I] && std::get<I>(laws).needs_velocity()) || ...)) {
+            Vec3 dv = p.v[j] - vi;
+            dv.x() -= ky * le_velocity;
+            add_pair_velocity(g, dv, wi, p.w[j]);
+          }
+          // Where j's share goes: j itself in this range, else its slot (one range: j).
+          const std::int32_t to_j = dst ? dst[k] : static_cast<std::int32_t>(j);
+          Vec3& fj = to_j >= 0 ? f[to_j] : fo[-1 - to_j];
+          Vec3& tj = to_j >= 0 ? t[to_j] : to[-1 - to_j];
+          // Each law in list order: its kernel, then the sums it adds to.
+          (
+              [&]() DENSUS_INLINE_LAMBDA {
+                using L = std::tuple_element_t<I, std::tuple<Laws...>>;
+                const L& law = std::get<I>(laws);
+                if (!in[I]) {
+                  forget(law, k, step, state);
+                  return;
+                }
+                if constexpr (requires { law.squeeze_pair(g, site); })
+                  if (law.lists_squeeze_pairs()) squeeze.push_back(law.squeeze_pair(g, site));
+                if (!applies_force(law)) return;
+                PairForce out;
+                bool acted;
+                if constexpr (L::kHistory)
+                  acted = law.force(g, site, state[k], out);
+                else
+                  acted = law.force(g, site, out);
+                if (!acted) return;
+                if constexpr (L::kContact) ++contacts;
+                fi_sum += out.f_i;
+                fj -= out.f_i;
+                if (law.torques()) {
+                  ti_sum += out.torque_i;
+                  tj += out.torque_j;
+                }
+                add_outer(L::kStress == StressPart::contact ? wc : wl, d, out.f_i);
+                if constexpr (Stress) {
+                  const bool contact_part = L::kStress == StressPart::contact;
+                  Mat3* s = contact_part ? sc : sl;
+                  Mat3* so = contact_part ? sco : slo;
+                  const Mat3 half = 0.5 * d * out.f_i.transpose();
+                  s[i] += half;
+                  (to_j >= 0 ? s[to_j] : so[-1 - to_j]) += half;
+                }
+              }(),
+              ...);
         }
-        PairGeometry g = pair_shape(d, std::sqrt(r2), ai, aj);
-        const PairSite site{
-            static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), k, d, ky, xi, step};
-        // Which laws act on the pair: touching laws on overlaps, a gap law within its reach
-        // (the list's test above when it reaches farthest).
-        const std::array<bool, sizeof...(Laws)> in{[&]() DENSUS_INLINE_LAMBDA {
-          using L = std::tuple_element_t<I, std::tuple<Laws...>>;
-          if constexpr (L::kRange == PairRange::touching)
-            return g.h < 0;
-          else if constexpr (kGapLaws == 1)
-            return true;
-          else
-            return outer[I] || g.h < std::get<I>(laws).reach() * g.a_min;
-        }()...};
-        if (((in[I] && std::get<I>(laws).needs_velocity()) || ...)) {
-          Vec3 dv = p.v[j] - vi;
-          dv.x() -= ky * le_velocity;
-          add_pair_velocity(g, dv, wi, p.w[j]);
-        }
-        // Each law in list order: its kernel, then the sums it adds to.
-        (
-            [&]() DENSUS_INLINE_LAMBDA {
-              using L = std::tuple_element_t<I, std::tuple<Laws...>>;
-              const L& law = std::get<I>(laws);
-              if (!in[I]) {
-                forget(law, k, step, state);
-                return;
-              }
-              if constexpr (requires { law.squeeze_pair(g, site); })
-                if (law.lists_squeeze_pairs()) squeeze.push_back(law.squeeze_pair(g, site));
-              if (!applies_force(law)) return;
-              PairForce out;
-              bool acted;
-              if constexpr (L::kHistory)
-                acted = law.force(g, site, state[k], out);
-              else
-                acted = law.force(g, site, out);
-              if (!acted) return;
-              if constexpr (L::kContact) ++contacts;
-              fi_sum += out.f_i;
-              f[j] -= out.f_i;
-              if (law.torques()) {
-                ti_sum += out.torque_i;
-                t[j] += out.torque_j;
-              }
-              add_outer(L::kStress == StressPart::contact ? wc : wl, d, out.f_i);
-              if constexpr (Stress) {
-                Mat3* s = L::kStress == StressPart::contact ? sc : sl;
-                const Mat3 half = 0.5 * d * out.f_i.transpose();
-                s[i] += half;
-                s[j] += half;
-              }
-            }(),
-            ...);
+        f[i] += fi_sum;
+        t[i] += ti_sum;
       }
-      f[i] += fi_sum;
-      t[i] += ti_sum;
+      std::copy(wc, wc + 9, sums[rr].wc);
+      std::copy(wl, wl + 9, sums[rr].wl);
+      sums[rr].contacts = contacts;
+      buf.sq[rr].swap(squeeze);
     }
-
-#pragma omp critical
-    {
-      wc_total -= Eigen::Map<const Mat3>(wc);
-      wl_total -= Eigen::Map<const Mat3>(wl);
-      contacts_total += contacts;
-    }
-    if (split && team == 1) buf.squeeze_pairs.swap(squeeze);  // no copy; buffers keep capacity
-    buf.sq[static_cast<std::size_t>(tid)].swap(squeeze);
-    if (team > 1) {
+    if (R > 1) {
+      // Each range adds what the other ranges left for its particles, in range order.
 #pragma omp barrier
-      // The squeeze pairs of all threads in thread order, each thread copying its own part.
+      // The squeeze pairs of all ranges in range order, each range copying its own part.
       if (split) {
 #pragma omp single
         {
@@ -284,27 +303,32 @@ void loop(std::index_sequence<I...>, Scene& scene, NeighbourList& list, PairLoop
           for (const auto& b : buf.sq) total += b.size();
           buf.squeeze_pairs.resize(total);
         }
-        std::size_t at = 0;
-        for (int b = 0; b < tid; ++b) at += buf.sq[static_cast<std::size_t>(b)].size();
-        const auto& mine = buf.sq[static_cast<std::size_t>(tid)];
-        std::copy(mine.begin(), mine.end(),
-                  buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
+        for (std::size_t rr = tid; rr < R; rr += team) {
+          std::size_t at = 0;
+          for (std::size_t r = 0; r < rr; ++r) at += buf.sq[r].size();
+          std::copy(buf.sq[rr].begin(), buf.sq[rr].end(),
+                    buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
+        }
       }
-#pragma omp for schedule(static)
-      for (Index i = 0; i < n; ++i) {
-        for (int b = 1; b < team; ++b) {
-          const auto ub = static_cast<std::size_t>(b);
-          p.f[i] += buf.f[ub][static_cast<std::size_t>(i)];
-          p.t[i] += buf.t[ub][static_cast<std::size_t>(i)];
-          if (Stress) {
-            p.stress_contact[i] += buf.sc[ub][static_cast<std::size_t>(i)];
-            p.stress_lubrication[i] += buf.sl[ub][static_cast<std::size_t>(i)];
-          }
+      for (std::size_t o = tid; o < R; o += team) {
+        sp.add_outside(o, f, buf.f);
+        sp.add_outside(o, t, buf.t);
+        if (Stress) {
+          sp.add_outside(o, sc, buf.sc);
+          sp.add_outside(o, sl, buf.sl);
         }
       }
     }
   }
+  if (split && R == 1) buf.squeeze_pairs.swap(buf.sq[0]);  // no copy; buffers keep capacity
   if (!split) buf.squeeze_pairs.clear();
+  Mat3 wc_total = Mat3::Zero(), wl_total = Mat3::Zero();
+  Index contacts_total = 0;
+  for (const RangeSums& sum : sums) {
+    wc_total -= Eigen::Map<const Mat3>(sum.wc);
+    wl_total -= Eigen::Map<const Mat3>(sum.wl);
+    contacts_total += sum.contacts;
+  }
   scene.sums.virial_contact += wc_total;
   scene.sums.virial_lubrication += wl_total;
   scene.sums.contacts += contacts_total;
