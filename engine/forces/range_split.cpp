@@ -20,8 +20,14 @@ void RangeSplit::find_outside(std::size_t pairs, const std::int32_t* J) {
     dst.clear();
     return;
   }
-  dst.assign(pairs, 0);
-  for (std::size_t r = 0; r < R; ++r) {
+  dst.resize(pairs);  // every entry is written below
+  // Each range's slots and destinations depend only on its own pairs: one range per thread.
+  // (At the implicit integrator's large step the active list is rebuilt every ~12 steps; done
+  // on one thread, this split took ~5 % of the 2-thread pair loop at N 1000.)
+  const auto rs = static_cast<std::ptrdiff_t>(R);
+#pragma omp parallel for schedule(static, 1) num_threads(ranges)
+  for (std::ptrdiff_t rr = 0; rr < rs; ++rr) {
+    const auto r = static_cast<std::size_t>(rr);
     auto& out = outside[r];
     out.clear();
     for (std::size_t s = begin[r]; s < begin[r + 1]; ++s)
