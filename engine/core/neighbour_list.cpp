@@ -45,6 +45,8 @@ CellGrid bin(const Particles& p, const Box& box, double rc) {
 }
 
 int wrap_index(int c, int n) { return ((c % n) + n) % n; }
+// floor(c / n) for n > 0: the periodic image of unwrapped cell index c.
+int floor_div(int c, int n) { return c >= 0 ? c / n : -((-c + n - 1) / n); }
 
 }  // namespace
 
@@ -92,48 +94,53 @@ void NeighbourList::build(const Particles& p, const Box& box) {
 #pragma omp for schedule(static)
     for (Index i = 0; i < n; ++i) {
       const Vec3& xi = p.x[i];
+      const double ai = p.radius[i];
       int c[3];
       for (int d = 0; d < 3; ++d)
         c[d] = std::clamp(static_cast<int>(xi[d] / g.width[d]), 0, g.n[d] - 1);
       cand.clear();
       // Members of one rigid body never interact: leave their pairs out of the list.
       const std::int32_t body_i = p.body.empty() ? -1 : p.body[static_cast<std::size_t>(i)];
+      // Each visited cell is seen through one periodic image, whose shift is added to its
+      // particles' positions: no minimum image per candidate (three divisions and roundings,
+      // most of a build's time), and only the pairs in range are sorted. Since the box is at
+      // least 2 rc wide, a partner in range is in range through one image only; a cell that is
+      // visited twice (3 cells across a box of 2) is seen through two different images.
       for (int dy = -1; dy <= 1; ++dy) {
         const int cy2 = c[1] + dy;
         const int ky = cy2 < 0 ? -1 : (cy2 >= g.n.y() ? 1 : 0);
         const int cy = wrap_index(cy2, g.n.y());
         // Row cy seen through image ky sits shifted by ky * offset in x.
         const double shift = ky * box.le_offset();
+        const double sy = ky * L.y();
         const int x_lo = static_cast<int>(std::floor((xi.x() - rc - shift) / g.width.x()));
         const int x_hi = static_cast<int>(std::floor((xi.x() + rc - shift) / g.width.x()));
-        const int x_count = std::min(x_hi - x_lo + 1, g.n.x());
-        for (int kx = 0; kx < x_count; ++kx) {
-          const int cx = wrap_index(x_lo + kx, g.n.x());
-          const int z_count = std::min(3, g.n.z());
-          for (int kz = 0; kz < z_count; ++kz) {
-            const int cz = wrap_index(c[2] - 1 + kz, g.n.z());
+        for (int cxu = x_lo; cxu <= x_hi; ++cxu) {
+          const int cx = wrap_index(cxu, g.n.x());
+          const double sx = shift + floor_div(cxu, g.n.x()) * L.x();
+          for (int czu = c[2] - 1; czu <= c[2] + 1; ++czu) {
+            const int cz = wrap_index(czu, g.n.z());
+            const double sz = floor_div(czu, g.n.z()) * L.z();
             const int cell = g.index(cx, cy, cz);
             for (std::int32_t s = g.start[cell]; s < g.start[cell + 1]; ++s) {
               const std::int32_t j = g.items[static_cast<std::size_t>(s)];
-              if (j > i && (body_i < 0 || p.body[static_cast<std::size_t>(j)] != body_i))
-                cand.push_back(j);
+              if (j <= i || (body_i >= 0 && p.body[static_cast<std::size_t>(j)] == body_i))
+                continue;
+              const Vec3& xj = p.x[static_cast<std::size_t>(j)];
+              const double dx = xj.x() + sx - xi.x(), ddy = xj.y() + sy - xi.y(),
+                           dz = xj.z() + sz - xi.z();
+              const double aj = p.radius[static_cast<std::size_t>(j)];
+              const double range = ai + aj + gap_rel_ * std::min(ai, aj) + skin_;
+              if (dx * dx + ddy * ddy + dz * dz < range * range) cand.push_back(j);
             }
           }
         }
       }
       std::sort(cand.begin(), cand.end());
+      // (A partner met twice would be one in range through two images: a box under 2 rc.)
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      std::int64_t kept = 0;
-      for (std::int32_t j : cand) {
-        Vec3 d = p.x[j] - xi;
-        box.minimum_image(d);
-        const double ai = p.radius[i], aj = p.radius[j];
-        const double range = ai + aj + gap_rel_ * std::min(ai, aj) + skin_;
-        if (d.squaredNorm() < range * range) {
-          mine.push_back(j);
-          ++kept;
-        }
-      }
+      mine.insert(mine.end(), cand.begin(), cand.end());
+      const auto kept = static_cast<std::int64_t>(cand.size());
       counts[static_cast<std::size_t>(i) + 1] = kept;
     }
   }

@@ -32,20 +32,30 @@ std::set<std::pair<Index, Index>> listed(const NeighbourList& nl) {
 }  // namespace
 
 TEST(NeighbourList, MatchesBruteForceWithLeesEdwardsOffsets) {
+  // The cell range rc is 2 x 1.4 + 0.5 x 1.4 + 0.3 = 3.8 with the radii below, so the 13 x 17 x 9
+  // box has 3, 4 and 2 cells (2 in z: the cells on both sides of a particle are one cell, seen
+  // through two images), and the 7.7 x 7.9 x 7.8 box 2 in every direction (its x range spans
+  // three cells at most offsets).
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
-  for (double offset : {0.0, 1.7, 6.3, 11.9}) {
-    Box box(13.0, 17.0, 9.0);
-    box.set_le_offset(offset);
-    Particles p;
-    for (int i = 0; i < 400; ++i)
-      p.add(Vec3(13 * u(rng), 17 * u(rng), 9 * u(rng)), i % 2 ? 1.4 : 1.0, 1.0);
-    NeighbourList nl(0.3, 0.5);
-    nl.build(p, box);
-    const auto expected = brute_force(p, box, 0.5, 0.3);
-    EXPECT_EQ(listed(nl), expected) << "offset " << offset;
-    EXPECT_EQ(nl.pair_count(), expected.size());
-  }
+  for (const Vec3& edges : {Vec3(13.0, 17.0, 9.0), Vec3(7.7, 7.9, 7.8)})
+    for (double offset : {0.0, 1.7, 3.65, 6.3, 11.9}) {
+      Box box(edges.x(), edges.y(), edges.z());
+      box.set_le_offset(offset);
+      Particles p;
+      const int count = edges.x() > 10 ? 400 : 60;
+      for (int i = 0; i < count; ++i)
+        p.add(edges.cwiseProduct(Vec3(u(rng), u(rng), u(rng))), i % 2 ? 1.4 : 1.0, 1.0);
+      NeighbourList nl(0.3, 0.5);
+      nl.build(p, box);
+      const auto expected = brute_force(p, box, 0.5, 0.3);
+      EXPECT_EQ(listed(nl), expected) << "box " << edges.x() << ", offset " << offset;
+      EXPECT_EQ(nl.pair_count(), expected.size());
+      // CSR rows ascending (the state carry-over merges rows; the loops rely on i < j)
+      for (Index i = 0; i < p.size(); ++i)
+        for (auto k = nl.offsets()[i]; k + 1 < nl.offsets()[i + 1]; ++k)
+          ASSERT_LT(nl.partners()[k], nl.partners()[k + 1]);
+    }
 }
 
 TEST(NeighbourList, RebuildTriggerAndStateCarriedOver) {
