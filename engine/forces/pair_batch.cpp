@@ -567,20 +567,8 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
     if (R > 1) {
       // Each range adds what the other ranges left for its particles, in range order.
 #pragma omp barrier
-      if (Split) {  // and copies its squeeze pairs into place (the order of the pairs)
-#pragma omp single
-        {
-          std::size_t total = 0;
-          for (std::size_t r = 0; r < R; ++r) total += buf.sq[r].size();
-          buf.squeeze_pairs.resize(total);
-        }
-        for (std::size_t rr = tid; rr < R; rr += team) {
-          std::size_t at = 0;
-          for (std::size_t r = 0; r < rr; ++r) at += buf.sq[r].size();
-          std::copy(buf.sq[rr].begin(), buf.sq[rr].end(),
-                    buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
-        }
-      }
+      // and copies its squeeze pairs into place (the order of the pairs)
+      if (Split) buf.join_squeeze_pairs(tid, team);
       for (std::size_t o = tid; o < R; o += team) {
         split_.add_outside(o, f, buf.f);
         split_.add_outside(o, t, buf.t);

@@ -40,6 +40,23 @@ struct PairLoopBuffers {
   std::vector<std::vector<SqueezePair>> sq;  // per range, concatenated in range order
   RangeSplit split;                          // the generic loop's
   std::int64_t split_generation = -1;        // NeighbourList::generation() it was made for
+
+  // Joins the ranges' squeeze lists into squeeze_pairs, in range order, each range copying
+  // its own part. Called by every thread of a parallel region (an orphaned single inside).
+  void join_squeeze_pairs(std::size_t tid, std::size_t team) {
+#pragma omp single
+    {
+      std::size_t total = 0;
+      for (const auto& b : sq) total += b.size();
+      squeeze_pairs.resize(total);
+    }
+    for (std::size_t rr = tid; rr < sq.size(); rr += team) {
+      std::size_t at = 0;
+      for (std::size_t r = 0; r < rr; ++r) at += sq[r].size();
+      std::copy(sq[rr].begin(), sq[rr].end(),
+                squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
+    }
+  }
 };
 
 namespace pair_loop_detail {
@@ -296,20 +313,7 @@ void loop(std::index_sequence<I...>, Scene& scene, NeighbourList& list, PairLoop
       // Each range adds what the other ranges left for its particles, in range order.
 #pragma omp barrier
       // The squeeze pairs of all ranges in range order, each range copying its own part.
-      if (split) {
-#pragma omp single
-        {
-          std::size_t total = 0;
-          for (const auto& b : buf.sq) total += b.size();
-          buf.squeeze_pairs.resize(total);
-        }
-        for (std::size_t rr = tid; rr < R; rr += team) {
-          std::size_t at = 0;
-          for (std::size_t r = 0; r < rr; ++r) at += buf.sq[r].size();
-          std::copy(buf.sq[rr].begin(), buf.sq[rr].end(),
-                    buf.squeeze_pairs.begin() + static_cast<std::ptrdiff_t>(at));
-        }
-      }
+      if (split) buf.join_squeeze_pairs(tid, team);
       for (std::size_t o = tid; o < R; o += team) {
         sp.add_outside(o, f, buf.f);
         sp.add_outside(o, t, buf.t);
