@@ -160,9 +160,11 @@ template <bool Log, bool Split>
     out.fcx[p] = fcx;
     out.fcy[p] = fcy;
     out.fcz[p] = fcz;
-    out.flx[p] = flx;
-    out.fly[p] = fly;
-    out.flz[p] = flz;
+    if constexpr (!Split || Log) {  // split without the log term: no lubrication force here
+      out.flx[p] = flx;
+      out.fly[p] = fly;
+      out.flz[p] = flz;
+    }
     const double gx = tlx + tcx, gy = tly + tcy, gz = tlz + tcz;  // tangential force
     out.ax[p] = ny * gz - nz * gy;
     out.ay[p] = nz * gx - nx * gz;
@@ -233,9 +235,11 @@ struct RangeJob {
 // depend on which pairs the active list holds (a run resumed from a checkpoint, whose lists
 // are built afresh, continues bit for bit). sum: contact virial (9), lubrication virial (9),
 // contacts. Outside: some partners lie in other ranges; their forces go to the range's slots.
-// A plain function with its arguments in locals: in the threaded region's closure they would
-// be reloaded after every store.
-template <bool Split, bool Outside>
+// Lub: the kernel computed a lubrication force (not so for the split squeeze without the log
+// term, whose lubrication is all in the splitting integrator). A plain function with its
+// arguments in locals: in the threaded region's closure they would be reloaded after every
+// store.
+template <bool Split, bool Outside, bool Lub>
 void pairs_of_range(const RangeJob& job, std::vector<SqueezePair>& squeeze, double* sum) {
   const ChunkKernel kernel = job.kernel;
   const ActivePairs& active = *job.active;
@@ -274,13 +278,15 @@ void pairs_of_range(const RangeJob& job, std::vector<SqueezePair>& squeeze, doub
       contacts += out.touch[q];
       const double d[3] = {out.dx[q], out.dy[q], out.dz[q]};
       const double fc[3] = {out.fcx[q], out.fcy[q], out.fcz[q]};
-      const double fl[3] = {out.flx[q], out.fly[q], out.flz[q]};
+      Vec3 fq(fc[0], fc[1], fc[2]);
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) {
-          wc[3 * r + c] += d[r] * fc[c];
-          wl[3 * r + c] += d[r] * fl[c];
-        }
-      const Vec3 fq(fl[0] + fc[0], fl[1] + fc[1], fl[2] + fc[2]);
+        for (int c = 0; c < 3; ++c) wc[3 * r + c] += d[r] * fc[c];
+      if constexpr (Lub) {
+        const double fl[3] = {out.flx[q], out.fly[q], out.flz[q]};
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) wl[3 * r + c] += d[r] * fl[c];
+        fq = Vec3(fl[0] + fc[0], fl[1] + fc[1], fl[2] + fc[2]);
+      }
       const Vec3 arm(out.ax[q], out.ay[q], out.az[q]);
       f_cur += fq;
       arm_cur += arm;
@@ -320,6 +326,22 @@ void pairs_of_range(const RangeJob& job, std::vector<SqueezePair>& squeeze, doub
     sum[9 + c] = wl[c];
   }
   sum[18] = contacts;
+}
+
+// pairs_of_range with its compile-time cases picked: outside partners (more than one range),
+// a lubrication force in the kernel's output (lub).
+template <bool Split>
+void pairs_of_range_as(const RangeJob& job, bool outside, bool lub,
+                       std::vector<SqueezePair>& squeeze, double* sum) {
+  if constexpr (Split) {
+    if (!lub) {
+      outside ? pairs_of_range<true, true, false>(job, squeeze, sum)
+              : pairs_of_range<true, false, false>(job, squeeze, sum);
+      return;
+    }
+  }
+  outside ? pairs_of_range<Split, true, true>(job, squeeze, sum)
+          : pairs_of_range<Split, false, true>(job, squeeze, sum);
 }
 
 }  // namespace
@@ -557,11 +579,7 @@ void PairBatch::run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers
         squeeze.swap(buf.sq[rr]);
         squeeze.clear();
       }
-      if (R > 1) {
-        pairs_of_range<Split, true>(mine, squeeze, sums[rr].data());
-      } else {
-        pairs_of_range<Split, false>(mine, squeeze, sums[rr].data());
-      }
+      pairs_of_range_as<Split>(mine, R > 1, !Split || log, squeeze, sums[rr].data());
       if (Split) buf.sq[rr].swap(squeeze);
     }
     if (R > 1) {

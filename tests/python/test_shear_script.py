@@ -55,7 +55,11 @@ def test_writes_h5md_layout(tmp_path):
 
 
 def test_resume_after_kill_matches_uninterrupted(tmp_path):
-    common = ["--n", "150", "--phi", "0.52", "--strain", "0.2", "--snapshot-every", "1000",
+    # 15000 steps: the run must outlast its first checkpoint (step 2000) by more than this
+    # process's polling and sleep, also while ctest -j keeps the CPUs busy. At 5000 steps the
+    # rest took 0.2 s; pytest_densus failed once under ctest -j2 without repeating, and this
+    # test's margin was the thinnest of the timed ones.
+    common = ["--n", "150", "--phi", "0.52", "--strain", "0.6", "--snapshot-every", "1000",
               "--checkpoint-every", "2000", "--quiet"]
     ref = str(tmp_path / "ref.h5")
     run_script(*common, "--out", ref)
