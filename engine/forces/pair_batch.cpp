@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <type_traits>
 
 #include "core/scene.hpp"
 #include "forces/pair_loop.hpp"
