@@ -102,7 +102,7 @@ Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info) {
   Figure f;
   f.columns = 3;
   f.panel_width = 3.8;
-  f.panel_height = 2.9;
+  f.panel_height = 3.2;
   f.title = "Profiles of " + info.source + " (" + info.flow + ", " + std::to_string(info.n_frames) +
             " snapshots)";
   auto prof = [&](const std::string& t, const std::string& yl, const Column& c, bool logy = false) {

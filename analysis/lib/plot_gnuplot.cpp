@@ -1,5 +1,6 @@
 #include "plot_gnuplot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -94,10 +95,40 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
   // the font macros @FT, @FL, @FK, @FS are defined by the terminal driver script
   if (!fig.title.empty()) gp << " title " << quote(fig.title) << " @FT noenhanced";
   gp << "\n";
-  for (const auto& panel : fig.panels) {
+  // Legends go below the panel, under the x label. gnuplot 5.4's automatic bottom margin
+  // for `set key below` is too small when the labels use their own fonts, so the legend
+  // covered the x label: reserve the margin ourselves, the same in every panel of a row so
+  // that the panels of a row stay aligned.
+  const std::size_t ncols = static_cast<std::size_t>(cols);
+  std::vector<int> key_rows(fig.panels.size(), 0), key_cols(fig.panels.size(), 1);
+  for (std::size_t i = 0; i < fig.panels.size(); ++i) {
+    std::size_t n = 0, longest = 0;
+    for (const auto& s : fig.panels[i].series)
+      if (!s.title.empty()) {
+        ++n;
+        longest = std::max(longest, s.title.size());
+      }
+    if (n == 0) continue;
+    // characters of the key font across the panel (conservative), entry = sample + title
+    const double across = fig.panel_width * 15.0 - 8.0;
+    const int fit = static_cast<int>(across / (static_cast<double>(longest) + 6.0));
+    key_cols[i] = std::clamp(fit, 1, 3);
+    key_rows[i] = static_cast<int>((n + static_cast<std::size_t>(key_cols[i]) - 1) /
+                                   static_cast<std::size_t>(key_cols[i]));
+  }
+  std::vector<int> row_key_rows(static_cast<std::size_t>(rows), 0);
+  for (std::size_t i = 0; i < fig.panels.size(); ++i)
+    row_key_rows[i / ncols] = std::max(row_key_rows[i / ncols], key_rows[i]);
+  for (std::size_t pi = 0; pi < fig.panels.size(); ++pi) {
+    const auto& panel = fig.panels[pi];
     gp << "reset\nset border lw 1.2\nset tics nomirror out scale 0.6\nset mxtics\nset mytics\n"
-       << "set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox\n"
+       << "set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox maxcols "
+       << key_cols[pi] << "\n"
        << "set grid xtics ytics lc rgb '#dddddd' lw 0.5\n";
+    // bottom margin in characters of the terminal font: tic labels and x label (4), then
+    // one line of the (smaller) key font per legend row
+    if (const int kr = row_key_rows[pi / ncols]; kr > 0)
+      gp << "set bmargin " << format_number(4.0 + 0.8 * kr) << "\n";
     gp << "set title " << quote(panel.title) << " @FL\n";
     gp << "set xlabel " << quote(panel.xlabel) << " @FL\nset ylabel " << quote(panel.ylabel)
        << " @FL\n";
