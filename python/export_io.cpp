@@ -39,20 +39,23 @@ void export_io(py::module_& m) {
       "the integrator. resume=True reopens the file and drops samples at or after the "
       "scene's current step. compress=True: lossless shuffle + deflate of the per-particle "
       "series. live=True (densus.scenes.run): SWMR mode, h5py.File(name, 'r', swmr=True) "
-      "reads it while the run goes on; close() it at the end.")
+      "reads it while the run goes on; close() it at the end. last_step: also sample at this "
+      "step (the run's last), whatever the intervals.")
       .def(py::init([](const Scene& scene, const std::string& filename, Index snapshot_every,
                        Index observable_every, const py::dict& parameters, bool resume,
-                       bool compress, bool live) {
+                       bool compress, bool live, Index last_step) {
              H5MDWriter::Options opt;
              opt.compress = compress;
              opt.live = live;
+             opt.last_step = last_step;
              return std::make_shared<H5MDWriter>(
                  scene, filename, snapshot_every, observable_every, to_parameters(parameters),
                  resume ? H5MDWriter::Mode::resume : H5MDWriter::Mode::create, opt);
            }),
            py::arg("scene"), py::arg("filename"), py::arg("snapshot_every"),
            py::arg("observable_every"), py::arg("parameters") = py::dict(),
-           py::arg("resume") = false, py::arg("compress") = false, py::arg("live") = false)
+           py::arg("resume") = false, py::arg("compress") = false, py::arg("live") = false,
+           py::arg("last_step") = -1)
       .def_property_readonly("filename", &H5MDWriter::filename)
       .def_property_readonly("live_readable", &H5MDWriter::live_readable,
                              "True when the file is written in SWMR mode (readable while running)")

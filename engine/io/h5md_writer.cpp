@@ -28,7 +28,19 @@ struct H5MDWriter::Impl {
     return *file_;
   }
   h5::Storage particle_storage;
-  Index snapshot_every, observable_every;
+  Index snapshot_every, observable_every, last_step;
+  bool snapshot_due(Index step) const { return step % snapshot_every == 0 || step == last_step; }
+  bool observables_due(Index step) const {
+    return step % observable_every == 0 || step == last_step;
+  }
+  // A run resumed to a larger strain continues a file whose previous run ended with its own
+  // last step, off the intervals' grid: that sample would stay as an extra one in between.
+  void drop_earlier_last_step(const h5::TimeSeries& ts, Index every) const {
+    const hsize_t n = ts.samples();
+    if (n == 0) return;
+    const auto last = ts.step().read_rows<std::int64_t>(n - 1, 1).at(0);
+    if (last % every != 0 && last != last_step) ts.truncate_after(last - 1);
+  }
   std::vector<h5::TimeSeries> obs;  // in observable_names order
   // Filled in the constructor body (TimeSeries has no empty state).
   std::optional<h5::TimeSeries> le_offset, position, image, velocity, angular_velocity, stress,
@@ -84,7 +96,8 @@ struct H5MDWriter::Impl {
               create ? (options.live ? h5::File::Mode::create_live : h5::File::Mode::create)
                      : h5::File::Mode::read_write),
         snapshot_every(snap),
-        observable_every(obs_every) {
+        observable_every(obs_every),
+        last_step(options.last_step) {
     // Per-particle series: a few frames per chunk, so a short run is not padded to 1024
     // frames (25 MB per dataset at N = 1000) and a snapshot read decompresses little.
     // Compressed: one frame per chunk, since a chunk appended to frame by frame would be
@@ -191,6 +204,14 @@ struct H5MDWriter::Impl {
         for (auto* ts :
              {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
           (*ts)->truncate_after(keep_upto);
+      for (auto& ts : obs) drop_earlier_last_step(ts, observable_every);
+      for (auto* ts :
+           {&le_offset, &position, &image, &velocity, &angular_velocity, &stress, &stress_contact})
+        drop_earlier_last_step(**ts, snapshot_every);
+      if (has_bodies)
+        for (auto* ts :
+             {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
+          drop_earlier_last_step(**ts, snapshot_every);
     }
     // "running" until close() after the last step: a killed or failed run never looks
     // complete (SWMR allows no attribute changes, so close() sets it after reopening).
@@ -243,7 +264,7 @@ void H5MDWriter::close(bool complete) {
 }
 
 bool H5MDWriter::wants_particle_stress(const Scene& scene) const {
-  return scene.step() % impl_->snapshot_every == 0;
+  return impl_->snapshot_due(scene.step());
 }
 
 void H5MDWriter::apply(Scene& scene) {
@@ -252,7 +273,7 @@ void H5MDWriter::apply(Scene& scene) {
   const Index step = scene.step();
   const double time = scene.time();
   bool wrote = false;
-  if (step % m.observable_every == 0) {
+  if (m.observables_due(step)) {
     const Observables o = scene.observables();
     const double scalars[] = {o.pressure,       o.shear_stress, o.mu,        o.viscous_number,
                               o.contact_number, o.strain,       o.max_stokes};
@@ -262,7 +283,7 @@ void H5MDWriter::apply(Scene& scene) {
     for (std::size_t k = 0; k < 7; ++k) m.obs[3 + k].append(step, time, &scalars[k]);
     wrote = true;
   }
-  if (step % m.snapshot_every == 0) {
+  if (m.snapshot_due(step)) {
     const Particles& p = scene.particles;
     const double half = 0.5 * scene.dt();
     const std::size_t n = p.x.size();

@@ -20,6 +20,10 @@ struct H5MDWriterOptions {
   // (killed, or a host that exits without destructors) leaves the file marked open until
   // --resume or `h5clear -s`; false: earliest format, flushed, as before.
   bool live = true;
+  // A run's last step, sampled (observables and snapshot) even when it is not a multiple of
+  // the intervals, so that the file ends with the final state whatever intervals were chosen
+  // and the run length never depends on them; -1: none.
+  Index last_step = -1;
 };
 
 class H5MDWriter final : public Engine {

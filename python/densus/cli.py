@@ -25,9 +25,14 @@ def add_common_arguments(ap, out_default):
                     help="squeeze lubrication: implicit (default; backward Euler pair by pair), "
                          "shardlow (exact pairwise splitting) or explicit (dt ~6x smaller)")
     ap.add_argument("--dt", type=float, default=None, help="override the automatic time step")
-    ap.add_argument("--snapshot-every", type=int, default=None, help="steps between particle snapshots")
-    ap.add_argument("--observable-every", type=int, default=None, help="steps between observables")
-    ap.add_argument("--checkpoint-every", type=int, default=None, help="steps between checkpoints")
+    # The run length comes from --strain alone; an interval longer than the run writes the
+    # first and the last step only (the last step is always written).
+    ap.add_argument("--snapshot-every", type=int, default=None,
+                    help="steps between particle snapshots (default: 0.01 strain)")
+    ap.add_argument("--observable-every", type=int, default=None,
+                    help="steps between observables (default: snapshot interval / 10, at most 0.001 strain)")
+    ap.add_argument("--checkpoint-every", type=int, default=None,
+                    help="steps between checkpoints (default: 10 snapshot intervals, at most 0.1 strain)")
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
     ap.add_argument("--sort-every", type=int, default=DEFAULT_SORT_EVERY,
                     help="steps between spatial sorts of the particles in memory (speed only; "

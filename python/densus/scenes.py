@@ -160,6 +160,27 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     return scene, pairs, parameters
 
 
+# Steps per call into the engine at most: the progress line and Ctrl-C are handled between
+# calls (a call costs ~10 us, a step of N = 40 ~50 us).
+_PROGRESS_CHUNK = 200
+
+
+def _every(what, every, total_steps):
+    if every > total_steps:
+        return f"{what} at the first and last step only (every {every} > {total_steps} steps)"
+    return f"{what} every {every} steps"
+
+
+def output_plan(total_steps, snapshot_every, observable_every, checkpoint_every):
+    """One line saying what a run of total_steps writes, for the start line."""
+    ckpt = (f"checkpoints every {checkpoint_every} steps and at the end"
+            if checkpoint_every <= total_steps else
+            f"a checkpoint at the end only (every {checkpoint_every} > {total_steps} steps)")
+    return ", ".join([_every("snapshots", snapshot_every, total_steps),
+                      _every("observables", observable_every, total_steps), ckpt]) + \
+        "; the last step is always written"
+
+
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
         checkpoint_every=None, resume=False, quiet=False, compress=False):
     """Runs to total `strain` (max shear rate x time), writing `out` as H5MD (closed at the
@@ -170,11 +191,17 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     total_steps = int(math.ceil(strain / (rate * scene.dt)))
     _check("total steps (strain / (rate dt))", total_steps, total_steps >= 1, ">= 1")
     _check("snapshot_every", snapshot_every, snapshot_every >= 1, ">= 1 step")
-    # End on a snapshot: the run goes on to the next multiple of snapshot_every (less than
-    # one snapshot interval past `strain`), so the file holds the state at its final strain.
-    total_steps = snapshot_every * int(math.ceil(total_steps / snapshot_every))
-    observable_every = observable_every or max(1, snapshot_every // 10)
-    checkpoint_every = checkpoint_every or snapshot_every * 10
+    # The run length follows from `strain` alone; the output intervals only say what is
+    # written on the way. The writer also samples the last step, so the file always ends with
+    # the state at the full strain.
+    # Defaults that do not vanish with a long snapshot interval, so that a run asked for few
+    # or no snapshots still has its rheology as a time series and can be resumed.
+    # Observables: ten per snapshot, and at least one per 0.001 strain.
+    observable_every = observable_every or min(max(1, snapshot_every // 10),
+                                               max(1, int(round(0.001 / (rate * scene.dt)))))
+    # Checkpoints: every ten snapshots, and at least one per 0.1 strain.
+    checkpoint_every = checkpoint_every or min(snapshot_every * 10,
+                                               max(1, int(round(0.1 / (rate * scene.dt)))))
     parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,
                       checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv))
     ckpt = out + ".checkpoint.h5"
@@ -190,7 +217,8 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                                  observable_every=int(observable_every)))
         restore_newest(scene, pairs, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
-                             resume=resume, compress=compress, live=True)
+                             resume=resume, compress=compress, live=True,
+                             last_step=total_steps)
     engines = scene.engines
     # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
     k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
@@ -211,11 +239,17 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
               f"dt {scene.dt:.3g} ({lim.limiting}-limited; limits contact {lim.contact:.3g}, "
               f"lubrication {lim.lubrication:.3g}, drag {lim.drag:.3g}), {total_steps} steps",
               file=sys.stderr)
+        print("output: " + output_plan(total_steps, snapshot_every, observable_every,
+                                       checkpoint_every), file=sys.stderr)
     # Steps 0..total_steps are all evaluated (and written where due), so the file ends with
     # the state at the full strain.
     try:
         while scene.step <= total_steps:
-            chunk = min(snapshot_every - scene.step % snapshot_every, total_steps + 1 - scene.step)
+            # Up to the next snapshot, checkpoint or the end, and never so far that the
+            # progress line stalls when the intervals are long.
+            chunk = min(snapshot_every - scene.step % snapshot_every,
+                        checkpoint_every - scene.step % checkpoint_every,
+                        total_steps + 1 - scene.step, _PROGRESS_CHUNK)
             scene.run(chunk)
             if scene.step % checkpoint_every == 0 or scene.step > total_steps:
                 core.save_checkpoint(scene, pairs, ckpt)

@@ -56,7 +56,7 @@ def run_script(*args):
 def test_shear_script_rods_layout_and_resume(tmp_path):
     full = str(tmp_path / "full.h5")
     common = ["--rods", "--aspect-ratio", "2", "--n", "60", "--phi", "0.45",
-              "--snapshot-every", "100", "--observable-every", "50", "--checkpoint-every", "100",
+              "--snapshot-every", "20", "--observable-every", "10", "--checkpoint-every", "20",
               "--shear-rate", "0.05"]
     run_script(*common, "--strain", "0.02", "--out", full)
     with h5py.File(full, "r") as f:
@@ -90,6 +90,7 @@ def test_shear_script_rods_layout_and_resume(tmp_path):
             if abs(a0[1]) < 2:  # not split by the sheared boundary
                 assert np.allclose(u[3 * k], V[k] + np.cross(W[k], a0), atol=1e-10)
         final = f["particles/bodies/position/value"][-1]
+        full_steps = f["particles/bodies/position/step"][...]
     # Interrupted at half the strain, then resumed: same end state.
     part = str(tmp_path / "part.h5")
     run_script(*common, "--strain", "0.01", "--out", part)
@@ -97,4 +98,6 @@ def test_shear_script_rods_layout_and_resume(tmp_path):
     with h5py.File(part, "r") as f:
         assert np.allclose(f["particles/bodies/position/value"][-1], final, atol=1e-12)
         steps = f["particles/bodies/position/step"][...]
-        assert np.all(np.diff(steps) == 100)
+        # every 20 steps and the last: the shorter first run's own last step is not kept
+        np.testing.assert_array_equal(steps, full_steps)
+        assert np.all(np.diff(steps[:-1]) == 20) and steps[-1] % 20 != 0

@@ -38,7 +38,8 @@ def test_writes_h5md_layout(tmp_path):
         assert all_["stress/value"].shape[1:] == (200, 3, 3)
         steps = all_["position/step"][...]
         assert steps[0] == 0 and steps[-1] == n_steps  # ends at the full strain
-        assert np.all(np.diff(steps) == 250)
+        # every 250 steps, and the last step (the run length is set by --strain alone)
+        assert np.all(np.diff(steps[:-1]) == 250) and 0 < steps[-1] - steps[-2] <= 250
         assert np.all((pos[...] >= 0) & (pos[...] < f["particles/all/box/edges"][...]))
         obs = f["observables"]
         for name in ["stress", "stress_contact", "stress_lubrication", "pressure", "mu",
@@ -132,3 +133,50 @@ def test_kolmogorov_script_spheres_and_rods(tmp_path):
     r = subprocess.run([sys.executable, kol, "--kappa", "-1", "--out", str(tmp_path / "x.h5")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "kappa" in r.stderr
+
+
+@pytest.mark.parametrize("option", ["--snapshot-every", "--observable-every",
+                                    "--checkpoint-every"])
+def test_output_interval_longer_than_the_run(tmp_path, option):
+    # An interval beyond the run changes nothing in its length (steps from --strain alone),
+    # writes the first and last step only, and is said in the start line.
+    out = str(tmp_path / "long.h5")
+    base = ["--n", "60", "--phi", "0.45", "--strain", "0.03", "--shear-rate", "0.05",
+            "--no-log-term", "--threads", "1"]
+    ref = str(tmp_path / "ref.h5")
+    run_script(*base, "--out", ref)
+    r = run_script(*base, option, "1000000000", "--out", out)
+    with h5py.File(ref, "r") as f:
+        dt = float(f["parameters"].attrs["dt"])
+        ref_steps = int(f["parameters"].attrs["total_steps"])
+        ref_x = f["particles/all/position/value"][-1]
+    expected = int(np.ceil(0.03 / (0.05 * dt)))
+    assert ref_steps == expected
+    assert f"{expected} steps" in r.stderr
+    what = option[2:].split("-")[0]
+    assert "output:" in r.stderr
+    line = next(ln for ln in r.stderr.splitlines() if ln.startswith("output:"))
+    if what == "checkpoint":
+        assert "a checkpoint at the end only (every 1000000000" in line
+    else:
+        assert f"{what}s at the first and last step only (every 1000000000 > {expected}" in line
+    with h5py.File(out, "r") as f:
+        par = f["parameters"].attrs
+        assert int(par["total_steps"]) == expected
+        snap = f["particles/all/position/step"][...]
+        obs = f["observables/mu/step"][...]
+        assert snap[-1] == expected and obs[-1] == expected  # the final state is written
+        if what == "snapshot":
+            assert list(snap) == [0, expected]
+            assert len(obs) > 2  # observables keep their own default
+        elif what == "observable":
+            assert list(obs) == [0, expected]
+            assert len(snap) > 2
+        else:
+            assert len(snap) > 2 and len(obs) > 2
+        # The same trajectory as the run with default intervals; to rounding only, since a
+        # snapshot step takes the pair loop that also sums per-particle stresses, whose
+        # force sums are rounded in another order.
+        np.testing.assert_allclose(f["particles/all/position/value"][-1], ref_x, rtol=0,
+                                   atol=1e-10)
+    assert os.path.exists(out + ".checkpoint.h5")
