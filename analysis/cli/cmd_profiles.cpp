@@ -41,6 +41,46 @@ densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
   return opt;
 }
 
+// Index of the largest value of `key(k)` over the bins.
+template <class Key>
+std::size_t arg_max(std::size_t n, Key key) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if (key(k) > key(best)) best = k;
+  return best;
+}
+
+// Homogeneous shear: the whole-box rheology. Any other flow: box mu and J mean nothing there
+// (sigma_xy changes sign across the box and averages to ~0), so the summary gives what the
+// profiles say instead: the migration (phi range across y), the box P and the largest |mu|.
+void print_summary(const densus::analysis::ProfileResult& r,
+                   const densus::analysis::ProfileRunInfo& info) {
+  const auto& b = r.box;
+  if (info.homogeneous) {
+    std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g",
+                b.phi, b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
+    if (std::isfinite(b.J)) std::printf("  J = %.5g +- %.2g", b.J, b.J_err);
+    std::printf("\n");
+    return;
+  }
+  const std::size_t n = r.y.size();
+  std::printf("box: phi = %.5f  P = %.5g +- %.2g (no box mu or J: %s flow)\n", b.phi, b.P, b.P_err,
+              info.flow.c_str());
+  if (n == 0) return;
+  const auto& phi = r.phi.value;
+  const std::size_t hi = arg_max(n, [&](std::size_t k) { return phi[k]; });
+  const std::size_t lo = arg_max(n, [&](std::size_t k) { return -phi[k]; });
+  const std::size_t mu_max = arg_max(n, [&](std::size_t k) {
+    return std::isfinite(r.mu.value[k]) ? std::abs(r.mu.value[k]) : -1.0;
+  });
+  const double amp_err = std::hypot(r.phi.error[hi], r.phi.error[lo]);
+  std::printf(
+      "profiles: phi from %.4f (y = %.3g) to %.4f (y = %.3g), migration phi_max - phi_min = "
+      "%.4f +- %.2g; max |mu| = %.4g +- %.2g at y = %.3g\n",
+      phi[lo], r.y[lo], phi[hi], r.y[hi], phi[hi] - phi[lo], amp_err, std::abs(r.mu.value[mu_max]),
+      r.mu.error[mu_max], r.y[mu_max]);
+}
+
 void run_profiles(const ProfilesArgs& a) {
   using namespace densus::analysis;
   const auto opt = options(a);
@@ -64,8 +104,9 @@ void run_profiles(const ProfilesArgs& a) {
         RunReader run(f);
         in[k].result = compute_profiles(run, opt, in[k].info);
       }
-      std::printf("%s: %s flow, %zu snapshots (t in [%g, %g])\n", f.c_str(), in[k].info.flow.c_str(),
-                  in[k].info.n_frames, in[k].info.t_start, in[k].info.t_end);
+      std::printf("%s: %s flow, %zu snapshots (t in [%g, %g])\n", f.c_str(),
+                  in[k].info.flow.c_str(), in[k].info.n_frames, in[k].info.t_start,
+                  in[k].info.t_end);
     }
     r = average_profiles(in, info);
   }
@@ -80,11 +121,8 @@ void run_profiles(const ProfilesArgs& a) {
       info.averaged_from.empty() ? a.inputs[0].c_str() : info.source.c_str(), info.flow.c_str(),
       info.n_frames, info.n_snapshots_in_file, info.t_start, info.t_end,
       info.t_start_method.c_str(), r.geometry.nbins, r.geometry.width());
-  const auto& b = r.box;
-  std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g", b.phi,
-              b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
-  if (std::isfinite(b.J)) std::printf("  J = %.5g +- %.2g", b.J, b.J_err);
-  std::printf("\nwrote %s%s%s\n", out.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
+  print_summary(r, info);
+  std::printf("wrote %s%s%s\n", out.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
 }
 }  // namespace
 
