@@ -1,9 +1,12 @@
 # densus_analysis: coarse-graining, constitutive fits, scaling collapses, prediction, figures.
 # densus-analyze: the command-line front end (one file per subcommand in cli/).
 find_package(GSL REQUIRED)
+find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (lib/lammps_dump.cpp)
 
 add_library(densus_analysis STATIC
   lib/run_reader.cpp
+  lib/lammps_dump.cpp
+  lib/lammps_run.cpp
   lib/steady_state.cpp
   lib/block_average.cpp
   lib/slab_overlap.cpp
@@ -27,7 +30,7 @@ add_library(densus_analysis STATIC
   lib/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
-  PRIVATE densus_warnings)
+  PRIVATE densus_warnings ZLIB::ZLIB)
 
 add_executable(densus-analyze
   cli/main.cpp

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "error.hpp"
+#include "lammps_run.hpp"
 #include "profile_average.hpp"
 #include "profile_io.hpp"
 #include "profiles.hpp"
@@ -22,7 +23,17 @@ struct ProfilesArgs {
   std::string output, csv, pressure = "uniform", stress = "centre", particles = "auto";
   double bin_width = 1.0, delta = 0.1, t_start = std::nan(""), t_end = INFINITY;
   std::size_t stride = 1;
+  // LAMMPS dumps (docs/ANALYSIS.md, "LAMMPS runs"): the flow comes from these options or the log
+  densus::analysis::LammpsFlow lammps;
+  std::string lammps_log, save_run;
+  bool lammps_input = false;
 };
+
+densus::analysis::LammpsFlow lammps_flow(const ProfilesArgs& a) {
+  auto f = a.lammps;
+  if (!a.lammps_log.empty()) densus::analysis::read_lammps_log(a.lammps_log, f);  // options win
+  return f;
+}
 
 densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
   using namespace densus::analysis;
@@ -87,8 +98,9 @@ void run_profiles(const ProfilesArgs& a) {
   ProfileRunInfo info;
   ProfileResult r;
   if (a.inputs.size() == 1 && !is_profile_file(a.inputs[0])) {
-    RunReader run(a.inputs[0]);
-    r = compute_profiles(run, opt, info);
+    AnalysisRun run(a.inputs[0], a.lammps_input, lammps_flow(a), a.save_run);
+    r = compute_profiles(run.reader(), opt, info);
+    run.annotate(info);
   } else {
     // several runs of one state point (or profile files of them): their average
     std::vector<ProfileInput> in(a.inputs.size());
@@ -101,8 +113,9 @@ void run_profiles(const ProfilesArgs& a) {
         read_profiles_h5(f, in[k].result, in[k].info);
         if (in[k].info.source.empty()) in[k].info.source = f;
       } else {
-        RunReader run(f);
-        in[k].result = compute_profiles(run, opt, in[k].info);
+        AnalysisRun run(f, a.lammps_input, lammps_flow(a));
+        in[k].result = compute_profiles(run.reader(), opt, in[k].info);
+        run.annotate(in[k].info);
       }
       std::printf("%s: %s flow, %zu snapshots (t in [%g, %g])\n", f.c_str(),
                   in[k].info.flow.c_str(), in[k].info.n_frames, in[k].info.t_start,
@@ -159,5 +172,31 @@ void setup_profiles(CLI::App& app) {
                   "auto, spheres, bodies (rods by centre of mass) or members (rods by member "
                   "sphere)")
       ->check(CLI::IsMember({"auto", "spheres", "bodies", "members"}));
+  // LAMMPS runs: a `dump custom` (plain or .gz) is recognised by its content
+  sub->add_flag("--lammps", args->lammps_input,
+                "read the inputs as LAMMPS dump custom files (default: recognised by content)");
+  sub->add_option("--lammps-flow", args->lammps.flow,
+                  "LAMMPS dump: imposed flow, simple_shear (shear) or sinusoidal (kolmogorov)")
+      ->check(CLI::IsMember({"simple_shear", "shear", "sinusoidal", "kolmogorov"}));
+  sub->add_option("--shear-rate", args->lammps.shear_rate,
+                  "LAMMPS dump: shear rate (simple shear)");
+  sub->add_option("--kappa", args->lammps.kappa, "LAMMPS dump: amplitude of U_x (sinusoidal)");
+  sub->add_option("--eta", args->lammps.eta, "LAMMPS dump: fluid viscosity (default 1)");
+  sub->add_option("--mu-p", args->lammps.mu_p, "LAMMPS dump: friction coefficient (recorded)");
+  sub->add_option("--lammps-dt", args->lammps.dt,
+                  "LAMMPS dump: time step, for dumps without ITEM: TIME (time = step x dt)");
+  sub->add_option("--lammps-log", args->lammps_log,
+                  "LAMMPS log: flow and shear rate from fix deform xy erate, the timestep, eta "
+                  "from lubricate(/poly) (the options above take precedence)");
+  sub->add_option("--lammps-stress", args->lammps.stress_compute,
+                  "LAMMPS dump: ID of the compute stress/atom (default: the only c_ID[1..6])");
+  sub->add_option("--lammps-velocity-shift", args->lammps.velocity_shift,
+                  "LAMMPS dump: added to u_x (default -rate Ly/2 for simple shear: LAMMPS "
+                  "streams rate (y - ylo), densus rate (y - Ly/2); 0 otherwise)");
+  sub->add_flag("--lammps-remove-stresslet", args->lammps.remove_stresslet,
+                "LAMMPS dump: take lubricate flagfld 1's one-body stresslet (10/3) pi eta rate "
+                "a^3 out of each atom's xy stress (densus counts pair forces only)");
+  sub->add_option("--save-run", args->save_run,
+                  "LAMMPS dump: keep the converted densus run file under this name");
   sub->callback([args] { run_profiles(*args); });
 }
