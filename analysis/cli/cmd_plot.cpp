@@ -7,6 +7,7 @@
 #include "figures.hpp"
 #include "profile_io.hpp"
 #include "results_io.hpp"
+#include "run_reader.hpp"
 
 namespace {
 struct PlotArgs {
@@ -22,6 +23,8 @@ void run_plot(const PlotArgs& a) {
     ProfileRunInfo info;
     read_profiles_h5(a.input, r, info);
     fig = figure_profiles(r, info);
+  } else if (a.kind == "rheology") {
+    fig = figure_rheology(RunReader(a.input));
   } else if (a.kind == "laws") {
     auto pts = read_points_h5(a.input);
     for (const auto& e : a.extra) {  // inhomogeneous points from collapse results, for contrast
@@ -45,11 +48,12 @@ void setup_plot(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
   auto* sub = app.add_subcommand("plot", "Draw one figure as PNG and SVG (gnuplot)");
   sub->add_option("kind", args->kind,
-                  "profiles (profile file), laws (fit result), collapse, quality (collapse "
-                  "result), prediction (predict result)")
+                  "profiles (profile file), rheology (run file: mu, J, P, Z against strain), "
+                  "laws (fit result), collapse, quality (collapse result), prediction (predict "
+                  "result)")
       ->required()
-      ->check(CLI::IsMember({"profiles", "laws", "collapse", "quality", "prediction"}));
-  sub->add_option("input", args->input, "result file (.h5)")->required();
+      ->check(CLI::IsMember({"profiles", "rheology", "laws", "collapse", "quality", "prediction"}));
+  sub->add_option("input", args->input, "result or run file (.h5)")->required();
   sub->add_option("--with", args->extra,
                   "laws: also draw the inhomogeneous points of these collapse results");
   sub->add_option("--weights", args->weights, "collapse: paper or optimum weights")

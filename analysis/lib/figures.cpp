@@ -6,6 +6,7 @@
 #include <map>
 
 #include "collapse.hpp"
+#include "steady_state.hpp"
 #include "text_io.hpp"
 
 namespace densus::analysis {
@@ -327,6 +328,87 @@ Figure figure_prediction(const PredictionOutput& pr) {
       panel("(c) μ", "|μ|", r.mu, pr.m_mu, pr.m_mu_err, false, pr.rms_mu, bd.mu_lo, bd.mu_hi));
   f.panels.push_back(panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true,
                            pr.rms_theta, bd.theta_lo, bd.theta_hi));
+  return f;
+}
+
+Figure figure_rheology(const RunReader& run) {
+  Figure f;
+  f.columns = 2;
+  f.panel_width = 4.2;
+  f.panel_height = 3.0;
+  const auto& prm = run.parameters();
+  std::string src = run.filename();
+  if (const auto k = src.find_last_of('/'); k != std::string::npos) src = src.substr(k + 1);
+  f.title = "Box averages of " + src + " (" + prm.flow() + "; dashed: steady from)";
+  // x: strain (the imposed shear rate, or the largest one of an inhomogeneous flow, x time)
+  double rate = prm.number("shear_rate", NAN);
+  if (!(rate > 0)) rate = prm.number("max_shear_rate", NAN);
+  const bool by_strain = rate > 0;
+  const std::string xlabel = by_strain ? "strain" : "t";
+  auto strain_of = [&](const std::vector<double>& t) {
+    std::vector<double> x(t);
+    if (by_strain)
+      for (double& v : x) v *= rate;
+    return x;
+  };
+  // steady state: the later MSER-5 start of P and mu (what `profiles` averages over)
+  double t0 = NAN;
+  for (const char* n : {"pressure", "mu"}) {
+    if (!run.has_observable(n)) continue;
+    const Series s = run.observable(n);
+    if (s.time.size() < 20) continue;
+    const double t = mser_start(s.time, s.value).start_time;
+    t0 = std::isfinite(t0) ? std::max(t0, t) : t;
+  }
+  auto panel = [&](const char* name, const std::string& title, const std::string& yl, bool logy,
+                   bool absolute) {
+    Panel p;
+    p.xlabel = xlabel;
+    p.ylabel = yl;
+    p.logy = logy;
+    p.title = title;
+    if (!run.has_observable(name)) {
+      p.title += " (not in the run file)";
+      p.series.push_back(series("", {}, {}, SeriesStyle::trace));
+      return p;
+    }
+    Series s = run.observable(name);
+    if (absolute)
+      for (double& v : s.value) v = std::abs(v);
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.time.size(); ++i)
+      if (std::isfinite(s.value[i]) && (!std::isfinite(t0) || s.time[i] >= t0)) {
+        sum += s.value[i];
+        ++n;
+      }
+    if (n > 0) p.title += ": steady mean " + fmt(sum / static_cast<double>(n));
+    p.series.push_back(series("", strain_of(s.time), s.value, SeriesStyle::trace, 0));
+    if (std::isfinite(t0)) p.vlines.push_back(by_strain ? t0 * rate : t0);
+    return p;
+  };
+  f.panels.push_back(panel("mu", "friction coefficient", "|μ|", false, true));
+  f.panels.push_back(panel("viscous_number", "viscous number", "J", true, false));
+  f.panels.push_back(panel("pressure", "pressure", "P", false, false));
+  f.panels.push_back(panel("contact_number", "contact number", "Z", false, false));
+  for (auto& p : f.panels)
+    if (!p.series.empty() && !p.series[0].y.empty()) {
+      // the start-up transient (mu is large while P is still ~0) would squash the steady part:
+      // fit the y range to the samples after the first tenth of the run
+      Panel tail = p;
+      auto& ts = tail.series[0];
+      const std::size_t skip = ts.y.size() / 10;
+      ts.x.erase(ts.x.begin(), ts.x.begin() + static_cast<std::ptrdiff_t>(skip));
+      ts.y.erase(ts.y.begin(), ts.y.begin() + static_cast<std::ptrdiff_t>(skip));
+      fit_yrange(tail);
+      // a (nearly) constant series: leave the range to gnuplot, which widens it
+      if (tail.ymax - tail.ymin > 1e-6 * std::max(std::abs(tail.ymin), std::abs(tail.ymax))) {
+        p.ymin = tail.ymin;
+        p.ymax = tail.ymax;
+      }
+      p.xmin = std::min(0.0, p.series[0].x.front());
+      p.xmax = p.series[0].x.back();
+    }
   return f;
 }
 

@@ -7,6 +7,7 @@
 #include "plot_gnuplot.hpp"
 #include "profiles.hpp"
 #include "results_io.hpp"
+#include "run_reader.hpp"
 
 namespace densus::analysis {
 
@@ -15,5 +16,8 @@ Figure figure_laws(const std::vector<Point>& pts, const std::vector<LawFit>& fit
 Figure figure_collapse(const CollapseOutput& c, bool optimum_weights);               // Figs. 4, 6
 Figure figure_quality(const CollapseOutput& c);       // S(weight) scans with paper and optimum
 Figure figure_prediction(const PredictionOutput& p);  // Fig. 7
+// A run's box-averaged time series (/observables) against strain: mu, J, P and the contact
+// number, each with its mean over the steady state (MSER-5 on P and mu, as `profiles`).
+Figure figure_rheology(const RunReader& run);
 
 }  // namespace densus::analysis

@@ -68,6 +68,9 @@ std::string style_of(const PlotSeries& s, bool with_err) {
     case SeriesStyle::line:
       o << "with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '" << kColours[k % 10] << "'";
       break;
+    case SeriesStyle::trace:  // many samples: a thin line without symbols
+      o << "with lines lw 0.8 lc rgb '" << kColours[k % 10] << "'";
+      break;
   }
   return o.str();
 }
@@ -135,6 +138,9 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
     gp << "set tics @FS\n";
     if (std::isfinite(panel.ymin) && std::isfinite(panel.ymax))
       gp << "set yrange [" << format_number(panel.ymin) << ":" << format_number(panel.ymax)
+         << "]\n";
+    if (std::isfinite(panel.xmin) && std::isfinite(panel.xmax))
+      gp << "set xrange [" << format_number(panel.xmin) << ":" << format_number(panel.xmax)
          << "]\n";
     if (panel.logx) gp << "set logscale x\nset format x '10^{%T}'\n";
     if (panel.logy) gp << "set logscale y\nset format y '10^{%T}'\n";

@@ -3,7 +3,7 @@
 // and <prefix>.svg. Styles are fixed here so that every figure of the report looks alike:
 // homogeneous data black filled circles, inhomogeneous data coloured open symbols (one colour
 // per run), fitted laws black lines, predictions green lines (their 68 % bands thin dashed
-// green), measured profiles red points.
+// green), measured profiles red points, time series (traces) thin lines.
 #pragma once
 
 #include <cmath>
@@ -12,7 +12,7 @@
 
 namespace densus::analysis {
 
-enum class SeriesStyle { homogeneous, inhomogeneous, fit, prediction, band, measured, line };
+enum class SeriesStyle { homogeneous, inhomogeneous, fit, prediction, band, measured, line, trace };
 
 struct PlotSeries {
   std::string title;
@@ -27,6 +27,7 @@ struct Panel {
   std::vector<PlotSeries> series;
   std::vector<double> vlines;     // vertical guide lines (dashed grey)
   double ymin = NAN, ymax = NAN;  // fixed y range when both finite
+  double xmin = NAN, xmax = NAN;  // fixed x range when both finite
 };
 
 struct Figure {
