@@ -210,3 +210,11 @@ small_seeds_rods_test(predict_small_seeds_rods_kol_optimum "prediction: sinusoid
 small_seeds_rods_test(predict_small_seeds_rods_kol_optimum_free "the closure cannot carry the flow"
   predict --relations ${CLI_DIR}/ss_rods.h5 --measured ${SS}/rods_KOL_phi0.580_k0.048.h5
   --weights optimum-free --bands 0 -o ${CLI_DIR}/ss_rods_kol_free)
+
+# LAMMPS runs (docs/ANALYSIS.md): the dump reader on hand-written dumps, and end to end with
+# Debian's LAMMPS from a densus state (skipped when lmp is missing)
+find_package(ZLIB REQUIRED)  # the test writes a gzip dump
+add_executable(test_lammps_dump test_lammps_dump.cpp)
+target_link_libraries(test_lammps_dump PRIVATE densus_analysis GTest::gtest_main densus_warnings
+  ZLIB::ZLIB)
+gtest_discover_tests(test_lammps_dump PROPERTIES LABELS lammps)
