@@ -218,3 +218,9 @@ add_executable(test_lammps_dump test_lammps_dump.cpp)
 target_link_libraries(test_lammps_dump PRIVATE densus_analysis GTest::gtest_main densus_warnings
   ZLIB::ZLIB)
 gtest_discover_tests(test_lammps_dump PROPERTIES LABELS lammps)
+add_test(NAME analysis_lammps_profiles
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lammps_profiles.py
+    --analyze $<TARGET_FILE:densus-analyze> --work ${CMAKE_CURRENT_BINARY_DIR}/lammps_profiles)
+set_tests_properties(analysis_lammps_profiles PROPERTIES LABELS lammps SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=1")
