@@ -9,7 +9,8 @@ snapshots complete at that moment) or a file of an older densus.
 
 Grids: "particles" (every sphere: points with radius, species, velocity, angular_velocity,
 stress, stress_contact; rod members included), "bodies" for rod runs (centres with
-orientation quaternion w, x, y, z and velocity) and "box" (the periodic cell).
+orientation quaternion w, x, y, z and velocity), each a temporal collection whose frames
+carry the same name, and "box" (the periodic cell at its rest shape, as its 12 edges).
 """
 import argparse
 import os
@@ -50,10 +51,13 @@ def _frames(group):
     return names, rows
 
 
-def _particle_grid(fname, g, k, names, time, constant):
+def _particle_grid(fname, g, label, k, names, time, constant):
     pos = g["position/value"]
     n = pos.shape[1]
-    out = [f'<Grid Name="{g.name.split("/")[-1]}" GridType="Uniform">',
+    # Each frame carries the collection's name: ParaView's XDMF reader lists the frames by
+    # their own names (its Grids list and hierarchy), so the H5MD group name ("all") must not
+    # leak through.
+    out = [f'<Grid Name="{label}" GridType="Uniform">',
            f'<Time Value="{time!r}"/>',
            f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}" NodesPerElement="1"/>',
            '<Geometry GeometryType="XYZ">' +
@@ -77,14 +81,23 @@ def _particle_grid(fname, g, k, names, time, constant):
     return "".join(out)
 
 
+# The 12 edges of the box as corner pairs; corner c = x + 2 y + 4 z (bits of c pick 0 or L).
+_BOX_EDGES = [(c, c | bit) for bit in (1, 2, 4) for c in range(8) if not c & bit]
+
+
 def _box_grid(edges):
+    """The periodic cell [0, Lx] x [0, Ly] x [0, Lz] as its 12 edges (line segments): drawn as
+    an outline in any representation, where a Hexahedron cell is drawn as an opaque block
+    hiding the particles (Surface) and its corners as 8 more particles (Point Gaussian)."""
     lx, ly, lz = (float(e) for e in edges)
     corners = [(x, y, z) for z in (0, lz) for y in (0, ly) for x in (0, lx)]
     pts = " ".join(f"{x!r} {y!r} {z!r}" for x, y, z in corners)
+    lines = " ".join(f"{a} {b}" for a, b in _BOX_EDGES)
     return ('<Grid Name="box" GridType="Uniform">'
-            '<Topology TopologyType="Hexahedron" NumberOfElements="1">'
-            '<DataItem Dimensions="1 8" NumberType="Int" Format="XML">0 1 3 2 4 5 7 6</DataItem>'
-            '</Topology><Geometry GeometryType="XYZ">'
+            f'<Topology TopologyType="Polyline" NumberOfElements="{len(_BOX_EDGES)}" '
+            'NodesPerElement="2">'
+            f'<DataItem Dimensions="{len(_BOX_EDGES)} 2" NumberType="Int" Format="XML">{lines}'
+            '</DataItem></Topology><Geometry GeometryType="XYZ">'
             f'<DataItem Dimensions="8 3" NumberType="Float" Precision="8" Format="XML">{pts}'
             "</DataItem></Geometry></Grid>")
 
@@ -114,7 +127,8 @@ def write_xdmf(run, out=None):
             label = "particles" if gname.endswith("all") else "bodies"
             parts.append(f'<Grid Name="{label}" GridType="Collection" CollectionType="Temporal">')
             for k in range(rows):
-                parts.append(_particle_grid(fname, g, k, names, float(times[k]), constant))
+                parts.append(_particle_grid(fname, g, label, k, names, float(times[k]),
+                                            constant))
             parts.append("</Grid>")
         parts += ["</Domain>", "</Xdmf>", ""]
     tmp = out + ".tmp"
