@@ -1,21 +1,101 @@
 #!/usr/bin/env bash
-# The main job on a small default (a few minutes on 2 cores):
-#   1. simulate a short homogeneous shear run and print its rheology;
-#   2. simulate a short sinusoidal (Kolmogorov) run;
-#   3. analyse both (densus-analyze profiles) and draw the profiles (PNG + SVG).
-# Everything lands in runs/demo*. Extra arguments go to both scene scripts.
+# The main job on a small default (3-5 minutes on an idle 2-core machine once built):
+#   1. set up (tools/setup.sh: apt packages, build);
+#   2. simulate at the same time, one thread each on its own core,
+#      - homogeneous simple shear (N 1000, phi 0.55, strain 4): mu, J, P against strain;
+#      - the sinusoidal (Kolmogorov) flow U_x = kappa sin(2 pi y / Ly) in a 12 x 24 x 12 box
+#        at mean phi 0.55 to strain 25 (strain of the largest shear rate; St 0.0094):
+#        shear-induced migration, the particles leave the planes of largest shear
+#        (y = 0, Ly/2) for the stagnation planes (y = Ly/4, 3 Ly/4), within ~5 strain units;
+#   3. analyse (densus-analyze profiles: the Kolmogorov profiles averaged over strain 6-25)
+#      and draw both (PNG + SVG); print the migration amplitude.
+# Everything lands in runs/demo*. Extra arguments go to both scene scripts (e.g. --seed 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 mkdir -p runs
 py=/usr/bin/python3
-$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.005 --n 500 --strain 0.1 \
-  --seed 1 --no-log-term --out runs/demo_shear.h5 "$@"
-$py scripts/kolmogorov.py --phi 0.5 --mu-p 0.2 --kappa 0.05 --box 10 40 10 --strain 0.5 \
-  --seed 1 --no-log-term --out runs/demo_kolmogorov.h5 "$@"
 an=build/analysis/densus-analyze
+start=$(date +%s)
+
+# Kolmogorov: max shear rate 2 pi kappa / Ly = 0.0094 (St < 0.01); migration settles after
+# ~5 strain units at Ly = 24 (~8 at Ly = 32, ~12 at Ly = 40: the time grows as Ly^2).
+LY=24 KAPPA=0.036 KSTRAIN=25 KSTEADY=6
+rate=$($py -c "import math; print(2 * math.pi * $KAPPA / $LY)")
+t_steady=$($py -c "print($KSTEADY / $rate)")
+
+# One thread per run, both runs at once: two single-thread runs use the 2 cores better than
+# one 2-thread run after the other (and threads that share busy CPUs stall each other).
+$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 4 \
+  --seed 1 --no-log-term --threads 1 --out runs/demo_shear.h5 "$@" \
+  > runs/demo_shear.log 2>&1 &
+shear_pid=$!
+$py scripts/kolmogorov.py --phi 0.55 --mu-p 0.2 --kappa $KAPPA --box 12 $LY 12 \
+  --strain $KSTRAIN --seed 1 --no-log-term --threads 1 --out runs/demo_kolmogorov.h5 "$@" \
+  > runs/demo_kolmogorov.log 2>&1 &
+kol_pid=$!
+trap 'kill $shear_pid $kol_pid 2>/dev/null || true' INT TERM
+echo "demo: simulating homogeneous shear (runs/demo_shear.log) and Kolmogorov flow" \
+  "(runs/demo_kolmogorov.log) at the same time, one thread each"
+
+# The newest progress line of a run, shortened to "strain S, left T".
+progress() {
+  local line
+  line=$(grep -a '^step ' "$1" 2>/dev/null | tail -n 1 || true)
+  if [ -z "$line" ]; then echo "starting"; return; fi
+  echo "$line" | sed -E 's/.*strain ([0-9.]+).* left ([0-9hms?]+).*/strain \1, left \2/'
+}
+alive() { kill -0 "$1" 2>/dev/null; }
+if [ -t 1 ]; then every=2; else every=20; fi
+while alive $shear_pid || alive $kol_pid; do
+  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 4 |"
+  line+=" Kolmogorov $(progress runs/demo_kolmogorov.log) of $KSTRAIN"
+  if [ -t 1 ]; then printf '\r%s\033[K' "$line"; else echo "$line"; fi
+  for _ in $(seq $every); do
+    if ! alive $shear_pid && ! alive $kol_pid; then break; fi
+    sleep 1
+  done
+done
+if [ -t 1 ]; then echo; fi
+status=0
+wait $shear_pid || { echo "demo: the shear run failed:"; tail -n 20 runs/demo_shear.log; status=1; }
+wait $kol_pid || { echo "demo: the Kolmogorov run failed:"; tail -n 20 runs/demo_kolmogorov.log; status=1; }
+[ $status -eq 0 ] || exit $status
+trap - INT TERM
+
+echo "== homogeneous shear (runs/demo_shear.log)"
+grep -a -v '^step ' runs/demo_shear.log
 $an profiles runs/demo_shear.h5 -o runs/demo_shear_profiles.h5
+$an plot rheology runs/demo_shear.h5 -o runs/demo_shear
+
+echo "== Kolmogorov flow (runs/demo_kolmogorov.log)"
+grep -a -v '^step ' runs/demo_kolmogorov.log | grep -v 'PROFILES.h5' | grep -v 'profiles of phi'
 $an profiles runs/demo_kolmogorov.h5 -o runs/demo_kolmogorov_profiles.h5 \
-  --csv runs/demo_kolmogorov_profiles.csv --bin-width 2
+  --csv runs/demo_kolmogorov_profiles.csv --bin-width 2 --delta 0.3 --t-start "$t_steady"
+# the same over the first strain unit, before the particles have moved: the reference
+$an profiles runs/demo_kolmogorov.h5 -o runs/demo_kolmogorov_start.h5 \
+  --csv runs/demo_kolmogorov_start.csv --bin-width 2 --delta 0.3 --t-start 0 \
+  --t-end "$($py -c "print(1 / $rate)")" > /dev/null
 $an plot profiles runs/demo_kolmogorov_profiles.h5 -o runs/demo_kolmogorov
-echo "demo: runs/demo_shear.h5, runs/demo_kolmogorov.h5, profiles (.h5/.csv) and figures runs/demo_kolmogorov*.png/.svg"
+$py - "$LY" "$KSTEADY" "$KSTRAIN" <<'EOF'
+import csv, sys
+ly, s0, s1 = float(sys.argv[1]), sys.argv[2], sys.argv[3]
+def quarters(path):
+    """Mean phi (slab overlap) in the quarters of the box around the stagnation planes
+    (y = Ly/4, 3Ly/4) and around the planes of largest shear (y = 0, Ly/2)."""
+    rows = list(csv.DictReader(open(path)))
+    d = lambda y, c: min(abs(y - c) % ly, ly - abs(y - c) % ly)
+    stag = [float(r["phi_overlap"]) for r in rows
+            if min(d(float(r["y"]), ly / 4), d(float(r["y"]), 3 * ly / 4)) < ly / 8]
+    shear = [float(r["phi_overlap"]) for r in rows
+             if min(d(float(r["y"]), 0), d(float(r["y"]), ly / 2)) < ly / 8]
+    return sum(stag) / len(stag), sum(shear) / len(shear)
+a, b = quarters("runs/demo_kolmogorov_profiles.csv")
+a0, b0 = quarters("runs/demo_kolmogorov_start.csv")
+print(f"migration (strain {s0}-{s1}): phi {a:.3f} around the stagnation planes "
+      f"(y = {ly / 4:g}, {3 * ly / 4:g}), {b:.3f} around the planes of largest shear "
+      f"(y = 0, {ly / 2:g}): amplitude {a - b:+.3f}, against {a0 - b0:+.3f} over strain 0-1")
+EOF
+echo "demo: done in $(( $(date +%s) - start ))s after set-up: runs/demo_shear.h5 and" \
+  "runs/demo_kolmogorov.h5 (runs, logs), profiles (.h5/.csv), figures" \
+  "runs/demo_shear.png (mu, J, P against strain) and runs/demo_kolmogorov.png (profiles)"
