@@ -261,6 +261,14 @@ AnalysisRun::AnalysisRun(const std::string& path, bool force_lammps, const Lammp
     reader_ = std::make_unique<RunReader>(converted_);
   } else {
     reader_ = std::make_unique<RunReader>(path);
+    // a densus run file carries its flow in /parameters: say so rather than ignore silently
+    const bool given = !flow.flow.empty() || std::isfinite(flow.shear_rate) ||
+                       std::isfinite(flow.kappa) || std::isfinite(flow.eta) ||
+                       std::isfinite(flow.mu_p) || std::isfinite(flow.dt) ||
+                       std::isfinite(flow.velocity_shift) || flow.remove_stresslet ||
+                       !flow.stress_compute.empty() || !keep_as.empty();
+    if (given)
+      notes_.push_back(path + " is a densus run file: the options for LAMMPS dumps are ignored");
   }
 }
 
@@ -273,7 +281,10 @@ AnalysisRun::~AnalysisRun() {
 }
 
 void AnalysisRun::annotate(ProfileRunInfo& info) const {
-  if (!from_lammps()) return;
+  if (!from_lammps()) {
+    info.notes.insert(info.notes.end(), notes_.begin(), notes_.end());
+    return;
+  }
   info.source = path_;
   info.notes.insert(info.notes.begin(), notes_.begin(), notes_.end());
   if (!temporary_) info.notes.push_back("densus run file of the dump kept as " + converted_);

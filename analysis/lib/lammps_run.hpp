@@ -59,7 +59,8 @@ class AnalysisRun {
   AnalysisRun& operator=(const AnalysisRun&) = delete;
   const RunReader& reader() const { return *reader_; }
   bool from_lammps() const { return !converted_.empty(); }
-  // Puts the original file name and the conversion's notes into the profiles' bookkeeping.
+  // Puts the original file name and the conversion's notes into the profiles' bookkeeping
+  // (for a densus run file: a note when options for LAMMPS dumps were given).
   void annotate(ProfileRunInfo& info) const;
 
  private:
