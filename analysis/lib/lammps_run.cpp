@@ -64,6 +64,8 @@ LammpsFlow complete(LammpsFlow f) {
         "lubricate flagfld 1)");
   if (!std::isfinite(f.eta)) f.eta = 1.0;
   require(f.eta > 0, "eta", f.eta, "> 0");
+  if (std::isfinite(f.dt)) require(f.dt > 0, "lammps-dt", f.dt, "> 0");
+  if (std::isfinite(f.shear_rate)) require(f.shear_rate != 0, "shear-rate", f.shear_rate, "!= 0");
   return f;
 }
 
