@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 
 #include "collapse.hpp"
 #include "steady_state.hpp"
@@ -104,8 +105,16 @@ Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info) {
   f.columns = 3;
   f.panel_width = 3.8;
   f.panel_height = 3.2;
-  f.title = "Profiles of " + info.source + " (" + info.flow + ", " + std::to_string(info.n_frames) +
-            " snapshots)";
+  // the averaging window as strain (the imposed rate, or the largest one, 2 pi kappa / Ly)
+  const double ly = r.geometry.ly;
+  const double rate = info.homogeneous          ? info.shear_rate
+                      : info.flow == "sinusoidal" ? 2 * std::numbers::pi * info.kappa / ly
+                                                  : NAN;
+  std::string window;
+  if (rate > 0 && std::isfinite(rate) && info.t_end > info.t_start)
+    window = "strain " + fmt(info.t_start * rate, 2) + "–" + fmt(info.t_end * rate, 2) + ", ";
+  f.title = "Profiles of " + info.source + " (" + info.flow + ", " + window +
+            std::to_string(info.n_frames) + " snapshots)";
   auto prof = [&](const std::string& t, const std::string& yl, const Column& c, bool logy = false) {
     Panel p;
     p.title = t;
@@ -154,6 +163,11 @@ Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info) {
   for (double& m : mu.value) m = std::abs(m);
   f.panels.push_back(prof("friction coefficient", "|μ|", mu));
   f.panels.push_back(prof("suspension temperature", "Θ_s", r.theta, true));
+  if (ly > 0 && std::isfinite(ly))
+    for (auto& p : f.panels) {
+      p.xmin = 0;
+      p.xmax = ly;
+    }
   return f;
 }
 
