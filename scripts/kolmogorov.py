@@ -48,6 +48,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     try:
         cli.apply_common_arguments(a)
+        cli.check_run_size(a, box=a.box)
         profile = None
         if a.profile:
             profile = read_profile(a.profile)

@@ -36,6 +36,7 @@ def main(argv=None):
         a.n = 1000
     try:
         cli.apply_common_arguments(a)
+        cli.check_run_size(a, box=a.box)
         # On --resume the same arguments rebuild the same scene (the packing is reproducible
         # by seed and cheap); scenes.run then restores the checkpoint's state into it.
         scene, pairs, params = scenes.shear_scene(

@@ -7,6 +7,7 @@
 #include "closure_weights.hpp"
 #include "collapse.hpp"
 #include "fit_laws.hpp"
+#include "option_checks.hpp"
 #include "points.hpp"
 #include "results_io.hpp"
 #include "text_io.hpp"
@@ -91,12 +92,15 @@ void setup_collapse(CLI::App& app) {
       ->check(CLI::IsMember({"centre", "overlap"}));
   sub->add_option("--bootstrap", args->bootstrap,
                   "bootstrap replicas over data sets for the weight uncertainty (default 100; "
-                  "0: none)");
+                  "0: none)")
+      ->check(densus::cli::integer_in(0, 100000));
   sub->add_option("--phi-JH", args->phi_JH,
                   "homogeneous jamming fraction splitting F1a (default: fitted from the H "
-                  "points, phi = phi_J^H - B J^beta)");
+                  "points, phi = phi_J^H - B J^beta)")
+      ->check(densus::cli::number_in(0, 0.74, true, true, "0 < phi_J^H < 0.74"));
   sub->add_option("--phi-JIH", args->phi_JIH,
                   "fix phi_J^IH of F1b and F3 at this value (default: fitted; the paper finds it "
-                  "close to random close packing, ~0.64)");
+                  "close to random close packing, ~0.64)")
+      ->check(densus::cli::number_in(0, 0.74, true, true, "0 < phi_J^IH < 0.74"));
   sub->callback([args] { run_collapse(*args); });
 }

@@ -7,6 +7,7 @@
 
 #include "closure_calibration.hpp"
 #include "error.hpp"
+#include "option_checks.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
 #include "profile_io.hpp"
@@ -450,11 +451,17 @@ void setup_predict(CLI::App& app) {
   sub->add_option("--closure", args->closure,
                   "auto (spheres: F1a below phi_J^H, F1b above, blended; rods: F1b), f1a, f1b")
       ->check(CLI::IsMember({"auto", "f1a", "f1b"}));
-  sub->add_option("--kappa", args->kappa, "amplitude of U = kappa sin(2 pi y/Ly)");
-  sub->add_option("--Ly", args->ly, "box height (period of U)");
-  sub->add_option("--nbins", args->nbins, "number of bins (default: as --measured, else 100)");
+  using densus::cli::integer_in;
+  using densus::cli::number_in;
+  sub->add_option("--kappa", args->kappa, "amplitude of U = kappa sin(2 pi y/Ly)")
+      ->check(number_in(0, 1e6, true, false, "0 < kappa <= 1e6"));
+  sub->add_option("--Ly", args->ly, "box height (period of U)")
+      ->check(number_in(0, 1e6, true, false, "0 < Ly <= 1e6 (units of a)"));
+  sub->add_option("--nbins", args->nbins, "number of bins (default: as --measured, else 100)")
+      ->check(integer_in(4, 100000));
   sub->add_option("--table", args->table, "tabulated periodic U: CSV with columns y,U");
-  sub->add_option("--phi-bar", args->phi_bar, "mean volume fraction (default: from --measured)");
+  sub->add_option("--phi-bar", args->phi_bar, "mean volume fraction (default: from --measured)")
+      ->check(number_in(0, 0.74, true, true, "0 < phi_bar < 0.74"));
   sub->add_option("--measured", args->measured,
                   "inhomogeneous profile file to compare with (RMS relative errors)");
   sub->add_option("--phi", args->phi,
@@ -463,17 +470,18 @@ void setup_predict(CLI::App& app) {
   sub->add_option("--drag-length", args->drag_length,
                   "l_d = <a^3>/<a> in units of a in the (2 l_d/(9 phi)) dmu/dy term (default 1 "
                   "as in the paper's Eq. 22; 1.56 for equal numbers of a and 1.4a)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0, 100, true, false, "0 < l_d <= 100 (units of a)"));
   sub->add_option("--blend-width", args->blend,
                   "width in phi of the F1a/F1b blend at phi_J^H (auto closure, default 0.005)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0, 0.1, true, false, "0 < blend width <= 0.1 (in phi)"));
   sub->add_option("--start", args->start,
                   "solver start: uniform phi_bar (default) or lorentzian (the paper's bumps at "
                   "the stagnation points of U, fitted first)")
       ->check(CLI::IsMember({"uniform", "lorentzian"}));
   sub->add_option("--bands", args->bands,
                   "draws for the 68 % bands (default 40; 0: none): from the calibrated closure's "
-                  "parameter covariance, or bootstrap refits with --calibrate no");
+                  "parameter covariance, or bootstrap refits with --calibrate no")
+      ->check(integer_in(0, 100000));
   sub->add_option("--calibrate", args->calibrate,
                   "refit the closure's master curves together on the IH points, the collapse "
                   "fits as priors (default yes; no: the collapse fits as they are)")

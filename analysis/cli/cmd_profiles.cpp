@@ -12,6 +12,7 @@
 
 #include "error.hpp"
 #include "lammps_run.hpp"
+#include "option_checks.hpp"
 #include "profile_average.hpp"
 #include "profile_io.hpp"
 #include "profiles.hpp"
@@ -158,10 +159,12 @@ void setup_profiles(CLI::App& app) {
                   "half-width of the window for the local mean velocity in du (0 < Delta < "
                   "Ly/2; default 0.1)");
   sub->add_option("--t-start", args->t_start,
-                  "first time used (default: steady state by MSER-5 on P and mu)");
-  sub->add_option("--t-end", args->t_end, "last time used (default: end of run)");
+                  "first time used (default: steady state by MSER-5 on P and mu)")
+      ->check(densus::cli::number_in(0, 1e300, false, false, "a time >= 0"));
+  sub->add_option("--t-end", args->t_end, "last time used (default: end of run)")
+      ->check(densus::cli::number_in(0, 1e300, true, false, "a time > 0"));
   sub->add_option("--stride", args->stride, "use every n-th snapshot (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(densus::cli::integer_in(1, 1000000000));
   sub->add_option("--pressure", args->pressure,
                   "P used in mu, J, Theta_s: uniform (box mean, the paper's) or local")
       ->check(CLI::IsMember({"uniform", "local"}));
@@ -178,13 +181,18 @@ void setup_profiles(CLI::App& app) {
   sub->add_option("--lammps-flow", args->lammps.flow,
                   "LAMMPS dump: imposed flow, simple_shear (shear) or sinusoidal (kolmogorov)")
       ->check(CLI::IsMember({"simple_shear", "shear", "sinusoidal", "kolmogorov"}));
-  sub->add_option("--shear-rate", args->lammps.shear_rate,
-                  "LAMMPS dump: shear rate (simple shear)");
-  sub->add_option("--kappa", args->lammps.kappa, "LAMMPS dump: amplitude of U_x (sinusoidal)");
-  sub->add_option("--eta", args->lammps.eta, "LAMMPS dump: fluid viscosity (default 1)");
-  sub->add_option("--mu-p", args->lammps.mu_p, "LAMMPS dump: friction coefficient (recorded)");
+  using densus::cli::number_in;
+  sub->add_option("--shear-rate", args->lammps.shear_rate, "LAMMPS dump: shear rate (simple shear)")
+      ->check(number_in(0, 1e6, true, false, "0 < shear rate <= 1e6"));
+  sub->add_option("--kappa", args->lammps.kappa, "LAMMPS dump: amplitude of U_x (sinusoidal)")
+      ->check(number_in(0, 1e6, true, false, "0 < kappa <= 1e6"));
+  sub->add_option("--eta", args->lammps.eta, "LAMMPS dump: fluid viscosity (default 1)")
+      ->check(number_in(0, 1e300, true, false, "a viscosity > 0"));
+  sub->add_option("--mu-p", args->lammps.mu_p, "LAMMPS dump: friction coefficient (recorded)")
+      ->check(number_in(0, 1e300, false, false, "a friction coefficient >= 0"));
   sub->add_option("--lammps-dt", args->lammps.dt,
-                  "LAMMPS dump: time step, for dumps without ITEM: TIME (time = step x dt)");
+                  "LAMMPS dump: time step, for dumps without ITEM: TIME (time = step x dt)")
+      ->check(number_in(0, 1e300, true, false, "a time step > 0"));
   sub->add_option("--lammps-log", args->lammps_log,
                   "LAMMPS log: flow and shear rate from fix deform xy erate, the timestep, eta "
                   "from lubricate(/poly) (the options above take precedence)");

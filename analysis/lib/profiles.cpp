@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "error.hpp"
 #include "slab_overlap.hpp"
@@ -243,6 +245,13 @@ double lens_volume(double r1, double r2, double d) {
 
 double min_image(double d, double l) { return d - l * std::round(d / l); }
 
+// A number as %g prints it (std::to_string gives 30 digits for 1e30 and 0.000000 for 1e-7).
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 }  // namespace
 
 std::vector<double> migration_amplitude(const RunReader& run, double ly) {
@@ -255,8 +264,8 @@ std::vector<double> migration_amplitude(const RunReader& run, double ly) {
     std::fill(c.begin(), c.end(), 0.0);
     double total = 0;
     for (std::size_t i = 0; i < f.size(); ++i) {
-      auto s = static_cast<std::size_t>(std::floor(wrap(f.position[3 * i + 1], ly) / ly *
-                                                   static_cast<double>(ns)));
+      auto s = static_cast<std::size_t>(
+          std::floor(wrap(f.position[3 * i + 1], ly) / ly * static_cast<double>(ns)));
       s = std::min(s, ns - 1);
       const double v = rad[i] * rad[i] * rad[i];
       c[s] += v;
@@ -356,9 +365,9 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   std::vector<std::size_t> chosen;
   for (std::size_t k = 0; k < frames.size(); k += opt.stride) chosen.push_back(frames[k]);
   if (chosen.empty())
-    throw InputError("time window [" + std::to_string(info.t_start) + ", " +
-                     std::to_string(opt.t_end) + "] holds no snapshot; the file covers [" +
-                     std::to_string(times.front()) + ", " + std::to_string(times.back()) + "]");
+    throw InputError("--t-start/--t-end: the time window [" + fmt_g(info.t_start) + ", " +
+                     fmt_g(opt.t_end) + "] holds no snapshot; the file covers [" +
+                     fmt_g(times.front()) + ", " + fmt_g(times.back()) + "]");
   info.n_frames = chosen.size();
   if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
 

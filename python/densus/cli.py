@@ -46,8 +46,12 @@ def add_common_arguments(ap, out_default):
 
 def apply_common_arguments(a):
     """Threads, the friction default for rods, the output folder."""
-    if a.threads:
+    if a.threads is not None:
+        if not 1 <= a.threads <= MAX_THREADS:
+            raise ValueError(f"--threads = {a.threads} is invalid: must be in [1, {MAX_THREADS}]")
         core.set_num_threads(a.threads)
+    if not 0 <= a.seed < 2 ** 64:
+        raise ValueError(f"--seed = {a.seed} is invalid: must be in [0, 2^64)")
     warning = shared_cpu_warning(core.get_num_threads())
     if warning and not a.quiet:
         print(warning, file=sys.stderr)
@@ -61,6 +65,62 @@ def apply_common_arguments(a):
         if v is not None and v < 1:
             raise ValueError(f"--{name.replace('_', '-')} = {v} is invalid: must be >= 1 (steps)")
     check_output_path(a.out)
+
+
+MAX_THREADS = 1024
+# Measured on the 2-core development machine (scripts/shear.py, phi 0.5, N 2000 and 32000):
+# ~2.2 kB of memory and ~80 us of packing per sphere; denser states hold more pairs.
+BYTES_PER_SPHERE = 3000
+PACKING_SECONDS_PER_SPHERE = 8e-5
+_SPHERE_VOLUME = 4.0 / 3.0 * 3.141592653589793
+# mean volume of the bidisperse spheres (radii 1 and 1.4 in equal numbers)
+_MEAN_SPHERE_VOLUME = _SPHERE_VOLUME * (1.0 + 1.4 ** 3) / 2.0
+
+
+def memory_available():
+    """Bytes of memory available to a new process (Linux /proc/meminfo), None if unknown."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def check_run_size(a, box=None, stream=sys.stderr):
+    """Refuses, naming the option, a run whose particles cannot fit in this machine's memory,
+    and announces the memory and packing time of a large one before the packer starts (it
+    prints nothing while it works)."""
+    import math
+    if a.rods and not (math.isfinite(a.aspect_ratio) and 1 <= a.aspect_ratio <= 1000 and
+                       abs(2 * a.aspect_ratio - round(2 * a.aspect_ratio)) < 1e-9):
+        return  # the packer names the bad aspect ratio
+    if getattr(a, "n", None):
+        option = f"--n {a.n}"
+        n = a.n * ((int(round(2 * a.aspect_ratio)) - 1) if a.rods else 1)
+    elif box is not None and all(math.isfinite(e) and e > 0 for e in box) and \
+            math.isfinite(a.phi) and 0 < a.phi <= 1:
+        option = "--box " + " ".join(f"{e:g}" for e in box)
+        volume = box[0] * box[1] * box[2]
+        n = a.phi * volume / (_SPHERE_VOLUME if a.rods else _MEAN_SPHERE_VOLUME)
+    else:
+        return  # the scene's own checks name what is wrong
+    need = n * BYTES_PER_SPHERE
+    have = memory_available()
+    if have is not None and need > 0.9 * have:
+        raise ValueError(f"{option} is too large for this machine: ~{n:.3g} spheres need "
+                         f"~{need / 1e9:.3g} GB of memory (~{BYTES_PER_SPHERE // 1000} kB a "
+                         "sphere), more than the memory available")
+    if n >= 200000 and not a.quiet:
+        print(f"large run ({option}): ~{n:.3g} spheres, ~{need / 1e9:.2g} GB of memory, "
+              f"packing ~{_minutes(n * PACKING_SECONDS_PER_SPHERE)} (estimates)",
+              file=stream, flush=True)
+
+
+def _minutes(seconds):
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
 
 
 def shared_cpu_warning(threads, load=None, cpus=None):

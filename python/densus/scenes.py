@@ -21,6 +21,24 @@ def _finite_positive(name, value):
            "a finite number > 0")
 
 
+# The model is for St << 1 (SPEC §1; warned above 0.01): at St = rho gammadot a^2 / eta > 1
+# inertia dominates the lubrication it is built on, and the time step no longer resolves it.
+MAX_STOKES = 1.0
+# An overridden time step at most this many times the automatic (stability-limited) one: the
+# implicit squeeze keeps the rheology within a few % up to ~8x (bench/README.md), beyond that
+# the contact springs are not resolved and runs blow up or give wrong stresses.
+MAX_DT_FACTOR = 20.0
+# Runs longer than this are refused as a typo in --strain (1e12 steps of one particle take
+# days; a step count this large also loses the step's resolution in the float64 time).
+MAX_STEPS = 10 ** 12
+
+
+def _max_rate(name, value, rate):
+    _check(name, value, rate <= MAX_STOKES,
+           f"such that the largest shear rate {rate:.3g} <= {MAX_STOKES:g} (Stokes number "
+           "rho gammadot a^2 / eta <= 1: the model is for St << 1, SPEC §1)")
+
+
 def _number(name, value):
     # The engine checks the range; a string or None would end in pybind's overload dump.
     _check(name, value, isinstance(value, (int, float)) and not isinstance(value, bool),
@@ -89,7 +107,11 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
         scene.engines = scene.engines + [core.RigidBodyIntegrator()]
     limits = scene.choose_time_step()
     if dt is not None:
-        scene.dt = dt
+        auto = scene.dt
+        scene.dt = dt  # the engine refuses dt <= 0 and non-finite values
+        _check("dt", dt, dt <= MAX_DT_FACTOR * auto,
+               f"in (0, {MAX_DT_FACTOR * auto:.3g}]: at most {MAX_DT_FACTOR:g} x the automatic "
+               f"{limits.limiting}-limited step {auto:.3g}")
     lx, ly, lz = packing.box.edges
     parameters = dict(
         flow=flow.name, phi=float(packing.phi), mu_p=float(mu_p), k_n=float(k_n),
@@ -123,6 +145,7 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
     parameters every run parameter, for the output file.
     """
     _finite_positive("shear_rate", shear_rate)
+    _max_rate("shear_rate", shear_rate, shear_rate)
     _number("phi", phi)
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, n_rods=n, box=box, aspect_ratio=aspect_ratio,
@@ -153,6 +176,8 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
         packing = core.random_packing(phi=phi, box=list(box), seed=seed)
     ly = packing.box.edges[1]
     flow = core.Sinusoidal(kappa, ly) if profile is None else core.TabulatedFlow(list(profile), ly)
+    _max_rate("kappa" if profile is None else "profile", kappa if profile is None else "table",
+              flow.max_shear_rate)
     scene, pairs, parameters = _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out,
                                            skin, dt, integrator, ambient_strain, sort_every)
     parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
@@ -189,6 +214,10 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
     total_steps = int(math.ceil(strain / (rate * scene.dt)))
+    _check("strain", strain, total_steps <= MAX_STEPS,
+           f"at most {MAX_STEPS * rate * scene.dt:.3g} here ({MAX_STEPS:.0e} steps of dt "
+           f"{scene.dt:.3g} at the largest shear rate {rate:.3g}); this one would take "
+           f"{total_steps:.3g} steps")
     _check("total steps (strain / (rate dt))", total_steps, total_steps >= 1, ">= 1")
     _check("snapshot_every", snapshot_every, snapshot_every >= 1, ">= 1 step")
     # The run length follows from `strain` alone; the output intervals only say what is

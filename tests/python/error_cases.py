@@ -93,6 +93,117 @@ CASES = [
      ["profiles", "good.h5", "other.h5", "-o", "p.h5"], None),
 ]
 
+# ---- the sweep: every numeric option at 0, -1, NaN, infinity and an absurd size ----
+# Each value that is not legal for the option gets a row (id sweep_<where>_<option>_<value>)
+# whose one-line message must name the option; the legal extremes are listed in SWEEP_LEGAL
+# (e.g. --mu-p 0, an output interval longer than the run, --bootstrap 0) and left out.
+_FLOATS = [("zero", "0"), ("negative", "-1"), ("nan", "nan"), ("inf", "inf"), ("huge", "1e30")]
+_INTS = [("zero", "0"), ("negative", "-1"), ("nan", "nan"), ("huge", "1000000000000")]
+_SCRIPT_BASE = ["--n", "20", "--phi", "0.3", "--strain", "0.0005", "--quiet", "--threads", "1"]
+_KOL_BASE = ["--phi", "0.3", "--box", "8", "16", "8", "--strain", "0.0005", "--quiet",
+             "--threads", "1"]
+_PREDICT_BASE = ["predict", "--relations", "col.h5", "--kappa", "0.06", "--Ly", "40",
+                 "--phi-bar", "0.55", "--bands", "0", "-o", "pr"]
+# (where, option, values per option, kind, base arguments, names the message may use)
+SWEEP_OPTIONS = [
+    ("shear.py", "--phi", 1, _FLOATS, _SCRIPT_BASE, ["phi"]),
+    ("shear.py", "--mu-p", 1, _FLOATS, _SCRIPT_BASE, ["mu_p"]),
+    ("shear.py", "--aspect-ratio", 1, _FLOATS, ["--rods"] + _SCRIPT_BASE, ["aspect_ratio"]),
+    ("shear.py", "--seed", 1, _INTS, _SCRIPT_BASE, ["--seed"]),
+    ("shear.py", "--dt", 1, _FLOATS, _SCRIPT_BASE, ["dt"]),
+    ("shear.py", "--snapshot-every", 1, _INTS, _SCRIPT_BASE, ["--snapshot-every"]),
+    ("shear.py", "--observable-every", 1, _INTS, _SCRIPT_BASE, ["--observable-every"]),
+    ("shear.py", "--checkpoint-every", 1, _INTS, _SCRIPT_BASE, ["--checkpoint-every"]),
+    ("shear.py", "--threads", 1, _INTS, _SCRIPT_BASE, ["--threads", "threads"]),
+    ("shear.py", "--sort-every", 1, _INTS, _SCRIPT_BASE, ["--sort-every"]),
+    ("shear.py", "--shear-rate", 1, _FLOATS, _SCRIPT_BASE, ["shear_rate"]),
+    ("shear.py", "--n", 1, _INTS, _SCRIPT_BASE, ["--n", "n_particles"]),
+    ("shear.py", "--box", 3, _FLOATS, _SCRIPT_BASE, ["--box", "box"]),
+    ("shear.py", "--aspect", 3, _FLOATS, _SCRIPT_BASE, ["aspect"]),
+    ("shear.py", "--strain", 1, _FLOATS, _SCRIPT_BASE, ["strain"]),
+    ("kolmogorov.py", "--kappa", 1, _FLOATS, _KOL_BASE, ["kappa"]),
+    ("kolmogorov.py", "--box", 3, _FLOATS, _KOL_BASE, ["--box", "box"]),
+    ("kolmogorov.py", "--strain", 1, _FLOATS, _KOL_BASE, ["strain"]),
+    ("densus-analyze", "--bin-width", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"],
+     ["bin_width"]),
+    ("densus-analyze", "--delta", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"], ["delta"]),
+    ("densus-analyze", "--t-start", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"],
+     ["--t-start"]),
+    ("densus-analyze", "--t-end", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"], ["--t-end"]),
+    ("densus-analyze", "--stride", 1, _INTS, ["profiles", "good.h5", "-o", "p.h5"],
+     ["--stride"]),
+    ("densus-analyze", "--shear-rate", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"],
+     ["--shear-rate"]),
+    ("densus-analyze", "--lammps-dt", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"],
+     ["--lammps-dt"]),
+    ("densus-analyze", "--bootstrap", 1, _INTS, ["collapse", "points.csv", "-o", "c"],
+     ["--bootstrap"]),
+    ("densus-analyze", "--phi-JH", 1, _FLOATS, ["collapse", "points.csv", "-o", "c"],
+     ["--phi-JH"]),
+    ("densus-analyze", "--phi-JIH", 1, _FLOATS, ["collapse", "points.csv", "-o", "c"],
+     ["--phi-JIH"]),
+    ("densus-analyze", "--kappa", 1, _FLOATS, _PREDICT_BASE, ["--kappa"]),
+    ("densus-analyze", "--Ly", 1, _FLOATS, _PREDICT_BASE, ["--Ly"]),
+    ("densus-analyze", "--nbins", 1, _INTS, _PREDICT_BASE, ["--nbins"]),
+    ("densus-analyze", "--phi-bar", 1, _FLOATS, _PREDICT_BASE, ["--phi-bar"]),
+    ("densus-analyze", "--drag-length", 1, _FLOATS, _PREDICT_BASE, ["--drag-length"]),
+    ("densus-analyze", "--blend-width", 1, _FLOATS, _PREDICT_BASE, ["--blend-width"]),
+    ("densus-analyze", "--bands", 1, _INTS, _PREDICT_BASE, ["--bands"]),
+]
+# Legal extremes: friction 0 or practically infinite (no sliding), seed 0, an output interval
+# longer than the run (first and last step only), never sorting, a uniformly scaled box
+# aspect, the steady-state window from t = 0 or to any time past the end, no bootstrap, no bands,
+# any positive LAMMPS time step.
+SWEEP_LEGAL = {("shear.py", "--mu-p", "zero"), ("shear.py", "--mu-p", "huge"),
+               ("shear.py", "--seed", "zero"), ("shear.py", "--seed", "huge"),
+               ("shear.py", "--snapshot-every", "huge"), ("shear.py", "--observable-every", "huge"),
+               ("shear.py", "--checkpoint-every", "huge"), ("shear.py", "--sort-every", "zero"),
+               ("shear.py", "--sort-every", "huge"), ("shear.py", "--aspect", "huge"),
+               ("densus-analyze", "--t-start", "zero"), ("densus-analyze", "--t-end", "huge"),
+               ("densus-analyze", "--bootstrap", "zero"), ("densus-analyze", "--bands", "zero"),
+               ("densus-analyze", "--lammps-dt", "huge")}
+
+
+def _without(base, option, nargs):
+    base = list(base)
+    if option in base:
+        i = base.index(option)
+        del base[i:i + 1 + nargs]
+    if option == "--box" and "--n" in base:
+        i = base.index("--n")
+        del base[i:i + 2]
+    return base
+
+
+def _sweep():
+    cases, names = [], {}
+    for where, option, nargs, values, base, named in SWEEP_OPTIONS:
+        for label, value in values:
+            if (where, option, label) in SWEEP_LEGAL:
+                continue
+            cid = "sweep_%s_%s_%s" % (where.split(".")[0].replace("-", "_"),
+                                      option.strip("-").replace("-", "_"), label)
+            args = _without(base, option, nargs) + [option] + [value] * nargs
+            cases.append((cid, where, args, None))
+            names[cid] = named
+    return cases, names
+
+
+def _sweep_legal():
+    """The legal extremes as runnable cases (they must succeed)."""
+    cases = []
+    for where, option, nargs, values, base, _ in SWEEP_OPTIONS:
+        for label, value in values:
+            if (where, option, label) in SWEEP_LEGAL:
+                cases.append(("legal_%s_%s" % (option.strip("-"), label), where,
+                              _without(base, option, nargs) + [option] + [value] * nargs, None))
+    return cases
+
+
+SWEEP_CASES, SWEEP_NAMES = _sweep()
+SWEEP_LEGAL_CASES = _sweep_legal()
+CASES = CASES + SWEEP_CASES
+
 # The run every "@good" case repeats (and which make_fixtures writes as good.h5).
 GOOD_RUN = ["--n", "40", "--phi", "0.4", "--strain", "0.002", "--snapshot-every", "20",
             "--checkpoint-every", "20", "--seed", "1", "--quiet", "--threads", "1"]
@@ -123,6 +234,15 @@ def make_fixtures(folder):
         f["data"] = [1, 2, 3]
     shutil.copy(os.path.join(folder, "good.h5.checkpoint.h5"),
                 os.path.join(folder, "foreign.h5.checkpoint.h5"))
+    # Relations for the predict cases: the collapse of the reduced-scale study's spheres
+    # (committed state points), without bootstrap.
+    points = os.path.join(_root(), "tests", "analysis", "data", "small",
+                          "spheres_mup0.2_points.csv")
+    shutil.copy(points, os.path.join(folder, "points.csv"))
+    rc, _, err = run_case(("fixture", "densus-analyze",
+                           ["collapse", "points.csv", "-o", "col", "--bootstrap", "0",
+                            "--system", "spheres"], None), folder)
+    assert rc == 0, err
     # A run file cut in half (a copy that stopped midway).
     run = open(os.path.join(folder, "good.h5"), "rb").read()
     with open(os.path.join(folder, "truncated.h5"), "wb") as f:
@@ -166,7 +286,7 @@ def run_case(case, folder):
     env = dict(os.environ, OMP_NUM_THREADS="1",
                PYTHONPATH=os.path.join(os.path.abspath(build), "python"))
     r = subprocess.run(command(where, args), cwd=folder, capture_output=True, text=True,
-                       env=env, timeout=300)
+                       env=env, timeout=int(os.environ.get("CASE_TIMEOUT", "300")))
     lines = [ln for ln in r.stderr.strip().splitlines() if ln.strip()]
     return r.returncode, (lines[-1] if lines else ""), r.stderr
 

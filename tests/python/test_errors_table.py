@@ -58,3 +58,18 @@ def test_error_row(case, folder):
                 assert f.attrs.get("run_status") != "complete", f"{out} looks complete"
         except OSError:
             pass  # not even an HDF5 file: cannot be mistaken for a result
+
+
+@pytest.mark.parametrize("case", ec.SWEEP_CASES, ids=[c[0] for c in ec.SWEEP_CASES])
+def test_sweep_names_the_option(case):
+    # The sweep's one-line message names the option (or the parameter it sets).
+    message = table()[case[0]]
+    assert any(name in message for name in ec.SWEEP_NAMES[case[0]]), message
+
+
+@pytest.mark.parametrize("case", ec.SWEEP_LEGAL_CASES, ids=[c[0] for c in ec.SWEEP_LEGAL_CASES])
+def test_sweep_legal_extremes_run(case, folder):
+    # The extremes the sweep leaves out of the table are legal: they run to the end.
+    rc, _, err = ec.run_case(case, folder)
+    assert rc == 0, err
+    assert "Traceback" not in err
