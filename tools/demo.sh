@@ -2,9 +2,9 @@
 # The main job on a small default (3-5 minutes on an idle 2-core machine once built):
 #   1. set up (tools/setup.sh: apt packages, build);
 #   2. simulate at the same time, one thread each on its own core,
-#      - homogeneous simple shear (N 1000, phi 0.55, strain 4): mu, J, P against strain;
-#      - the sinusoidal (Kolmogorov) flow U_x = kappa sin(2 pi y / Ly) in a 12 x 24 x 12 box
-#        at mean phi 0.55 to strain 25 (strain of the largest shear rate; St 0.0094):
+#      - homogeneous simple shear (N 1000, phi 0.55, strain 5): mu, J, P against strain;
+#      - the sinusoidal (Kolmogorov) flow U_x = kappa sin(2 pi y / Ly) in a 16 x 24 x 16 box
+#        (N 430) at mean phi 0.55 to strain 25 (strain of the largest shear rate; St 0.0094):
 #        shear-induced migration, the particles leave the planes of largest shear
 #        (y = 0, Ly/2) for the stagnation planes (y = Ly/4, 3 Ly/4), within ~5 strain units;
 #   3. analyse (densus-analyze profiles: the Kolmogorov profiles averaged over strain 6-25)
@@ -26,11 +26,11 @@ t_steady=$($py -c "print($KSTEADY / $rate)")
 
 # One thread per run, both runs at once: two single-thread runs use the 2 cores better than
 # one 2-thread run after the other (and threads that share busy CPUs stall each other).
-$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 4 \
+$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 5 \
   --seed 1 --no-log-term --threads 1 --out runs/demo_shear.h5 "$@" \
   > runs/demo_shear.log 2>&1 &
 shear_pid=$!
-$py scripts/kolmogorov.py --phi 0.55 --mu-p 0.2 --kappa $KAPPA --box 12 $LY 12 \
+$py scripts/kolmogorov.py --phi 0.55 --mu-p 0.2 --kappa $KAPPA --box 16 $LY 16 \
   --strain $KSTRAIN --seed 1 --no-log-term --threads 1 --out runs/demo_kolmogorov.h5 "$@" \
   > runs/demo_kolmogorov.log 2>&1 &
 kol_pid=$!
@@ -48,7 +48,7 @@ progress() {
 alive() { kill -0 "$1" 2>/dev/null; }
 if [ -t 1 ]; then every=2; else every=20; fi
 while alive $shear_pid || alive $kol_pid; do
-  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 4 |"
+  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 5 |"
   line+=" Kolmogorov $(progress runs/demo_kolmogorov.log) of $KSTRAIN"
   if [ -t 1 ]; then printf '\r%s\033[K' "$line"; else echo "$line"; fi
   for _ in $(seq $every); do
@@ -80,21 +80,22 @@ $an plot profiles runs/demo_kolmogorov_profiles.h5 -o runs/demo_kolmogorov
 $py - "$LY" "$KSTEADY" "$KSTRAIN" <<'EOF'
 import csv, sys
 ly, s0, s1 = float(sys.argv[1]), sys.argv[2], sys.argv[3]
-def quarters(path):
-    """Mean phi (slab overlap) in the quarters of the box around the stagnation planes
-    (y = Ly/4, 3Ly/4) and around the planes of largest shear (y = 0, Ly/2)."""
-    rows = list(csv.DictReader(open(path)))
+def contrast(path, planes_a, planes_b):
+    """Mean phi (slab overlap) of the bins within Ly/8 of planes_a, and of planes_b."""
+    rows = [(float(r["y"]), float(r["phi_overlap"])) for r in csv.DictReader(open(path))]
     d = lambda y, c: min(abs(y - c) % ly, ly - abs(y - c) % ly)
-    stag = [float(r["phi_overlap"]) for r in rows
-            if min(d(float(r["y"]), ly / 4), d(float(r["y"]), 3 * ly / 4)) < ly / 8]
-    shear = [float(r["phi_overlap"]) for r in rows
-             if min(d(float(r["y"]), 0), d(float(r["y"]), ly / 2)) < ly / 8]
-    return sum(stag) / len(stag), sum(shear) / len(shear)
-a, b = quarters("runs/demo_kolmogorov_profiles.csv")
-a0, b0 = quarters("runs/demo_kolmogorov_start.csv")
-print(f"migration (strain {s0}-{s1}): phi {a:.3f} around the stagnation planes "
-      f"(y = {ly / 4:g}, {3 * ly / 4:g}), {b:.3f} around the planes of largest shear "
-      f"(y = 0, {ly / 2:g}): amplitude {a - b:+.3f}, against {a0 - b0:+.3f} over strain 0-1")
+    near = lambda planes: [p for y, p in rows if min(d(y, c) for c in planes) < ly / 8]
+    a, b = near(planes_a), near(planes_b)
+    return sum(a) / len(a), sum(b) / len(b)
+stag, shear = [ly / 4, 3 * ly / 4], [0, ly / 2]
+a, b = contrast("runs/demo_kolmogorov_profiles.csv", stag, shear)
+a0, b0 = contrast("runs/demo_kolmogorov_start.csv", stag, shear)
+# the same contrast between planes that the flow's symmetry makes equal: the noise
+n1, n2 = contrast("runs/demo_kolmogorov_profiles.csv", [ly / 8, 5 * ly / 8], [3 * ly / 8, 7 * ly / 8])
+print(f"migration over strain {s0}-{s1}: phi {a:.3f} near the stagnation planes "
+      f"(y = {ly / 4:g}, {3 * ly / 4:g}), {b:.3f} near the planes of largest shear "
+      f"(y = 0, {ly / 2:g}): amplitude {a - b:+.3f} (over strain 0-1: {a0 - b0:+.3f}; "
+      f"noise, the same contrast between planes that symmetry makes equal: {n1 - n2:+.3f})")
 EOF
 echo "demo: done in $(( $(date +%s) - start ))s after set-up: runs/demo_shear.h5 and" \
   "runs/demo_kolmogorov.h5 (runs, logs), profiles (.h5/.csv), figures" \
