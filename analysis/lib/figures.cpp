@@ -402,7 +402,7 @@ Figure figure_rheology(const RunReader& run) {
     return p;
   };
   f.panels.push_back(panel("mu", "friction coefficient", "|μ|", false, true));
-  f.panels.push_back(panel("viscous_number", "viscous number", "J", true, false));
+  f.panels.push_back(panel("viscous_number", "viscous number", "J", false, false));
   f.panels.push_back(panel("pressure", "pressure", "P", false, false));
   f.panels.push_back(panel("contact_number", "contact number", "Z", false, false));
   for (auto& p : f.panels)
