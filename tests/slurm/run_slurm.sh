@@ -12,6 +12,10 @@ set -euo pipefail
 SM=$1 WF=$2 DIR=$3 BUILD=$4
 HERE=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "run_slurm: FAIL: $*"; exit 1; }
+sm=
+# Stops the first run (in the background) before failing; its exit status does not matter.
+stop_sm() { [ -z "$sm" ] || { kill -TERM "$sm" 2>/dev/null; wait "$sm" 2>/dev/null || true; sm=; }; }
+trap stop_sm EXIT  # never leave it running behind us
 [ -n "${SLURM_CONF:-}" ] || fail "SLURM_CONF not set: run me through one_node_cluster.sh"
 # The executor asks sacct for the user's jobs with $USER, which a CI job without a login
 # session does not have.
@@ -46,16 +50,17 @@ for _ in $(seq 1 600); do
   kill -0 "$sm" 2>/dev/null || { tail -40 "$DIR/run1.log"; fail "snakemake ended before $run checkpointed"; }
   sleep 0.5
 done
-[ -f "$ckpt" ] || { kill -TERM "$sm"; wait "$sm"; tail -40 "$DIR/run1.log"; fail "no checkpoint of $run after 300 s"; }
+[ -f "$ckpt" ] || { stop_sm; tail -40 "$DIR/run1.log"; fail "no checkpoint of $run after 300 s"; }
 job=$(/usr/bin/python3 "$HERE/slurm_jobs.py" id "$DIR/run1.log" "$out") ||
-  { kill -TERM "$sm"; wait "$sm"; fail "no SLURM job id for $out"; }
+  { stop_sm; fail "no SLURM job id for $out"; }
 state=$(squeue -h -j "$job" -o %T 2>/dev/null || true)
 [ "$state" = RUNNING ] && [ ! -f "$R/runs/$run.h5" ] ||
-  { kill -TERM "$sm"; wait "$sm"; fail "SLURM job $job of $run is '$state', not running: nothing to cancel (lengthen its strain in long_kol.yaml)"; }
+  { stop_sm; fail "SLURM job $job of $run is '$state', not running: nothing to cancel (lengthen its strain in long_kol.yaml)"; }
 scancel "$job"
 echo "run_slurm: cancelled SLURM job $job ($run) after $((SECONDS - t0)) s, with its checkpoint written"
 rc=0
 wait "$sm" || rc=$?
+sm=
 echo "run_slurm: first run ended (exit $rc) after $((SECONDS - t0)) s"
 [ $rc != 0 ] || fail "the first run succeeded although one of its jobs was cancelled"
 grep -q "SLURM-job '$job' failed, SLURM status is: 'CANCELLED'" "$DIR/run1.log" ||
