@@ -2,12 +2,12 @@
 # The main job on a small default (3-5 minutes on an idle 2-core machine once built):
 #   1. set up (tools/setup.sh: apt packages, build);
 #   2. simulate at the same time, one thread each on its own core,
-#      - homogeneous simple shear (N 1000, phi 0.55, strain 5): mu, J, P against strain;
+#      - homogeneous simple shear (N 1000, phi 0.55, strain 8): mu, J, P against strain;
 #      - the sinusoidal (Kolmogorov) flow U_x = kappa sin(2 pi y / Ly) in a 16 x 24 x 16 box
-#        (N 430) at mean phi 0.55 to strain 25 (strain of the largest shear rate; St 0.0094):
+#        (N 431) at mean phi 0.55 to strain 40 (strain of the largest shear rate; St 0.0094):
 #        shear-induced migration, the particles leave the planes of largest shear
 #        (y = 0, Ly/2) for the stagnation planes (y = Ly/4, 3 Ly/4), within ~5 strain units;
-#   3. analyse (densus-analyze profiles: the Kolmogorov profiles averaged over strain 6-25)
+#   3. analyse (densus-analyze profiles: the Kolmogorov profiles averaged over strain 6-40)
 #      and draw both (PNG + SVG); print the migration amplitude.
 # Everything lands in runs/demo*. Extra arguments go to both scene scripts (e.g. --seed 2).
 set -euo pipefail
@@ -20,18 +20,21 @@ start=$(date +%s)
 
 # Kolmogorov: max shear rate 2 pi kappa / Ly = 0.0094 (St < 0.01); migration settles after
 # ~5 strain units at Ly = 24 (~8 at Ly = 32, ~12 at Ly = 40: the time grows as Ly^2).
-LY=24 KAPPA=0.036 KSTRAIN=25 KSTEADY=6
+LY=24 KAPPA=0.036 KSTRAIN=40 KSTEADY=6
 rate=$($py -c "import math; print(2 * math.pi * $KAPPA / $LY)")
 t_steady=$($py -c "print($KSTEADY / $rate)")
 
 # One thread per run, both runs at once: two single-thread runs use the 2 cores better than
 # one 2-thread run after the other (and threads that share busy CPUs stall each other).
-$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 5 \
-  --seed 1 --no-log-term --threads 1 --out runs/demo_shear.h5 "$@" \
+# A snapshot every 1000 steps (~0.05 strain; the default 0.01 gives the same profiles from
+# five times the file: 250 MB for the Kolmogorov run).
+$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 8 \
+  --seed 1 --no-log-term --threads 1 --snapshot-every 1000 --out runs/demo_shear.h5 "$@" \
   > runs/demo_shear.log 2>&1 &
 shear_pid=$!
 $py scripts/kolmogorov.py --phi 0.55 --mu-p 0.2 --kappa $KAPPA --box 16 $LY 16 \
-  --strain $KSTRAIN --seed 1 --no-log-term --threads 1 --out runs/demo_kolmogorov.h5 "$@" \
+  --strain $KSTRAIN --seed 1 --no-log-term --threads 1 --snapshot-every 1000 \
+  --out runs/demo_kolmogorov.h5 "$@" \
   > runs/demo_kolmogorov.log 2>&1 &
 kol_pid=$!
 trap 'kill $shear_pid $kol_pid 2>/dev/null || true' INT TERM
@@ -48,7 +51,7 @@ progress() {
 alive() { kill -0 "$1" 2>/dev/null; }
 if [ -t 1 ]; then every=2; else every=20; fi
 while alive $shear_pid || alive $kol_pid; do
-  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 5 |"
+  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 8 |"
   line+=" Kolmogorov $(progress runs/demo_kolmogorov.log) of $KSTRAIN"
   if [ -t 1 ]; then printf '\r%s\033[K' "$line"; else echo "$line"; fi
   for _ in $(seq $every); do
