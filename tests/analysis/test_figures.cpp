@@ -93,3 +93,38 @@ TEST(Figures, RheologyAgainstStrain) {
   for (const auto& p : files) EXPECT_GT(std::filesystem::file_size(p), 1000u) << p;
   std::filesystem::remove_all(dir);
 }
+
+TEST(Figures, LegendsBelowGetTheirOwnMargin) {
+  // gnuplot 5.4's own margin for `set key below` lets the legend cover the x label: render
+  // reserves one, the same for every panel of the row with a legend, none for other rows.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("densus_test_legend_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  Figure f;
+  f.columns = 2;
+  PlotSeries s;
+  s.x = {1, 2, 3};
+  s.y = {1, 4, 9};
+  Panel plain, legend;
+  plain.series.push_back(s);
+  for (const char* t : {"first", "second", "third"}) {
+    s.title = t;
+    legend.series.push_back(s);
+  }
+  f.panels = {plain, legend, plain, plain};  // row 1: a legend (3 entries); row 2: none
+  render(f, (dir / "fig").string());
+  std::ifstream gp(dir / "fig.gp");
+  std::stringstream text;
+  text << gp.rdbuf();
+  const std::string g = text.str();
+  std::vector<std::size_t> starts;
+  for (auto k = g.find("reset\n"); k != std::string::npos; k = g.find("reset\n", k + 1))
+    starts.push_back(k);
+  ASSERT_EQ(starts.size(), 4u);
+  starts.push_back(g.size());
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string panel = g.substr(starts[i], starts[i + 1] - starts[i]);
+    EXPECT_EQ(panel.find("set bmargin") != std::string::npos, i < 2) << i << "\n" << panel;
+  }
+  std::filesystem::remove_all(dir);
+}
