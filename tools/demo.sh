@@ -21,6 +21,7 @@ start=$(date +%s)
 # Kolmogorov: max shear rate 2 pi kappa / Ly = 0.0094 (St < 0.01); migration settles after
 # ~5 strain units at Ly = 24 (~8 at Ly = 32, ~12 at Ly = 40: the time grows as Ly^2).
 LY=24 KAPPA=0.036 KSTRAIN=40 KSTEADY=6
+SSTRAIN=8  # the shear run
 rate=$($py -c "import math; print(2 * math.pi * $KAPPA / $LY)")
 t_steady=$($py -c "print($KSTEADY / $rate)")
 
@@ -28,7 +29,7 @@ t_steady=$($py -c "print($KSTEADY / $rate)")
 # one 2-thread run after the other (and threads that share busy CPUs stall each other).
 # A snapshot every 1000 steps (~0.05 strain; the default 0.01 gives the same profiles from
 # five times the file: 250 MB for the Kolmogorov run).
-$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain 8 \
+$py scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 1000 --strain $SSTRAIN \
   --seed 1 --no-log-term --threads 1 --snapshot-every 1000 --out runs/demo_shear.h5 "$@" \
   > runs/demo_shear.log 2>&1 &
 shear_pid=$!
@@ -37,7 +38,7 @@ $py scripts/kolmogorov.py --phi 0.55 --mu-p 0.2 --kappa $KAPPA --box 16 $LY 16 \
   --out runs/demo_kolmogorov.h5 "$@" \
   > runs/demo_kolmogorov.log 2>&1 &
 kol_pid=$!
-trap 'kill $shear_pid $kol_pid 2>/dev/null || true' INT TERM
+trap 'kill $shear_pid $kol_pid 2>/dev/null; echo; echo "demo: interrupted"; exit 130' INT TERM
 echo "demo: simulating homogeneous shear (runs/demo_shear.log) and Kolmogorov flow" \
   "(runs/demo_kolmogorov.log) at the same time, one thread each"
 
@@ -51,7 +52,7 @@ progress() {
 alive() { kill -0 "$1" 2>/dev/null; }
 if [ -t 1 ]; then every=2; else every=20; fi
 while alive $shear_pid || alive $kol_pid; do
-  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of 8 |"
+  line="demo $(( $(date +%s) - start ))s: shear $(progress runs/demo_shear.log) of $SSTRAIN |"
   line+=" Kolmogorov $(progress runs/demo_kolmogorov.log) of $KSTRAIN"
   if [ -t 1 ]; then printf '\r%s\033[K' "$line"; else echo "$line"; fi
   for _ in $(seq $every); do
