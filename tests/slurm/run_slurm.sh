@@ -65,6 +65,13 @@ echo "run_slurm: first run ended (exit $rc) after $((SECONDS - t0)) s"
 [ $rc != 0 ] || fail "the first run succeeded although one of its jobs was cancelled"
 grep -q "SLURM-job '$job' failed, SLURM status is: 'CANCELLED'" "$DIR/run1.log" ||
   { tail -40 "$DIR/run1.log"; fail "Snakemake did not see job $job cancelled"; }
+# Without slurmdbd sacct has nothing (slurm.conf: accounting_storage/none): the states
+# Snakemake acted on (the CANCELLED above, every COMPLETED) came from its scontrol fallback.
+if acct=$(sacct -n -j "$job" 2>&1); then
+  echo "run_slurm: sacct works here: $acct"
+else
+  echo "run_slurm: sacct fails here ($acct): Snakemake read the job states with scontrol"
+fi
 [ ! -e "$R/runs/$run.h5" ] || fail "the cancelled run has its run file"
 [ ! -e "$R/report/report.md" ] || fail "a report despite the missing run"
 [ -f "$R/work/$run.h5" ] && [ -f "$ckpt" ] || fail "the cancelled run left no work file and checkpoint"
