@@ -122,3 +122,21 @@ def test_figures_profiles_span_the_series():
                                                  "p/IH_phi0.600.h5"]
     assert sorted(figures.spanning_first(paths)) == sorted(paths)
     assert figures.spanning_first(["p/IH_phi0.56.h5", "p/TH_b.h5"]) == ["p/IH_phi0.56.h5", "p/TH_b.h5"]
+
+
+def test_study_report_fitted_values_without_error():
+    """A fitted parameter whose error is missing (held or unresolved, JSON null) reads as
+    (value, NaN): its tests say 'not resolved' and its sigmas 'unknown' instead of raising."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("study_report",
+                                                  os.path.join(SCRIPTS, "study_report.py"))
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    v, e = m._value_error({"value": 0.64, "error": None})
+    assert v == 0.64 and math.isnan(e)
+    assert m._value_error({"value": 0.6, "error": 0.01}) == (0.6, 0.01)
+    assert m._value_error(None) is None
+    assert math.isnan(m._z(0.1, 0.01, e)) and m._sigmas(m._z(0.1, 0.01, e)) == "σ unknown"
+    assert m._z(0.1, 0.0, 0.0) == float("inf")
+    assert abs(m._z(0.1, 0.03, 0.04) - 2.0) < 1e-12
+    assert not (0 < e <= 0.03)  # "resolved" is false for an unknown error

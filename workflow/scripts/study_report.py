@@ -129,15 +129,33 @@ def _nearest_rods(_mu_p, ar):
 F2_NEAREST = {"spheres": _nearest_spheres, "rods": _nearest_rods}
 
 
+def _value_error(v):
+    """(value, error) of a fitted parameter; a missing error (a parameter the fit held or
+    could not resolve) is NaN, so that every test on it says 'not resolved'."""
+    if not (isinstance(v, dict) and "value" in v):
+        return None
+    e = v.get("error")
+    return v["value"], float(e) if isinstance(e, (int, float)) else float("nan")
+
+
+def _z(d, *errors):
+    """d in units of the combined error: NaN when an error is unknown, inf when all are 0."""
+    if not all(math.isfinite(e) for e in errors):
+        return float("nan")
+    return d / math.hypot(*errors) if any(e > 0 for e in errors) else float("inf")
+
+
+def _sigmas(z):
+    return f"{z:.1f} σ" if not math.isnan(z) else "σ unknown"
+
+
 def _law_value(fit, law, name):
-    v = (fit or {}).get("laws", {}).get(law, {}).get(name)
-    return (v["value"], v["error"]) if isinstance(v, dict) and "value" in v else None
+    return _value_error((fit or {}).get("laws", {}).get(law, {}).get(name))
 
 
 def _get(col, law, name, optimum=False):
     key = "master_curves_optimised_weights" if optimum else "master_curves_paper_weights"
-    v = (col or {}).get(key, {}).get(law, {}).get(name)
-    return (v["value"], v["error"]) if isinstance(v, dict) and "value" in v else None
+    return _value_error((col or {}).get(key, {}).get(law, {}).get(name))
 
 
 def findings(out, systems, kinds, runs):
@@ -153,11 +171,11 @@ def findings(out, systems, kinds, runs):
     hj = {s: v for s, v in hj.items() if v}
     if len(hj) >= 2:
         (s1, (a, ea)), (s2, (b, eb)) = sorted(hj.items(), key=lambda kv: MU_P[kv[0]])[:2]
-        z = (a - b) / math.hypot(ea, eb) if ea > 0 or eb > 0 else float("inf")
+        z = _z(a - b, ea, eb)
         rows.append("| φ_J^H falls with μ_p (Fig. 3b inset) | "
                     + ", ".join(f"{s} (μ_p {MU_P[s]:g}): {fmt(*v)}" for s, v in hj.items())
                     + f" | φ_J^H(μ_p {MU_P[s1]:g}) − φ_J^H(μ_p {MU_P[s2]:g}) = {a - b:.3g} = "
-                    f"{z:.1f} σ > 2 σ: {'yes' if z > 2 else 'no'} |")
+                    f"{_sigmas(z)} > 2 σ: {'yes' if z > 2 else 'no'} |")
     # 1. phi_J^IH close to random close packing and independent of mu_p (spheres)
     for law, name in (("F1a_IH", "phi_J"), ("F1b", "phi_J^IH"), ("F3", "phi_J^IH")):
         vals = {s: _get(cols[s], law, name) for s in spheres}
@@ -170,8 +188,8 @@ def findings(out, systems, kinds, runs):
         same = ""
         if len(vals) >= 2:
             (a, ea), (b, eb) = list(vals.values())[:2]
-            z = abs(a - b) / math.hypot(ea, eb) if ea > 0 or eb > 0 else float("inf")
-            same = f"; difference between the first two {abs(a - b):.3g} = {z:.1f} σ"
+            z = _z(abs(a - b), ea, eb)
+            same = f"; difference between the first two {abs(a - b):.3g} = {_sigmas(z)}"
         rows.append(f"| φ_J^IH from `{law}` ≈ φ_RCP ≈ 0.64, independent of μ_p | {text}{same} | "
                     f"within max(0.02, 2σ) of 0.64 (σ ≤ 0.03 to count): "
                     f"{('yes' if near else 'no') if resolved else 'not resolved'} |")
@@ -180,11 +198,11 @@ def findings(out, systems, kinds, runs):
         for s, (v, e) in (vals.items() if law != "F1a_IH" else ()):  # F1a_IH: phi < phi_J^H only
             h = _law_value(fits[s], "phi_J", "phi_J^H")
             if h:
-                z = (v - h[0]) / math.hypot(e, h[1]) if e > 0 or h[1] > 0 else float("inf")
+                z = _z(v - h[0], e, h[1])
                 above.append((s, v - h[0], z))
         if above:
             rows.append(f"| φ_J^IH (`{law}`) > φ_J^H: inhomogeneous flow reaches denser states | "
-                        + ", ".join(f"{s}: φ_J^IH − φ_J^H = {d:.3g} ({z:.1f} σ)" for s, d, z in above)
+                        + ", ".join(f"{s}: φ_J^IH − φ_J^H = {d:.3g} ({_sigmas(z)})" for s, d, z in above)
                         + " | difference > 2 σ: "
                         + ", ".join(f"{'yes' if z > 2 else 'no'}" for _, _, z in above) + " |")
     # 2. eta_0^IH / eta_0^H about 2-3
@@ -531,9 +549,9 @@ def main(sm):
         lines += param_rows(kind, s, col["master_curves_paper_weights"], "collapse")
         laws = col["master_curves_paper_weights"]
         if "F1a_H" in laws and "F1a_IH" in laws:
-            h, ih = laws["F1a_H"]["ln_eta_0"], laws["F1a_IH"]["ln_eta_0"]
-            d = ih["value"] - h["value"]
-            e = math.hypot(ih["error"], h["error"])
+            h, ih = _value_error(laws["F1a_H"]["ln_eta_0"]), _value_error(laws["F1a_IH"]["ln_eta_0"])
+            d = ih[0] - h[0]
+            e = math.hypot(ih[1], h[1])
             ratio_rows.append(f"| {s} | {fmt(math.exp(d), math.exp(d) * e)} | "
                               f"{PAPER_RATIO.get(kind, '—')} |")
         for rel, o in col.get("optimised_weights", {}).items():
@@ -617,4 +635,5 @@ def main(sm):
         f.write("\n".join(lines) + "\n")
 
 
-main(snakemake)  # noqa: F821 (provided by Snakemake's script: directive)
+if "snakemake" in globals():  # run by Snakemake's script: directive (else imported by tests)
+    main(snakemake)  # noqa: F821
