@@ -12,9 +12,11 @@ add_library(densus_analysis STATIC
   lib/slab_overlap.cpp
   lib/line_stress.cpp
   lib/velocity_fluctuation.cpp
+  lib/drag_length.cpp
   lib/profiles.cpp
   lib/profile_io.cpp
   lib/profile_average.cpp
+  lib/momentum_balance.cpp
   lib/points.cpp
   lib/levmar.cpp
   lib/fit_laws.cpp
@@ -38,6 +40,7 @@ add_executable(densus-analyze
   cli/cmd_fit.cpp
   cli/cmd_collapse.cpp
   cli/cmd_predict.cpp
+  cli/cmd_balance.cpp
   cli/cmd_plot.cpp
   cli/cmd_report.cpp)
 target_link_libraries(densus-analyze PRIVATE densus_analysis densus_warnings)

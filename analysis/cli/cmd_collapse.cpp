@@ -6,6 +6,7 @@
 
 #include "closure_weights.hpp"
 #include "collapse.hpp"
+#include "drag_length.hpp"
 #include "fit_laws.hpp"
 #include "option_checks.hpp"
 #include "points.hpp"
@@ -30,6 +31,10 @@ void run_collapse(const CollapseArgs& a) {
   out.system = a.system;
   out.points = set.points;
   out.phi_JH = a.phi_JH;
+  const auto ld = common_drag_length(set.drag_length_runs, set.drag_length);
+  out.drag_length = ld.value;
+  out.drag_length_source = ld.source;
+  if (!ld.warning.empty()) std::cerr << "warning: " << ld.warning << "\n";
   const auto hom = set.homogeneous();
   if (!std::isfinite(out.phi_JH) && hom.size() >= 4) {
     bool w = true;

@@ -18,7 +18,8 @@ namespace {
 struct PredictArgs {
   std::string relations, output = "prediction", weights = "paper", closure = "auto";
   std::string measured, table, phi = "overlap", start = "uniform";
-  double kappa = std::nan(""), ly = std::nan(""), phi_bar = std::nan(""), drag_length = 1.0;
+  double kappa = std::nan(""), ly = std::nan(""), phi_bar = std::nan(""),
+         drag_length = std::nan("");
   double blend = 0.005;
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
@@ -120,7 +121,6 @@ double run_predict(const PredictArgs& a) {
   out.weights = a.weights;
   out.closure = a.closure;
   PredictInput in;
-  in.drag_length = a.drag_length;
   double ly = a.ly, kappa = a.kappa, phi_bar = a.phi_bar;
   std::size_t nb = a.nbins;
   ProfileResult meas;
@@ -142,6 +142,27 @@ double run_predict(const PredictArgs& a) {
     in.eta = meas.eta;
     in.a = meas.a;
   }
+  // l_d: the option overrides; else the relations' (the IH runs' radii), else the measured
+  // profile's, else the paper's Eq. 22 (a single radius, l_d = 1)
+  if (std::isfinite(a.drag_length)) {
+    in.drag_length = a.drag_length;
+    out.drag_length_source = "--drag-length";
+  } else if (std::isfinite(col.drag_length)) {
+    in.drag_length = col.drag_length;
+    out.drag_length_source = "from the relations " + a.relations + ": " + col.drag_length_source;
+  } else if (!a.measured.empty() && std::isfinite(meas.drag_length)) {
+    in.drag_length = meas.drag_length;
+    out.drag_length_source =
+        "from the particles' radii of --measured " + a.measured + " (the relations record none)";
+  } else {
+    in.drag_length = 1;
+    out.drag_length_source =
+        "default of the paper's Eq. 22: neither the relations nor --measured record l_d";
+    if (!a.probe)
+      std::cerr << "warning: l_d = 1 (" << out.drag_length_source
+                << "); give --drag-length (1.56 for equal numbers of radii a and 1.4a)\n";
+  }
+  out.drag_length = in.drag_length;
   if (nb == 0) nb = 100;
   if (!std::isfinite(phi_bar))
     throw InputError("--phi-bar is required (or --measured to take it from a profile)");
@@ -468,8 +489,9 @@ void setup_predict(CLI::App& app) {
                   "phi estimator of --measured: overlap (default, as collapse) or centre")
       ->check(CLI::IsMember({"centre", "overlap"}));
   sub->add_option("--drag-length", args->drag_length,
-                  "l_d = <a^3>/<a> in units of a in the (2 l_d/(9 phi)) dmu/dy term (default 1 "
-                  "as in the paper's Eq. 22; 1.56 for equal numbers of a and 1.4a)")
+                  "l_d of the (2 l_d/(9 phi)) dmu/dy term, in units of a (spheres <a^3>/(a <a>): "
+                  "1.56 for equal numbers of a and 1.4a; default: the relations' l_d from the "
+                  "IH runs' radii, else --measured's, else 1 as in the paper's Eq. 22)")
       ->check(number_in(0, 100, true, false, "0 < l_d <= 100 (units of a)"));
   sub->add_option("--blend-width", args->blend,
                   "width in phi of the F1a/F1b blend at phi_J^H (auto closure, default 0.005)")

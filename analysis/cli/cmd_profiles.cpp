@@ -12,6 +12,7 @@
 
 #include "error.hpp"
 #include "lammps_run.hpp"
+#include "momentum_balance.hpp"
 #include "option_checks.hpp"
 #include "profile_average.hpp"
 #include "profile_io.hpp"
@@ -91,6 +92,17 @@ void print_summary(const densus::analysis::ProfileResult& r,
       "%.4f +- %.2g; max |mu| = %.4g +- %.2g at y = %.3g\n",
       phi[lo], r.y[lo], phi[hi], r.y[hi], phi[hi] - phi[lo], amp_err, std::abs(r.mu.value[mu_max]),
       r.mu.error[mu_max], r.y[mu_max]);
+  // the measured momentum balance (`balance`): a coarse-graining or unit error shows here
+  if (info.flow == "tabulated") {
+    std::printf("balance: tabulated flow: run `densus-analyze balance PROFILE --table U.csv`\n");
+  } else {
+    try {
+      const auto bal = check_balance(r, imposed_flow(r, info, ""));
+      std::printf("balance: %s\n", balance_summary(bal).c_str());
+    } catch (const densus::analysis::InputError& e) {
+      std::printf("balance: not checked (%s)\n", e.what());
+    }
+  }
 }
 
 void run_profiles(const ProfilesArgs& a) {

@@ -6,6 +6,7 @@ void setup_profiles(CLI::App& app);
 void setup_fit(CLI::App& app);
 void setup_collapse(CLI::App& app);
 void setup_predict(CLI::App& app);
+void setup_balance(CLI::App& app);
 void setup_plot(CLI::App& app);
 void setup_report(CLI::App& app);
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   setup_fit(app);
   setup_collapse(app);
   setup_predict(app);
+  setup_balance(app);
   setup_plot(app);
   setup_report(app);
   try {

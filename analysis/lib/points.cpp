@@ -125,6 +125,8 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
     } else {
       const int set = static_cast<int>(out.set_names.size());
       out.set_names.push_back(file);
+      out.drag_length_runs.push_back(file);
+      out.drag_length.push_back(r.drag_length);
       const Column& phi = est == PhiEstimator::overlap ? r.phi_overlap : r.phi;
       for (std::size_t b = 0; b < r.y.size(); ++b) {
         Point p;

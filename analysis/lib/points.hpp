@@ -23,6 +23,10 @@ struct PointSet {
   std::vector<Point> points;
   std::vector<std::string> set_names;
   bool has_errors = false;  // every point carries finite, positive errors
+  // the momentum-balance length of each inhomogeneous profile file read (drag_length.hpp),
+  // NaN where the file does not record it; CSV tables and homogeneous runs add none
+  std::vector<std::string> drag_length_runs;
+  std::vector<double> drag_length;
   std::vector<Point> homogeneous() const;
   std::vector<Point> inhomogeneous() const;
 };

@@ -67,8 +67,7 @@ void check_match(const ProfileInput& a, const ProfileInput& b, const std::string
   auto num = [&](const std::string& what, double va, double vb) {
     if (!same(va, vb)) fail(what, format_number(va), format_number(vb));
   };
-  if (ga.nbins != gb.nbins)
-    fail("nbins", std::to_string(ga.nbins), std::to_string(gb.nbins));
+  if (ga.nbins != gb.nbins) fail("nbins", std::to_string(ga.nbins), std::to_string(gb.nbins));
   num("Lx", ga.lx, gb.lx);
   num("Ly", ga.ly, gb.ly);
   num("Lz", ga.lz, gb.lz);
@@ -254,6 +253,20 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
     info.t_end = std::max(info.t_end, in.info.t_end);
     for (const auto& n : in.info.notes) info.notes.push_back(base(in.info.source) + ": " + n);
   }
+  // l_d depends on the composition only; seeds of one state point share it, so a difference
+  // beyond rounding is reported and the runs' weighted mean kept
+  double ld = 0, wsum = 0, ld_min = runs[0].result.drag_length, ld_max = ld_min;
+  for (std::size_t k = 0; k < K; ++k) {
+    const double v = runs[k].result.drag_length;
+    ld += w[k] * v;
+    wsum += w[k];
+    ld_min = std::min(ld_min, v);
+    ld_max = std::max(ld_max, v);
+  }
+  r.drag_length = ld / wsum;  // NaN when any run lacks it
+  if (std::isfinite(r.drag_length) && !same(ld_min, ld_max))
+    info.notes.push_back("drag_length differs between the runs (" + format_number(ld_min) + " to " +
+                         format_number(ld_max) + "): their weighted mean is kept");
   info.source = "mean of " + std::to_string(K) + " runs (" + names + ")";
   info.t_start_method = "per run (averaged_t_start): " + runs[0].info.t_start_method;
   return r;

@@ -9,6 +9,10 @@
 
 namespace densus::analysis {
 
+const char* const kNoDragLength =
+    "no /@drag_length: the profile file was written before the momentum-balance length was "
+    "recorded (rerun `densus-analyze profiles` on the run file to get it)";
+
 namespace {
 struct Named {
   const char* name;
@@ -58,6 +62,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   root.set_attr("phi_bar", info.phi_bar);
   root.set_attr("mu_p", info.mu_p);
   root.set_attr("blocking_plateau_everywhere", r.plateau_all);
+  if (std::isfinite(r.drag_length)) root.set_attr("drag_length", r.drag_length);
   if (!info.notes.empty()) root.set_attr("notes", info.notes);
   if (!info.averaged_from.empty()) {
     root.set_attr("averaged_from", info.averaged_from);
@@ -193,6 +198,10 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
       !root.has_attr("steady_state_reliable") || root.attr_int("steady_state_reliable") != 0;
   r.plateau_all = !root.has_attr("blocking_plateau_everywhere") ||
                   root.attr_int("blocking_plateau_everywhere") != 0;
+  if (root.has_attr("drag_length"))
+    r.drag_length = root.attr_double("drag_length");
+  else
+    info.notes.push_back(kNoDragLength);
 }
 
 }  // namespace densus::analysis

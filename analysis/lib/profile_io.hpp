@@ -16,4 +16,8 @@ void write_profiles_csv(const std::string& filename, const ProfileResult& r);
 void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunInfo& info);
 bool is_profile_file(const std::string& filename);
 
+// The note read_profiles_h5 adds to info.notes when the file has no /@drag_length (older
+// profile files); ProfileResult::drag_length is then NaN.
+extern const char* const kNoDragLength;
+
 }  // namespace densus::analysis

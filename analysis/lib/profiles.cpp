@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "drag_length.hpp"
 #include "error.hpp"
 #include "slab_overlap.hpp"
 #include "steady_state.hpp"
@@ -464,7 +465,17 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   const double gd = info.homogeneous ? info.shear_rate : std::nan("");
   if (info.homogeneous && !std::isfinite(gd))
     throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
-  return acc.result(eta, a, opt.pressure, gd);
+  auto result = acc.result(eta, a, opt.pressure, gd);
+  // the drag acts on every sphere (free or member) with its own radius; phi counts the free
+  // spheres' volumes and the rods' union volumes
+  double solid = 0, radii = 0;
+  for (std::size_t i = 0; i < ns; ++i) {
+    radii += rad[i];
+    if (run.body().empty() || run.body()[i] < 0) solid += sphere_volume[i];
+  }
+  for (const double v : body_volume) solid += v;
+  result.drag_length = drag_length(solid, radii, a);
+  return result;
 }
 
 }  // namespace densus::analysis

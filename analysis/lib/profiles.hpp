@@ -73,6 +73,9 @@ struct ProfileResult {
   std::vector<double> sigma, sigma_err;  // [nbins][9]
   ProfileSummary box;
   bool plateau_all = true;  // every blocking estimate reached a plateau
+  // momentum-balance length from the particles' radii and volumes (drag_length.hpp); NaN when
+  // unknown (a profile file written before it was recorded)
+  double drag_length = std::numeric_limits<double>::quiet_NaN();
 };
 
 class ProfileAccumulator {

@@ -237,6 +237,8 @@ void write_collapse_h5(const std::string& filename, const CollapseOutput& c) {
   }
   if (!c.laws_optimum_free.empty())
     write_laws_group(root, "laws_optimum_free", c.laws_optimum_free);
+  if (std::isfinite(c.drag_length)) root.set_attr("drag_length", c.drag_length);
+  root.set_attr("drag_length_source", c.drag_length_source);
 }
 
 CollapseOutput read_collapse_h5(const std::string& filename) {
@@ -291,6 +293,10 @@ CollapseOutput read_collapse_h5(const std::string& filename) {
   }
   if (root.exists("laws_optimum_free"))
     c.laws_optimum_free = read_laws_h5(filename, "laws_optimum_free");
+  if (root.has_attr("drag_length")) c.drag_length = root.attr_double("drag_length");
+  c.drag_length_source = root.has_attr("drag_length_source")
+                             ? root.attr_string("drag_length_source")
+                             : "not recorded (collapse result written before l_d was carried)";
   return c;
 }
 
@@ -336,6 +342,9 @@ std::string collapse_text(const CollapseOutput& c) {
       s << "  F1b closure: " << k.note
         << (k.feasible ? "; margins " + margins(k.margin) : std::string()) << "\n";
   }
+  s << "\nmomentum-balance length l_d = "
+    << (std::isfinite(c.drag_length) ? format_number(c.drag_length) : std::string("unknown"))
+    << " (" << c.drag_length_source << ")\n";
   s << "\nmaster curves with the optimised weights"
     << (k.moved && k.feasible ? " (constrained: the F1b closure invertible)" : "") << ":\n"
     << laws_text(c.laws_optimum);
@@ -357,6 +366,8 @@ std::string collapse_json(const CollapseOutput& c) {
   root.str("system", c.system);
   root.num("n_points", static_cast<double>(c.points.size()));
   root.num("phi_JH", c.phi_JH);
+  root.num("drag_length", c.drag_length);
+  root.str("drag_length_source", c.drag_length_source);
   root.obj("master_curves_paper_weights", laws_json_object(c.laws_paper));
   root.obj("master_curves_optimised_weights", laws_json_object(c.laws_optimum));
   Json opt;
@@ -424,6 +435,8 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   g.write("Theta_s", r.theta.data(), {n});
   g.write("sign", r.sign.data(), {n});
   root.set_attr("start", p.start);
+  root.set_attr("drag_length", p.drag_length);
+  root.set_attr("drag_length_source", p.drag_length_source);
   root.set_attr("closure_rms_lnJ", p.closure_rms_lnJ);
   root.set_attr("closure_n", static_cast<std::int64_t>(p.closure_n));
   root.set_attr("root_rule", p.root_rule);
@@ -503,6 +516,12 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
   r.theta = get(g, "Theta_s");
   r.sign = get(g, "sign");
   if (root.has_attr("start")) p.start = root.attr_string("start");
+  if (root.has_attr("drag_length")) {
+    p.drag_length = root.attr_double("drag_length");
+    p.drag_length_source = root.attr_string("drag_length_source");
+  } else {
+    p.drag_length_source = "not recorded (prediction written before l_d was)";
+  }
   if (root.has_attr("closure_rms_lnJ")) {
     p.closure_rms_lnJ = root.attr_double("closure_rms_lnJ");
     p.closure_n = static_cast<std::size_t>(root.attr_int("closure_n"));
@@ -592,7 +611,9 @@ std::string prediction_text(const PredictionOutput& p) {
     << "  P = " << format_number(r.P) << ", max |residual| = " << format_number(r.residual)
     << " after " << r.iterations << " iterations (" << r.restarts << " restarts, "
     << r.continuation_steps << " continuation steps, start " << p.start
-    << "), net drag = " << format_number(r.net_drag) << "\n";
+    << "), net drag = " << format_number(r.net_drag) << "\n"
+    << "  momentum balance: l_d = " << format_number(p.drag_length) << " (" << p.drag_length_source
+    << ")\n";
   if (p.closure_n > 0)
     s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
       << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";

@@ -47,6 +47,10 @@ struct CollapseOutput {
   // when the constraint moved them (empty otherwise, and in files written before it existed)
   ConstrainedWeights closure_constraint;
   std::vector<LawFit> laws_optimum_free;
+  // the momentum balance's l_d of the IH runs (drag_length.hpp), what `predict` uses by
+  // default; NaN when no input recorded it (CSV tables, older profile files)
+  double drag_length = std::nan("");
+  std::string drag_length_source;
 };
 void write_collapse_h5(const std::string& filename, const CollapseOutput& c);
 CollapseOutput read_collapse_h5(const std::string& filename);
@@ -75,6 +79,9 @@ struct PredictionOutput {
   double closure_rms_lnJ = std::nan("");
   std::size_t closure_n = 0;
   std::string root_rule;  // smallest or largest root of the F2 equation
+  // l_d of the balance and where it came from (--drag-length, the relations, --measured)
+  double drag_length = 1;
+  std::string drag_length_source;
   // calibration of the closure (closure_calibration.hpp) and warnings, one line each
   std::vector<std::string> notes;
 };

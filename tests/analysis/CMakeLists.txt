@@ -224,3 +224,57 @@ add_test(NAME analysis_lammps_profiles
 set_tests_properties(analysis_lammps_profiles PROPERTIES LABELS lammps SKIP_RETURN_CODE 77
   TIMEOUT 300
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=1")
+
+# The momentum balance's l_d from the radii and the measured-balance check (balance).
+add_executable(test_drag_length test_drag_length.cpp)
+target_link_libraries(test_drag_length PRIVATE densus_analysis GTest::gtest_main densus_warnings)
+gtest_discover_tests(test_drag_length)
+# balance on the committed profiles of the reduced-scale study: the measured stress gradient
+# and drag balance with the fitted l_d near the radii's (spheres 1.56; rods AR 1.5: 27/32 =
+# 0.84); these profile files predate /@drag_length, which the line says
+function(balance_test name regex)
+  add_test(NAME analysis_cli_balance_${name} COMMAND densus-analyze balance ${ARGN})
+  set_tests_properties(analysis_cli_balance_${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+set(BAL_SPHERES "l_d fitted 1[.](4[5-9]|5[0-9]|6[0-4])[0-9]* [+]- 0[.][01][0-9]*")
+set(BAL_RODS "l_d fitted 0[.](8|9)[0-9]* [+]- 0[.]0[0-9]*")
+balance_test(small_seeds_ih060 "${BAL_SPHERES}.*derived unknown [(]not recorded[)]"
+  ${SS}/IH_phi0.600.h5 -o ${CLI_DIR}/bal_ss_ih060)
+balance_test(small_seeds_th "${BAL_SPHERES}" ${SS}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SS}/TH_flow.csv -o ${CLI_DIR}/bal_ss_th)
+balance_test(small_seeds_rods_ih061 "${BAL_RODS}" ${SS}/rods_IH_phi0.610.h5
+  -o ${CLI_DIR}/bal_ss_rods_ih061)
+balance_test(small_seeds_rods_kol "${BAL_RODS}" ${SS}/rods_KOL_phi0.580_k0.048.h5
+  -o ${CLI_DIR}/bal_ss_rods_kol)
+balance_test(small_ih060 "${BAL_SPHERES}" ${SM}/IH_phi0.600.h5 -o ${CLI_DIR}/bal_sm_ih060)
+balance_test(small_th "${BAL_SPHERES}" ${SM}/TH_phi0.575_k0.044_0.008.h5
+  --table ${SM}/TH_flow.csv -o ${CLI_DIR}/bal_sm_th)
+balance_test(small_rods "${BAL_RODS}" ${SM}/rods_IH_phi0.610.h5 -o ${CLI_DIR}/bal_sm_rods)
+balance_test(small_v1_kol "${BAL_SPHERES}" ${SV1}/KOL_phi0.580_k0.030.h5
+  -o ${CLI_DIR}/bal_sv1_kol)
+balance_test(small_v1_th "${BAL_SPHERES}" ${SV1}/TH_phi0.560_k0.026_0.006.h5
+  --table ${SV1}/TH_flow.csv -o ${CLI_DIR}/bal_sv1_th)
+balance_test(small_v1_mup05_ih056 "${BAL_SPHERES}" ${SV1}/mup0.5_IH_phi0.560.h5
+  -o ${CLI_DIR}/bal_sv1_05_056)
+balance_test(small_v1_rods "${BAL_RODS}" ${SV1}/rods_IH_phi0.580.h5 -o ${CLI_DIR}/bal_sv1_rods)
+# refusals: a homogeneous run, a tabulated flow without its table
+balance_test(homogeneous "homogeneous run [(]simple shear[)]: no stress gradient"
+  ${I11}/h0.45_prof.h5 -o ${CLI_DIR}/bal_h045)
+balance_test(no_table "tabulated flow, which profile files do not store: give --table"
+  ${SS}/TH_phi0.575_k0.044_0.008.h5 -o ${CLI_DIR}/bal_no_table)
+# a freshly profiled run records l_d from its radii (0.5: l_d = 0.25), and profiles prints the
+# balance line
+cli_test(balance_derived "derived 0[.]25 [(]radii[)]" balance ${CLI_DIR}/sinus.profiles.h5
+  -o ${CLI_DIR}/bal_sinus)
+set_tests_properties(analysis_cli_balance_derived PROPERTIES DEPENDS analysis_cli_profiles)
+cli_test(profiles_balance_line "balance: l_d fitted .* derived 0[.]25 [(]radii[)]" profiles
+  ${CLI_DIR}/sinus.h5 -o ${CLI_DIR}/sinus_bal.profiles.h5)
+# predict: l_d from --drag-length, else the relations', else --measured's, else 1 with a warning
+issue11_test(predict_drag_length_default
+  "momentum balance: l_d = 1 [(]default of the paper's Eq[.] 22"
+  predict --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
+  -o ${CLI_DIR}/i11_f1b_ld1)
+issue11_test(predict_drag_length_option "momentum balance: l_d = 1[.]56 [(]--drag-length[)]"
+  predict --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
+  --drag-length 1.56 -o ${CLI_DIR}/i11_f1b_ld156)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "drag_length.hpp"
 #include "error.hpp"
 #include "predict.hpp"
 
@@ -135,4 +136,48 @@ TEST(Predict, RmsRelativeError) {
   EXPECT_NEAR(rms_relative_error({1.1, 1.8, 5.0}, {1.0, 2.0, 0.0}), std::sqrt((0.01 + 0.01) / 2),
               1e-12);  // the zero measurement is skipped
   EXPECT_TRUE(std::isnan(rms_relative_error({1.0}, {NAN})));
+}
+
+// A bidisperse balance: U made by the forward model with l_d = <a^3>/(a^2 <a>) of equal numbers
+// of radii 1 and 1.4 (1.56). Solved with that l_d, predict recovers phi and P; with the paper's
+// l_d = 1 the same U gives another solution, off by a clear margin.
+TEST(Predict, ManufacturedBidisperseBalanceNeedsTheDerivedLength) {
+  std::vector<double> radii;
+  for (int k = 0; k < 100; ++k) radii.push_back(k % 2 ? 1.4 : 1.0);
+  const double ld = drag_length_spheres(radii, 1.0);
+  ASSERT_NEAR(ld, 1.56, 1e-12);
+  const Closure cl(relations_for_test(), System::spheres, ClosureMode::f1b, 0.6);
+  const std::size_t n = 64;
+  PredictInput in;
+  in.ly = 64;
+  in.drag_length = ld;
+  std::vector<double> phi(n), sign(n);
+  for (std::size_t l = 0; l < n; ++l) {
+    const double y = (static_cast<double>(l) + 0.5) * in.ly / static_cast<double>(n);
+    phi[l] = 0.58 - 0.02 * std::cos(4 * std::numbers::pi * y / in.ly);
+    sign[l] = std::cos(2 * std::numbers::pi * y / in.ly) > 0 ? 1.0 : -1.0;
+  }
+  double mean = 0;
+  for (double p : phi) mean += p / static_cast<double>(n);
+  const double P = 2.5;
+  in.U_face = forward_U(phi, sign, P, 0.0, in, cl);
+  in.U.resize(n);
+  for (std::size_t l = 0; l < n; ++l) in.U[l] = 0.5 * (in.U_face[l] + in.U_face[(l + n - 1) % n]);
+  in.sign = sign;
+  in.phi_bar = mean;
+  auto max_phi_error = [&](const PredictResult& r) {
+    double e = 0;
+    for (std::size_t l = 0; l < n; ++l) e = std::max(e, std::abs(r.phi[l] - phi[l]));
+    return e;
+  };
+  const auto good = predict_profiles(in, cl);
+  EXPECT_LT(good.residual, 1e-9);
+  EXPECT_LT(max_phi_error(good), 1e-7);
+  EXPECT_NEAR(good.P, P, 1e-6 * P);
+  // l_d = 1 converges too, to a profile 70 % of the bump amplitude off, P 40 % high
+  in.drag_length = 1.0;
+  const auto bad = predict_profiles(in, cl);
+  EXPECT_LT(bad.residual, 1e-9);
+  EXPECT_GT(max_phi_error(bad), 0.25 * 0.02);
+  EXPECT_GT(bad.P / P - 1, 0.2);
 }

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
 
 #include "error.hpp"
+#include "h5/h5.hpp"
 #include "profile_average.hpp"
 #include "profile_io.hpp"
 #include "profiles.hpp"
@@ -114,6 +116,18 @@ TEST(Profiles, KnownFieldsGiveExactProfiles) {
   read_profiles_h5(tmp("densus_an_layered.profiles.h5"), back, binfo);
   EXPECT_EQ(back.J.value, r.J.value);
   EXPECT_EQ(binfo.flow, "sinusoidal");
+  // l_d from the radii (all 0.3 here: <a^3>/(a^2 <a>) = 0.09 with a = 1), kept in the file;
+  // a file without it reads as NaN with a note saying so
+  EXPECT_NEAR(r.drag_length, 0.09, 1e-12);
+  EXPECT_NEAR(back.drag_length, 0.09, 1e-12);
+  {
+    densus::h5::File f(tmp("densus_an_layered.profiles.h5"), densus::h5::File::Mode::read_write);
+    H5Adelete(f.root().id(), "drag_length");
+  }
+  read_profiles_h5(tmp("densus_an_layered.profiles.h5"), back, binfo);
+  EXPECT_TRUE(std::isnan(back.drag_length));
+  EXPECT_NE(std::find(binfo.notes.begin(), binfo.notes.end(), std::string(kNoDragLength)),
+            binfo.notes.end());
 }
 
 TEST(Profiles, HomogeneousRunGivesWholeBoxValues) {
@@ -222,6 +236,8 @@ TEST(Profiles, RodsByBodyAndByMember) {
   EXPECT_NEAR(rb.phi_overlap.value[0], 2 * vu / vb, 1e-12);
   EXPECT_NEAR(rb.n.value[0], 2, 1e-12);
   EXPECT_NEAR(rb.ux.value[1], 0.25, 1e-12);
+  // l_d: union volume over the drag of both members, 3 vu / (4 pi 2) = 27/32 (AR 1.5)
+  EXPECT_NEAR(rb.drag_length, 27.0 / 32, 1e-12);
   opt.particles = ParticleMode::members;
   const auto rm = compute_profiles(rr, opt, info);
   EXPECT_NEAR(rm.n.value[0], 4, 1e-12);
@@ -268,8 +284,9 @@ TEST(Profiles, SteadyStateWaitsForMigration) {
   EXPECT_GT(after, 2 * before);
   // P and mu alone: a start near 0
   const auto P = rr.observable("pressure"), mu = rr.observable("mu");
-  EXPECT_LT(std::max(mser_start(P.time, P.value).start_time, mser_start(mu.time, mu.value).start_time),
-            30.0);
+  EXPECT_LT(
+      std::max(mser_start(P.time, P.value).start_time, mser_start(mu.time, mu.value).start_time),
+      30.0);
   ProfileOptions opt;
   ProfileRunInfo info;
   (void)compute_profiles(rr, opt, info);
@@ -299,12 +316,12 @@ std::string noisy_run(const std::string& name, std::size_t n, int frames, unsign
     for (std::size_t i = 0; i < n; ++i) {
       const double y = 10 * u(g);
       f.position.insert(f.position.end(), {4 * u(g), y, 4 * u(g)});
-      f.velocity.insert(f.velocity.end(), {U0 * std::sin(2 * std::numbers::pi * y / 10) +
-                                               0.01 * z(g),
-                                           0.01 * z(g), 0.01 * z(g)});
+      f.velocity.insert(
+          f.velocity.end(),
+          {U0 * std::sin(2 * std::numbers::pi * y / 10) + 0.01 * z(g), 0.01 * z(g), 0.01 * z(g)});
       const double sxy = 0.2 + 0.05 * z(g);
-      f.stress.insert(f.stress.end(), {-1 + 0.1 * z(g), sxy, 0, sxy, -1 + 0.1 * z(g), 0, 0, 0,
-                                       -1 + 0.1 * z(g)});
+      f.stress.insert(f.stress.end(),
+                      {-1 + 0.1 * z(g), sxy, 0, sxy, -1 + 0.1 * z(g), 0, 0, 0, -1 + 0.1 * z(g)});
     }
     w.append_frame(f);
   }
@@ -327,10 +344,9 @@ ProfileInput layered_profile(const std::string& name, double U0,
 }
 
 const Column ProfileResult::*const kAllColumns[] = {
-    &ProfileResult::n,  &ProfileResult::phi,     &ProfileResult::phi_overlap,
-    &ProfileResult::ux, &ProfileResult::gammadot, &ProfileResult::du,
-    &ProfileResult::P_local, &ProfileResult::P,  &ProfileResult::mu,
-    &ProfileResult::J,  &ProfileResult::theta};
+    &ProfileResult::n,        &ProfileResult::phi, &ProfileResult::phi_overlap, &ProfileResult::ux,
+    &ProfileResult::gammadot, &ProfileResult::du,  &ProfileResult::P_local,     &ProfileResult::P,
+    &ProfileResult::mu,       &ProfileResult::J,   &ProfileResult::theta};
 }  // namespace
 
 TEST(ProfileAverage, ARunAveragedWithItselfIsThatRun) {
@@ -385,8 +401,8 @@ TEST(ProfileAverage, ConservesMass) {
     EXPECT_NEAR(r.J.value[k], std::abs(r.gammadot.value[k]) / r.box.P, 1e-12);
     EXPECT_NEAR(r.theta.value[k], r.du.value[k] / r.box.P, 1e-12);
     const double na = a.result.n.value[k] * wa, nbb = b.result.n.value[k] * wb;
-    EXPECT_NEAR(r.ux.value[k], (na * a.result.ux.value[k] + nbb * b.result.ux.value[k]) / (na + nbb),
-                1e-12);
+    EXPECT_NEAR(r.ux.value[k],
+                (na * a.result.ux.value[k] + nbb * b.result.ux.value[k]) / (na + nbb), 1e-12);
   }
   // the average survives the profile file (and is marked as one)
   const auto fn = tmp("densus_avg_m.profiles.h5");
