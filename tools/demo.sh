@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job on a small default (3-5 minutes on an idle 2-core machine once built):
+# The main job on a small default (about 3 minutes on an idle 2-core machine once built):
 #   1. set up (tools/setup.sh: apt packages, build);
 #   2. simulate at the same time, one thread each on its own core,
 #      - homogeneous simple shear (N 1000, phi 0.55, strain 8): mu, J, P against strain;
