@@ -489,7 +489,7 @@ void setup_predict(CLI::App& app) {
                   "phi estimator of --measured: overlap (default, as collapse) or centre")
       ->check(CLI::IsMember({"centre", "overlap"}));
   sub->add_option("--drag-length", args->drag_length,
-                  "l_d of the (2 l_d/(9 phi)) dmu/dy term, in units of a (spheres <a^3>/(a <a>): "
+                  "l_d of the (2 l_d/(9 phi)) dmu/dy term, in units of a (spheres <a^3>/(a^2 <a>): "
                   "1.56 for equal numbers of a and 1.4a; default: the relations' l_d from the "
                   "IH runs' radii, else --measured's, else 1 as in the paper's Eq. 22)")
       ->check(number_in(0, 100, true, false, "0 < l_d <= 100 (units of a)"));

@@ -23,8 +23,9 @@
 //   R_l  = U_{l+1/2} eta/(a P) - c - I_{l+1/2} + (2 l_d/(9 phi_{l+1/2})) (mu*_{l+1} - mu*_l)/dy
 //   I_{l+1/2} = (dy/a) sum_{k<=l} J*_k                     (particle velocity u' - c)
 //   mean(phi) = phi_bar,   sum_l J*_l = 0                   (mass; periodic u)
-// with * = times sgn(gammadot_inf(y_l)), phi_{l+1/2} the mean of its two bins, and
-// l_d = <a^3>/<a> in units of a (1 for the paper's Eq. 22). Zero net drag then holds
+// with * = times sgn(gammadot_inf(y_l)), phi_{l+1/2} the mean of its two bins, and l_d the
+// drag length of the particles (drag_length.hpp: <a^3>/(a^2 <a>) for spheres; 1, one radius a,
+// in the paper's Eq. 22). Zero net drag then holds
 // identically (it is the phi-weighted sum of the R_l) and is reported as a check.
 // phi_l = phi_min + (phi_max - phi_min) / (1 + exp(-z_l)) keeps phi in (phi_min, phi_max); the
 // system is solved by GSL's hybrid (Powell dogleg) root finder with a finite-difference Jacobian,

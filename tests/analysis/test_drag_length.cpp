@@ -1,13 +1,19 @@
-// The momentum balance's l_d from the particles (drag_length.hpp) and the measured-balance
-// check (momentum_balance.hpp) on a manufactured bidisperse balance.
+// The momentum balance's l_d from the particles (drag_length.hpp), carried from profile files
+// into the collapse result, and the measured-balance check (momentum_balance.hpp) on a
+// manufactured bidisperse balance.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "drag_length.hpp"
 #include "error.hpp"
 #include "momentum_balance.hpp"
+#include "points.hpp"
+#include "profile_io.hpp"
+#include "results_io.hpp"
 
 using namespace densus::analysis;
 
@@ -123,4 +129,38 @@ TEST(Balance, RefusesHomogeneousAndUntabulatedFlows) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--table"), std::string::npos) << e.what();
   }
+}
+
+// l_d travels from a profile file through the points of `collapse` into its result file.
+TEST(DragLength, CarriedFromProfilesIntoTheCollapseResult) {
+  auto r = manufactured_profile(1.56);
+  const std::size_t nb = r.y.size();
+  for (Column* c :
+       {&r.n, &r.phi_overlap, &r.gammadot, &r.du, &r.P_local, &r.P, &r.mu, &r.J, &r.theta}) {
+    c->value.assign(nb, 0.5);
+    c->error.assign(nb, 0.01);
+  }
+  r.drag_length = drag_length_spheres(bidisperse(10), 1.0);
+  ProfileRunInfo info;
+  info.flow = "sinusoidal";
+  info.kappa = 0.05;
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto fn = (dir / (std::to_string(::getpid()) + "_densus_ld.profiles.h5")).string();
+  write_profiles_h5(fn, r, info);
+  const auto set = load_points({fn}, PhiEstimator::overlap);
+  ASSERT_EQ(set.drag_length.size(), 1u);
+  EXPECT_NEAR(set.drag_length[0], 1.56, 1e-12);
+  const auto choice = common_drag_length(set.drag_length_runs, set.drag_length);
+  CollapseOutput c;
+  c.system = "spheres";
+  c.points = set.points;
+  c.drag_length = choice.value;
+  c.drag_length_source = choice.source;
+  const auto cn = (dir / (std::to_string(::getpid()) + "_densus_ld.collapse.h5")).string();
+  write_collapse_h5(cn, c);
+  const auto back = read_collapse_h5(cn);
+  EXPECT_NEAR(back.drag_length, 1.56, 1e-12);
+  EXPECT_EQ(back.drag_length_source, "the particles' radii of 1 inhomogeneous run");
+  std::filesystem::remove(fn);
+  std::filesystem::remove(cn);
 }
