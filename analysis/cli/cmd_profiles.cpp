@@ -2,11 +2,13 @@
 // With several inputs (run files, or profile files written by this command), the profile of
 // their state point averaged over the runs (profile_average.hpp), e.g. over seeds.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numeric>
 #include <system_error>
 #include <vector>
 
@@ -81,17 +83,38 @@ void print_summary(const densus::analysis::ProfileResult& r,
               info.flow.c_str());
   if (n == 0) return;
   const auto& phi = r.phi.value;
+  const auto& err = r.phi.error;
   const std::size_t hi = arg_max(n, [&](std::size_t k) { return phi[k]; });
   const std::size_t lo = arg_max(n, [&](std::size_t k) { return -phi[k]; });
   const std::size_t mu_max = arg_max(n, [&](std::size_t k) {
     return std::isfinite(r.mu.value[k]) ? std::abs(r.mu.value[k]) : -1.0;
   });
-  const double amp_err = std::hypot(r.phi.error[hi], r.phi.error[lo]);
+  // Migration: mean phi of the quarter of the bins sheared least minus that of the quarter
+  // sheared most (measured |du_x/dy|), the contrast shear-induced migration builds; a
+  // max - min would pick up the scatter of single bins instead.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    return std::abs(r.gammadot.value[i]) < std::abs(r.gammadot.value[j]);
+  });
+  const std::size_t q = std::max<std::size_t>(1, n / 4);
+  auto quarter_mean = [&](std::size_t first, double& e) {
+    double sum = 0, var = 0;
+    for (std::size_t k = first; k < first + q; ++k) {
+      sum += phi[order[k]];
+      var += err[order[k]] * err[order[k]];
+    }
+    e = std::sqrt(var) / static_cast<double>(q);
+    return sum / static_cast<double>(q);
+  };
+  double e_quiet = 0, e_sheared = 0;
+  const double quiet = quarter_mean(0, e_quiet), sheared = quarter_mean(n - q, e_sheared);
   std::printf(
-      "profiles: phi from %.4f (y = %.3g) to %.4f (y = %.3g), migration phi_max - phi_min = "
-      "%.4f +- %.2g; max |mu| = %.4g +- %.2g at y = %.3g\n",
-      phi[lo], r.y[lo], phi[hi], r.y[hi], phi[hi] - phi[lo], amp_err, std::abs(r.mu.value[mu_max]),
-      r.mu.error[mu_max], r.y[mu_max]);
+      "profiles: migration: phi %.4f in the quarter of the bins sheared least, %.4f in the "
+      "quarter sheared most: contrast %+.4f +- %.2g; phi from %.4f (y = %.3g) to %.4f (y = "
+      "%.3g); max |mu| = %.4g +- %.2g at y = %.3g\n",
+      quiet, sheared, quiet - sheared, std::hypot(e_quiet, e_sheared), phi[lo], r.y[lo], phi[hi],
+      r.y[hi], std::abs(r.mu.value[mu_max]), r.mu.error[mu_max], r.y[mu_max]);
   // the measured momentum balance (`balance`): a coarse-graining or unit error shows here
   if (info.flow == "tabulated") {
     std::printf("balance: tabulated flow: run `densus-analyze balance PROFILE --table U.csv`\n");

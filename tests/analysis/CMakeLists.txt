@@ -36,10 +36,12 @@ cli_test(profiles "wrote .*sinus.profiles.h5" profiles ${CLI_DIR}/sinus.h5
 cli_test(homogeneous "J = " profiles ${CLI_DIR}/shear.h5 -o ${CLI_DIR}/shear.profiles.h5)
 # A sinusoidal run's summary: the migration and max |mu| from the profiles, no box mu or J
 # (sigma_xy changes sign across the box).
-cli_test(summary_sinusoidal "no box mu or J: sinusoidal flow.*\nprofiles: phi from .*migration phi_max - phi_min = [0-9.]+ .*max \\|mu\\| = "
+cli_test(summary_sinusoidal "no box mu or J: sinusoidal flow.*\nprofiles: migration: phi [0-9.]+ in the quarter of the bins sheared least, [0-9.]+ in the quarter sheared most: contrast [-+][0-9.]+ .*max \\|mu\\| = "
   profiles ${CLI_DIR}/sinus.h5 -o ${CLI_DIR}/sinus_summary.profiles.h5)
 set_tests_properties(analysis_cli_summary_sinusoidal PROPERTIES FAIL_REGULAR_EXPRESSION
   "mu = |J = ")
+cli_test(plot_rheology "wrote .*shear_rheology.svg" plot rheology ${CLI_DIR}/shear.h5
+  -o ${CLI_DIR}/shear_rheology)
 cli_test(foreign "not an HDF5 file" profiles ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
 cli_test(foreign_h5 "not an H5MD run file" profiles ${CLI_DIR}/foreign.h5)
 cli_test(truncated "not an HDF5 file \\(or is truncated\\)|damaged|truncated" profiles
