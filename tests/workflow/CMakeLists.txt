@@ -8,7 +8,7 @@ endif()
 set(WF ${CMAKE_SOURCE_DIR}/workflow)
 set(WF_BIN ${CMAKE_CURRENT_BINARY_DIR})
 set(WF_PATHS analyze=${CMAKE_BINARY_DIR}/analysis/densus-analyze pythonpath=${CMAKE_BINARY_DIR}/python)
-foreach(cfg tiny small paper)
+foreach(cfg tiny small paper paper_xs)
   add_test(NAME workflow_dry_run_${cfg}
     COMMAND ${SNAKEMAKE} --dry-run --cores 2 --snakefile ${WF}/Snakefile
       --configfile ${WF}/config/${cfg}.yaml --config ${WF_PATHS}
