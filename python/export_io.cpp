@@ -3,6 +3,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "core/sanity_check.hpp"
 #include "core/scene.hpp"
 #include "forces/pair_forces.hpp"
@@ -68,29 +70,50 @@ void export_io(py::module_& m) {
   py::class_<SanityCheck, Engine, std::shared_ptr<SanityCheck>>(
       m, "SanityCheck",
       "Stops the run (BlowUpError naming the step, particle or pair and the likely cause) "
-      "when a position, velocity, force or torque is not finite, a pair of `pairs` overlaps "
-      "by more than max_overlap a', or a particle Stokes number exceeds stokes_factor x the "
-      "nominal one. Place it after the force engines.")
-      .def(py::init<std::shared_ptr<const PairForces>, double, double>(),
+      "when a position, velocity, force or torque is not finite, a pair of the scene's "
+      "neighbour list overlaps by more than max_overlap a' (check_overlaps), or a particle "
+      "Stokes number exceeds stokes_factor x the nominal one. Place it after the force "
+      "engines. check_overlaps defaults to whether `pairs` is given (the form of old scripts: "
+      "any PairForces turns the overlap check on; the list is the scene's).")
+      .def(py::init([](std::shared_ptr<const PairForces> pairs, double max_overlap,
+                       double stokes_factor, std::optional<bool> check_overlaps) {
+             return std::make_shared<SanityCheck>(check_overlaps.value_or(pairs != nullptr),
+                                                  max_overlap, stokes_factor);
+           }),
            py::arg("pairs") = nullptr, py::arg("max_overlap") = 0.1,
-           py::arg("stokes_factor") = 100.0)
+           py::arg("stokes_factor") = 100.0, py::kw_only(), py::arg("check_overlaps") = py::none())
       .def_property_readonly("scans", &SanityCheck::scans,
                              "full scans of the pair list so far (the rest skipped by a bound)");
 
+  m.def(
+      "save_checkpoint",
+      [](const Scene& scene, const std::string& filename) { save_checkpoint(scene, filename); },
+      py::arg("scene"), py::arg("filename"),
+      "Atomically writes the scene's state between two steps (with its contact springs and "
+      "squeeze impulses).");
   m.def(
       "save_checkpoint",
       [](const Scene& scene, std::shared_ptr<PairForces> pairs, const std::string& filename) {
         save_checkpoint(capture_checkpoint(scene, pairs.get()), filename);
       },
       py::arg("scene"), py::arg("pairs"), py::arg("filename"),
-      "Atomically writes the state between two steps (with the contact springs of `pairs`).");
+      "The form of old scripts: `pairs` is not needed (the scene holds the per-pair state); "
+      "None leaves the contact springs and squeeze impulses out.");
+  m.def(
+      "restore_checkpoint",
+      [](Scene& scene, const std::string& filename) { restore_checkpoint(scene, filename); },
+      py::arg("scene"), py::arg("filename"),
+      "Restores a checkpoint into a scene built with the same particles (and its contact "
+      "springs and squeeze impulses into the scene's neighbour list).");
   m.def(
       "restore_checkpoint",
       [](Scene& scene, std::shared_ptr<PairForces> pairs, const std::string& filename) {
         restore_checkpoint(load_checkpoint(filename), scene, pairs.get());
       },
       py::arg("scene"), py::arg("pairs"), py::arg("filename"),
-      "Restores a checkpoint into a scene built with the same particles.");
+      "The form of old scripts: `pairs` is not needed (the scene holds the per-pair state); "
+      "None restores without the contact springs and squeeze impulses (a scene that has not "
+      "run yet then starts with none).");
 
   py::class_<Packing>(m, "Packing")
       .def_readonly("box", &Packing::box)

@@ -21,9 +21,12 @@ class Engine {
   virtual bool wants_particle_stress(const Scene&) const { return false; }
   // Engines that apply forces add their stability limits.
   virtual void add_time_step_limits(const Scene&, TimeStepLimits&) const {}
+  // The engine is about to run on `scene` (Scene::attach_engines): an engine that keeps its
+  // state in the scene (PairForces: the per-pair state) makes it its own here.
+  virtual void attach(Scene& /*scene*/) {}
   // The scene's particles were reordered (Scene::reorder): the particle that was at index i
-  // is now at new_index[i]. Engines that keep per-particle or per-pair state between steps
-  // remap it here.
+  // is now at new_index[i]. Engines that keep per-particle state of their own between steps
+  // remap it here (the scene's per-pair state is relabelled by the scene).
   virtual void reorder_particles(const std::vector<Index>& /*new_index*/) {}
 };
 

@@ -7,7 +7,6 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
-#include "forces/pair_forces.hpp"
 
 namespace densus {
 
@@ -21,9 +20,8 @@ std::string vec(const Vec3& v) {
 }
 }  // namespace
 
-SanityCheck::SanityCheck(std::shared_ptr<const PairForces> pairs, double max_overlap,
-                         double stokes_factor)
-    : pairs_(std::move(pairs)), max_overlap_(max_overlap), stokes_factor_(stokes_factor) {
+SanityCheck::SanityCheck(bool check_overlaps, double max_overlap, double stokes_factor)
+    : check_overlaps_(check_overlaps), max_overlap_(max_overlap), stokes_factor_(stokes_factor) {
   require(std::isfinite(max_overlap) && max_overlap > 0 && max_overlap < 1, "max_overlap",
           max_overlap, "in (0, 1) (fraction of a')");
   require(std::isfinite(stokes_factor) && stokes_factor > 1, "stokes_factor", stokes_factor,
@@ -89,11 +87,11 @@ void SanityCheck::apply(Scene& scene) {
   }
   // Overlaps. The last drift moved two particles apart or together by at most
   // dt (|u_i - U_i| + |u_j - U_j| + |U_i - U_j|) <= dt (2 max slip + 2 a_max max shear rate)
-  // (p.v holds the drift velocity): the pair loop's list is scanned only once that bound,
+  // (p.v holds the drift velocity): the scene's neighbour list is scanned only once that bound,
   // summed since the last scan (x2 for rigid bodies' rotation), may have used up the
   // smallest distance to the limit then. Exact detection within the step, at a fraction of
   // the cost of a scan every step.
-  if (pairs_) {
+  if (check_overlaps_) {
     budget_ -= 2 * scene.dt() * (2 * std::sqrt(max_slip2) + 2 * a_max * rate);
     if (budget_ <= 0) scan_overlaps(scene, dt_cause);
   }
@@ -101,7 +99,7 @@ void SanityCheck::apply(Scene& scene) {
 
 void SanityCheck::scan_overlaps(const Scene& scene, const std::string& dt_cause) {
   const Particles& p = scene.particles;
-  const auto& nl = pairs_->neighbours();
+  const auto& nl = scene.pair_state().list();
   const auto& off = nl.offsets();
   const auto& partners = nl.partners();
   double a_min = std::numeric_limits<double>::infinity();

@@ -4,14 +4,14 @@
 // a run that is not stopped ends in NaN after a few hundred steps and writes garbage until
 // then). It checks
 //   - every position, velocity, angular velocity, force and torque is finite;
-//   - no pair of the pair loop's neighbour list overlaps by more than max_overlap a'
+//   - with check_overlaps, no pair of the scene's neighbour list (Scene::pair_state) overlaps
+//     by more than max_overlap a'
 //     (a' = min(a_i, a_j), SPEC §2; stiff contacts keep overlaps near 1e-3 a');
 //   - the particle Stokes number rho a_i |u_i - U(r_i)| / eta stays below stokes_factor times
 //     the run's nominal St = rho gammadot a^2 / eta (slip speeds of order gammadot a).
 // A failure throws BlowUp naming the step, the particle or pair and the likely cause.
 #pragma once
 
-#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -19,8 +19,6 @@
 #include "core/types.hpp"
 
 namespace densus {
-
-class PairForces;
 
 class BlowUp : public std::runtime_error {
  public:
@@ -33,7 +31,7 @@ class BlowUp : public std::runtime_error {
 
 class SanityCheck final : public Engine {
  public:
-  explicit SanityCheck(std::shared_ptr<const PairForces> pairs = nullptr, double max_overlap = 0.1,
+  explicit SanityCheck(bool check_overlaps = false, double max_overlap = 0.1,
                        double stokes_factor = 100.0);
   std::string name() const override { return "SanityCheck"; }
   void apply(Scene& scene) override;
@@ -44,7 +42,7 @@ class SanityCheck final : public Engine {
   [[noreturn]] void fail(const Scene& scene, const std::string& what,
                          const std::string& cause) const;
   void scan_overlaps(const Scene& scene, const std::string& dt_cause);
-  std::shared_ptr<const PairForces> pairs_;
+  bool check_overlaps_;
   double max_overlap_, stokes_factor_;
   double budget_ = 0;  // lower bound of the distance of every pair to the overlap limit
   long scans_ = 0;

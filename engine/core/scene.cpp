@@ -81,7 +81,12 @@ void Scene::reorder(const std::vector<Index>& order) {
   }
   particles.permute(order);
   for (Index b = 0; b < bodies.size(); ++b) bodies.first[b] = first[b];
+  pair_state_.p->list().permute(new_index);
   for (const auto& e : engines) e->reorder_particles(new_index);
+}
+
+void Scene::attach_engines() {
+  for (const auto& e : engines) e->attach(*this);
 }
 
 void Scene::sort_particles() {

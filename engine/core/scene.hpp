@@ -8,6 +8,7 @@
 #include "core/box.hpp"
 #include "core/engine.hpp"
 #include "core/flow.hpp"
+#include "core/pair_state.hpp"
 #include "core/particles.hpp"
 
 namespace densus {
@@ -42,6 +43,17 @@ class Scene {
   std::vector<std::shared_ptr<Engine>> engines;
   PairSums sums;  // of the last step
 
+  // The per-pair state (neighbour list, contact springs, squeeze impulses; core/pair_state.hpp)
+  // is the scene's: a copy of the scene copies it, and a checkpoint needs nothing else.
+  PairState& pair_state() { return *pair_state_.p; }
+  const PairState& pair_state() const { return *pair_state_.p; }
+  // The same object, for engines that refer to the state of the scene they last ran on. It
+  // keeps its address when the scene is moved.
+  std::shared_ptr<PairState> pair_state_ptr() const { return pair_state_.p; }
+  // Lets every engine take its part of the scene's state before a step (Engine::attach);
+  // restore_checkpoint calls it before it puts the per-pair state back.
+  void attach_engines();
+
   const Flow& flow() const { return *flow_; }
   std::shared_ptr<Flow> flow_ptr() const { return flow_; }
   double eta() const { return eta_; }
@@ -57,7 +69,8 @@ class Scene {
   bool particle_stress_requested() const { return want_stress_; }
 
   // Reorders the particles (new index k <- old order[k]; rigid-body members must stay
-  // contiguous and in order) and tells every engine. Particles::id follows the particles.
+  // contiguous and in order), relabels the per-pair state and tells every engine. Particles::id
+  // follows the particles.
   void reorder(const std::vector<Index>& order);
   // Sorts the particles in spatial order (core/spatial_order.hpp) now.
   void sort_particles();
@@ -83,6 +96,19 @@ class Scene {
 
  private:
   void step_once();
+  // On the heap so that engines can hold on to it; copies of the scene get their own.
+  struct OwnedPairState {
+    std::shared_ptr<PairState> p = std::make_shared<PairState>();
+    OwnedPairState() = default;
+    OwnedPairState(const OwnedPairState& o) : p(std::make_shared<PairState>(*o.p)) {}
+    OwnedPairState& operator=(const OwnedPairState& o) {
+      if (this != &o) p = std::make_shared<PairState>(*o.p);
+      return *this;
+    }
+    OwnedPairState(OwnedPairState&&) = default;
+    OwnedPairState& operator=(OwnedPairState&&) = default;
+  };
+  OwnedPairState pair_state_;
   std::shared_ptr<Flow> flow_;
   double eta_, rho_;
   double dt_ = 0;

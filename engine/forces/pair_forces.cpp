@@ -9,11 +9,21 @@ namespace densus {
 
 PairForces::PairForces(std::optional<LubricationParams> lubrication,
                        std::optional<ContactParams> contact, double skin)
-    : lub_(lubrication), contact_(contact), list_(skin, 0.0), batch_(lubrication, contact) {
+    : lub_(lubrication), contact_(contact), batch_(lubrication, contact) {
   if (lub_) lub_->validate();
   if (contact_) contact_->validate();
   // The list reaches as far as the farthest law (contact alone needs only touching pairs).
-  list_ = NeighbourList(skin, max_reach(lubrication_law(), contact_law()));
+  state_ = std::make_shared<PairState>(
+      key_, NeighbourList(skin, max_reach(lubrication_law(), contact_law())));
+}
+
+void PairForces::attach(Scene& scene) {
+  if (state_.get() == &scene.pair_state()) return;
+  // A scene whose per-pair state is another engine's (or nobody's) takes this engine's list
+  // with its springs, as the engine's own list went with it before the scene held it; a copy
+  // of a scene this engine ran on keeps its own.
+  if (scene.pair_state().owner() != key_) scene.pair_state() = *state_;
+  state_ = scene.pair_state_ptr();
 }
 
 std::optional<LubricationLaw> PairForces::lubrication_law() const {
@@ -26,8 +36,10 @@ std::optional<HookeanContactLaw> PairForces::contact_law() const {
   return HookeanContactLaw{*contact_, (squeeze_split_ && lub_) ? contact_dt_factor_ : 1.0};
 }
 
-void PairForces::update_neighbours(const Scene& scene) {
-  if (list_.needs_rebuild(scene.particles, scene.box)) list_.build(scene.particles, scene.box);
+void PairForces::update_neighbours(Scene& scene) {
+  attach(scene);
+  NeighbourList& list = state_->list();
+  if (list.needs_rebuild(scene.particles, scene.box)) list.build(scene.particles, scene.box);
 }
 
 void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const {
@@ -50,16 +62,18 @@ void PairForces::apply(Scene& scene) {
         "LubricationSplitting ran after it last step: add it to scene.engines after the force "
         "engines and before VelocityVerlet");
   squeeze_taken_ = !(squeeze_split_ && lub_);
+  attach(scene);
+  NeighbourList& list = state_->list();
   if (fast_path_ && batch_.handles(scene)) {
     // It keeps the list up to date; split: it lists the squeeze pairs instead of the force.
-    batch_.apply(scene, list_, buf_, squeeze_split_);
+    batch_.apply(scene, list, buf_, squeeze_split_);
     return;
   }
-  update_neighbours(scene);
+  if (list.needs_rebuild(scene.particles, scene.box)) list.build(scene.particles, scene.box);
   const bool stress = scene.particle_stress_requested();
   // The registry of the built-in pair laws: each applied when its parameters are set, their
   // forces summed in this order (a new law: one more entry, docs/pair_laws.md).
-  apply_pair_laws(scene, list_, buf_, stress, lubrication_law(), contact_law());
+  apply_pair_laws(scene, list, buf_, stress, lubrication_law(), contact_law());
 }
 
 }  // namespace densus

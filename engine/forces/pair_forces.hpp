@@ -1,23 +1,27 @@
-// The pair-force engine: owns the neighbour list, the contact history (as the list's pair
-// state) and the stress sums, and applies the enabled built-in pair laws to every listed pair
-// through the generic pair loop (forces/pair_loop.hpp).
+// The pair-force engine: applies the enabled built-in pair laws to every pair of the scene's
+// neighbour list (Scene::pair_state, which it owns; the list reaches as far as its laws and
+// carries the contact history and the squeeze impulses) through the generic pair loop
+// (forces/pair_loop.hpp), and adds the stress sums.
 //
 // Pair-law registry. A pair law is a kernel plus its traits (forces/pair_law.hpp: reach,
 // velocity need, history, stress part), and the loop is instantiated for a compile-time list
 // of laws (no run-time dispatch per pair). The built-in laws are registered in one line of
 // PairForces::apply,
-//   apply_pair_laws(scene, list_, buf_, stress, lubrication_law(), contact_law());
+//   apply_pair_laws(scene, list, buf_, stress, lubrication_law(), contact_law());
 // (their order is the order in which their forces are summed). A new law is a kernel type and
 // one entry in such a list: here (with its parameters and a binding), or, without touching
 // PairForces, as `PairLawEngine<HookeanContactLaw, MyLaw>` (forces/pair_law_engine.hpp).
 // Details: docs/pair_laws.md; an example: tests/engine/test_pair_laws.cpp.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/engine.hpp"
 #include "core/neighbour_list.hpp"
+#include "core/pair_state.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
 #include "forces/pair_batch.hpp"
@@ -33,15 +37,17 @@ class PairForces final : public Engine {
   std::string name() const override { return "PairForces"; }
   void apply(Scene& scene) override;
   void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override;
-  // The contact history and warm-start impulses follow the particles.
-  void reorder_particles(const std::vector<Index>& new_index) override { list_.permute(new_index); }
+  // Makes the scene's per-pair state its own (core/pair_state.hpp).
+  void attach(Scene& scene) override;
 
   const std::optional<LubricationParams>& lubrication() const { return lub_; }
   const std::optional<ContactParams>& contact() const { return contact_; }
-  NeighbourList& neighbours() { return list_; }
-  const NeighbourList& neighbours() const { return list_; }
-  // Ensures the list is current (used before restoring a checkpoint's contact history).
-  void update_neighbours(const Scene& scene);
+  // The neighbour list of the scene it last ran on or was attached to (before that, an empty
+  // one of its own).
+  NeighbourList& neighbours() { return state_->list(); }
+  const NeighbourList& neighbours() const { return state_->list(); }
+  // Attaches to the scene and brings its list up to date.
+  void update_neighbours(Scene& scene);
 
   // Split squeeze: the loop does not apply the squeeze term but lists the lubricated pairs
   // (squeeze_pairs()) for a splitting integrator, which must run later in the same step and
@@ -71,7 +77,8 @@ class PairForces final : public Engine {
  private:
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
-  NeighbourList list_;
+  std::uint64_t key_ = PairState::new_owner();  // owner key of the per-pair state it uses
+  std::shared_ptr<PairState> state_;
   PairLoopBuffers buf_;  // per-range buffers and the squeeze pairs
   bool squeeze_split_ = false;
   double contact_dt_factor_ = 1.0;

@@ -244,8 +244,8 @@ void LubricationSplitting::apply(Scene& scene) {
     }
   }
   const bool implicit = scheme_ == Scheme::Implicit;
-  auto& warm = pairs_->neighbours().pair_impulse();
-  auto& warm_before = pairs_->neighbours().pair_impulse_before();
+  auto& warm = scene.pair_state().list().pair_impulse();
+  auto& warm_before = scene.pair_state().list().pair_impulse_before();
 
   // Runs fn(begin, end, forward) on the pairs of every block, colour by colour (in reverse
   // for a backward pass); the blocks of one colour are shared among the threads.

@@ -19,7 +19,8 @@
 //    pair; in a network of plateau pairs the passes converge slowly, and an unconverged
 //    solve is too soft a squeeze (measured: 2 passes from zero overestimate the contact number
 //    by 30 % at dt 1.2e-3). So the passes start from the linear extrapolation of the last two
-//    steps' impulses (warm start, kept per listed pair and in checkpoints) and repeat until
+//    steps' impulses (warm start, kept per listed pair in the scene's per-pair state, and so in
+//    checkpoints) and repeat until
 //    the largest change of an impulse in a pass is below `tolerance` times the largest
 //    impulse (or max_sweeps).
 //    Backward Euler keeps the terminal velocity F/zeta of a pair pushed by a steady force

@@ -50,7 +50,8 @@ std::string previous_checkpoint_name(const std::string& filename) {
   return filename + ".prev";
 }
 
-Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
+namespace {
+Checkpoint capture(const Scene& scene, bool with_pairs) {
   Checkpoint c;
   const Particles& p = scene.particles;
   c.step = scene.step();
@@ -70,8 +71,8 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
   c.body_L = B.L;
   c.body_image = B.image;
   for (const Quat& q : B.q) c.body_q.emplace_back(q.w(), q.x(), q.y(), q.z());
-  if (pairs) {
-    const auto& nl = pairs->neighbours();
+  if (with_pairs && scene.pair_state().claimed()) {
+    const auto& nl = scene.pair_state().list();
     const auto& off = nl.offsets();
     for (Index i = 0; i + 1 < static_cast<Index>(off.size()); ++i)
       for (std::int64_t k = off[i]; k < off[i + 1]; ++k)
@@ -85,6 +86,17 @@ Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
         }
   }
   return c;
+}
+}  // namespace
+
+Checkpoint capture_checkpoint(const Scene& scene) { return capture(scene, true); }
+
+Checkpoint capture_checkpoint(const Scene& scene, const PairForces* pairs) {
+  return capture(scene, pairs != nullptr);
+}
+
+void save_checkpoint(const Scene& scene, const std::string& filename) {
+  save_checkpoint(capture_checkpoint(scene), filename);
 }
 
 void save_checkpoint(const Checkpoint& c, const std::string& filename) {
@@ -218,7 +230,8 @@ Checkpoint load_checkpoint(const std::string& filename) {
   return c;
 }
 
-void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
+namespace {
+void restore(const Checkpoint& c, Scene& scene, bool with_pairs) {
   Particles& p = scene.particles;
   if (static_cast<std::size_t>(p.size()) != c.x.size())
     throw InputError("checkpoint has " + std::to_string(c.x.size()) + " particles, the scene has " +
@@ -261,12 +274,28 @@ void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
   scene.box.set_le_offset(c.le_offset_unwrapped);
   scene.set_clock(c.step, c.time);
   scene.set_dt(c.dt);
-  if (pairs) {
-    pairs->neighbours().build(p, scene.box);
+  if (with_pairs && scene.pair_state().claimed()) {
+    NeighbourList& nl = scene.pair_state().list();
+    nl.build(p, scene.box);
     for (std::size_t k = 0; k < c.pair_i.size(); ++k)
-      pairs->neighbours().set_pair_state(c.pair_i[k], c.pair_j[k], c.pair_xi[k], c.pair_impulse[k],
-                                         c.pair_impulse_before[k]);
+      nl.set_pair_state(c.pair_i[k], c.pair_j[k], c.pair_xi[k], c.pair_impulse[k],
+                        c.pair_impulse_before[k]);
   }
+}
+}  // namespace
+
+void restore_checkpoint(const Checkpoint& c, Scene& scene) {
+  scene.attach_engines();
+  restore(c, scene, true);
+}
+
+void restore_checkpoint(Scene& scene, const std::string& filename) {
+  restore_checkpoint(load_checkpoint(filename), scene);
+}
+
+void restore_checkpoint(const Checkpoint& c, Scene& scene, PairForces* pairs) {
+  if (pairs) pairs->attach(scene);
+  restore(c, scene, pairs != nullptr);
 }
 
 }  // namespace densus

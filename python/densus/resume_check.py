@@ -63,7 +63,7 @@ def _fmt(v):
     return f"{v:.10g}" if isinstance(v, float) else repr(v)
 
 
-def restore_newest(scene, pairs, ckpt):
+def restore_newest(scene, ckpt):
     """Restores `ckpt`, or, if it cannot be read (damaged by the disk or by hand), the
     previous checkpoint `ckpt.prev` that save_checkpoint keeps (as GROMACS keeps
     state_prev.cpt); the run then recomputes a little more, to the same result."""
@@ -72,7 +72,7 @@ def restore_newest(scene, pairs, ckpt):
     from . import _densus as core
     prev = ckpt[:-3] + ".prev.h5"
     try:
-        core.restore_checkpoint(scene, pairs, ckpt)
+        core.restore_checkpoint(scene, ckpt)
         return
     except OSError as e:
         if not os.path.exists(prev):
@@ -81,7 +81,7 @@ def restore_newest(scene, pairs, ckpt):
         print(f"--resume: the checkpoint {ckpt} is damaged ({e}); using the previous one, "
               f"{prev}", file=sys.stderr)
     try:
-        core.restore_checkpoint(scene, pairs, prev)
+        core.restore_checkpoint(scene, prev)
     except OSError as e:
         raise ValueError(f"--resume: both checkpoints {ckpt} and {prev} are damaged ({e}): "
                          "start the run again without --resume") from None

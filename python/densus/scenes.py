@@ -141,8 +141,9 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
 
     Give n (spheres, or rods with rods=True; with a box aspect, e.g. (1, 5, 1) for the
     paper's 20 x 100 x 20 shape) or box.
-    Returns (scene, pairs, parameters): pairs is the PairForces engine (for checkpoints),
-    parameters every run parameter, for the output file.
+    Returns (scene, pairs, parameters): pairs is the PairForces engine (the scene holds its
+    contact springs and squeeze impulses, so checkpoints need the scene only), parameters
+    every run parameter, for the output file.
     """
     _finite_positive("shear_rate", shear_rate)
     _max_rate("shear_rate", shear_rate, shear_rate)
@@ -209,7 +210,8 @@ def output_plan(total_steps, snapshot_every, observable_every, checkpoint_every)
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
         checkpoint_every=None, resume=False, quiet=False, compress=False):
     """Runs to total `strain` (max shear rate x time), writing `out` as H5MD (closed at the
-    end; compress: lossless deflate of the per-particle series)."""
+    end; compress: lossless deflate of the per-particle series). `pairs` is not used (the
+    scene holds the per-pair state); it stays in the signature for the scripts that pass it."""
     _finite_positive("strain", strain)
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
@@ -244,7 +246,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
         from .resume_check import check_same_run, restore_newest
         check_same_run(out, dict(parameters, dt=scene.dt, snapshot_every=int(snapshot_every),
                                  observable_every=int(observable_every)))
-        restore_newest(scene, pairs, ckpt)
+        restore_newest(scene, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
                              resume=resume, compress=compress, live=True,
                              last_step=total_steps)
@@ -254,7 +256,8 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     # The blow-up check sees this step's forces before anything is written.
     # Above St = 0.01 (warned below) inertia legitimately drives overlaps past 0.1 a'.
     st_nominal = scene.rho * rate / scene.eta
-    check = core.SanityCheck(pairs, max_overlap=0.1 if st_nominal <= 0.01 else 0.2)
+    check = core.SanityCheck(max_overlap=0.1 if st_nominal <= 0.01 else 0.2,
+                             check_overlaps=True)
     scene.engines = engines[:k] + [check, writer] + engines[k:]
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
@@ -281,7 +284,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                         total_steps + 1 - scene.step, _PROGRESS_CHUNK)
             scene.run(chunk)
             if scene.step % checkpoint_every == 0 or scene.step > total_steps:
-                core.save_checkpoint(scene, pairs, ckpt)
+                core.save_checkpoint(scene, ckpt)
             if not quiet:
                 progress.update(scene)
     except BaseException as e:
@@ -291,7 +294,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
             raise
         # The bad state, for a look at it; the last checkpoint (good) is left alone.
         diag = out + ".blowup.h5"
-        core.save_checkpoint(scene, pairs, diag)
+        core.save_checkpoint(scene, diag)
         kept = f"the last good checkpoint {ckpt} is kept" if os.path.exists(ckpt) else \
             "there is no checkpoint yet"
         raise core.BlowUpError(f"{e}. State of that step written to {diag}; {kept}") from None

@@ -2,6 +2,7 @@
 // bad input fails with a clear message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "helpers.hpp"
@@ -37,6 +38,50 @@ TEST(RunControl, CheckpointRestoreContinuesExactly) {
     EXPECT_NEAR((ref.scene.particles.x[i] - second.scene.particles.x[i]).norm(), 0, 1e-9);
     EXPECT_NEAR((ref.scene.particles.v[i] - second.scene.particles.v[i]).norm(), 0, 1e-9);
   }
+}
+
+// The scene alone is the whole state: its checkpoint holds the springs and impulses that the
+// form with the pair engine held, and restoring it needs no pair engine beside the scene.
+TEST(RunControl, CheckpointNeedsOnlyTheScene) {
+  auto first = test::sheared_packing(150, 0.58, 0.3, 0.05, 4, true, "implicit");
+  first.scene.run(500);
+  const Checkpoint old_form = capture_checkpoint(first.scene, first.pairs.get());
+  const Checkpoint c = capture_checkpoint(first.scene);
+  ASSERT_GT(c.pair_i.size(), 0u);
+  EXPECT_EQ(c.pair_i, old_form.pair_i);
+  EXPECT_EQ(c.pair_j, old_form.pair_j);
+  EXPECT_EQ(c.pair_xi, old_form.pair_xi);
+  EXPECT_EQ(c.pair_impulse, old_form.pair_impulse);
+  EXPECT_EQ(c.pair_impulse_before, old_form.pair_impulse_before);
+  EXPECT_TRUE(capture_checkpoint(first.scene, nullptr).pair_i.empty());
+  const auto fn = test::unique_temp_path("densus_ckpt_scene_test.h5");
+  save_checkpoint(first.scene, fn);
+  auto a = test::sheared_packing(150, 0.58, 0.3, 0.05, 4, true, "implicit");
+  auto b = test::sheared_packing(150, 0.58, 0.3, 0.05, 4, true, "implicit");
+  restore_checkpoint(a.scene, fn);
+  restore_checkpoint(load_checkpoint(fn), b.scene, b.pairs.get());
+  std::filesystem::remove(fn);
+  EXPECT_EQ(a.pairs->neighbours().pair_impulse(), b.pairs->neighbours().pair_impulse());
+  a.scene.run(200);
+  b.scene.run(200);
+  for (Index i = 0; i < a.scene.particles.size(); ++i) {
+    EXPECT_EQ(a.scene.particles.x[i], b.scene.particles.x[i]);
+    EXPECT_EQ(a.scene.particles.v[i], b.scene.particles.v[i]);
+  }
+}
+
+// A copy of a scene has its own per-pair state: running the copy leaves the springs of the
+// original as they were.
+TEST(RunControl, SceneCopyHasItsOwnPairState) {
+  auto sys = test::sheared_packing(150, 0.58, 0.3, 0.05, 4);
+  sys.scene.run(2000);
+  const std::vector<Vec3> springs = sys.scene.pair_state().list().pair_state();
+  ASSERT_TRUE(std::any_of(springs.begin(), springs.end(),
+                          [](const Vec3& xi) { return xi.squaredNorm() > 0; }));
+  Scene copy = sys.scene;
+  copy.run(50);
+  EXPECT_EQ(sys.scene.pair_state().list().pair_state(), springs);
+  EXPECT_NE(copy.pair_state().list().pair_state(), springs);
 }
 
 TEST(RunControl, BadInputIsRejectedWithItsName) {

@@ -1,4 +1,5 @@
 """The pybind11 module: numpy views, scene building, input errors."""
+import h5py
 import numpy as np
 import pytest
 
@@ -117,3 +118,37 @@ def test_fast_pair_loop_is_the_default_and_matches_the_generic_one():
     assert fast_obs.pressure == pytest.approx(gen_obs.pressure, rel=1e-7)
     assert fast_obs.shear_stress == pytest.approx(gen_obs.shear_stress, rel=1e-7)
     assert np.max(np.abs(fast_x - gen_x)) < 1e-8
+
+
+def test_checkpoint_needs_only_the_scene(tmp_path):
+    # The scene holds the contact springs and squeeze impulses: its checkpoint is the one the
+    # form with the pair engine writes, and restores the same run.
+    scene, pairs, _ = scenes.shear_scene(phi=0.55, mu_p=0.2, shear_rate=0.01, n=80, seed=3)
+    scene.run(300)
+    new, old = str(tmp_path / "new.h5"), str(tmp_path / "old.h5")
+    densus.save_checkpoint(scene, new)
+    densus.save_checkpoint(scene, pairs, old)
+    with h5py.File(new, "r") as a, h5py.File(old, "r") as b:
+        assert len(a["checkpoint/contact_pairs"]) > 0
+        for name in a["checkpoint"]:
+            np.testing.assert_array_equal(a["checkpoint"][name][...], b["checkpoint"][name][...])
+    runs = []
+    for restore in (lambda s, p: densus.restore_checkpoint(s, new),
+                    lambda s, p: densus.restore_checkpoint(s, p, old)):
+        s, p, _ = scenes.shear_scene(phi=0.55, mu_p=0.2, shear_rate=0.01, n=80, seed=3)
+        restore(s, p)
+        s.run(100)
+        runs.append(np.array(s.particles.x))
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_sanity_check_overlaps_without_the_pair_engine():
+    box = densus.Box(10.0, 10.0, 10.0)
+    scene = densus.Scene(box, densus.SimpleShear(0.01, 10.0))
+    scene.particles.add([5.0, 5.0, 5.0], 1.0, 1.0, 0)
+    scene.particles.add([5.0 + 2.0 - 0.15, 5.0, 5.0], 1.4, 1.0, 1)
+    pairs = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
+    scene.engines = [pairs, densus.SanityCheck(check_overlaps=True), densus.VelocityVerlet()]
+    scene.choose_time_step()
+    with pytest.raises(densus.BlowUpError, match=r"pair \(0, 1\) overlaps"):
+        scene.run(1)
