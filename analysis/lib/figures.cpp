@@ -353,7 +353,7 @@ Figure figure_rheology(const RunReader& run) {
   const auto& prm = run.parameters();
   std::string src = run.filename();
   if (const auto k = src.find_last_of('/'); k != std::string::npos) src = src.substr(k + 1);
-  f.title = "Box averages of " + src + " (" + prm.flow() + "; dashed: steady from)";
+  f.title = "Box averages of " + src + " (" + prm.flow() + "; dashed line: steady state starts)";
   // x: strain (the imposed shear rate, or the largest one of an inhomogeneous flow, x time)
   double rate = prm.number("shear_rate", NAN);
   if (!(rate > 0)) rate = prm.number("max_shear_rate", NAN);
