@@ -25,7 +25,9 @@ add_library(densus_analysis STATIC
   lib/collapse.cpp
   lib/predict.cpp
   lib/predict_bands.cpp
+  lib/calibration_weighting.cpp
   lib/closure_calibration.cpp
+  lib/closure_check.cpp
   lib/closure_weights.cpp
   lib/plot_gnuplot.cpp
   lib/figures.cpp

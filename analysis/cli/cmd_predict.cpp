@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "closure_calibration.hpp"
+#include "closure_check.hpp"
 #include "error.hpp"
 #include "option_checks.hpp"
 #include "predict.hpp"
@@ -24,6 +25,8 @@ struct PredictArgs {
   std::size_t nbins = 0, bands = 40;
   bool allow_unconstrained = false;
   std::string calibrate = "yes", closure_table;
+  std::string calibration_weights =
+      densus::analysis::calibration_weighting_name(densus::analysis::kDefaultCalibrationWeighting);
   bool probe = false;  // only solve (no bands, no output, no warnings): see coarser_bins_note
 };
 
@@ -224,6 +227,7 @@ double run_predict(const PredictArgs& a) {
     bool largest_root = false;
     ClosureMode mode = ClosureMode::automatic;
     ClosureScatter scatter;
+    std::vector<IntervalCheck> check;
   };
   auto solve_with = [&](bool calibrated, ClosureMode cmode) {
     Attempt at;
@@ -232,16 +236,17 @@ double run_predict(const PredictArgs& a) {
     auto& an = at.notes;
     at.laws = fitted;
     if (calibrated) {
-      at.cal = calibrate_closure(fitted, col.points, sys, cmode, col.phi_JH, a.blend);
+      at.cal = calibrate_closure(fitted, col.points, sys, cmode, col.phi_JH, a.blend,
+                                 parse_calibration_weighting(a.calibration_weights));
       const auto& cal = at.cal;
       at.laws = cal.laws;
       an.push_back("closure calibrated on " + std::to_string(cal.after.n) + " IH points (" +
-                   std::to_string(cal.n_parameters) + " parameters, " +
-                   std::to_string(cal.iterations) + " iterations, " + cal.message +
-                   "): RMS ln(closure/data) J " + format_number(cal.before.rms_lnJ) + " -> " +
-                   format_number(cal.after.rms_lnJ) + ", mu " + format_number(cal.before.rms_lnmu) +
-                   " -> " + format_number(cal.after.rms_lnmu) + ", Theta_s " +
-                   format_number(cal.before.rms_lntheta) + " -> " +
+                   a.calibration_weights + " weights, " + std::to_string(cal.n_parameters) +
+                   " parameters, " + std::to_string(cal.iterations) + " iterations, " +
+                   cal.message + "): RMS ln(closure/data) J " + format_number(cal.before.rms_lnJ) +
+                   " -> " + format_number(cal.after.rms_lnJ) + ", mu " +
+                   format_number(cal.before.rms_lnmu) + " -> " + format_number(cal.after.rms_lnmu) +
+                   ", Theta_s " + format_number(cal.before.rms_lntheta) + " -> " +
                    format_number(cal.after.rms_lntheta));
     } else {
       an.push_back("closure from the collapse's master curves as fitted (not calibrated)");
@@ -253,6 +258,7 @@ double run_predict(const PredictArgs& a) {
       choose_root_rule(cl, col.points);
     at.largest_root = cl.largest_root();
     at.cons = closure_lnJ_rms(cl, col.points, &at.n_cons);
+    at.check = closure_interval_check(cl, col.points, col.phi_JH);
     at.start = a.start;
     cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
     at.scatter = closure_scatter(cl, col.points);
@@ -418,9 +424,11 @@ double run_predict(const PredictArgs& a) {
   else
     write_csv(a.output + ".csv", {"y", "U", "phi", "J", "mu", "Theta_s"},
               {r.y, r.U, r.phi, r.J, r.mu, r.theta});
-  const auto text = prediction_text(out);
+  write_interval_check_csv(a.output + "_closure_check.csv", at.check);
+  const auto text = prediction_text(out) + interval_check_text(at.check);
   write_text(a.output + ".txt", text);
-  std::cout << text << "wrote " << a.output << ".{h5,csv,txt}\n";
+  std::cout << text << "wrote " << a.output << ".{h5,csv,txt} and " << a.output
+            << "_closure_check.csv\n";
   return out.result.P;
 }
 
@@ -508,6 +516,12 @@ void setup_predict(CLI::App& app) {
                   "refit the closure's master curves together on the IH points, the collapse "
                   "fits as priors (default yes; no: the collapse fits as they are)")
       ->check(CLI::IsMember({"yes", "no"}));
+  sub->add_option("--calibration-weights", args->calibration_weights,
+                  "how the calibration weighs the points: phi-intervals (default: each phi "
+                  "interval of 0.02 the same weight), bins (each IH bin 1), errors (each point "
+                  "its inverse log variance), with-homogeneous (H and IH points, each set the "
+                  "same total weight)")
+      ->check(CLI::IsMember(densus::analysis::calibration_weighting_names()));
   sub->add_option("--closure-table", args->closure_table,
                   "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,

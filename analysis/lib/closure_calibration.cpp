@@ -119,8 +119,9 @@ double f1b_closure_slope_min(const std::vector<LawFit>& laws, double max_exponen
 
 CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
                                     System system, ClosureMode mode, double phi_JH,
-                                    double blend_width) {
+                                    double blend_width, CalibrationWeighting weighting) {
   CalibrationResult out;
+  out.weighting = weighting;
   out.laws = laws;
   Closure c0(laws, system, mode, phi_JH, blend_width);
   choose_root_rule(c0, pts);
@@ -223,7 +224,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   if (ordered) out.coords[jam_f3].above = jam_f1b;
   auto apply = [&](const double* q, std::vector<LawFit>& L) { set_coords(out.coords, q, laws, L); };
   LmProblem prob;
-  prob.n_residuals = 3 * ih.size() + par.size();  // + kMonotoneGrid in the second stage
+  const auto fitted = calibration_points(pts, weighting);
+  prob.n_residuals = 3 * fitted.size() + par.size();  // + kMonotoneGrid in the second stage
   prob.max_iterations = 300;
   for (const auto& p : par)
     prob.start.push_back(p.jam || p.slope_bound
@@ -240,12 +242,13 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
     bool ok = true;
     Closure cl(work, system, mode, phi_JH, blend_width);
     cl.set_largest_root(out.largest_root);
-    for (const Point* p : ih) {
+    for (const auto& w : fitted) {
       double J, mu, th;
+      const Point* p = w.point;
       const bool e = ok && cl.eval(p->phi, J, mu, th);
-      r[m++] = e ? std::log(J / p->J) : kFailResidual;
-      r[m++] = e ? std::log(mu / p->mu) : kFailResidual;
-      r[m++] = e ? std::log(th / p->theta) : kFailResidual;
+      r[m++] = std::sqrt(w.wJ) * (e ? std::log(J / p->J) : kFailResidual);
+      r[m++] = std::sqrt(w.wmu) * (e ? std::log(mu / p->mu) : kFailResidual);
+      r[m++] = std::sqrt(w.wtheta) * (e ? std::log(th / p->theta) : kFailResidual);
     }
     for (std::size_t k = 0; k < par.size(); ++k) {
       const double v = work[par[k].law].value[par[k].index];
@@ -312,7 +315,11 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   }
   for (auto& l : out.laws)
     if (l.name == "F2" || l.name == "F3" || l.name == "F1b" || l.name == "F1a_IH")
-      l.message += "; calibrated with the closure on the IH points";
+      l.message +=
+          "; calibrated with the closure on the " +
+          std::string(weighting == CalibrationWeighting::with_homogeneous ? "H and IH points"
+                                                                          : "IH points") +
+          " (" + calibration_weighting_name(weighting) + " weights)";
   Closure c1(out.laws, system, mode, phi_JH, blend_width);
   c1.set_largest_root(out.largest_root);
   out.after = closure_fit(c1, pts);
@@ -333,9 +340,16 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   // calibration must not make the closure worse than the collapse fits it started from: on the
   // points, and where the second stage was taken also in the rises of J it penalises (the
   // collapse fits may fit the points better with a J that rises)
-  const auto objective = [&](const ClosureFit& f, const Closure& c) {
-    double o = static_cast<double>(f.n) *
-               (f.rms_lnJ * f.rms_lnJ + f.rms_lnmu * f.rms_lnmu + f.rms_lntheta * f.rms_lntheta);
+  // (the weighted sum of squares the fit minimised, on the points it fitted)
+  const auto objective = [&](const ClosureFit&, const Closure& c) {
+    double o = 0;
+    for (const auto& w : fitted) {
+      double J, mu, th;
+      const Point* p = w.point;
+      if (!c.eval(p->phi, J, mu, th)) continue;
+      const double lj = std::log(J / p->J), lm = std::log(mu / p->mu), lt = std::log(th / p->theta);
+      o += w.wJ * lj * lj + w.wmu * lm * lm + w.wtheta * lt * lt;
+    }
     if (penalised)
       for (double rise : lnJ_rises(c, edge_min, edge_all + kRiseBeyondData))
         o += kMonotoneWeight * kMonotoneWeight * rise * rise;

@@ -11,8 +11,8 @@
 // the F1b closure had no root at phi 0.54-0.56.
 //
 // Calibration refits the parameters of the closure's master curves together, so that the
-// closure itself reproduces ln J, ln mu and ln Theta_s of the inhomogeneous points (unit weights
-// in log space: the closure's own error, a factor of order e, dominates the measurement errors),
+// closure itself reproduces ln J, ln mu and ln Theta_s of the measured points in log space, each
+// point weighted as calibration_weighting.hpp says (predict: kDefaultCalibrationWeighting),
 // with each collapse fit as a Gaussian prior (value +- max(error, floor)). The prior keeps the
 // parameters the collapse constrains near their collapse values and pins the directions it
 // leaves degenerate (A0 against A1 when A1 (phi_J - phi)^e << 1 on the data). F3's phi_J^IH is
@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration_weighting.hpp"
 #include "closure_weights.hpp"
 #include "collapse.hpp"
 #include "fit_laws.hpp"
@@ -36,7 +37,14 @@
 
 namespace densus::analysis {
 
+// The weighting `predict` uses by default: the one that predicted the held-out runs of the
+// reduced-scale study best (docs/predict.md, Calibration weights). The library's default
+// argument stays `bins`, the calibration the library tests pin.
+inline constexpr CalibrationWeighting kDefaultCalibrationWeighting =
+    CalibrationWeighting::with_homogeneous;
+
 struct CalibrationResult {
+  CalibrationWeighting weighting = CalibrationWeighting::bins;
   std::vector<LawFit> laws;   // the input laws with calibrated values (and errors)
   ClosureFit before, after;   // RMS of ln(closure/data) over the IH points
   bool largest_root = false;  // root rule chosen on the uncalibrated closure, kept throughout
@@ -88,6 +96,7 @@ std::vector<LawFit> laws_at(const CalibrationResult& cal, const std::vector<doub
 
 CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::vector<Point>& pts,
                                     System system, ClosureMode mode, double phi_JH,
-                                    double blend_width);
+                                    double blend_width,
+                                    CalibrationWeighting weighting = CalibrationWeighting::bins);
 
 }  // namespace densus::analysis

@@ -1,7 +1,8 @@
 # Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
 set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
     test_predict test_predict_runs test_predict_small_v1 test_predict_small
-    test_predict_small_seeds test_closure_weights test_errors test_figures)
+    test_predict_small_seeds test_closure_weights test_calibration_weighting test_errors
+    test_figures)
 foreach(t ${DENSUS_ANALYSIS_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     add_executable(${t} ${t}.cpp)
@@ -124,10 +125,12 @@ issue11_test(predict_small_v1_optimum "prediction: sinusoidal flow.*measured P" 
 issue11_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   -o ${CLI_DIR}/i11_f1b)
+# The refusals and fall-backs below pin the calibration with one unit weight per bin
+# (--calibration-weights bins), the calibration they were found with.
 # mu_p 0.5, phi_bar 0.60 > phi_J^H: the auto blend's J(phi) has a maximum at the hand-over
 issue11_test(predict_small_v1_auto_to_f1b "solved with the F1b closure alone.*measured P" predict
   --relations ${CLI_DIR}/sv1_05.h5 --measured ${SV1}/mup0.5_IH_phi0.600.h5 --bands 0
-  -o ${CLI_DIR}/sv1_05_060)
+  --calibration-weights bins -o ${CLI_DIR}/sv1_05_060)
 
 # the larger reduced-scale study (results/small): the held-out two-harmonic run converges (it
 # did not: F3's jamming point on the densest bin ended the closure's range there), and with the
@@ -143,7 +146,7 @@ macro(small_test name regex)
 endmacro()
 small_test(predict_small_two_harmonic "prediction: tabulated flow.*measured P" predict
   --relations ${CLI_DIR}/sm.h5 --measured ${SM}/TH_phi0.575_k0.044_0.008.h5
-  --table ${SM}/TH_flow.csv --Ly 40 --bands 0 -o ${CLI_DIR}/sm_th)
+  --table ${SM}/TH_flow.csv --Ly 40 --bands 0 --calibration-weights bins -o ${CLI_DIR}/sm_th)
 # (refused as folded until the calibration kept J(phi) falling above the data: converges now)
 small_test(predict_small_ih060_optimum "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/sm.h5 --measured ${SM}/IH_phi0.600.h5 --weights optimum --bands 0
@@ -167,7 +170,7 @@ endmacro()
 small_seeds_test(predict_small_seeds_two_harmonic
   "did not converge.*on bins twice as wide the balance has a solution.*--nbins 20" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
-  --table ${SS}/TH_flow.csv --Ly 40 --bands 0 -o ${CLI_DIR}/ss_th)
+  --table ${SS}/TH_flow.csv --Ly 40 --bands 0 --calibration-weights bins -o ${CLI_DIR}/ss_th)
 small_seeds_test(predict_small_seeds_two_harmonic_2a
   "max \\|residual\\| = [0-9.e-]+ after.*averaged over groups of 2 bins.*measured P" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
@@ -180,7 +183,8 @@ small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 b
 small_seeds_test(predict_small_seeds_two_harmonic_optimum
   "closure's J has a minimum.*rises beyond it.*folds at the F2 break J_hi.*on bins twice as wide the balance has a solution"
   predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
-  --table ${SS}/TH_flow.csv --Ly 40 --weights optimum-free --bands 0 -o ${CLI_DIR}/ss_th_opt)
+  --table ${SS}/TH_flow.csv --Ly 40 --weights optimum-free --bands 0 --calibration-weights bins
+  -o ${CLI_DIR}/ss_th_opt)
 # optimised weights kept where the F1b closure is invertible (closure_weights.hpp): the nearly
 # jammed run (refused as folded with the free optimum, max residual 0.22) and the held-out
 # two-harmonic run on bins of 2a converge
@@ -211,7 +215,7 @@ small_seeds_rods_test(predict_small_seeds_rods_kol_optimum "prediction: sinusoid
   --weights optimum --bands 0 -o ${CLI_DIR}/ss_rods_kol_opt)
 small_seeds_rods_test(predict_small_seeds_rods_kol_optimum_free "the closure cannot carry the flow"
   predict --relations ${CLI_DIR}/ss_rods.h5 --measured ${SS}/rods_KOL_phi0.580_k0.048.h5
-  --weights optimum-free --bands 0 -o ${CLI_DIR}/ss_rods_kol_free)
+  --weights optimum-free --bands 0 --calibration-weights bins -o ${CLI_DIR}/ss_rods_kol_free)
 
 # LAMMPS runs (docs/ANALYSIS.md): the dump reader on hand-written dumps, and end to end with
 # Debian's LAMMPS from a densus state (skipped when lmp is missing)
@@ -280,3 +284,14 @@ issue11_test(predict_drag_length_default
 issue11_test(predict_drag_length_option "momentum balance: l_d = 1[.]56 [(]--drag-length[)]"
   predict --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   --drag-length 1.56 -o ${CLI_DIR}/i11_f1b_ld156)
+
+# docs/reproduction/relations: the README's prediction of a tabulated three-harmonic U(y) in a box
+# of Ly = 60 (never simulated) from the committed relations, and the closure-vs-data table.
+set(REL ${CMAKE_SOURCE_DIR}/docs/reproduction/relations)
+cli_test(predict_relations_three_harmonic
+  "prediction: tabulated flow, phi_bar = 0.55, 30 bins.*P = 0[.]0[5-9].*with-homogeneous weights.*closure against the measured points.*largest miss a factor"
+  predict --relations ${REL}/spheres_mup0.2.h5 --table ${REL}/U_three_harmonic_Ly60.csv --Ly 60
+  --phi-bar 0.55 --nbins 30 --drag-length 1.56 -o ${CLI_DIR}/rel_u3)
+cli_test(predict_calibration_weights_bad "calibration-weights.*uniform" predict
+  --relations ${REL}/spheres_mup0.2.h5 --phi-bar 0.55 --kappa 0.05 --Ly 40
+  --calibration-weights uniform)
