@@ -42,6 +42,13 @@ add_test(NAME workflow_seed_and_seeds
     --config ${WF_PATHS} --directory ${WF_BIN}/dry_seed_and_seeds)
 set_tests_properties(workflow_seed_and_seeds PROPERTIES LABELS workflow
   PASS_REGULAR_EXPRESSION "give seeds \\(a list\\) or seed \\(one\\), not both")
+# held-out runs in their own box, one driven by a tabulated U(y) file (unseen: profile)
+add_test(NAME workflow_profile_flow
+  COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${CMAKE_CURRENT_SOURCE_DIR}/profile_flow.yaml --config ${WF_PATHS}
+    --directory ${WF_BIN}/dry_profile_flow)
+set_tests_properties(workflow_profile_flow PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "tabulated_flow.py --profile [^ ]*U_three_harmonic_Ly60.csv --Ly 60.*--profile [^ ]*TAB_phi0.550_U_three_harmonic_Ly60.txt --box 8 60 8.*predict --relations.*--table [^ ]*TAB_phi0.550_U_three_harmonic_Ly60.csv .*--Ly 60")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -33,6 +33,31 @@ def test_two_harmonic_bad_input(tmp_path):
     assert "Traceback" not in p.stderr
 
 
+def test_tabulated_flow_resamples_periodically(tmp_path):
+    # a triangle wave given at 4 points of Ly = 8, resampled at 16: linear between them and
+    # across the period's end
+    src, eng, tab = tmp_path / "src.csv", tmp_path / "u.txt", tmp_path / "u.csv"
+    src.write_text("y,U\n1,1\n3,0\n5,-1\n7,0\n")
+    p = run(os.path.join(SCRIPTS, "tabulated_flow.py"), "--profile", str(src), "--Ly", "8",
+            "--samples", "16", "--engine", str(eng), "--table", str(tab))
+    assert p.returncode == 0, p.stderr
+    us = [float(x) for x in eng.read_text().splitlines() if not x.startswith("#")]
+    assert len(us) == 16
+    exact = lambda y: abs(((y - 1) % 8) - 4) / 2 - 1  # 1 at y=1, -1 at y=5
+    for k, u in enumerate(us):
+        assert abs(u - exact(k * 0.5)) < 1e-12, (k, u)
+    assert "max |dU/dy| = 0.5" in p.stdout
+
+
+def test_tabulated_flow_bad_input(tmp_path):
+    src = tmp_path / "src.csv"
+    src.write_text("y,U\n0,0\n2,1\n1,0\n3,1\n")
+    p = run(os.path.join(SCRIPTS, "tabulated_flow.py"), "--profile", str(src), "--Ly", "8",
+            "--engine", str(tmp_path / "a"), "--table", str(tmp_path / "b"))
+    assert p.returncode == 2 and "y must increase strictly" in p.stderr
+    assert "Traceback" not in p.stderr
+
+
 def test_try_step_records_failure(tmp_path):
     st, log = tmp_path / "x.status", tmp_path / "x.log"
     p = run(os.path.join(SCRIPTS, "try_step.py"), str(st), str(log), "--", sys.executable, "-c",

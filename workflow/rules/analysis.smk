@@ -72,7 +72,7 @@ rule collapse:
 
 def _table(wc):
     r = POINTS[f"{wc.system}/{wc.run}"]
-    return [OUT + f"/flows/{wc.system}/{wc.run}.csv"] if "two_harmonic" in r else []
+    return [OUT + f"/flows/{wc.system}/{wc.run}.csv"] if "flow_ly" in r else []
 
 
 rule predict:
@@ -90,7 +90,7 @@ rule predict:
         prefix=OUT + "/predict/{system}/{run}",
         relations=OUT + "/collapse/{system}.h5",
         table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
-        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("flow_ly", ""),
         # predict_nbins (config, per unseen run): solve and compare on coarser bins
         nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
     shell:
@@ -121,7 +121,7 @@ rule predict_weights:
         prefix=OUT + "/predict_weights/{weights}/{system}/{run}",
         relations=OUT + "/collapse/{system}.h5",
         table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
-        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("two_harmonic", {}).get("ly", ""),
+        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("flow_ly", ""),
         # predict_nbins (config, per unseen run): solve and compare on coarser bins
         nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
     shell:

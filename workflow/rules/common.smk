@@ -5,6 +5,9 @@
 #   IH_phi0.560_s1           sinusoidal driving (collapse)
 #   KOL_phi0.580_k0.040_s1   held-out sinusoidal run (prediction only)
 #   TH_phi0.560_k0.030_0.008_s1  held-out two-harmonic run (prediction only)
+#   TAB_phi0.550_<file>_Ly60_s1  held-out run driven by a tabulated U(y) file (prediction only)
+#   (KOL_ and TH_ names end in _Ly<Ly> where the run has its own box)
+# A held-out run takes the training box unless it gives its own `box`.
 # Fit and collapse take every seed's profiles; the predictions are compared with the profile
 # averaged over the seeds (rule average: `densus-analyze profiles` of several profile files),
 # keyed by the state point without the seed ("<system>/<point>", table POINTS).
@@ -51,6 +54,21 @@ def _members(system, phi, volume):
     return phi * volume / MEAN_SPHERE_VOLUME
 
 
+def _table_rate(path, ly):
+    """Largest |dU/dy| of a tabulated periodic U(y) (CSV y,U) over its own points."""
+    import csv
+
+    with open(path, newline="") as f:
+        rows = [(float(r["y"]), float(r["U"])) for r in csv.DictReader(f)]
+    rows.append((rows[0][0] + ly, rows[0][1]))
+    return max(abs(u1 - u0) / (y1 - y0) for (y0, u0), (y1, u1) in zip(rows, rows[1:]))
+
+
+def _profile_path(p):
+    """A `profile` of the config: absolute, or relative to the repository."""
+    return str(p if Path(p).is_absolute() else REPO / p)
+
+
 def _runs():
     runs = {}
     for sname, s in config["systems"].items():
@@ -72,24 +90,44 @@ def _runs():
                 args=f"--kappa {ih['kappa']} --box {box}", strain=ih["strain"], rate=rate,
                 members=_members(s, phi, vol))
         unseen = s.get("unseen", {})
+        def own_box(u):
+            """(box words, box, volume, name suffix): the run's own box or the training box."""
+            b = u.get("box", ih["box"])
+            suffix = "" if "box" not in u or b == ih["box"] else f"_Ly{b[1]:g}"
+            return " ".join(map(str, b)), b, b[0] * b[1] * b[2], suffix
+
         for u in unseen.get("kolmogorov", []):
             k = u.get("kappa", ih["kappa"])
-            runs[f"{sname}/KOL_phi{u['phi_bar']:.3f}_k{k:.3f}"] = dict(
+            ubox, b, uvol, suffix = own_box(u)
+            runs[f"{sname}/KOL_phi{u['phi_bar']:.3f}_k{k:.3f}{suffix}"] = dict(
                 system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
-                args=f"--kappa {k} --box {box}", strain=u.get("strain", ih["strain"]),
-                rate=2 * math.pi * k / ih["box"][1], members=_members(s, u["phi_bar"], vol),
+                args=f"--kappa {k} --box {ubox}", strain=u.get("strain", ih["strain"]),
+                rate=2 * math.pi * k / b[1], members=_members(s, u["phi_bar"], uvol),
                 predict_nbins=u.get("predict_nbins"))
         for u in unseen.get("two_harmonic", []):
             k1, k2 = u["kappa1"], u["kappa2"]
-            name = f"TH_phi{u['phi_bar']:.3f}_k{k1:.3f}_{k2:.3f}"
+            ubox, b, uvol, suffix = own_box(u)
+            name = f"TH_phi{u['phi_bar']:.3f}_k{k1:.3f}_{k2:.3f}{suffix}"
             runs[f"{sname}/{name}"] = dict(
                 system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
-                args=f"--profile {OUT}/flows/{sname}/{name}.txt --box {box}",
+                args=f"--profile {OUT}/flows/{sname}/{name}.txt --box {ubox}",
                 strain=u.get("strain", ih["strain"]),
-                rate=2 * math.pi * (abs(k1) + 2 * abs(k2)) / ih["box"][1],
-                members=_members(s, u["phi_bar"], vol),
-                two_harmonic=dict(kappa1=k1, kappa2=k2, ly=ih["box"][1]),
+                rate=2 * math.pi * (abs(k1) + 2 * abs(k2)) / b[1],
+                members=_members(s, u["phi_bar"], uvol),
+                two_harmonic=dict(kappa1=k1, kappa2=k2, ly=b[1]), flow_ly=b[1],
                 predict_nbins=u.get("predict_nbins"))
+        for u in unseen.get("profile", []):
+            ubox, b, uvol, suffix = own_box(u)
+            path = _profile_path(u["profile"])
+            stem = "".join(c if c.isalnum() or c in "._-" else "_" for c in Path(path).stem)
+            ly = f"_Ly{b[1]:g}"  # the period is the box's: in the name unless the file's says it
+            name = f"TAB_phi{u['phi_bar']:.3f}_{stem}" + ("" if stem.endswith(ly[1:]) else ly)
+            runs[f"{sname}/{name}"] = dict(
+                system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
+                args=f"--profile {OUT}/flows/{sname}/{name}.txt --box {ubox}",
+                strain=u.get("strain", ih["strain"]), rate=_table_rate(path, b[1]),
+                members=_members(s, u["phi_bar"], uvol), tabulated=dict(file=path, ly=b[1]),
+                flow_ly=b[1], predict_nbins=u.get("predict_nbins"))
     seeded = {}
     for key, r in runs.items():
         for seed in SEEDS:

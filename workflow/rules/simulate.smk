@@ -6,6 +6,8 @@
 rule two_harmonic_flow:
     """U_x = kappa1 sin(2 pi y/Ly) + kappa2 sin(4 pi y/Ly), for the engine (--profile) and
     for `densus-analyze predict --table`; one per state point, shared by its seeds."""
+    wildcard_constraints:
+        run="TH_.*",
     output:
         engine=OUT + "/flows/{system}/{run}.txt",
         table=OUT + "/flows/{system}/{run}.csv",
@@ -17,9 +19,26 @@ rule two_harmonic_flow:
         "--engine {output.engine} --table {output.table}"
 
 
+rule tabulated_flow:
+    """A tabulated U(y) file of the config (unseen: profile), resampled for the engine
+    (--profile) and for `densus-analyze predict --table`; shared by the point's seeds."""
+    wildcard_constraints:
+        run="TAB_.*",
+    input:
+        lambda wc: POINTS[f"{wc.system}/{wc.run}"]["tabulated"]["file"],
+    output:
+        engine=OUT + "/flows/{system}/{run}.txt",
+        table=OUT + "/flows/{system}/{run}.csv",
+    params:
+        ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"]["tabulated"]["ly"],
+    shell:
+        "{PYTHON} {SCRIPTS}/tabulated_flow.py --profile {input} --Ly {params.ly} --samples 512 "
+        "--engine {output.engine} --table {output.table}"
+
+
 def _flow_input(wc):
     r = RUNS[f"{wc.system}/{wc.run}"]
-    return [OUT + f"/flows/{r['point']}.txt"] if "two_harmonic" in r else []
+    return [OUT + f"/flows/{r['point']}.txt"] if "flow_ly" in r else []
 
 
 rule simulate:

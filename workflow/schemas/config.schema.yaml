@@ -73,9 +73,19 @@ properties:
             kolmogorov:
               type: array
               items: {type: object, required: [phi_bar],
-                      properties: {phi_bar: {type: number}, kappa: {type: number}, strain: {type: number}}}
+                      properties: {phi_bar: {type: number}, kappa: {type: number}, strain: {type: number},
+                                   box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0},
+                                         description: "the run's own box (default: the inhomogeneous runs')"}}}
             two_harmonic:
               type: array
               items: {type: object, required: [phi_bar, kappa1, kappa2],
                       properties: {phi_bar: {type: number}, kappa1: {type: number},
-                                   kappa2: {type: number}, strain: {type: number}}}
+                                   kappa2: {type: number}, strain: {type: number},
+                                   box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}}}
+            profile:
+              type: array
+              description: "held-out runs driven by a tabulated periodic U(y): CSV with columns y, U over one period Ly (the box's), y in [0, Ly); path absolute or relative to the repository"
+              items: {type: object, required: [phi_bar, profile],
+                      properties: {phi_bar: {type: number}, profile: {type: string}, strain: {type: number},
+                                   box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}},
+                                   predict_nbins: {type: integer, minimum: 4}}}

@@ -299,6 +299,9 @@ def flow_of(r):
     th = r.get("two_harmonic")
     if th:
         return f"two-harmonic κ1 {th['kappa1']:g}, κ2 {th['kappa2']:g}"
+    tab = r.get("tabulated")
+    if tab:
+        return f"tabulated U(y) {os.path.basename(tab['file'])}, Ly {tab['ly']:g}"
     k = re.search(r"--kappa (\S+)", r.get("args", ""))
     return f"Kolmogorov κ {float(k.group(1)):g}" if k else "—"
 
