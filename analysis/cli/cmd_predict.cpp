@@ -517,10 +517,10 @@ void setup_predict(CLI::App& app) {
                   "fits as priors (default yes; no: the collapse fits as they are)")
       ->check(CLI::IsMember({"yes", "no"}));
   sub->add_option("--calibration-weights", args->calibration_weights,
-                  "how the calibration weighs the points: phi-intervals (default: each phi "
-                  "interval of 0.02 the same weight), bins (each IH bin 1), errors (each point "
-                  "its inverse log variance), with-homogeneous (H and IH points, each set the "
-                  "same total weight)")
+                  "how the calibration weighs the points: with-homogeneous (default: IH bins "
+                  "and homogeneous points, each set the same total weight), bins (each IH bin "
+                  "1), phi-intervals (each phi interval of 0.02 the same weight), errors (each "
+                  "residual its inverse log variance)")
       ->check(CLI::IsMember(densus::analysis::calibration_weighting_names()));
   sub->add_option("--closure-table", args->closure_table,
                   "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
