@@ -295,3 +295,16 @@ cli_test(predict_relations_three_harmonic
 cli_test(predict_calibration_weights_bad "calibration-weights.*uniform" predict
   --relations ${REL}/spheres_mup0.2.h5 --phi-bar 0.55 --kappa 0.05 --Ly 40
   --calibration-weights uniform)
+# docs/reproduction/relations/<system>.h5 is the collapse of its points table: regenerated here,
+# its values equal the study's committed collapse (results/collapse/<system>.json)
+foreach(sys spheres_mup0.2 spheres_mup0.5 rods_ar1.5)
+  if(sys MATCHES "^rods")
+    set(kind rods)
+  else()
+    set(kind spheres)
+  endif()
+  add_test(NAME analysis_relations_regenerate_${sys}
+    COMMAND bash -c "$<TARGET_FILE:densus-analyze> collapse ${REL}/${sys}_points.csv -o ${CLI_DIR}/rel_${sys} --system ${kind} --bootstrap 50 --phi overlap > /dev/null && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_collapse_json.py ${CLI_DIR}/rel_${sys}.json ${CMAKE_SOURCE_DIR}/docs/reproduction/results/collapse/${sys}.json && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_collapse_json.py ${CLI_DIR}/rel_${sys}.json ${REL}/${sys}.json")
+  set_tests_properties(analysis_relations_regenerate_${sys} PROPERTIES
+    PASS_REGULAR_EXPRESSION "collapse JSON equal.*collapse JSON equal")
+endforeach()
