@@ -13,8 +13,17 @@ namespace py = pybind11;
 using namespace densus;
 
 void export_engines(py::module_& m) {
+  py::enum_<Stage>(m, "Stage",
+                   "Where an engine belongs in a step, in order: force, force_split (the "
+                   "integrator's sub-steps that need every force first), observe (reads the "
+                   "step's forces: SanityCheck, H5MDWriter), integrate.")
+      .value("force", Stage::force)
+      .value("force_split", Stage::force_split)
+      .value("observe", Stage::observe)
+      .value("integrate", Stage::integrate);
   py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation applied every step.")
-      .def_property_readonly("name", &Engine::name);
+      .def_property_readonly("name", &Engine::name)
+      .def_property_readonly("stage", &Engine::stage);
 
   py::class_<LubricationParams>(m, "Lubrication",
                                 "Regularised lubrication (SPEC §3.2): squeeze 6 pi eta "

@@ -5,7 +5,6 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
-#include "integrate/velocity_verlet.hpp"
 
 namespace densus {
 
@@ -20,12 +19,13 @@ Quat rotation_step(const Vec3& omega, double dt) {
 
 void RigidBodyIntegrator::apply(Scene& scene) {
   if (!checked_) {
-    // VelocityVerlet must run before us in the same step: it advances the sliding images
-    // (the wrap below uses the new offset) and moves the free spheres.
+    // VelocityVerlet, the integrator stage before us, must run first in the same step: it
+    // advances the sliding images (the wrap below uses the new offset) and moves the free
+    // spheres.
     bool vv_before = false;
     for (const auto& e : scene.engines) {
       if (e.get() == this) break;
-      if (dynamic_cast<const VelocityVerlet*>(e.get())) vv_before = true;
+      if (e->stage() == Stage::integrate) vv_before = true;
     }
     if (!vv_before)
       throw InputError(

@@ -22,6 +22,7 @@ namespace densus {
 class RigidBodyIntegrator final : public Engine {
  public:
   std::string name() const override { return "RigidBodyIntegrator"; }
+  Stage stage() const override { return Stage::integrate; }
   void apply(Scene& scene) override;
   // Drag relaxation limits of the bodies (assuming Stokes drag on every member):
   // c_drag M / (n_s 6 pi eta a) and c_drag I_k / zeta_k for the rotational drag

@@ -12,10 +12,19 @@ namespace densus {
 
 class Scene;
 
+// Where an engine belongs in a step, in the order of the step: forces (add to the force and
+// torque arrays), the integrator's sub-steps that need every force of the step first
+// (LubricationSplitting), observers that read the step's forces before they are integrated
+// (SanityCheck, H5MDWriter), and the integration (VelocityVerlet, then RigidBodyIntegrator).
+// The scene runs its engines in list order; engines that must sit at a place (and the scene
+// scripts that insert observers) find it by stage, not by type.
+enum class Stage { force, force_split, observe, integrate };
+
 class Engine {
  public:
   virtual ~Engine() = default;
   virtual std::string name() const = 0;
+  virtual Stage stage() const { return Stage::force; }
   virtual void apply(Scene& scene) = 0;
   // Engines that output per-particle stress say so, so the pair loop fills it only then.
   virtual bool wants_particle_stress(const Scene&) const { return false; }

@@ -34,6 +34,7 @@ class SanityCheck final : public Engine {
   explicit SanityCheck(bool check_overlaps = false, double max_overlap = 0.1,
                        double stokes_factor = 100.0);
   std::string name() const override { return "SanityCheck"; }
+  Stage stage() const override { return Stage::observe; }
   void apply(Scene& scene) override;
   // Full scans of the pair list so far (the rest were skipped by the displacement bound).
   long scans() const { return scans_; }

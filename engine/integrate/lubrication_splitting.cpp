@@ -7,8 +7,6 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
-#include "forces/drag_engine.hpp"
-#include "integrate/velocity_verlet.hpp"
 
 namespace densus {
 
@@ -89,24 +87,27 @@ LubricationSplitting::Scheme LubricationSplitting::scheme_from_name(const std::s
 }
 
 void LubricationSplitting::check_order(const Scene& scene) {
-  Index me = -1, pair_pos = -1, vv = -1;
+  // By the engines' stages (Engine::stage): it needs every force of the step, and the
+  // integrators need its impulses.
+  Index me = -1, pair_pos = -1, first_integrator = -1;
   const auto& e = scene.engines;
   for (std::size_t k = 0; k < e.size(); ++k) {
     const auto pos = static_cast<Index>(k);
+    const Stage stage = e[k]->stage();
     if (e[k].get() == this) me = pos;
     if (e[k] == pairs_) pair_pos = pos;
-    if (dynamic_cast<const VelocityVerlet*>(e[k].get()) && vv < 0) vv = pos;
-    if (me >= 0 && pos > me && dynamic_cast<const StokesDrag*>(e[k].get()))
-      throw InputError(
-          "LubricationSplitting must come after every force engine: StokesDrag is after it "
-          "in scene.engines");
+    if (stage == Stage::integrate && first_integrator < 0) first_integrator = pos;
+    if (me >= 0 && pos > me && stage == Stage::force && e[k] != pairs_)
+      throw InputError("LubricationSplitting must come after every force engine: " + e[k]->name() +
+                       " is after it in scene.engines");
   }
   if (pair_pos < 0 || pair_pos > me)
     throw InputError(
         "LubricationSplitting must come after the PairForces engine it was made with, in "
         "scene.engines");
-  if (vv >= 0 && vv < me)
-    throw InputError("LubricationSplitting must come before VelocityVerlet in scene.engines");
+  if (first_integrator >= 0 && first_integrator < me)
+    throw InputError("LubricationSplitting must come before the integrators (" +
+                     e[static_cast<std::size_t>(first_integrator)]->name() + ") in scene.engines");
   checked_ = true;
 }
 

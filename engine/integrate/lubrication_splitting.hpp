@@ -57,6 +57,7 @@ class LubricationSplitting final : public Engine {
                                 double tolerance = 1e-3, int max_sweeps = 100);
   ~LubricationSplitting() override;
   std::string name() const override { return "LubricationSplitting"; }
+  Stage stage() const override { return Stage::force_split; }
   void apply(Scene& scene) override;
 
   Scheme scheme() const { return scheme_; }

@@ -13,6 +13,7 @@ namespace densus {
 class VelocityVerlet final : public Engine {
  public:
   std::string name() const override { return "VelocityVerlet"; }
+  Stage stage() const override { return Stage::integrate; }
   void apply(Scene& scene) override;
 };
 

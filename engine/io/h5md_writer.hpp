@@ -38,6 +38,7 @@ class H5MDWriter final : public Engine {
              const Options& options = {});
   ~H5MDWriter() override;
   std::string name() const override { return "H5MDWriter"; }
+  Stage stage() const override { return Stage::observe; }
   void apply(Scene& scene) override;
   bool wants_particle_stress(const Scene& scene) const override;
   const std::string& filename() const;

@@ -251,8 +251,9 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                              resume=resume, compress=compress, live=True,
                              last_step=total_steps)
     engines = scene.engines
-    # The writer goes just before the integrators (VelocityVerlet, then RigidBodyIntegrator).
-    k = next((i for i, e in enumerate(engines) if e.name == "VelocityVerlet"), len(engines) - 1)
+    # The writer goes just before the integrators (the first engine of the integrate stage).
+    k = next((i for i, e in enumerate(engines) if e.stage == core.Stage.integrate),
+             len(engines) - 1)
     # The blow-up check sees this step's forces before anything is written.
     # Above St = 0.01 (warned below) inertia legitimately drives overlaps past 0.1 a'.
     st_nominal = scene.rho * rate / scene.eta

@@ -152,3 +152,11 @@ def test_sanity_check_overlaps_without_the_pair_engine():
     scene.choose_time_step()
     with pytest.raises(densus.BlowUpError, match=r"pair \(0, 1\) overlaps"):
         scene.run(1)
+
+
+def test_engines_declare_their_stage():
+    scene, _, _ = scenes.shear_scene(phi=0.5, mu_p=0.2, shear_rate=0.01, n=40, seed=3)
+    S = densus.Stage
+    assert [e.stage for e in scene.engines] == [S.force, S.force, S.force_split, S.integrate]
+    assert densus.SanityCheck().stage == S.observe
+    assert densus.RigidBodyIntegrator().stage == S.integrate
