@@ -412,6 +412,8 @@ double run_predict(const PredictArgs& a) {
     out.rms_mu = rms_relative_error(out.result.mu, out.m_mu);
     out.rms_theta = rms_relative_error(out.result.theta, out.m_theta);
   }
+  out.closure_check = at.check;
+  if (at.calibrated) out.calibration_weights = a.calibration_weights;
   write_prediction_h5(a.output + ".h5", out);
   const auto& r = out.result;
   const auto& bd = out.bands;

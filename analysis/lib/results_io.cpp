@@ -463,6 +463,21 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
     bg.write("Theta_s_lo", b.theta_lo.data(), {n});
     bg.write("Theta_s_hi", b.theta_hi.data(), {n});
   }
+  if (!p.calibration_weights.empty()) root.set_attr("calibration_weights", p.calibration_weights);
+  if (!p.closure_check.empty()) {  // closure/data per phi interval, one row per interval
+    const auto cg = root.create_group("closure_check");
+    const hsize_t m = p.closure_check.size();
+    std::vector<double> cols[10];
+    for (const auto& i : p.closure_check) {
+      const double row[10] = {
+          i.phi_lo, i.phi_hi, static_cast<double>(i.n), i.J, i.mu, i.theta, i.rJ,
+          i.rmu,    i.rtheta, i.flowing ? 1.0 : 0.0};
+      for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
+    }
+    const char* names[10] = {"phi_lo",       "phi_hi",  "n",        "J_data",        "mu_data",
+                             "Theta_s_data", "J_ratio", "mu_ratio", "Theta_s_ratio", "flowing"};
+    for (int k = 0; k < 10; ++k) cg.write(names[k], cols[k].data(), {m});
+  }
   root.set_attr("has_measured", p.has_measured);
   if (p.has_measured) {
     const auto m = root.create_group("measured");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "closure_check.hpp"
 #include "fit_laws.hpp"
 #include "h5/h5.hpp"
 #include "points.hpp"
@@ -84,6 +85,10 @@ struct PredictionOutput {
   std::string drag_length_source;
   // calibration of the closure (closure_calibration.hpp) and warnings, one line each
   std::vector<std::string> notes;
+  // how the calibration weighed the points ("" when not calibrated), and the closure against
+  // the measured points per phi interval (closure_check.hpp), /closure_check in the file
+  std::string calibration_weights;
+  std::vector<IntervalCheck> closure_check;
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);
