@@ -25,3 +25,5 @@ systems:
     unseen:
       kolmogorov: [{phi_bar: 0.57, kappa: 0.02}]
       two_harmonic: [{phi_bar: 0.55, kappa1: 0.016, kappa2: 0.004}]
+      # a tabulated U(y) (triangle wave, amplitude 0.03) in a box of its own
+      profile: [{phi_bar: 0.55, profile: workflow/config/flows/triangle_Ly16.csv, box: [8, 16, 8]}]
