@@ -86,13 +86,13 @@ double miss_in_sheared_range(const Closure& c, const Closure& truth) {
 }
 }  // namespace
 
-TEST(CalibrationWeighting, NamesRoundTrip) {
+TEST(ClosureCalibrationWeighting, NamesRoundTrip) {
   for (const auto& n : calibration_weighting_names())
     EXPECT_EQ(calibration_weighting_name(parse_calibration_weighting(n)), n);
   EXPECT_THROW(parse_calibration_weighting("uniform"), InputError);
 }
 
-TEST(CalibrationWeighting, WeightsSumToTheBinsAndShareEachInterval) {
+TEST(ClosureCalibrationWeighting, WeightsSumToTheBinsAndShareEachInterval) {
   std::vector<Point> pts;
   for (int k = 0; k < 10; ++k) pts.push_back({0.605, 1e-3, 0.1, 1e-2, 0, 1e-3, 0.01, 1e-3, false});
   pts.push_back({0.501, 0.1, 0.5, 0.1, 0, 0.01, 0.05, 0.01, false});
@@ -112,7 +112,7 @@ TEST(CalibrationWeighting, WeightsSumToTheBinsAndShareEachInterval) {
   EXPECT_NEAR(e.back().wJ / e.front().wJ, 100, 1e-9);  // relative errors 10 % and 100 %
 }
 
-TEST(CalibrationWeighting, RecoversTheTruthWhereBinsAreBiasedByAnExcessAtOneEnd) {
+TEST(ClosureCalibrationWeighting, RecoversTheTruthWhereBinsAreBiasedByAnExcessAtOneEnd) {
   const auto t = truth();
   const auto truth_cl = closure_of(t.cal.laws, t, t.cal.largest_root);
   const auto pts = synthetic(truth_cl);
@@ -138,7 +138,7 @@ TEST(CalibrationWeighting, RecoversTheTruthWhereBinsAreBiasedByAnExcessAtOneEnd)
   (void)with_h;
 }
 
-TEST(CalibrationWeighting, IntervalCheckOfTheTruthIsOne) {
+TEST(ClosureCalibrationWeighting, IntervalCheckOfTheTruthIsOne) {
   const auto t = truth();
   const auto truth_cl = closure_of(t.cal.laws, t, t.cal.largest_root);
   std::vector<Point> pts;
