@@ -40,7 +40,11 @@ run=spheres_mup0.2/KOL_phi0.570_k0.020_s1
 out=results/tiny/runs/$run.h5  # as Snakemake names it (relative to --directory)
 ckpt=$R/work/$run.h5.checkpoint.h5
 
-echo "run_slurm: $("$SM" --version) (snakemake), $(sinfo -V); first run"
+# How many simulations the config makes (a dry run submits nothing), so that the counts below
+# follow the config.
+n_simulate=$("$SM" "${args[@]}" --dry-run 2>/dev/null | awk '$1 == "simulate" && $2 ~ /^[0-9]+$/ && !n {n = $2} END {print n}')
+[ -n "$n_simulate" ] || fail "the dry run lists no simulate jobs"
+echo "run_slurm: $("$SM" --version) (snakemake), $(sinfo -V); first run ($n_simulate simulations)"
 t0=$SECONDS
 "$SM" "${args[@]}" > "$DIR/run1.log" 2>&1 &
 sm=$!
@@ -77,7 +81,8 @@ fi
 [ -f "$R/work/$run.h5" ] && [ -f "$ckpt" ] || fail "the cancelled run left no work file and checkpoint"
 # keep-going: every other simulation finished
 n_runs=$(find "$R/runs" -name '*.h5' | wc -l)
-[ "$n_runs" = 13 ] || fail "expected the 13 other runs after the first run, found $n_runs"
+[ "$n_runs" = $((n_simulate - 1)) ] ||
+  fail "expected the $((n_simulate - 1)) other runs after the first run, found $n_runs"
 
 echo "run_slurm: second run"
 t1=$SECONDS
