@@ -14,8 +14,8 @@ add_library(densus_engine STATIC
   integrate/pair_blocks.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
-  bodies/rod_geometry.cpp
-  bodies/rigid_bodies.cpp
+  core/rod_geometry.cpp
+  core/rigid_bodies.cpp
   bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
   io/checkpoint.cpp

@@ -4,12 +4,12 @@
 #include <memory>
 #include <vector>
 
-#include "bodies/rigid_bodies.hpp"
 #include "core/box.hpp"
 #include "core/engine.hpp"
 #include "core/flow.hpp"
 #include "core/pair_state.hpp"
 #include "core/particles.hpp"
+#include "core/rigid_bodies.hpp"
 
 namespace densus {
 

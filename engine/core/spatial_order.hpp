@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "bodies/rigid_bodies.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "core/rigid_bodies.hpp"
 
 namespace densus {
 

@@ -16,8 +16,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "bodies/rigid_bodies.hpp"
 #include "core/box.hpp"
+#include "core/rigid_bodies.hpp"
 #include "core/types.hpp"
 
 namespace densus {

@@ -1,12 +1,12 @@
 // Rod geometry (SPEC §3.4): union volume, mass and inertia of n_s overlapping spheres on a
-// line, computed exactly (bodies/rod_geometry.hpp), against closed forms where they exist and
+// line, computed exactly (core/rod_geometry.hpp), against closed forms where they exist and
 // against an independent, seeded Monte Carlo estimate (tolerance: 4 standard errors).
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "bodies/rigid_bodies.hpp"
-#include "bodies/rod_geometry.hpp"
+#include "core/rigid_bodies.hpp"
+#include "core/rod_geometry.hpp"
 
 using namespace densus;
 

@@ -1,4 +1,4 @@
-#include "bodies/rod_geometry.hpp"
+#include "core/rod_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,9 +14,9 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "bodies/rod_geometry.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "core/rod_geometry.hpp"
 #include "core/types.hpp"
 
 namespace densus {

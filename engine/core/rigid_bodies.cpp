@@ -1,4 +1,4 @@
-#include "bodies/rigid_bodies.hpp"
+#include "core/rigid_bodies.hpp"
 
 #include <cmath>
 #include <limits>
