@@ -42,8 +42,8 @@ class PairForces final : public Engine {
 
   const std::optional<LubricationParams>& lubrication() const { return lub_; }
   const std::optional<ContactParams>& contact() const { return contact_; }
-  // The neighbour list of the scene it last ran on or was attached to (before that, an empty
-  // one of its own).
+  // The neighbour list of the scene it last ran on or was attached to; before that, one of its
+  // own (empty until filled), which the first scene it attaches to takes over.
   NeighbourList& neighbours() { return state_->list(); }
   const NeighbourList& neighbours() const { return state_->list(); }
   // Attaches to the scene and brings its list up to date.
