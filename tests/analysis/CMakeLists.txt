@@ -75,9 +75,15 @@ macro(cli_result_test name regex)
   cli_test(${name} "${regex}" ${ARGN})
   set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED "analysis_cli;analysis_results")
 endmacro()
+# The synthetic homogeneous points follow another F1 law than the inhomogeneous ones, so the
+# calibration that adds them (with-homogeneous, the default) leaves this closure unphysical;
+# the fixture uses the IH bins alone. A refused prediction must fail the test (a pass
+# expression alone would ignore the exit status and leave the report test without input).
 cli_result_test(predict "prediction: sinusoidal flow.*max \\|residual\\| = " predict --relations ${CLI_DIR}/collapse.h5
-  --kappa 0.05 --Ly 100 --phi-bar 0.58 --closure f1a -o ${CLI_DIR}/prediction)
-set_tests_properties(analysis_cli_predict PROPERTIES FIXTURES_SETUP analysis_prediction)
+  --kappa 0.05 --Ly 100 --phi-bar 0.58 --closure f1a --calibration-weights bins
+  -o ${CLI_DIR}/prediction)
+set_tests_properties(analysis_cli_predict PROPERTIES FIXTURES_SETUP analysis_prediction
+  FAIL_REGULAR_EXPRESSION "densus-analyze: error")
 cli_result_test(predict_bad_phi "phi_bar = 0.7 is out of range" predict --relations
   ${CLI_DIR}/collapse.h5 --kappa 0.05 --Ly 100 --phi-bar 0.7)
 cli_result_test(predict_wrong_file "is not a collapse result" predict --relations
