@@ -1,0 +1,5 @@
+set terminal svg enhanced size 806,614 font 'DejaVu Sans,10' background '#ffffff'
+FT = "font ',12'"; FL = "font ',10'"; FK = "font ',7.5'"; FS = "font ',8.5'"
+set output 'prediction_5.svg'
+load 'prediction_5.gp'
+unset output
