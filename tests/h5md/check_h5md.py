@@ -19,34 +19,13 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-SHEAR = os.path.join(ROOT, "scripts", "shear.py")
 VIEW = os.path.join(ROOT, "tools", "h5md_view.py")
-RUNS = {
-    "spheres": ["--phi", "0.5", "--mu-p", "0.2", "--shear-rate", "0.01", "--n", "100",
-                "--strain", "0.02", "--no-log-term", "--snapshot-every", "20"],
-    "rods": ["--rods", "--aspect-ratio", "2", "--phi", "0.5", "--shear-rate", "0.01",
-             "--n", "60", "--strain", "0.02", "--snapshot-every", "20"],
-}
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
-    return ok
+sys.path.insert(0, os.path.join(HERE, ".."))
+from short_runs import RUNS, check, failures, make_run  # noqa: E402
 
 
 def is_str(v):
     return isinstance(v, (str, bytes))
-
-
-def make_run(work, label):
-    h5 = os.path.join(work, label + ".h5")
-    subprocess.run([sys.executable, SHEAR, *RUNS[label], "--threads", "1", "--quiet",
-                    "--out", h5], check=True, timeout=120, capture_output=True,
-                   env=dict(os.environ, OMP_NUM_THREADS="1"))
-    return h5
 
 
 def time_series(f):

@@ -20,21 +20,9 @@ import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SHEAR = os.path.join(HERE, "..", "..", "scripts", "shear.py")
 VTK_POLY_VERTEX, VTK_LINE, VTK_POLY_LINE = 2, 3, 4
-RUNS = {
-    "spheres": ["--phi", "0.5", "--mu-p", "0.2", "--shear-rate", "0.01", "--n", "100",
-                "--strain", "0.02", "--no-log-term", "--snapshot-every", "20"],
-    "rods": ["--rods", "--aspect-ratio", "2", "--phi", "0.5", "--shear-rate", "0.01",
-             "--n", "60", "--strain", "0.02", "--snapshot-every", "20"],
-}
-failures = []
-
-
-def check(ok, what):
-    if not ok:
-        failures.append(what)
-        print("FAIL:", what)
+sys.path.insert(0, os.path.join(HERE, ".."))
+from short_runs import RUNS, check, failures, make_run  # noqa: E402
 
 
 def close(a, b, what, tol=1e-12):
@@ -130,10 +118,8 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     env = dict(os.environ, OMP_NUM_THREADS="1")
-    for label, args in RUNS.items():
-        h5 = os.path.join(work, label + ".h5")
-        subprocess.run([sys.executable, SHEAR, *args, "--threads", "1", "--quiet", "--out", h5],
-                       check=True, env=env, timeout=120)
+    for label in RUNS:
+        h5 = make_run(work, label)
         xdmf = h5[:-3] + ".xdmf"
         check(os.path.exists(xdmf), f"{label}: the run wrote no {xdmf}")
         out = os.path.join(work, label + ".json")
