@@ -12,6 +12,7 @@ add_library(densus_engine STATIC
   integrate/velocity_verlet.cpp
   integrate/lubrication_splitting.cpp
   integrate/pair_blocks.cpp
+  integrate/pressure_control.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
   core/rod_geometry.cpp

@@ -150,7 +150,9 @@ void export_core(py::module_& m) {
       .def_readonly("viscous_number", &Observables::viscous_number)
       .def_readonly("contact_number", &Observables::contact_number)
       .def_readonly("max_stokes", &Observables::max_stokes)
-      .def_readonly("strain", &Observables::strain);
+      .def_readonly("strain", &Observables::strain)
+      .def_readonly("phi", &Observables::phi, "solid volume fraction (rods: union volume)")
+      .def_readonly("box_height", &Observables::box_height, "Ly");
 
   py::class_<Scene>(m, "Scene",
                     "Particles + box + flow + an ordered list of engines (YADE's idiom).\n"
@@ -182,6 +184,11 @@ void export_core(py::module_& m) {
       .def("run", &Scene::run, py::arg("steps"), py::call_guard<py::gil_scoped_release>(),
            "Runs `steps` steps (GIL released).")
       .def("observables", &Scene::observables)
+      .def("solid_volume", &Scene::solid_volume)
+      .def("set_box_height", &Scene::set_box_height, py::arg("ly"),
+           py::arg("move_particles") = true,
+           "Sets Ly; the particles follow affinely (rods rigidly), keeping their velocities "
+           "relative to the streaming flow (simple shear only).")
       .def_property("sort_every", &Scene::sort_every, &Scene::set_sort_every,
                     "Sort the particles in spatial order (memory locality of the pair loop) at "
                     "every step that is a multiple of this; 0 = never (default). Indices then "

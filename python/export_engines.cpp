@@ -3,10 +3,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "core/errors.hpp"
 #include "core/scene.hpp"
 #include "forces/drag_engine.hpp"
 #include "forces/pair_forces.hpp"
 #include "integrate/lubrication_splitting.hpp"
+#include "integrate/pressure_control.hpp"
 #include "integrate/velocity_verlet.hpp"
 
 namespace py = pybind11;
@@ -16,11 +18,13 @@ void export_engines(py::module_& m) {
   py::enum_<Stage>(m, "Stage",
                    "Where an engine belongs in a step, in order: force, force_split (the "
                    "integrator's sub-steps that need every force first), observe (reads the "
-                   "step's forces: SanityCheck, H5MDWriter), integrate.")
+                   "step's forces: SanityCheck, H5MDWriter), integrate, box (changes of the box "
+                   "that follow the step's stress: PressureControl).")
       .value("force", Stage::force)
       .value("force_split", Stage::force_split)
       .value("observe", Stage::observe)
-      .value("integrate", Stage::integrate);
+      .value("integrate", Stage::integrate)
+      .value("box", Stage::box);
   py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation applied every step.")
       .def_property_readonly("name", &Engine::name)
       .def_property_readonly("stage", &Engine::stage);
@@ -108,6 +112,39 @@ void export_engines(py::module_& m) {
                              "Gauss-Seidel passes per step so far")
       .def("residual", &LubricationSplitting::residual, py::arg("scene"),
            "Relative residual of the backward-Euler squeeze system after the last step.");
+
+  py::class_<PressureControl, Engine, std::shared_ptr<PressureControl>>(
+      m, "PressureControl",
+      "Pressure-imposed simple shear (docs/pressure_control.md): after each step the box "
+      "height follows d ln Ly = dt/(K tau) clamp((m - target)/target, -1, max_error), m the "
+      "step's -sigma_yy (measure 'normal_stress') or P (measure 'pressure'); the particles "
+      "follow affinely. Place it last.")
+      .def(py::init([](double target, double relaxation_time, double stiffness,
+                       const std::string& measure, double max_error) {
+             if (measure != "normal_stress" && measure != "pressure")
+               throw InputError("measure = '" + measure +
+                                "' is invalid: must be 'normal_stress' or 'pressure'");
+             return std::make_shared<PressureControl>(target, relaxation_time, stiffness,
+                                                      measure == "pressure"
+                                                          ? PressureControl::Measure::pressure
+                                                          : PressureControl::Measure::normal_stress,
+                                                      max_error);
+           }),
+           py::arg("target"), py::arg("relaxation_time"), py::arg("stiffness"),
+           py::arg("measure") = "normal_stress", py::arg("max_error") = 10.0)
+      .def_property_readonly("target", &PressureControl::target)
+      .def_property_readonly("relaxation_time", &PressureControl::relaxation_time)
+      .def_property_readonly("stiffness", &PressureControl::stiffness)
+      .def_property_readonly(
+          "measure",
+          [](const PressureControl& e) {
+            return e.measure() == PressureControl::Measure::pressure ? "pressure" : "normal_stress";
+          })
+      .def_property_readonly("max_error", &PressureControl::max_error)
+      .def("measured", &PressureControl::measured, py::arg("scene"),
+           "The controlled stress of the scene's last step.")
+      .def_static("stiffness_at", &PressureControl::stiffness_at, py::arg("viscous_number"),
+                  "K(J) = 2 (1 + sqrt J)/sqrt J, the stiffness of phi = phi_J/(1 + sqrt J).");
 
   py::class_<StokesDrag, Engine, std::shared_ptr<StokesDrag>>(
       m, "StokesDrag", "F = 6 pi eta a (U - u), T = 8 pi eta a^3 (Omega - w).")

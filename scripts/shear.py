@@ -4,6 +4,7 @@
 Example:
     scripts/shear.py --phi 0.55 --mu-p 0.2 --shear-rate 0.01 --n 500 --strain 0.05 --out runs/demo.h5
     scripts/shear.py --rods --aspect-ratio 2 --phi 0.55 --n 300 --strain 1 --out runs/rods.h5
+    scripts/shear.py --pressure 1 --viscous-number 1e-3 --phi 0.58 --n 1000 --strain 10 --out runs/j1e-3.h5
 
 Writes <out> (H5MD, docs/FILE_FORMAT.md) and <out>.checkpoint.h5; rerun the same command
 with --resume to continue an interrupted run from its last checkpoint.
@@ -22,7 +23,20 @@ from densus import cli, scenes  # noqa: E402
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     cli.add_common_arguments(ap, "runs/shear.h5")
-    ap.add_argument("--shear-rate", type=float, default=0.01, help="gammadot > 0 (St = gammadot a^2)")
+    ap.add_argument("--shear-rate", type=float, default=None,
+                    help="gammadot > 0 (St = gammadot a^2; default 0.01)")
+    pc = ap.add_argument_group(
+        "pressure-imposed shear", "impose the particle normal stress instead of the volume: "
+        "the box height follows it and --phi only sets the start (docs/pressure_control.md)")
+    pc.add_argument("--pressure", type=float, default=None,
+                    help="imposed -sigma_yy > 0 (or P with --pressure-measure pressure)")
+    pc.add_argument("--viscous-number", type=float, default=None,
+                    help="J in (0, 1] with --pressure: sets the shear rate J P / eta")
+    pc.add_argument("--pressure-measure", default="normal_stress",
+                    choices=("normal_stress", "pressure"),
+                    help="the stress held at --pressure: -sigma_yy (default) or P = -tr(sigma)/3")
+    pc.add_argument("--barostat-strain", type=float, default=scenes.DEFAULT_BAROSTAT_STRAIN,
+                    help="relaxation strain of the pressure loop (default %(default)g)")
     size = ap.add_mutually_exclusive_group()
     size.add_argument("--n", type=int, default=None,
                       help="number of particles, or of rods with --rods (default 1000)")
@@ -34,6 +48,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.n is None and a.box is None:
         a.n = 1000
+    if a.shear_rate is None and not (a.pressure is not None and a.viscous_number is not None):
+        a.shear_rate = 0.01
     try:
         cli.apply_common_arguments(a)
         cli.check_run_size(a, box=a.box)
@@ -43,7 +59,8 @@ def main(argv=None):
             phi=a.phi, mu_p=a.mu_p, shear_rate=a.shear_rate, n=a.n, box=a.box, aspect=a.aspect,
             seed=a.seed, log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
             ambient_strain=a.ambient_strain, sort_every=a.sort_every, rods=a.rods,
-            aspect_ratio=a.aspect_ratio)
+            aspect_ratio=a.aspect_ratio, pressure=a.pressure, viscous_number=a.viscous_number,
+            pressure_measure=a.pressure_measure, barostat_strain=a.barostat_strain)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
                    compress=a.compress)

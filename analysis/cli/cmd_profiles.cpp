@@ -72,8 +72,10 @@ void print_summary(const densus::analysis::ProfileResult& r,
                    const densus::analysis::ProfileRunInfo& info) {
   const auto& b = r.box;
   if (info.homogeneous) {
-    std::printf("box: phi = %.5f  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g",
-                b.phi, b.P, b.P_err, b.mu, b.mu_err, b.theta, b.theta_err);
+    std::printf("box: phi = %.5f", b.phi);
+    if (b.phi_err > 0) std::printf(" +- %.2g", b.phi_err);  // pressure-imposed: measured
+    std::printf("  P = %.5g +- %.2g  mu = %.5g +- %.2g  Theta_s = %.4g +- %.2g", b.P, b.P_err, b.mu,
+                b.mu_err, b.theta, b.theta_err);
     if (std::isfinite(b.J)) std::printf("  J = %.5g +- %.2g", b.J, b.J_err);
     std::printf("\n");
     return;

@@ -110,7 +110,6 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
       }
       Point p;
       p.phi = r.box.phi;
-      p.phi_err = 0;  // fixed by construction in a homogeneous run
       p.J = r.box.J;
       p.J_err = r.box.J_err;
       p.mu = r.box.mu;
@@ -119,8 +118,9 @@ PointSet load_points(const std::vector<std::string>& files, PhiEstimator est,
       p.theta_err = r.box.theta_err;
       p.homogeneous = true;
       p.set = homogeneous_set;
-      // phi of a homogeneous run is exact: give it a tiny error so weighted fits accept it
-      p.phi_err = 1e-6;
+      // phi of a volume-imposed run is exact: give it a tiny error so weighted fits accept
+      // it; under pressure control it is measured, with its block-average error
+      p.phi_err = r.box.phi_err > 0 ? r.box.phi_err : 1e-6;
       push(p);
     } else {
       const int set = static_cast<int>(out.set_names.size());

@@ -155,6 +155,8 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
     std::vector<double> zero(K, 0.0);
     for (std::size_t k = 0; k < K; ++k) q[k] = runs[k].result.box.phi;
     s.phi = combine(q, zero, w).value;
+    const auto phi = box(&ProfileSummary::phi, &ProfileSummary::phi_err);
+    s.phi_err = phi.error;
     const auto du = box(&ProfileSummary::du, &ProfileSummary::du_err);
     s.du = du.value;
     s.du_err = du.error;

@@ -84,6 +84,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   const auto s = root.create_group("summary");
   const auto& b = r.box;
   s.set_attr("phi", b.phi);
+  s.set_attr("phi_err", b.phi_err);
   s.set_attr("P", b.P);
   s.set_attr("P_err", b.P_err);
   s.set_attr("mu", b.mu);
@@ -176,6 +177,7 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   const auto s = root.open_group("summary");
   auto& b = r.box;
   b.phi = s.attr_double("phi");
+  if (s.has_attr("phi_err")) b.phi_err = s.attr_double("phi_err");
   b.P = s.attr_double("P");
   b.P_err = s.attr_double("P_err");
   b.mu = s.attr_double("mu");

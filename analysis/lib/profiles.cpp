@@ -119,6 +119,11 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
     const auto m = box_.means();
     ProfileSummary& s = r.box;
     s.phi = m[bPhi];
+    s.phi_err = err(box_, [] {
+      std::vector<double> g(bDim, 0.0);
+      g[bPhi] = 1;
+      return g;
+    }());
     s.du = m[bDu];
     s.du_err = err(box_, [] {
       std::vector<double> g(bDim, 0.0);
@@ -283,8 +288,7 @@ std::vector<double> migration_amplitude(const RunReader& run, double ly) {
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info) {
   const auto& prm = run.parameters();
-  const auto& box = run.box();
-  SlabGeometry g{box[0], box[1], box[2], bins_for_width(opt.bin_width, box[1])};
+  auto box = run.box();
   require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
   if (run.n_snapshots() == 0)
     throw InputError(run.filename() + ": the file holds no complete snapshot");
@@ -371,6 +375,19 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                      fmt_g(times.front()) + ", " + fmt_g(times.back()) + "]");
   info.n_frames = chosen.size();
   if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
+  // Pressure-imposed runs: the box height changes from snapshot to snapshot. Each snapshot is
+  // mapped affinely onto the mean height of the window (y, volumes and stresses scaled by
+  // Ly_mean / Ly_k), so that a bin holds the same fraction of the box in every snapshot and
+  // its phi and stress are those of the snapshot's own volume.
+  if (run.dynamic_box()) {
+    double sum = 0;
+    for (std::size_t k : chosen) sum += run.box_height(k);
+    box[1] = sum / static_cast<double>(chosen.size());
+    info.notes.push_back("pressure-imposed run: box height " + fmt_g(box[1]) +
+                         " on average over the window; snapshots mapped onto it affinely");
+    info.phi_bar = std::nan("");  // the start's phi; the result is the box phi below
+  }
+  SlabGeometry g{box[0], box[1], box[2], bins_for_width(opt.bin_width, box[1])};
 
   if (opt.stress == StressBinning::line)
     info.notes.push_back(
@@ -454,6 +471,11 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
       pd.uz[i] = f->velocity[3 * i + 2];
     }
     pd.stress = f->stress;
+    if (run.dynamic_box()) {
+      const double scale = box[1] / run.box_height(k);
+      for (auto* v : {&pd.y, &pd.sphere_y, &pd.volume, &pd.sphere_volume, &pd.stress})
+        for (double& x : *v) x *= scale;
+    }
     if (pd.volume.size() != n)
       throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
     acc.add(pd);

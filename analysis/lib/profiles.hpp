@@ -58,7 +58,9 @@ struct Column {
 };
 
 struct ProfileSummary {  // whole-box values (the homogeneous measurement)
-  double phi = 0, P = 0, P_err = 0, mu = 0, mu_err = 0, du = 0, du_err = 0;
+  // phi_err: block-average error of phi, 0 when the volume is fixed (it changes under
+  // pressure control)
+  double phi = 0, phi_err = 0, P = 0, P_err = 0, mu = 0, mu_err = 0, du = 0, du_err = 0;
   double theta = 0, theta_err = 0, J = 0, J_err = 0, gammadot = 0;
   std::array<double, 9> sigma{}, sigma_err{};
 };

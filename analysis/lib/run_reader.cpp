@@ -82,7 +82,19 @@ RunReader::RunReader(const std::string& filename)
   }
 
   const auto all = root.open_group("particles/all");
-  const auto edges = all.open_group("box").open_dataset("edges").read_all<double>();
+  const auto box_group = all.open_group("box");
+  std::vector<double> edges;
+  std::vector<double> edge_rows;  // [T, 3] when the box changes
+  if (box_group.exists("edges/value")) {
+    const auto es = h5::TimeSeries::open(box_group, "edges");
+    const auto d = es.value().dims();
+    if (d.size() != 2 || d[1] != 3 || es.samples() == 0)
+      throw InputError(where(filename) + "/particles/all/box/edges/value is not [T, 3]");
+    edge_rows = es.value().read_rows<double>(0, es.samples());
+    edges.assign(edge_rows.begin(), edge_rows.begin() + 3);
+  } else {
+    edges = box_group.open_dataset("edges").read_all<double>();
+  }
   if (edges.size() != 3) throw InputError(where(filename) + "/particles/all/box/edges is not [3]");
   for (int k = 0; k < 3; ++k) {
     box_[static_cast<std::size_t>(k)] = edges[static_cast<std::size_t>(k)];
@@ -104,6 +116,16 @@ RunReader::RunReader(const std::string& filename)
         "position/velocity/stress have unequal lengths (interrupted run?); using "
         "the first " +
         std::to_string(rows) + " complete snapshots");
+  if (!edge_rows.empty()) {
+    // The box is sampled with the snapshots; a run cut between the two writes has one less.
+    rows = std::min<hsize_t>(rows, edge_rows.size() / 3);
+    for (hsize_t k = 0; k < rows; ++k) {
+      heights_.push_back(edge_rows[3 * k + 1]);
+      if (!(heights_.back() > 0))
+        throw InputError(where(filename) + "box height of snapshot " + std::to_string(k) +
+                         " is not positive");
+    }
+  }
   times_ = pos.time().read_rows<double>(0, rows);
   steps_ = pos.step().read_rows<std::int64_t>(0, rows);
 

@@ -48,7 +48,11 @@ class RunReader {
 
   const std::string& filename() const { return filename_; }
   const RunParameters& parameters() const { return params_; }
+  // Box edges of the first snapshot. Pressure-imposed runs (docs/pressure_control.md) store
+  // the edges as a time series: box_height(k) is then Ly of snapshot k (else box()[1]).
   const std::array<double, 3>& box() const { return box_; }
+  bool dynamic_box() const { return !heights_.empty(); }
+  double box_height(std::size_t k) const { return heights_.empty() ? box_[1] : heights_.at(k); }
   std::size_t n_particles() const { return radius_.size(); }
   const std::vector<double>& radius() const { return radius_; }
   // Rods: body index per member sphere (-1 free sphere); empty when the file has no bodies.
@@ -70,6 +74,7 @@ class RunReader {
   h5::File file_;
   RunParameters params_;
   std::array<double, 3> box_{};
+  std::vector<double> heights_;
   std::vector<double> radius_;
   std::vector<std::int32_t> body_;
   std::size_t n_bodies_ = 0;

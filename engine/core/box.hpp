@@ -25,6 +25,11 @@ class Box {
 
   const Vec3& edges() const { return L_; }
   double volume() const { return L_.prod(); }
+  // Changes Ly only (Scene::set_box_height moves the particles with it): pressure control.
+  void set_height(double ly) {
+    require_positive("box Ly", ly);
+    L_.y() = ly;
+  }
 
   // Lees-Edwards state. The offset is kept in [0, Lx); unwrapped_offset() keeps growing and
   // is what the neighbour list compares to decide on a rebuild.

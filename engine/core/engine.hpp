@@ -15,10 +15,11 @@ class Scene;
 // Where an engine belongs in a step, in the order of the step: forces (add to the force and
 // torque arrays), the integrator's sub-steps that need every force of the step first
 // (LubricationSplitting), observers that read the step's forces before they are integrated
-// (SanityCheck, H5MDWriter), and the integration (VelocityVerlet, then RigidBodyIntegrator).
+// (SanityCheck, H5MDWriter), the integration (VelocityVerlet, then RigidBodyIntegrator), and
+// changes of the box that follow the step's stress (PressureControl).
 // The scene runs its engines in list order; engines that must sit at a place (and the scene
 // scripts that insert observers) find it by stage, not by type.
-enum class Stage { force, force_split, observe, integrate };
+enum class Stage { force, force_split, observe, integrate, box };
 
 class Engine {
  public:

@@ -15,6 +15,16 @@ SimpleShear::SimpleShear(double shear_rate, double ly) : rate_(shear_rate), ly_(
   require_positive("box Ly", ly);
 }
 double SimpleShear::max_shear_rate() const { return std::abs(rate_); }
+void SimpleShear::set_height(double ly) {
+  require_positive("box Ly", ly);
+  ly_ = ly;
+}
+
+void Flow::set_height(double) {
+  throw InputError("the " + name() +
+                   " flow is defined in a box of fixed height: a changing box height "
+                   "(pressure control) needs simple shear");
+}
 
 Sinusoidal::Sinusoidal(double kappa, double ly) : kappa_(kappa), ly_(ly), k_(2 * pi / ly) {
   require_finite("kappa", kappa);

@@ -23,6 +23,9 @@ class Flow {
   virtual double lees_edwards_velocity() const { return 0.0; }
   // Largest |dU_x/dy| in the box: sets the Stokes number and the shear time scale.
   virtual double max_shear_rate() const = 0;
+  // The box height changed (pressure control, Scene::set_box_height). Only flows defined
+  // relative to the box height by their shear rate (simple shear) can follow it.
+  virtual void set_height(double ly);
 
   Vec3 velocity(const Vec3& r) const { return {ux(r.y()), 0.0, 0.0}; }
   Vec3 rotation(const Vec3& r) const { return {0.0, 0.0, -0.5 * dux_dy(r.y())}; }
@@ -38,6 +41,7 @@ class SimpleShear final : public Flow {
   double dux_dy(double) const override { return rate_; }
   double lees_edwards_velocity() const override { return rate_ * ly_; }
   double max_shear_rate() const override;
+  void set_height(double ly) override;
   double shear_rate() const { return rate_; }
 
  private:

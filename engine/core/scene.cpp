@@ -145,7 +145,52 @@ Observables Scene::observables() const {
   for (double a : particles.radius) amax = std::max(amax, a);
   o.max_stokes = rho_ * rate * amax * amax / eta_;
   o.strain = rate * time_;
+  o.phi = solid_volume() / V;
+  o.box_height = box.edges().y();
   return o;
+}
+
+double Scene::solid_volume() const {
+  double v = 0;
+  const Index n = particles.size();
+  for (Index i = 0; i < n; ++i)
+    if (particles.body[i] < 0) v += 4.0 / 3.0 * pi * std::pow(particles.radius[i], 3);
+  for (double vb : bodies.volume) v += vb;
+  return v;
+}
+
+void Scene::set_box_height(double ly, bool move_particles) {
+  require(std::isfinite(ly) && ly > 0, "box height Ly", ly, "finite and > 0");
+  const double old = box.edges().y();
+  const double s = ly / old;
+  flow_->set_height(ly);  // throws, before anything has moved, if the flow cannot follow
+  flow_->set_height(old);
+  if (move_particles) {
+    const Flow& f = *flow_;
+    const Index n = particles.size();
+    for (Index i = 0; i < n; ++i) {
+      if (particles.body[i] >= 0) continue;
+      Vec3& x = particles.x[i];
+      // The streaming flow at the new position is s U(y) for U = gammadot (y - Ly/2).
+      particles.v[i].x() += (s - 1) * f.ux(x.y());
+      x.y() *= s;
+    }
+    for (Index b = 0; b < bodies.size(); ++b) {
+      bodies.v[b].x() += (s - 1) * f.ux(bodies.x[b].y());
+      bodies.x[b].y() *= s;
+    }
+  }
+  box.set_height(ly);
+  flow_->set_height(ly);
+  box.set_le_velocity(flow_->lees_edwards_velocity());
+  if (move_particles) {
+    // Rounding can put y*s at exactly Ly: fold it back as Box::wrap does.
+    for (Index i = 0; i < particles.size(); ++i)
+      if (particles.body[i] < 0 && particles.x[i].y() >= ly) particles.x[i].y() = 0.0;
+    for (Index b = 0; b < bodies.size(); ++b)
+      if (bodies.x[b].y() >= ly) bodies.x[b].y() = 0.0;
+    bodies.place_all_members(particles, box);
+  }
 }
 
 }  // namespace densus

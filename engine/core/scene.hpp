@@ -31,6 +31,8 @@ struct Observables {
   double contact_number = 0;  // 2 contacts / N
   double max_stokes = 0;      // rho gammadot_max a_max^2 / eta
   double strain = 0;          // gammadot_max * t
+  double phi = 0;             // solid volume fraction (rods: union volume of their members)
+  double box_height = 0;      // Ly (changes under pressure control)
 };
 
 class Scene {
@@ -87,6 +89,16 @@ class Scene {
 
   void run(Index steps);
   Observables observables() const;
+  // Solid volume: spheres' volumes plus the rods' union volumes.
+  double solid_volume() const;
+
+  // Sets the box height Ly (pressure control). move_particles: the particles follow the box
+  // affinely, y -> y Ly'/Ly (rods: their centres of mass, the members rigidly with them), and
+  // every x velocity keeps its difference from the streaming flow, u_x -> u_x + U'(y') - U(y),
+  // so that the suspension is compressed as a whole, not at the boundary; the flow and the
+  // Lees-Edwards velocity follow the new height. Without move_particles only the box and the
+  // flow change (restoring a checkpoint, whose positions follow).
+  void set_box_height(double ly, bool move_particles = true);
 
   // Wall seconds spent in each engine (same order as `engines`) since the last
   // reset_timing(), as LAMMPS' timing breakdown: where a run's time goes. An engine list

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -58,6 +59,7 @@ Checkpoint capture(const Scene& scene, bool with_pairs) {
   c.time = scene.time();
   c.dt = scene.dt();
   c.le_offset_unwrapped = scene.box.unwrapped_offset();
+  c.box_height = scene.box.edges().y();
   c.x = p.x;
   c.v = p.v;
   c.w = p.w;
@@ -108,6 +110,7 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.set_attr("time", c.time);
     g.set_attr("dt", c.dt);
     g.set_attr("le_offset_unwrapped", c.le_offset_unwrapped);
+    g.set_attr("box_height", c.box_height);
     g.set_attr("version", version());
     const auto n = static_cast<hsize_t>(c.x.size());
     g.write("position", c.x.data()->data(), {n, 3});
@@ -171,6 +174,7 @@ Checkpoint load_checkpoint(const std::string& filename) {
   c.time = g.attr_double("time");
   c.dt = g.attr_double("dt");
   c.le_offset_unwrapped = g.attr_double("le_offset_unwrapped");
+  if (g.has_attr("box_height")) c.box_height = g.attr_double("box_height");
   auto to_vec3 = [](const std::vector<double>& flat) {
     std::vector<Vec3> out(flat.size() / 3);
     for (std::size_t i = 0; i < out.size(); ++i)
@@ -267,6 +271,9 @@ void restore(const Checkpoint& c, Scene& scene, bool with_pairs) {
     B.q[b] = Quat(c.body_q[b][0], c.body_q[b][1], c.body_q[b][2], c.body_q[b][3]);
     B.w[b] = B.angular_velocity(static_cast<Index>(b), B.q[b], B.L[b]);
   }
+  // The box first (the flow and the Lees-Edwards velocity follow it), then the positions.
+  if (std::isfinite(c.box_height) && c.box_height != scene.box.edges().y())
+    scene.set_box_height(c.box_height, false);
   p.x = c.x;
   p.v = c.v;
   p.w = c.w;

@@ -4,6 +4,7 @@
 // so a checkpoint on disk is always whole.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ class PairForces;
 struct Checkpoint {
   Index step = 0;
   double time = 0, dt = 0, le_offset_unwrapped = 0;
+  // Box height Ly (it changes under pressure control); NaN in checkpoints that predate it,
+  // whose box is the scene's as built.
+  double box_height = std::numeric_limits<double>::quiet_NaN();
   std::vector<Vec3> x, v, w;
   std::vector<Vec3i> image;
   std::vector<double> radius;

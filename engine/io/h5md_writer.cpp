@@ -42,6 +42,11 @@ struct H5MDWriter::Impl {
     if (last % every != 0 && last != last_step) ts.truncate_after(last - 1);
   }
   std::vector<h5::TimeSeries> obs;  // in observable_names order
+  // A box whose height changes (pressure control, an engine of Stage::box): box/edges is an
+  // H5MD time-dependent element, sampled with the snapshots, and the observables gain
+  // volume_fraction and box_height.
+  bool dynamic_box = false;
+  std::optional<h5::TimeSeries> edges, b_edges, obs_phi, obs_height;
   // Filled in the constructor body (TimeSeries has no empty state).
   std::optional<h5::TimeSeries> le_offset, position, image, velocity, angular_velocity, stress,
       stress_contact;
@@ -107,6 +112,7 @@ struct H5MDWriter::Impl {
     particle_storage.compress = options.compress;
     const auto n = static_cast<hsize_t>(scene.particles.size());
     const h5::Group root = file().root();
+    for (const auto& e : scene.engines) dynamic_box = dynamic_box || e->stage() == Stage::box;
     if (create) {
       auto h5md = root.create_group("h5md");
       h5md.set_attr("version", std::vector<std::int64_t>{1, 1});
@@ -131,7 +137,7 @@ struct H5MDWriter::Impl {
       auto box = all.create_group("box");
       box.set_attr("dimension", std::int64_t{3});
       box.set_attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
-      box.write("edges", scene.box.edges().data(), {3});
+      if (!dynamic_box) box.write("edges", scene.box.edges().data(), {3});
       const auto& p = scene.particles;
       find_ids(p);
       std::vector<double> dbuf;
@@ -151,7 +157,7 @@ struct H5MDWriter::Impl {
         auto bbox = bg.create_group("box");
         bbox.set_attr("dimension", std::int64_t{3});
         bbox.set_attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
-        bbox.write("edges", scene.box.edges().data(), {3});
+        if (!dynamic_box) bbox.write("edges", scene.box.edges().data(), {3});
         bg.write("mass", B.mass.data(), {nb});
         bg.write("volume", B.volume.data(), {nb});
         bg.write("inertia", B.inertia.data()->data(), {nb, 3});
@@ -187,6 +193,13 @@ struct H5MDWriter::Impl {
       obs.push_back(series(og, name, tensor ? h5::Dims{3, 3} : h5::Dims{}, create));
     }
     le_offset = series(box, "lees_edwards_offset", {}, create);
+    if (dynamic_box) {
+      edges = series(box, "edges", {3}, create);
+      if (has_bodies)
+        b_edges = series(root.open_group("particles/bodies/box"), "edges", {3}, create);
+      obs_phi = series(og, "volume_fraction", {}, create);
+      obs_height = series(og, "box_height", {}, create);
+    }
     position = particle_series(all, "position", {n, 3}, create);
     image = particle_series(all, "image", {n, 3}, create, true);
     velocity = particle_series(all, "velocity", {n, 3}, create);
@@ -197,6 +210,8 @@ struct H5MDWriter::Impl {
       // Drop what was written after the checkpoint we resume from.
       const std::int64_t keep_upto = scene.step() - 1;
       for (auto& ts : obs) ts.truncate_after(keep_upto);
+      for (auto* ts : {&edges, &b_edges, &obs_phi, &obs_height})
+        if (*ts) (*ts)->truncate_after(keep_upto);
       for (auto* ts :
            {&le_offset, &position, &image, &velocity, &angular_velocity, &stress, &stress_contact})
         (*ts)->truncate_after(keep_upto);
@@ -205,6 +220,10 @@ struct H5MDWriter::Impl {
              {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
           (*ts)->truncate_after(keep_upto);
       for (auto& ts : obs) drop_earlier_last_step(ts, observable_every);
+      for (auto* ts : {&obs_phi, &obs_height})
+        if (*ts) drop_earlier_last_step(**ts, observable_every);
+      for (auto* ts : {&edges, &b_edges})
+        if (*ts) drop_earlier_last_step(**ts, snapshot_every);
       for (auto* ts :
            {&le_offset, &position, &image, &velocity, &angular_velocity, &stress, &stress_contact})
         drop_earlier_last_step(**ts, snapshot_every);
@@ -281,6 +300,10 @@ void H5MDWriter::apply(Scene& scene) {
     m.obs[1].append(step, time, o.stress_contact.data());
     m.obs[2].append(step, time, o.stress_lubrication.data());
     for (std::size_t k = 0; k < 7; ++k) m.obs[3 + k].append(step, time, &scalars[k]);
+    if (m.dynamic_box) {
+      m.obs_phi->append(step, time, &o.phi);
+      m.obs_height->append(step, time, &o.box_height);
+    }
     wrote = true;
   }
   if (m.snapshot_due(step)) {
@@ -288,6 +311,10 @@ void H5MDWriter::apply(Scene& scene) {
     const double half = 0.5 * scene.dt();
     const std::size_t n = p.x.size();
     m.le_offset->append(step, time, std::vector<double>{scene.box.le_offset()}.data());
+    if (m.dynamic_box) {
+      m.edges->append(step, time, scene.box.edges().data());
+      if (m.b_edges) m.b_edges->append(step, time, scene.box.edges().data());
+    }
     m.find_ids(p);
     m.position->append(step, time, m.by_id(p.x, m.gbuf)->data());
     if (std::getenv("DENSUS_KILL_AT")) {  // test hook: a snapshot half on disk

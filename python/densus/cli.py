@@ -197,6 +197,8 @@ def summarize(path, stream=sys.stdout):
         print(f"{path}: {flow}, {n} observable samples, strain {obs['strain/value'][-1]:.4f}",
               file=stream)
         names = _HOMOGENEOUS if flow == "simple_shear" else _ALWAYS
+        if "volume_fraction" in obs:  # pressure-imposed: phi is a result
+            names = names + ["volume_fraction"]
         for name in names:
             v = obs[name + "/value"][half]
             print(f"  {name:18s} mean {np.mean(v): .5g}  (second half of the run, {len(v)} samples)",

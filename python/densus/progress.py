@@ -30,6 +30,9 @@ class Progress:
         homogeneous = scene.flow.name == "simple_shear"
         rheology = (f"mu {obs.mu:.4f}  P {obs.pressure:.4g}  J {obs.viscous_number:.3g}"
                     if homogeneous else f"P {obs.pressure:.4g}")
+        # Under pressure control phi is a result: show it.
+        if any(e.stage.name == "box" for e in scene.engines):
+            rheology += f"  phi {obs.phi:.4f}"
         line = (f"step {scene.step}/{self.total}  strain {obs.strain:.4f}  "
                 f"{rate:,.0f} steps/s  left {_fmt(left)}  {rheology}  "
                 f"Z {obs.contact_number:.2f}")

@@ -13,7 +13,9 @@ _OPTIONS = {"flow": "scene script", "phi_target": "--phi", "mu_p": "--mu-p",
             "shear_rate": "--shear-rate", "kappa": "--kappa", "seed": "--seed",
             "rods": "--rods", "aspect_ratio": "--aspect-ratio", "log_term": "--no-log-term",
             "Lx": "--n/--box", "Ly": "--n/--box", "Lz": "--n/--box", "dt": "--dt",
-            "snapshot_every": "--snapshot-every", "observable_every": "--observable-every"}
+            "snapshot_every": "--snapshot-every", "observable_every": "--observable-every",
+            "pressure_target": "--pressure", "viscous_number_target": "--viscous-number",
+            "pressure_measure": "--pressure-measure", "barostat_strain": "--barostat-strain"}
 
 
 def _same(a, b):

@@ -65,6 +65,12 @@ DEFAULT_INTEGRATOR = "implicit"
 # default): keeps neighbours close in memory over long runs. Run files are in id order.
 DEFAULT_SORT_EVERY = 1000
 
+# Relaxation strain of the pressure loop: at least 4x the strain over which the suspension's
+# stress answers a change of phi (~0.1-0.25 near jamming), so that the loop does not ring
+# (docs/pressure_control.md).
+DEFAULT_BAROSTAT_STRAIN = 1.0
+PRESSURE_MEASURES = ("normal_stress", "pressure")
+
 
 def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
                 integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
@@ -130,21 +136,32 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     return scene, pairs, parameters
 
 
-def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
+def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
                 log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
                 dt=None, packing=None, rods=False, aspect_ratio=2.0,
                 integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
-                sort_every=DEFAULT_SORT_EVERY):
+                sort_every=DEFAULT_SORT_EVERY, pressure=None, viscous_number=None,
+                pressure_measure="normal_stress", barostat_strain=DEFAULT_BAROSTAT_STRAIN):
     """Bidisperse frictional spheres in homogeneous simple shear (SPEC §1-5); with
     rods=True, rigid rods of aspect_ratio (1.5, 2, 3, ...: n_s = 2 AR - 1 spheres of radius a
     at spacing a, SPEC §3.4; the paper's rods are frictionless, mu_p = 0).
 
     Give n (spheres, or rods with rods=True; with a box aspect, e.g. (1, 5, 1) for the
     paper's 20 x 100 x 20 shape) or box.
+
+    pressure: imposes the particle normal stress -sigma_yy (pressure_measure "normal_stress",
+    the default) or P (pressure_measure "pressure") instead of the volume: the box height
+    follows it (PressureControl, docs/pressure_control.md) and phi only sets the start. Give
+    shear_rate, or viscous_number J, which sets shear_rate = J pressure / eta. The loop relaxes
+    in about barostat_strain strain units.
     Returns (scene, pairs, parameters): pairs is the PairForces engine (the scene holds its
     contact springs and squeeze impulses, so checkpoints need the scene only), parameters
     every run parameter, for the output file.
     """
+    control = _pressure_control(pressure, viscous_number, shear_rate, pressure_measure,
+                                barostat_strain, k_n)
+    if control is not None:
+        shear_rate = control["shear_rate"]
     _finite_positive("shear_rate", shear_rate)
     _max_rate("shear_rate", shear_rate, shear_rate)
     _number("phi", phi)
@@ -158,7 +175,59 @@ def shear_scene(phi, mu_p, shear_rate, n=None, box=None, aspect=(1.0, 1.0, 1.0),
                                            skin, dt, integrator, ambient_strain, sort_every)
     parameters.update(shear_rate=float(shear_rate), kappa=0.0, phi_target=float(phi),
                       seed=int(seed))
+    if control is not None:
+        barostat = core.PressureControl(
+            control["pressure"], relaxation_time=barostat_strain / shear_rate,
+            stiffness=control["stiffness"], measure=pressure_measure)
+        scene.engines = scene.engines + [barostat]
+        parameters.update(pressure_control=True, pressure_target=float(control["pressure"]),
+                          pressure_measure=pressure_measure,
+                          viscous_number_target=float(control["viscous_number"]),
+                          barostat_strain=float(barostat_strain),
+                          barostat_stiffness=float(control["stiffness"]))
     return scene, pairs, parameters
+
+
+# The contacts stay stiff (overlap ~ P a / k_n, SPEC §1's hard-sphere limit) up to this
+# imposed stress; SanityCheck stops a run at overlaps of 0.1 a'.
+MAX_PRESSURE_OVER_KN = 0.05
+# J below this needs more than 1e6 time units per strain unit at P ~ 1 and is jammed for
+# every practical purpose; J above 1 is the dilute, inertia-free limit of no interest here.
+VISCOUS_NUMBER_RANGE = (1e-6, 1.0)
+MAX_BAROSTAT_STRAIN = 1000.0
+
+
+def _pressure_control(pressure, viscous_number, shear_rate, measure, barostat_strain, k_n):
+    """The pressure loop's settings, or None for a volume-imposed run; checks the options."""
+    if pressure is None:
+        if viscous_number is not None:
+            raise ValueError(f"viscous_number = {viscous_number!r} needs pressure: J sets the "
+                             "shear rate from the imposed pressure (give --pressure)")
+        return None
+    _check("pressure", pressure, isinstance(pressure, (int, float)) and math.isfinite(pressure)
+           and 0 < pressure <= MAX_PRESSURE_OVER_KN * k_n,
+           f"in (0, {MAX_PRESSURE_OVER_KN * k_n:g}] (at most {MAX_PRESSURE_OVER_KN:g} k_n / a, "
+           "so that overlaps ~ P a / k_n stay small)")
+    _check("pressure_measure", measure, measure in PRESSURE_MEASURES,
+           "one of " + ", ".join(PRESSURE_MEASURES))
+    _check("barostat_strain", barostat_strain,
+           isinstance(barostat_strain, (int, float)) and math.isfinite(barostat_strain) and
+           0 < barostat_strain <= MAX_BAROSTAT_STRAIN,
+           f"in (0, {MAX_BAROSTAT_STRAIN:g}] (strain units)")
+    eta = 1.0
+    if viscous_number is not None:
+        lo, hi = VISCOUS_NUMBER_RANGE
+        _check("viscous_number", viscous_number,
+               isinstance(viscous_number, (int, float)) and math.isfinite(viscous_number) and
+               lo <= viscous_number <= hi, f"in [{lo:g}, {hi:g}] (J = eta gammadot / P)")
+        if shear_rate is not None:
+            raise ValueError("give shear_rate or viscous_number with pressure, not both "
+                             "(J = eta gammadot / P sets the shear rate)")
+        shear_rate = viscous_number * pressure / eta
+    _finite_positive("shear_rate", shear_rate)
+    j = eta * shear_rate / pressure
+    return dict(pressure=float(pressure), shear_rate=float(shear_rate), viscous_number=j,
+                stiffness=core.PressureControl.stiffness_at(j))
 
 
 def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k_t=7000.0,

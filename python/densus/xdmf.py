@@ -102,6 +102,20 @@ def _box_grid(edges):
             "</DataItem></Geometry></Grid>")
 
 
+def _box(edges):
+    """The box outline: one grid, or (pressure control: box/edges is an H5MD time series)
+    one per snapshot in a temporal collection."""
+    import h5py
+    if not isinstance(edges, h5py.Group):
+        return _box_grid(edges[...])
+    times, values = edges["time"][...], edges["value"][...]
+    grids = [_box_grid(v).replace('<Grid Name="box" GridType="Uniform">',
+                                  f'<Grid Name="box" GridType="Uniform"><Time Value="{float(t)!r}"/>', 1)
+             for t, v in zip(times, values)]
+    return ('<Grid Name="box" GridType="Collection" CollectionType="Temporal">' +
+            "".join(grids) + "</Grid>")
+
+
 def write_xdmf(run, out=None):
     """Writes the sidecar of `run` (default: run with .xdmf) and returns its path."""
     import h5py
@@ -115,7 +129,7 @@ def write_xdmf(run, out=None):
         if "particles/all/position" not in f:
             raise ValueError(f"{run} is not a densus run file (no /particles/all/position)")
         parts = ['<?xml version="1.0" ?>', '<Xdmf Version="2.0">', '<Domain>',
-                 _box_grid(f["particles/all/box/edges"][...])]
+                 _box(f["particles/all/box/edges"])]
         for gname, constant in (("particles/all", (("radius", "Scalar"), ("species", "Scalar"),
                                                    ("mass", "Scalar"), ("body", "Scalar"))),
                                 ("particles/bodies", (("mass", "Scalar"),))):
