@@ -49,6 +49,13 @@ add_test(NAME workflow_profile_flow
     --directory ${WF_BIN}/dry_profile_flow)
 set_tests_properties(workflow_profile_flow PROPERTIES LABELS workflow
   PASS_REGULAR_EXPRESSION "tabulated_flow.py --profile [^ ]*U_three_harmonic_Ly60.csv --Ly 60.*--profile [^ ]*TAB_phi0.550_U_three_harmonic_Ly60.txt --box 8 60 8.*predict --relations.*--table [^ ]*TAB_phi0.550_U_three_harmonic_Ly60.csv .*--Ly 60")
+# a homogeneous series at imposed viscous numbers (pressure-imposed)
+add_test(NAME workflow_viscous_number
+  COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${CMAKE_CURRENT_SOURCE_DIR}/viscous_number.yaml --config ${WF_PATHS}
+    --directory ${WF_BIN}/dry_viscous_number)
+set_tests_properties(workflow_viscous_number PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

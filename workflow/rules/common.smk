@@ -2,6 +2,7 @@
 # Run names carry their parameters so that result files are self-describing; each state point
 # is run once per seed of engine.seeds, the seed the last part of the name:
 #   H_phi0.560_s1            homogeneous simple shear (fit + collapse)
+#   HJ_J1.00e-03_s1          homogeneous simple shear at imposed J (pressure-imposed)
 #   IH_phi0.560_s1           sinusoidal driving (collapse)
 #   KOL_phi0.580_k0.040_s1   held-out sinusoidal run (prediction only)
 #   TH_phi0.560_k0.030_0.008_s1  held-out two-harmonic run (prediction only)
@@ -73,12 +74,25 @@ def _runs():
     runs = {}
     for sname, s in config["systems"].items():
         h = s["homogeneous"]
-        for phi in h["phi"]:
-            n_s = _n_s(s["aspect_ratio"]) if s["particles"] == "rods" else 1
+        n_s = _n_s(s["aspect_ratio"]) if s["particles"] == "rods" else 1
+        size = (f"--shear-rate {h['shear_rate']} --n {h['n']} --aspect {' '.join(map(str, h['aspect']))}"
+                + (f" --dt {h['dt']}" if h.get("dt") else ""))
+        for phi in h.get("phi", []):
             runs[f"{sname}/H_phi{phi:.3f}"] = dict(
-                system=sname, role="homogeneous", script="shear.py", phi=phi,
-                args=f"--shear-rate {h['shear_rate']} --n {h['n']} --aspect {' '.join(map(str, h['aspect']))}"
-                + (f" --dt {h['dt']}" if h.get("dt") else ""),
+                system=sname, role="homogeneous", script="shear.py", phi=phi, args=size,
+                strain=h["strain"], rate=h["shear_rate"], members=h["n"] * n_s)
+        # Pressure-imposed points (docs/pressure_control.md): J = eta gammadot / P is imposed
+        # through P = eta gammadot / J at the series' shear rate; phi_start is the packing.
+        js = h.get("viscous_number", [])
+        starts = h.get("phi_start", [])
+        starts = starts if isinstance(starts, list) else [starts] * len(js)
+        if len(starts) != len(js):
+            raise ValueError(f"systems.{sname}.homogeneous: phi_start needs one value per "
+                             f"viscous_number ({len(js)}), or one for all; got {len(starts)}")
+        for j, phi0 in zip(js, starts):
+            runs[f"{sname}/HJ_J{j:.2e}"] = dict(
+                system=sname, role="homogeneous", script="shear.py", phi=phi0,
+                args=f"{size} --pressure {h['shear_rate'] / j:.6g} --pressure-measure pressure",
                 strain=h["strain"], rate=h["shear_rate"], members=h["n"] * n_s)
         ih = s["inhomogeneous"]
         box = " ".join(map(str, ih["box"]))

@@ -50,9 +50,17 @@ properties:
                 description: "du window +-delta for this system (default analysis.delta)"}
         homogeneous:
           type: object
-          required: [phi, n, aspect, shear_rate, strain]
+          required: [n, aspect, shear_rate, strain]
+          anyOf: [{required: [phi]}, {required: [viscous_number, phi_start]}]
           properties:
             phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+            viscous_number: {type: array, minItems: 1, items: {type: number, minimum: 1.0e-6, maximum: 1},
+                             description: "pressure-imposed points: J = eta gammadot / P imposed through P (docs/pressure_control.md)"}
+            phi_start:
+              description: "packing of the pressure-imposed points: one per viscous_number, or one for all"
+              oneOf:
+                - {type: number, exclusiveMinimum: 0, maximum: 0.635}
+                - {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
             n: {type: integer, minimum: 2}
             aspect: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
             shear_rate: {type: number, exclusiveMinimum: 0, maximum: 0.01}
