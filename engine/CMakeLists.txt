@@ -15,6 +15,7 @@ add_library(densus_engine STATIC
   integrate/pressure_control.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
+  setup/compression.cpp
   core/rod_geometry.cpp
   core/rigid_bodies.cpp
   bodies/rigid_body_integrator.cpp

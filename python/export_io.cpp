@@ -10,6 +10,7 @@
 #include "forces/pair_forces.hpp"
 #include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
+#include "setup/compression.hpp"
 #include "setup/packing.hpp"
 
 namespace py = pybind11;
@@ -133,6 +134,15 @@ void export_io(py::module_& m) {
       .def_readonly("iterations", &Packing::iterations);
 
   m.attr("MAX_PACKING_PHI") = PackingParams::max_phi();
+  m.def("compress_to", &compress_to, py::arg("scene"), py::arg("phi"), py::arg("strain"),
+        py::arg("max_overlap") = 0.1, py::call_guard<py::gil_scoped_release>(),
+        "Compresses a sheared scene affinely (Ly shrinks, the particles follow) to volume "
+        "fraction phi over `strain`, running its engines; the clock restarts at 0. Dense starts "
+        "beyond the packers' reach.");
+  m.def("sphere_packing_of", &sphere_packing_of, py::arg("scene"),
+        "The scene's spheres (no rods) as a Packing, for a scene built from it.");
+  m.def("rod_packing_of", &rod_packing_of, py::arg("scene"),
+        "The scene's rods and free spheres as a RodPacking, for a scene built from it.");
   m.def(
       "random_packing",
       [](double phi, std::optional<Index> n, std::optional<std::vector<double>> box,

@@ -10,7 +10,9 @@ from .scenes import DEFAULT_SORT_EVERY
 def add_common_arguments(ap, out_default):
     """Options every scene script has (material, particles, output, run control)."""
     ap.add_argument("--phi", type=float, default=0.55,
-                    help="(mean) volume fraction (0, %.3f]" % core.MAX_PACKING_PHI)
+                    help="(mean) volume fraction: spheres (0, %.3f]; rods (0, 0.70], above %.2f "
+                         "started by compression under shear" % (core.MAX_PACKING_PHI,
+                                                                  core.MAX_ROD_PACKING_PHI))
     ap.add_argument("--mu-p", type=float, default=None,
                     help="interparticle friction >= 0 (default 0.2 for spheres, 0 for rods)")
     ap.add_argument("--rods", action="store_true",

@@ -165,6 +165,10 @@ def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 
     _finite_positive("shear_rate", shear_rate)
     _max_rate("shear_rate", shear_rate, shear_rate)
     _number("phi", phi)
+    if packing is None and rods and phi > core.MAX_ROD_PACKING_PHI:
+        packing = dense_packing(phi, mu_p, rods=True, n=n, box=box, aspect=aspect, seed=seed,
+                                aspect_ratio=aspect_ratio, log_term=log_term, k_n=k_n, k_t=k_t,
+                                h_c=h_c, h_out=h_out, skin=skin, integrator=integrator)
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, n_rods=n, box=box, aspect_ratio=aspect_ratio,
                                    aspect=list(aspect), seed=seed)
@@ -240,6 +244,10 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     if profile is None:
         _finite_positive("kappa", kappa)
     _number("phi", phi)
+    if packing is None and rods and phi > core.MAX_ROD_PACKING_PHI:
+        packing = dense_packing(phi, mu_p, rods=True, box=box, seed=seed,
+                                aspect_ratio=aspect_ratio, log_term=log_term, k_n=k_n, k_t=k_t,
+                                h_c=h_c, h_out=h_out, skin=skin, integrator=integrator)
     if packing is None and rods:
         packing = core.rod_packing(phi=phi, box=list(box), aspect_ratio=aspect_ratio, seed=seed)
     if packing is None:
@@ -253,6 +261,45 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
     parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
                       seed=int(seed))
     return scene, pairs, parameters
+
+
+# Dense starts (rods above MAX_ROD_PACKING_PHI): pack this far below the packer's limit, then
+# compress under shear over this strain per unit of phi (at least one strain unit), up to
+# MAX_COMPRESSED_ROD_PHI. 50 strain units per unit phi keep the largest overlap during the
+# compression of frictionless AR 1.5-3 rods to 0.65 near the steady-state one.
+DENSE_START_BELOW = 0.01
+COMPRESSION_STRAIN_PER_PHI = 50.0
+MAX_COMPRESSED_ROD_PHI = 0.70
+
+
+def dense_packing(phi, mu_p, rods, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
+                  aspect_ratio=2.0, log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3,
+                  h_out=0.5, skin=0.3, integrator=DEFAULT_INTEGRATOR, shear_rate=0.01):
+    """A packing at phi beyond the packer's reach: the packer's densest start in a box taller
+    by phi / phi_start, sheared and compressed affinely (core.compress_to) to the box that
+    holds phi (given box or n and aspect, as for the packer). Returns a Packing or
+    RodPacking for shear_scene / kolmogorov_scene (packing=)."""
+    if not rods:
+        raise ValueError(f"phi = {phi!r} is invalid: must be <= {core.MAX_PACKING_PHI} for "
+                         "spheres (the packer's limit; dense starts by compression are for rods)")
+    _check("phi", phi, isinstance(phi, (int, float)) and math.isfinite(phi) and
+           phi <= MAX_COMPRESSED_ROD_PHI,
+           f"<= {MAX_COMPRESSED_ROD_PHI} for rods (above {core.MAX_ROD_PACKING_PHI} the start "
+           "is compressed under shear)")
+    start = core.MAX_ROD_PACKING_PHI - DENSE_START_BELOW
+    r = phi / start
+    if box is not None:
+        tall = dict(box=[box[0], box[1] * r, box[2]])
+    else:
+        tall = dict(n=n, aspect=(aspect[0], aspect[1] * r, aspect[2]))
+    scene, _, _ = shear_scene(phi=start, mu_p=mu_p, shear_rate=shear_rate, seed=seed, rods=True,
+                              aspect_ratio=aspect_ratio, log_term=log_term, k_n=k_n, k_t=k_t,
+                              h_c=h_c, h_out=h_out, skin=skin, integrator=integrator, **tall)
+    phi0 = scene.observables().phi
+    # With a box, end exactly at its height (the packer's phi is that of a whole number of rods).
+    target = phi0 * scene.box.edges[1] / box[1] if box is not None else phi
+    core.compress_to(scene, target, max(1.0, COMPRESSION_STRAIN_PER_PHI * (target - phi0)))
+    return core.rod_packing_of(scene)
 
 
 # Steps per call into the engine at most: the progress line and Ctrl-C are handled between

@@ -28,9 +28,9 @@ rod_series: &rods
   particles: rods
   mu_p: 0.0
   homogeneous: {phi: [0.49, 0.52, 0.55, 0.57, 0.59, 0.60, 0.61, 0.62], n: 2000, aspect: [1, 3.2, 1], shear_rate: 0.01, strain: 20}
-  # The paper's rod series reaches phi_bar 0.65; the engine's rod packer starts runs up to 0.62
-  # only (engine/setup/rod_packing.hpp), so the densest two are left out until it reaches further.
-  inhomogeneous: {phi_bar: [0.49, 0.52, 0.55, 0.58, 0.60, 0.62], box: [25, 80, 25], kappa: 0.127, strain: 100}
+  # The paper's rod series reaches phi_bar 0.65: above the rod packer's 0.62 the scripts start
+  # from a packing at 0.61 compressed under shear (scenes.dense_packing).
+  inhomogeneous: {phi_bar: [0.49, 0.52, 0.55, 0.58, 0.60, 0.62, 0.63, 0.65], box: [25, 80, 25], kappa: 0.127, strain: 100}
 systems:
   spheres_mup0.1:
     <<: *spheres

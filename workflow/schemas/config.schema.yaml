@@ -53,14 +53,14 @@ properties:
           required: [n, aspect, shear_rate, strain]
           anyOf: [{required: [phi]}, {required: [viscous_number, phi_start]}]
           properties:
-            phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+            phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.70}}
             viscous_number: {type: array, minItems: 1, items: {type: number, minimum: 1.0e-6, maximum: 1},
                              description: "pressure-imposed points: J = eta gammadot / P imposed through P (docs/pressure_control.md)"}
             phi_start:
               description: "packing of the pressure-imposed points: one per viscous_number, or one for all"
               oneOf:
-                - {type: number, exclusiveMinimum: 0, maximum: 0.635}
-                - {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+                - {type: number, exclusiveMinimum: 0, maximum: 0.70}
+                - {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.70}}
             n: {type: integer, minimum: 2}
             aspect: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
             shear_rate: {type: number, exclusiveMinimum: 0, maximum: 0.01}
@@ -71,7 +71,7 @@ properties:
           type: object
           required: [phi_bar, box, kappa, strain]
           properties:
-            phi_bar: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.635}}
+            phi_bar: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.70}}
             box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}}
             kappa: {type: number, exclusiveMinimum: 0}
             strain: {type: number, exclusiveMinimum: 0}

@@ -20,6 +20,11 @@ import numpy as np
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 SHEAR = os.path.join(ROOT, "scripts", "shear.py")
 RATE = 0.01
+# Imposed P at most this: near jamming the force chains carry several times the mean stress,
+# and at P = 100 (J = 1e-4 at rate 0.01) pairs reached the 0.1 a' overlap limit (k_n = 7000).
+# Below J = RATE / P_MAX the shear rate is lowered instead, gammadot = J P_MAX (rate
+# independence: only J matters, SPEC §1).
+P_MAX = 10.0
 J_GRID = [10 ** (-k / 2) for k in range(2, 9)]  # 1e-1 ... 1e-4, 7 points
 # Starting packings: phi = phi_J - B J^beta of the small study's volume-imposed fits
 # (docs/reproduction/spheres_mup0.*/report.md), 0.005 below, so that the loop compresses.
@@ -48,7 +53,10 @@ def run(args, out, log):
     with open(log, "a") as fo:
         fo.write(" ".join(cmd) + "\n")
         fo.flush()
-        subprocess.run(cmd, stdout=fo, stderr=fo, check=True)
+        if subprocess.run(cmd, stdout=fo, stderr=fo).returncode != 0:
+            # A blow-up or a killed run: the others go on; the log has its message.
+            fo.write(f"FAILED: {out}\n")
+            return None
     return out
 
 
@@ -98,11 +106,12 @@ def jseries(runs, pool, log):
     for mu_p, (phi_j, b, beta) in START.items():
         for j in J_GRID:
             phi0 = phi_j - b * j ** beta - 0.005
+            rate = min(RATE, j * P_MAX)
             for seed in SEEDS:
                 out = os.path.join(runs, f"J_mup{mu_p}_J{j:.3g}_s{seed}.h5")
                 args = ["--phi", f"{phi0:.4f}", "--mu-p", str(mu_p), "--n", "300",
                         "--aspect", "1", "2", "1", "--seed", str(seed),
-                        "--shear-rate", str(RATE), "--pressure", f"{RATE / j:.6g}",
+                        "--shear-rate", f"{rate:.6g}", "--pressure", f"{rate / j:.6g}",
                         "--pressure-measure", "pressure", "--strain", "12", "--no-log-term",
                         "--quiet"]
                 futs.append(pool.submit(run, args, out, log))
