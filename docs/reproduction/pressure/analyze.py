@@ -36,6 +36,19 @@ def block(x):
     return float(np.mean(x)), float(np.std(means, ddof=1) / np.sqrt(BLOCKS))
 
 
+def complete(path):
+    """A finished run (a running one is open for writing, an interrupted one ends short)."""
+    try:
+        with h5py.File(path, "r") as f:
+            return f["observables/strain/value"][-1] >= f["parameters"].attrs["total_strain"] - 1e-9
+    except (OSError, KeyError, IndexError):
+        return False
+
+
+def runs_matching(runs, pattern):
+    return [p for p in sorted(glob.glob(os.path.join(runs, pattern))) if complete(p)]
+
+
 def observables(path, start):
     with h5py.File(path, "r") as f:
         o = f["observables"]
@@ -68,7 +81,7 @@ def equivalence(runs):
     for phi in ("0.550", "0.580"):
         for mode, start in (("V", 3.0), ("P", 4.0)):
             per_seed = []
-            for path in sorted(glob.glob(os.path.join(runs, f"{mode}_phi{phi}_s*.h5"))):
+            for path in runs_matching(runs, f"{mode}_phi{phi}_s*.h5"):
                 o, _ = observables(path, start)
                 per_seed.append(o)
             if not per_seed:
@@ -85,7 +98,7 @@ def equivalence(runs):
 
 def jseries(runs):
     rows = []
-    for path in sorted(glob.glob(os.path.join(runs, "J_mup*_J*_s*.h5"))):
+    for path in runs_matching(runs, "J_mup*_J*_s*.h5"):
         m = re.search(r"J_mup([0-9.]+)_J([0-9.e-]+)_s(\d+)\.h5$", path)
         o, prm = observables(path, 4.0)
         row = dict(mu_p=float(m.group(1)), J_target=float(m.group(2)), seed=int(m.group(3)),
@@ -96,18 +109,33 @@ def jseries(runs):
     return rows
 
 
-def fit_phi_j(files, label, work):
-    """phi_J^H of phi = phi_J^H - B J^beta by `densus-analyze fit` on profile files."""
-    out = os.path.join(work, "fit_" + label)
-    subprocess.run([ANALYZE, "fit", *files, "-o", out], check=True, capture_output=True)
+def fit_laws(inputs, label, work, unweighted=False):
+    """phi_J^H of phi = phi_J^H - B J^beta and mu_J of mu = mu_J + A J^alpha, fitted by
+    `densus-analyze fit` on profile files or a CSV of state points."""
+    out = os.path.join(work, "fit_" + label + ("_unweighted" if unweighted else ""))
+    subprocess.run([ANALYZE, "fit", *inputs, "-o", out] + (["--unweighted"] if unweighted else []),
+                   check=True, capture_output=True)
+    res = {}
     with h5py.File(out + ".h5", "r") as f:
-        for name, g in f.items():
-            if isinstance(g, h5py.Group) and "phi_J" in g:
-                law = g["phi_J"].attrs
-                names = [n.decode() if isinstance(n, bytes) else n for n in law["names"]]
-                k = names.index("phi_J^H") if "phi_J^H" in names else 0
-                return float(law["value"][k]), float(law["error"][k]), int(law["n_points"])
-    raise RuntimeError(f"no phi_J law in {out}.h5")
+        for law, key in (("phi_J", "phi_JH"), ("mu_J", "mu_J")):
+            a = f["laws"][law].attrs
+            res[key], res[key + "_err"] = float(a["value"][0]), float(a["error"][0])
+            res[key + "_chi2_red"] = float(a["chi2_red"])
+            res["n_points"] = int(a["n_points"])
+    return res
+
+
+def volume_imposed_csv(mu_p, work):
+    """The small study's volume-imposed points of one friction as a CSV for `fit`."""
+    path = os.path.join(work, f"volume_mup{mu_p}.csv")
+    with open(SMALL_STUDY) as f, open(path, "w", newline="") as fo:
+        w = csv.writer(fo)
+        w.writerow(["phi", "J", "mu", "Theta_s", "phi_err", "J_err", "mu_err", "Theta_s_err"])
+        for r in csv.DictReader(f):
+            if r["kind"] == "H" and r["system"] == f"spheres_mup{mu_p}":
+                w.writerow([r["phi"], r["J"], r["mu"], r["Theta_s"], "1e-6", r["J_err"],
+                            r["mu_err"], r["Theta_s_err"]])
+    return path
 
 
 def profiles(paths, work):
@@ -144,7 +172,7 @@ def small_study_points():
     return pts
 
 
-def figure(rows, path):
+def figure(rows, path, fits=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -164,13 +192,25 @@ def figure(rows, path):
                            color=colour, ms=5, label=f"volume-imposed, $\\mu_p$ = {mu_p}")
             ax[1].errorbar(v[:, 1], v[:, 0], xerr=v[:, 2], fmt="s", mfc="none", color=colour,
                            ms=5)
+    for f in fits:  # the J -> 0 limits of the pressure-imposed fits
+        if f["control"] != "pressure" or f["fit"] != "weighted":
+            continue
+        colour = "C0" if f["mu_p"] == 0.2 else "C3"
+        ax[0].axhline(f["mu_J"], color=colour, ls="--", lw=0.8)
+        ax[1].axhline(f["phi_JH"], color=colour, ls="--", lw=0.8)
+        ax[1].text(1.1e-4, f["phi_JH"] + 0.002, f"$\\phi_J^H$ = {f['phi_JH']:.3f}",
+                   color=colour, fontsize=7)
+        ax[0].text(1.1e-4, f["mu_J"] + 0.02, f"$\\mu_J$ = {f['mu_J']:.3f}", color=colour,
+                   fontsize=7)
     for a in ax:
         a.set_xscale("log")
+        a.set_xlim(5e-5, 0.4)
         a.set_xlabel("$J = \\eta\\dot\\gamma/P$")
     ax[0].set_ylabel("$\\mu$")
     ax[1].set_ylabel("$\\phi$")
     ax[0].legend(fontsize=7)
-    fig.suptitle("Homogeneous shear, N = 300 spheres, squeeze-only lubrication", fontsize=9)
+    fig.suptitle("Homogeneous shear, N = 300 spheres, squeeze-only lubrication; dashed: "
+                 "J -> 0 limits of the fits to the pressure-imposed points", fontsize=8)
     fig.savefig(path, dpi=150)
 
 
@@ -188,16 +228,23 @@ def main():
     js = jseries(a.runs)
     if js:
         write_csv(os.path.join(a.out, "jseries.csv"), js)
-        figure(js, os.path.join(a.out, "jseries.png"))
         fits = []
         for mu_p in sorted({r["mu_p"] for r in js}):
-            files = sorted(glob.glob(os.path.join(a.runs, f"J_mup{mu_p}_J*_s*.h5")))
-            if len(files) >= 4:
-                v, e, n = fit_phi_j(profiles(files, work), f"mup{mu_p}", work)
-                fits.append(dict(mu_p=mu_p, control="pressure", phi_JH=v, phi_JH_err=e,
-                                 n_points=n))
+            files = runs_matching(a.runs, f"J_mup{mu_p}_J*_s*.h5")
+            if len(files) < 4:
+                continue
+            prof = profiles(files, work)
+            vol = volume_imposed_csv(mu_p, work)
+            jr = [r["J"] for r in js if r["mu_p"] == mu_p]
+            for unweighted in (False, True):
+                w = "unweighted" if unweighted else "weighted"
+                fits.append(dict(mu_p=mu_p, control="pressure", fit=w, J_min=min(jr),
+                                 **fit_laws(prof, f"mup{mu_p}", work, unweighted)))
+                fits.append(dict(mu_p=mu_p, control="volume", fit=w,
+                                 **fit_laws([vol], f"volume_mup{mu_p}", work, unweighted)))
         if fits:
             write_csv(os.path.join(a.out, "fit_phiJ.csv"), fits)
+        figure(js, os.path.join(a.out, "jseries.png"), fits)
     for r in eq:
         print({k: r[k] for k in ("state", "control", "phi", "phi_err", "mu", "mu_err", "J",
                                  "J_err", "Z", "Z_err")})
