@@ -4,23 +4,23 @@ find_package(GSL REQUIRED)
 find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (lib/lammps_dump.cpp)
 
 add_library(densus_analysis STATIC
-  lib/run_reader.cpp
-  lib/lammps_dump.cpp
-  lib/lammps_run.cpp
-  lib/steady_state.cpp
-  lib/block_average.cpp
-  lib/slab_overlap.cpp
-  lib/line_stress.cpp
-  lib/velocity_fluctuation.cpp
-  lib/drag_length.cpp
-  lib/profiles.cpp
-  lib/profile_io.cpp
-  lib/profile_average.cpp
+  profiles/run_reader.cpp
+  profiles/lammps_dump.cpp
+  profiles/lammps_run.cpp
+  core/steady_state.cpp
+  core/block_average.cpp
+  profiles/slab_overlap.cpp
+  profiles/line_stress.cpp
+  profiles/velocity_fluctuation.cpp
+  profiles/drag_length.cpp
+  profiles/profiles.cpp
+  profiles/profile_io.cpp
+  profiles/profile_average.cpp
   lib/momentum_balance.cpp
   lib/points.cpp
-  lib/levmar.cpp
+  core/levmar.cpp
   lib/fit_laws.cpp
-  lib/text_io.cpp
+  core/text_io.cpp
   lib/results_io.cpp
   lib/collapse.cpp
   lib/predict.cpp
@@ -32,7 +32,8 @@ add_library(densus_analysis STATIC
   lib/plot_gnuplot.cpp
   lib/figures.cpp
   lib/report.cpp)
-target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings ZLIB::ZLIB)
 

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <memory>
 
+#include "core/text_io.hpp"
 #include "momentum_balance.hpp"
-#include "profile_io.hpp"
-#include "text_io.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace {
 struct BalanceArgs {

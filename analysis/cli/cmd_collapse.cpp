@@ -6,12 +6,12 @@
 
 #include "closure_weights.hpp"
 #include "collapse.hpp"
-#include "drag_length.hpp"
+#include "core/text_io.hpp"
 #include "fit_laws.hpp"
 #include "option_checks.hpp"
 #include "points.hpp"
+#include "profiles/drag_length.hpp"
 #include "results_io.hpp"
-#include "text_io.hpp"
 
 namespace {
 struct CollapseArgs {

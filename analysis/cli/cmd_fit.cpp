@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
+#include "core/text_io.hpp"
 #include "fit_laws.hpp"
 #include "points.hpp"
 #include "results_io.hpp"
-#include "text_io.hpp"
 
 namespace {
 struct FitArgs {

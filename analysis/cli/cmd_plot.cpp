@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "error.hpp"
+#include "core/error.hpp"
 #include "figures.hpp"
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
+#include "profiles/run_reader.hpp"
 #include "results_io.hpp"
-#include "run_reader.hpp"
 
 namespace {
 struct PlotArgs {

@@ -7,13 +7,13 @@
 
 #include "closure_calibration.hpp"
 #include "closure_check.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 #include "option_checks.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
 #include "results_io.hpp"
-#include "text_io.hpp"
 
 namespace {
 struct PredictArgs {

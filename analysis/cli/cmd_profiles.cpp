@@ -12,14 +12,14 @@
 #include <system_error>
 #include <vector>
 
-#include "error.hpp"
-#include "lammps_run.hpp"
+#include "core/error.hpp"
 #include "momentum_balance.hpp"
 #include "option_checks.hpp"
-#include "profile_average.hpp"
-#include "profile_io.hpp"
-#include "profiles.hpp"
-#include "run_reader.hpp"
+#include "profiles/lammps_run.hpp"
+#include "profiles/profile_average.hpp"
+#include "profiles/profile_io.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
 
 namespace {
 struct ProfilesArgs {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "error.hpp"
-#include "levmar.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/levmar.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <map>
 
-#include "text_io.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

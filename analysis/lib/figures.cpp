@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "collapse.hpp"
-#include "steady_state.hpp"
-#include "text_io.hpp"
+#include "core/steady_state.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "plot_gnuplot.hpp"
-#include "profiles.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
 #include "results_io.hpp"
-#include "run_reader.hpp"
 
 namespace densus::analysis {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

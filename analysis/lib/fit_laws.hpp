@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "levmar.hpp"
+#include "core/levmar.hpp"
 #include "points.hpp"
 
 namespace densus::analysis {

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "error.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

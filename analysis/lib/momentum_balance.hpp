@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "profiles.hpp"
+#include "profiles/profiles.hpp"
 
 namespace densus::analysis {
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "error.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

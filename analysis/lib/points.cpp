@@ -3,9 +3,9 @@
 #include <cmath>
 #include <map>
 
-#include "error.hpp"
-#include "profile_io.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace densus::analysis {
 

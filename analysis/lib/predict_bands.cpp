@@ -8,8 +8,8 @@
 #include <random>
 
 #include "closure_calibration.hpp"
-#include "error.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 #include "figures.hpp"
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
 #include "results_io.hpp"
-#include "text_io.hpp"
 
 namespace densus::analysis {
 

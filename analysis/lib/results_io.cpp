@@ -6,9 +6,9 @@
 #include <iomanip>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 #include "h5/h5.hpp"
-#include "text_io.hpp"
 
 namespace densus::analysis {
 

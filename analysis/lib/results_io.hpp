@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "closure_check.hpp"
+#include "core/text_io.hpp"
 #include "fit_laws.hpp"
 #include "h5/h5.hpp"
 #include "points.hpp"
-#include "text_io.hpp"
 
 namespace densus::analysis {
 

@@ -15,8 +15,8 @@
 #include <random>
 #include <string>
 
-#include "profiles.hpp"
-#include "run_reader.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
 #include "synthetic_run.hpp"
 
 using namespace densus::analysis;

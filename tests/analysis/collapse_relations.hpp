@@ -9,7 +9,7 @@
 
 #include "closure_calibration.hpp"
 #include "collapse.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "fit_laws.hpp"
 #include "points.hpp"
 #include "predict.hpp"

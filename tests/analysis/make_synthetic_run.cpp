@@ -8,9 +8,9 @@
 #include <numbers>
 #include <random>
 
+#include "core/text_io.hpp"
 #include "predict.hpp"
 #include "synthetic_run.hpp"
-#include "text_io.hpp"
 
 using namespace densus::testing;
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "predict.hpp"
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace densus::analysis::test {
 

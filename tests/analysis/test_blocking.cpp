@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "block_average.hpp"
-#include "steady_state.hpp"
+#include "core/block_average.hpp"
+#include "core/steady_state.hpp"
 
 using namespace densus::analysis;
 

@@ -13,7 +13,7 @@
 #include "closure_calibration.hpp"
 #include "closure_weights.hpp"
 #include "collapse.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "fit_laws.hpp"
 #include "measured_run.hpp"
 #include "points.hpp"

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <numbers>
 
-#include "drag_length.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "momentum_balance.hpp"
 #include "points.hpp"
-#include "profile_io.hpp"
+#include "profiles/drag_length.hpp"
+#include "profiles/profile_io.hpp"
 #include "results_io.hpp"
 
 using namespace densus::analysis;

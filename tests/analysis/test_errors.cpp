@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "error.hpp"
-#include "profiles.hpp"
-#include "run_reader.hpp"
+#include "core/error.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
 #include "synthetic_run.hpp"
 
 using namespace densus::analysis;

@@ -11,7 +11,7 @@
 
 #include "figures.hpp"
 #include "plot_gnuplot.hpp"
-#include "run_reader.hpp"
+#include "profiles/run_reader.hpp"
 #include "synthetic_run.hpp"
 
 using namespace densus::analysis;

@@ -11,11 +11,11 @@
 #include <numbers>
 #include <string>
 
-#include "error.hpp"
+#include "core/error.hpp"
 #include "h5/h5.hpp"
-#include "lammps_dump.hpp"
-#include "lammps_run.hpp"
-#include "run_reader.hpp"
+#include "profiles/lammps_dump.hpp"
+#include "profiles/lammps_run.hpp"
+#include "profiles/run_reader.hpp"
 
 using namespace densus::analysis;
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "line_stress.hpp"
+#include "profiles/line_stress.hpp"
 
 using namespace densus::analysis;
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "drag_length.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "predict.hpp"
+#include "profiles/drag_length.hpp"
 
 using namespace densus::analysis;
 

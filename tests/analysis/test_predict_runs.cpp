@@ -13,13 +13,13 @@
 #include <string>
 
 #include "collapse.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "fit_laws.hpp"
 #include "points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
-#include "profile_io.hpp"
-#include "profiles.hpp"
+#include "profiles/profile_io.hpp"
+#include "profiles/profiles.hpp"
 
 using namespace densus::analysis;
 

@@ -21,13 +21,13 @@
 #include "closure_calibration.hpp"
 #include "collapse.hpp"
 #include "collapse_relations.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
 #include "fit_laws.hpp"
 #include "measured_run.hpp"
 #include "points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
 
 using namespace densus::analysis;
 

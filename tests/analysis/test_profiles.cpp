@@ -9,16 +9,16 @@
 #include <numbers>
 #include <random>
 
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/steady_state.hpp"
 #include "h5/h5.hpp"
-#include "profile_average.hpp"
-#include "profile_io.hpp"
-#include "profiles.hpp"
-#include "run_reader.hpp"
-#include "slab_overlap.hpp"
-#include "steady_state.hpp"
+#include "profiles/profile_average.hpp"
+#include "profiles/profile_io.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
+#include "profiles/slab_overlap.hpp"
+#include "profiles/velocity_fluctuation.hpp"
 #include "synthetic_run.hpp"
-#include "velocity_fluctuation.hpp"
 
 using namespace densus::analysis;
 using densus::testing::SyntheticFrame;

@@ -1,4 +1,4 @@
-#include "lammps_run.hpp"
+#include "profiles/lammps_run.hpp"
 
 #include <unistd.h>
 
@@ -10,9 +10,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
 #include "h5/h5.hpp"
-#include "lammps_dump.hpp"
+#include "profiles/lammps_dump.hpp"
 
 namespace densus::analysis {
 

@@ -1,4 +1,4 @@
-#include "line_stress.hpp"
+#include "profiles/line_stress.hpp"
 
 #include <algorithm>
 #include <cmath>

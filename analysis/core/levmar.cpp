@@ -1,4 +1,4 @@
-#include "levmar.hpp"
+#include "core/levmar.hpp"
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -1,4 +1,4 @@
-#include "lammps_dump.hpp"
+#include "profiles/lammps_dump.hpp"
 
 #include <zlib.h>
 
@@ -10,7 +10,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "profiles.hpp"
+#include "profiles/profiles.hpp"
 
 namespace densus::analysis {
 

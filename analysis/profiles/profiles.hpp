@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "block_average.hpp"
-#include "line_stress.hpp"
-#include "run_reader.hpp"
+#include "core/block_average.hpp"
+#include "profiles/line_stress.hpp"
+#include "profiles/run_reader.hpp"
 
 namespace densus::analysis {
 

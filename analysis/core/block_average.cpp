@@ -1,8 +1,8 @@
-#include "block_average.hpp"
+#include "core/block_average.hpp"
 
 #include <cmath>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

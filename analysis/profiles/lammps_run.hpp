@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "profiles.hpp"
-#include "run_reader.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/run_reader.hpp"
 
 namespace densus::analysis {
 

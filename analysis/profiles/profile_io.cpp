@@ -1,11 +1,11 @@
-#include "profile_io.hpp"
+#include "profiles/profile_io.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 #include "h5/h5.hpp"
-#include "text_io.hpp"
 
 namespace densus::analysis {
 

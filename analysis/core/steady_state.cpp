@@ -1,9 +1,9 @@
-#include "steady_state.hpp"
+#include "core/steady_state.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -1,11 +1,11 @@
-#include "profile_average.hpp"
+#include "profiles/profile_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
-#include "error.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

@@ -1,4 +1,4 @@
-#include "profiles.hpp"
+#include "profiles/profiles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,12 @@
 #include <numbers>
 #include <string>
 
-#include "drag_length.hpp"
-#include "error.hpp"
-#include "slab_overlap.hpp"
-#include "steady_state.hpp"
-#include "text_io.hpp"
-#include "velocity_fluctuation.hpp"
+#include "core/error.hpp"
+#include "core/steady_state.hpp"
+#include "core/text_io.hpp"
+#include "profiles/drag_length.hpp"
+#include "profiles/slab_overlap.hpp"
+#include "profiles/velocity_fluctuation.hpp"
 
 namespace densus::analysis {
 

@@ -1,10 +1,10 @@
-#include "velocity_fluctuation.hpp"
+#include "profiles/velocity_fluctuation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -1,10 +1,10 @@
-#include "run_reader.hpp"
+#include "profiles/run_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 

@@ -1,4 +1,4 @@
-#include "slab_overlap.hpp"
+#include "profiles/slab_overlap.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "profiles.hpp"
+#include "profiles/profiles.hpp"
 
 namespace densus::analysis {
 

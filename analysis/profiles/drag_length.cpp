@@ -1,12 +1,12 @@
-#include "drag_length.hpp"
+#include "profiles/drag_length.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "error.hpp"
-#include "text_io.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 
 namespace densus::analysis {
 

@@ -1,4 +1,4 @@
-#include "text_io.hpp"
+#include "core/text_io.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "error.hpp"
+#include "core/error.hpp"
 
 namespace densus::analysis {
 
