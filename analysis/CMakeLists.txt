@@ -1,37 +1,19 @@
 # densus_analysis: coarse-graining, constitutive fits, scaling collapses, prediction, figures.
 # densus-analyze: the command-line front end (one file per subcommand in cli/).
 find_package(GSL REQUIRED)
-find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (lib/lammps_dump.cpp)
+find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (profiles/lammps_dump.cpp)
 
 add_library(densus_analysis STATIC
-  profiles/run_reader.cpp
-  profiles/lammps_dump.cpp
-  profiles/lammps_run.cpp
-  core/steady_state.cpp
-  core/block_average.cpp
-  profiles/slab_overlap.cpp
-  profiles/line_stress.cpp
-  profiles/velocity_fluctuation.cpp
-  profiles/drag_length.cpp
-  profiles/profiles.cpp
-  profiles/profile_io.cpp
-  profiles/profile_average.cpp
-  lib/momentum_balance.cpp
-  lib/points.cpp
-  core/levmar.cpp
-  lib/fit_laws.cpp
-  core/text_io.cpp
-  lib/results_io.cpp
-  lib/collapse.cpp
-  lib/predict.cpp
-  lib/predict_bands.cpp
-  lib/calibration_weighting.cpp
-  lib/closure_calibration.cpp
-  lib/closure_check.cpp
-  lib/closure_weights.cpp
-  lib/plot_gnuplot.cpp
-  lib/figures.cpp
-  lib/report.cpp)
+  core/block_average.cpp core/levmar.cpp core/steady_state.cpp core/text_io.cpp
+  profiles/drag_length.cpp profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
+  profiles/profile_average.cpp profiles/profile_io.cpp profiles/profiles.cpp profiles/run_reader.cpp
+  profiles/slab_overlap.cpp profiles/velocity_fluctuation.cpp
+  laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
+  laws/resampling.cpp
+  collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
+  lib/calibration_weighting.cpp lib/closure_calibration.cpp lib/closure_check.cpp lib/figures.cpp
+  lib/momentum_balance.cpp lib/plot_gnuplot.cpp lib/predict.cpp lib/predict_bands.cpp lib/report.cpp
+  lib/results_io.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl

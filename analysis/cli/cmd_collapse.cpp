@@ -4,12 +4,14 @@
 #include <iostream>
 #include <memory>
 
-#include "closure_weights.hpp"
-#include "collapse.hpp"
+#include "collapse/closure_weights.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
 #include "core/text_io.hpp"
-#include "fit_laws.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "option_checks.hpp"
-#include "points.hpp"
 #include "profiles/drag_length.hpp"
 #include "results_io.hpp"
 

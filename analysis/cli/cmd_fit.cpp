@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "core/text_io.hpp"
-#include "fit_laws.hpp"
-#include "points.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/points.hpp"
 #include "results_io.hpp"
 
 namespace {

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "points.hpp"
+#include "laws/points.hpp"
 
 namespace densus::analysis {
 

@@ -29,10 +29,10 @@
 #include <vector>
 
 #include "calibration_weighting.hpp"
-#include "closure_weights.hpp"
-#include "collapse.hpp"
-#include "fit_laws.hpp"
-#include "points.hpp"
+#include "laws/f1b_invertibility.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "predict.hpp"
 
 namespace densus::analysis {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "points.hpp"
+#include "laws/points.hpp"
 #include "predict.hpp"
 
 namespace densus::analysis {

@@ -6,9 +6,9 @@
 #include <map>
 #include <numbers>
 
-#include "collapse.hpp"
 #include "core/steady_state.hpp"
 #include "core/text_io.hpp"
+#include "laws/master_curves.hpp"
 
 namespace densus::analysis {
 

@@ -38,9 +38,9 @@
 #include <string>
 #include <vector>
 
-#include "collapse.hpp"
-#include "fit_laws.hpp"
-#include "points.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 
 namespace densus::analysis {
 

@@ -10,6 +10,7 @@
 #include "closure_calibration.hpp"
 #include "core/error.hpp"
 #include "core/text_io.hpp"
+#include "laws/resampling.hpp"
 
 namespace densus::analysis {
 

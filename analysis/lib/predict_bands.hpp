@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "closure_calibration.hpp"
-#include "collapse.hpp"
-#include "points.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "predict.hpp"
 
 namespace densus::analysis {

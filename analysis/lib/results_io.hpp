@@ -8,9 +8,9 @@
 
 #include "closure_check.hpp"
 #include "core/text_io.hpp"
-#include "fit_laws.hpp"
 #include "h5/h5.hpp"
-#include "points.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/points.hpp"
 
 namespace densus::analysis {
 
@@ -31,8 +31,10 @@ std::string laws_json(const std::vector<LawFit>& fits, std::size_t n_points, boo
 
 }  // namespace densus::analysis
 
-#include "closure_weights.hpp"
-#include "collapse.hpp"
+#include "collapse/closure_weights.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
+#include "laws/master_curves.hpp"
 
 namespace densus::analysis {
 

@@ -8,10 +8,12 @@
 #include <vector>
 
 #include "closure_calibration.hpp"
-#include "collapse.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
 #include "core/error.hpp"
-#include "fit_laws.hpp"
-#include "points.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
 

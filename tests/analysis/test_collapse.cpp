@@ -4,7 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include "collapse.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
+#include "laws/master_curves.hpp"
 
 using namespace densus::analysis;
 

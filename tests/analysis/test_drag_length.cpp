@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "laws/points.hpp"
 #include "momentum_balance.hpp"
-#include "points.hpp"
 #include "profiles/drag_length.hpp"
 #include "profiles/profile_io.hpp"
 #include "results_io.hpp"

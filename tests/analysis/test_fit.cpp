@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "fit_laws.hpp"
+#include "laws/fit_laws.hpp"
 
 using namespace densus::analysis;
 

@@ -12,10 +12,12 @@
 #include <numbers>
 #include <string>
 
-#include "collapse.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
 #include "core/error.hpp"
-#include "fit_laws.hpp"
-#include "points.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
 #include "profiles/profile_io.hpp"

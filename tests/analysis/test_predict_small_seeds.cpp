@@ -19,12 +19,14 @@
 #include <string>
 
 #include "closure_calibration.hpp"
-#include "collapse.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
 #include "collapse_relations.hpp"
 #include "core/error.hpp"
-#include "fit_laws.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "measured_run.hpp"
-#include "points.hpp"
 #include "predict.hpp"
 #include "predict_bands.hpp"
 #include "profiles/profile_io.hpp"

@@ -1,4 +1,4 @@
-#include "points.hpp"
+#include "laws/points.hpp"
 
 #include <cmath>
 #include <map>

@@ -1,4 +1,4 @@
-#include "fit_laws.hpp"
+#include "laws/fit_laws.hpp"
 
 #include <cmath>
 #include <limits>

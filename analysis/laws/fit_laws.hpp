@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/levmar.hpp"
-#include "points.hpp"
+#include "laws/points.hpp"
 
 namespace densus::analysis {
 
