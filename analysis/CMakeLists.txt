@@ -11,9 +11,10 @@ add_library(densus_analysis STATIC
   laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
   laws/resampling.cpp
   collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
-  lib/calibration_weighting.cpp lib/closure_calibration.cpp lib/closure_check.cpp lib/figures.cpp
-  lib/momentum_balance.cpp lib/plot_gnuplot.cpp lib/predict.cpp lib/predict_bands.cpp lib/report.cpp
-  lib/results_io.cpp)
+  predict/balance_system.cpp predict/calibration_weighting.cpp predict/closure.cpp
+  predict/closure_calibration.cpp predict/closure_check.cpp predict/diagnosis.cpp
+  predict/momentum_balance.cpp predict/predict.cpp predict/predict_bands.cpp
+  lib/figures.cpp lib/plot_gnuplot.cpp lib/report.cpp lib/results_io.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "core/text_io.hpp"
-#include "momentum_balance.hpp"
+#include "predict/momentum_balance.hpp"
 #include "profiles/profile_io.hpp"
 
 namespace {

@@ -5,13 +5,13 @@
 #include <memory>
 #include <numbers>
 
-#include "closure_calibration.hpp"
-#include "closure_check.hpp"
 #include "core/error.hpp"
 #include "core/text_io.hpp"
 #include "option_checks.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/closure_check.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 #include "profiles/profile_io.hpp"
 #include "results_io.hpp"
 

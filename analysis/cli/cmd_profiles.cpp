@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "momentum_balance.hpp"
 #include "option_checks.hpp"
+#include "predict/momentum_balance.hpp"
 #include "profiles/lammps_run.hpp"
 #include "profiles/profile_average.hpp"
 #include "profiles/profile_io.hpp"

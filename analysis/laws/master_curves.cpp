@@ -86,8 +86,7 @@ LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
     out.error[jam_index] = ex * best.err[jam_index];
     // an error of exactly 0 is GSL's covariance of a direction the residuals do not depend on:
     // the fit ran phi_J onto the densest point, where (with D1 (phi_J - phi)^2 >> 1 on the rest
-    // of the data) it changes nothing (reduced-scale spheres, mu_p 0.2: F3's phi_J^IH = 0.688667
-    // +- 0 on the densest bin, ln D1 = 55). It is not determined, and is not the user's fixed
+    // of the data) it changes nothing. It is not determined, and is not the user's fixed
     // value either (fit_jam_model): NaN, so that collapse flags it and predict does not take it
     // as a bound on phi
     if (!(best.err[jam_index] > 0)) {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "closure_check.hpp"
 #include "core/text_io.hpp"
 #include "h5/h5.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/points.hpp"
+#include "predict/closure_check.hpp"
 
 namespace densus::analysis {
 
@@ -62,8 +62,8 @@ std::string collapse_json(const CollapseOutput& c);
 
 }  // namespace densus::analysis
 
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 
 namespace densus::analysis {
 

@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "closure_calibration.hpp"
 #include "collapse/optimiser.hpp"
 #include "collapse/relations.hpp"
 #include "core/error.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 
 namespace densus::analysis::test {
 

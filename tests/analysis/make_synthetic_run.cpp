@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/text_io.hpp"
-#include "predict.hpp"
+#include "predict/predict.hpp"
 #include "synthetic_run.hpp"
 
 using namespace densus::testing;

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "predict.hpp"
+#include "predict/predict.hpp"
 #include "profiles/profile_io.hpp"
 
 namespace densus::analysis::test {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "calibration_weighting.hpp"
-#include "closure_calibration.hpp"
-#include "closure_check.hpp"
 #include "collapse_relations.hpp"
+#include "predict/calibration_weighting.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/closure_check.hpp"
 
 using namespace densus::analysis;
 

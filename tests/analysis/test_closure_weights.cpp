@@ -10,7 +10,6 @@
 #include <cmath>
 #include <string>
 
-#include "closure_calibration.hpp"
 #include "collapse/closure_weights.hpp"
 #include "collapse/optimiser.hpp"
 #include "collapse/relations.hpp"
@@ -19,8 +18,9 @@
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
 #include "measured_run.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 
 using namespace densus::analysis;
 

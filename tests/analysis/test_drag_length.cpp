@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 #include "laws/points.hpp"
-#include "momentum_balance.hpp"
+#include "predict/momentum_balance.hpp"
 #include "profiles/drag_length.hpp"
 #include "profiles/profile_io.hpp"
 #include "results_io.hpp"

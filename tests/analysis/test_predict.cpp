@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
-#include "predict.hpp"
+#include "predict/predict.hpp"
 #include "profiles/drag_length.hpp"
 
 using namespace densus::analysis;

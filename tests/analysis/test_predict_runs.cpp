@@ -18,8 +18,8 @@
 #include "laws/fit_laws.hpp"
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 #include "profiles/profile_io.hpp"
 #include "profiles/profiles.hpp"
 

@@ -18,7 +18,6 @@
 #include <cmath>
 #include <string>
 
-#include "closure_calibration.hpp"
 #include "collapse/optimiser.hpp"
 #include "collapse/relations.hpp"
 #include "collapse_relations.hpp"
@@ -27,8 +26,9 @@
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
 #include "measured_run.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 #include "profiles/profile_io.hpp"
 
 using namespace densus::analysis;

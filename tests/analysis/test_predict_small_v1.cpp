@@ -12,7 +12,6 @@
 #include <cmath>
 #include <string>
 
-#include "closure_calibration.hpp"
 #include "collapse/optimiser.hpp"
 #include "collapse/relations.hpp"
 #include "core/error.hpp"
@@ -20,8 +19,9 @@
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
 #include "measured_run.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
 #include "profiles/profile_io.hpp"
 
 using namespace densus::analysis;

@@ -1,4 +1,4 @@
-#include "closure_calibration.hpp"
+#include "predict/closure_calibration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -45,18 +45,17 @@ constexpr double kMaxLogPriorWidth = 3.0;
 // The calibrated closure's J(phi) must fall with phi from the loosest IH point to the end of its
 // range: a rise there is a state the flow cannot pass (the stagnation bins need J below the
 // minimum). Fitting ln J, ln mu, ln Theta_s of the IH points alone, the calibration did not see
-// it: on the reduced-scale spheres at mu_p 0.2 (paper weights) it moved F2's slopes to 0.90,
-// 0.88, 0.91 (collapse: 1.02, 0.73, 0.62) with F3's jamming point on F1b's, and J rose from
-// 1.7e-4 at phi 0.675 to 4e16 at the jamming point, where the densest IH bins have 1e-5 to
-// 1e-4. Each rise of ln J between neighbours of a grid of kMonotoneGrid steps is a residual,
-// times kMonotoneWeight (a rise of 0.1 in ln J costs as much as a prior off by one width).
+// it: it could move F2's slopes so that, with F3's jamming point on F1b's, J rose by orders of
+// magnitude towards the jamming point, where the densest IH bins have their smallest J. Each rise
+// of ln J between neighbours of a grid of kMonotoneGrid steps is a residual, times kMonotoneWeight
+// (a rise of 0.1 in ln J costs as much as a prior off by one width).
 constexpr std::size_t kMonotoneGrid = 80;
 constexpr double kMonotoneWeight = 10.0;
 constexpr double kMaxRise = 5.0;  // a single step's penalty is capped (J -> infinity at phi_J)
-// The grid ends this far above the densest IH point (or at the closure's range end): the rise
-// that stopped the study's dense runs lay 0.675-0.72 with the data ending at 0.695; further out
-// the closure is an extrapolation of jamming points the data do not place (small_v1: phi_J^IH
-// 0.85-1.27), and a penalty there cost that study's calibration its fit to the IH points.
+// The grid ends this far above the densest IH point (or at the closure's range end): the rises
+// that stop dense runs lie just around the end of the data; further out the closure is an
+// extrapolation of jamming points the data do not place, and a penalty there costs the
+// calibration its fit to the IH points.
 constexpr double kRiseBeyondData = 0.03;
 // A rise of ln J between grid neighbours above this calls for the penalised stage.
 constexpr double kRiseToPenalise = 0.1;
@@ -65,8 +64,8 @@ constexpr double kJamAboveEdge = 0.01;
 // The rises of ln J between neighbours of a grid from `lo` to the end of the closure's range
 // (0 where it falls or has no answer), each capped at kMaxRise; only where the closure is F1b's
 // alone: a rise across the auto blend (F1a's J below F1b's at the hand-over) is another matter,
-// which `predict` meets by falling back to F1b alone (penalised here, it cost the reduced-scale
-// study small_v1 its held-out runs: the calibration gave up fitting the IH points to flatten it).
+// which `predict` meets by falling back to F1b alone (penalised here, the calibration gave up
+// fitting the IH points to flatten it).
 std::vector<double> lnJ_rises(const Closure& cl, double lo, double hi, bool ok = true) {
   std::vector<double> out;
   lo = std::max(lo, cl.f1b_alone_above());
@@ -177,14 +176,12 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       if (is_log_amplitude(l.name, i)) p.prior_sd = std::min(p.prior_sd, kMaxLogPriorWidth);
       // phi_J^IH of F1b or F3 that the collapse cannot place (above close packing, or with an
       // error larger than its distance from the densest point) carries no information; the
-      // closure then reaches J -> 0 only through Theta_s -> 0, below every measured Theta_s
-      // (reduced-scale spheres, optimised weights: phi_J^IH 1.04 and 0.78, the held-out runs
-      // refused). The densest IH bins, at the stagnation planes where J -> 0, bound it from
+      // closure then reaches J -> 0 only through Theta_s -> 0, below every measured Theta_s.
+      // The densest IH bins, at the stagnation planes where J -> 0, bound it from
       // below, and the paper finds it near random close packing: the prior is put just above
       // them, edge + kJamAboveEdge +- kJamAboveEdge
       // An error of 0 on a fitted (not user-fixed) jamming point is no constraint either: the
-      // collapse fit ran it onto the densest point (spheres mu_p 0.2 of the reduced-scale study:
-      // F3's phi_J^IH = 0.688667 +- 0 with ln D1 = 55, so F3 is flat up to it); taken at face
+      // collapse fit ran it onto the densest point (F3 then is flat up to it); taken at face
       // value it ended the closure's phi range on the densest bin, where the stagnation bins of
       // the denser held-out runs need a larger phi
       const bool known = std::isfinite(e) && (e > 0 || jamming_point_fixed(l));
@@ -200,11 +197,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   // F3's phi_J^IH is kept at or above F1b's. At F1b's jamming point J/Theta_s -> 0 and the flow
   // stops; were F3 to vanish first, mu^r = F1b/F3 would diverge at finite J, before the flow
   // stops, and the closure's phi range would end there (F3's jamming point is its upper
-  // end). Measured on the reduced-scale study: the spheres at mu_p 0.2 (paper weights), whose F3
-  // is flat up to its unplaced jamming point (ln D1 = 55; prior 0.699 against F1b's 0.718), and
-  // the rods with optimised weights (0.7232 against 0.7236) had mu rising near the end of the
-  // range, and the stagnation bins of the denser runs stopped there (two-harmonic run, rods
-  // phi_bar 0.61: no convergence). With F3's above F1b's, mu -> 0 where J -> 0, as the shear
+  // end): mu rose near the end of the range, and the stagnation bins of the denser runs stopped
+  // there. With F3's above F1b's, mu -> 0 where J -> 0, as the shear
   // stress does at a stagnation plane; the paper has one phi_J^IH for both (the limit).
   std::size_t jam_f1b = par.size(), jam_f3 = par.size();
   for (std::size_t k = 0; k < par.size(); ++k)

@@ -1,14 +1,11 @@
-// Joint calibration of the master curves that make up the prediction's closure (issue 11).
+// Joint calibration of the master curves that make up the prediction's closure.
 //
 // Why: the collapse fits each master curve on its own, but the closure inverts three of them
 // at once for (J, mu, Theta_s) at given phi, and that inversion is ill-conditioned. With F1b
 // (s = 1) and F3, ln mu is the difference of two fitted curves divided by r, and ln J follows
-// from F2 through 1/(q - alpha_k): for the rods of the reduced-scale study (r = 0.5, q = 0.8,
-// alpha = 1.1) a scatter of 0.1 in ln F1b - ln F3 becomes 0.8 in ln J. Measured there
-// (results/small_v1): each master curve scatters by a factor ~e about its own collapse, and the
-// rods' closure J(phi) was flat (0.17 to 0.05 over phi 0.42-0.68) where the data fall from 0.2
-// to 0.004, so the momentum balance had no solution; for spheres (mu_p 0.2, optimised weights)
-// the F1b closure had no root at phi 0.54-0.56.
+// from F2 through 1/(q - alpha_k), which amplifies the scatter of each master curve about its
+// own collapse: the closure's J(phi) can come out flat where the data fall by decades (the
+// momentum balance then has no solution), or the F1b closure can have no root at all.
 //
 // Calibration refits the parameters of the closure's master curves together, so that the
 // closure itself reproduces ln J, ln mu and ln Theta_s of the measured points in log space, each
@@ -28,17 +25,17 @@
 #include <string>
 #include <vector>
 
-#include "calibration_weighting.hpp"
 #include "laws/f1b_invertibility.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
-#include "predict.hpp"
+#include "predict/calibration_weighting.hpp"
+#include "predict/predict.hpp"
 
 namespace densus::analysis {
 
 // The weighting `predict` uses by default: the one that predicted the held-out runs of the
-// reduced-scale study best (docs/predict.md, Calibration weights). The library's default
+// study best (docs/predict.md, Calibration weights). The library's default
 // argument stays `bins`, the calibration the library tests pin.
 inline constexpr CalibrationWeighting kDefaultCalibrationWeighting =
     CalibrationWeighting::with_homogeneous;
@@ -73,10 +70,9 @@ struct CalibrationResult {
 // is positive on every branch k of F2. Where det_k < 0 on a branch J(phi) folds at its break
 // (the closure's J has a minimum and cannot go lower); where det_k -> 0+ it plunges: near the
 // jamming point J ~ (phi_J - phi)^beta with beta = (p - r q) e / det_k (e: F1b's exponent).
-// Measured on the reduced-scale study (results/small, spheres mu_p 0.2, paper weights):
-// alpha_3 = 0.617 +- 0.114 against q = 0.6 gives det_3 = 0.019, beta = 78, a closure J falling
-// to 6e-40 within the data's phi range, and the calibration moved alpha_3 to either side of q
-// from one mode to the next (F1b alone: a fold with J >= 1.7e-4). The calibration therefore keeps
+// A slope just above q gives a tiny det_k, a huge beta and a closure J falling by tens of decades
+// within the data's phi range, and the calibration could move it to either side of q from one
+// mode to the next (a fold on one side). The calibration therefore keeps
 // an F2 slope above the value where beta = kMaxJammingExponent (returned here; NaN when the
 // relations are missing or r q >= p) where its collapse value lies within 3 prior widths below
 // to 1 above it (further below, the data say the closure folds with these weights, and predict

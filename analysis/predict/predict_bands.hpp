@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "closure_calibration.hpp"
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
-#include "predict.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/predict.hpp"
 
 namespace densus::analysis {
 
@@ -42,9 +42,9 @@ CollapseSpec spec_of_laws(const std::vector<LawFit>& laws, System system);
 
 // The closure's scatter about the IH points it was built from, in ln J, ln mu, ln Theta_s (index
 // 0, 1, 2): `between` is the RMS over runs (data sets) of each run's mean residual, `within` the
-// RMS of the residuals about their run's mean. On the reduced-scale study most of it is between
-// runs (J at given phi differs from run to run by a factor 3-30), so a new run lies off the
-// master curves by a run-wide factor and its bins scatter about that: bands carry both.
+// RMS of the residuals about their run's mean. Most of it can be between runs (J at given phi
+// differs from run to run), so a new run lies off the master curves by a run-wide factor and its
+// bins scatter about that: bands carry both.
 struct ClosureScatter {
   double between[3] = {0, 0, 0}, within[3] = {0, 0, 0};
   std::size_t n_sets = 0, n_points = 0;
@@ -73,8 +73,8 @@ PredictBands prediction_bands(const std::vector<Point>& pts, const std::vector<L
 // (a new run off the master curves, propagated through the balance to phi and P), and the
 // per-bin band is widened by the within-run scatter in quadrature (phi by within_J/|dlnJ/dphi|
 // at the bin's phi): a band for measured bins, not only for the master curves. The draws stay
-// near the central closure, so they solve where bootstrap refits (each with its own quirks:
-// 25 of 40 failed on the reduced-scale Kolmogorov run) did not, and the band is not biased
+// near the central closure, so they solve where bootstrap refits (each with its own quirks)
+// may not, and the band is not biased
 // towards the replicas that happen to solve. Assumes independent IH bins (bins of one run are
 // correlated: the band is a lower bound on the uncertainty from the relations).
 PredictBands prediction_bands_cov(const CalibrationResult& cal, const std::vector<Point>& pts,

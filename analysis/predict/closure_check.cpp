@@ -1,4 +1,4 @@
-#include "closure_check.hpp"
+#include "predict/closure_check.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,40 +1,22 @@
-// Prediction of the steady profiles from the imposed flow (SPEC §8, paper Eqs. 21–22).
-//
-// Closure: the master curves make J, mu, Theta_s functions of phi. In logarithms
+// The closure of the prediction (SPEC §8): the master curves make J, mu, Theta_s functions of
+// phi. In logarithms
 // (j, m, t) = (ln J, ln mu, ln Theta_s) three of the relations are linear,
 //   F1a: m - j = ln F1a(phi)      F1b: j - s t = ln F1b(phi)      F3: j - r m - t = ln F3(phi)
 // and F2 is piecewise linear, p m + q t = ln F2(J). With F3 and one of F1a/F1b, m and t are
 // linear in j and F2 leaves one piecewise-linear equation for j, solved exactly branch by
 // branch. F2's kinks can give several roots: with the paper's exponents (alpha_3 < q <
 // alpha_1,2) the F1b closure has two, and on fitted curves whose slopes straddle q (alpha_1 >
-// q > alpha_2, as small data sets give) the smallest root lies a decade or two below every
-// data point (measured on a 300-particle Kolmogorov run: 0.002 against 0.07 at phi 0.53).
-// Which root is physical is therefore decided by the data: choose_root_rule() takes the
+// q > alpha_2, as small data sets give) the smallest root can lie a decade or two below every
+// data point. Which root is physical is therefore decided by the data: choose_root_rule() takes the
 // smallest or the largest root, whichever reproduces the inhomogeneous points' J better.
 // With no root, the J of closest approach (a kink of F2) is used. Modes: f1b (rods; spheres above
 // phi_J^H), f1a, or auto = F1a below phi_J^H and F1b above (spheres), blended in log space by a
 // C1 cubic over +-2 `blend_width` around min(phi_J^H, phi_J of F1a - 3 blend_width), so that
 // F1a is never evaluated at its own jamming point.
-//
-// Momentum balance on nb bins y_l = (l + 1/2) Ly/nb holding phi_l, J_l, mu_l, evaluated at the
-// faces y_{l+1/2} between bins (a staggered, compact discretisation: centred differences on
-// the bins would decouple odd and even bins and leave a spurious family of solutions).
-// Unknowns phi_l, P and the reference particle velocity c (dimensionless):
-//   R_l  = U_{l+1/2} eta/(a P) - c - I_{l+1/2} + (2 l_d/(9 phi_{l+1/2})) (mu*_{l+1} - mu*_l)/dy
-//   I_{l+1/2} = (dy/a) sum_{k<=l} J*_k                     (particle velocity u' - c)
-//   mean(phi) = phi_bar,   sum_l J*_l = 0                   (mass; periodic u)
-// with * = times sgn(gammadot_inf(y_l)), phi_{l+1/2} the mean of its two bins, and l_d the
-// drag length of the particles (drag_length.hpp: <a^3>/(a^2 <a>) for spheres; 1, one radius a,
-// in the paper's Eq. 22). Zero net drag then holds
-// identically (it is the phi-weighted sum of the R_l) and is reported as a check.
-// phi_l = phi_min + (phi_max - phi_min) / (1 + exp(-z_l)) keeps phi in (phi_min, phi_max); the
-// system is solved by GSL's hybrid (Powell dogleg) root finder with a finite-difference Jacobian,
-// from uniform phi = phi_bar and P, c matched to the amplitude of U. If that fails, by
-// continuation: the stress-gradient term is multiplied by lambda = 0 (a local balance, J* following
-// dU/dy) and lambda is raised to 1 in adaptive steps, each solved from the previous solution.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -99,51 +81,10 @@ struct ClosureFit {
 ClosureFit closure_fit(const Closure& cl, const std::vector<Point>& pts);
 // The floor under any closure: RMS of ln J, ln mu, ln Theta_s of the IH points about their means
 // in phi bins of `width`. A closure makes them functions of phi alone, so it cannot miss the
-// points by less (up to the bins' own spread). Reduced-scale study, spheres mu_p 0.2: J 1.41
-// (factor 4.1), Theta_s 1.22, mu 0.63 with bins of 0.01, against the calibrated closure's 1.45,
-// 1.31, 0.69: its factor-4 miss is the data's (J at given phi differs between runs).
+// points by less (up to the bins' own spread): a closure near this floor misses the data
+// because J at given phi differs between runs, not because of its form.
 ClosureFit phi_function_floor(const std::vector<Point>& pts, double width = 0.01);
 // Sets the root rule (smallest or largest J) that reproduces the points better; returns its RMS.
 double choose_root_rule(Closure& cl, const std::vector<Point>& pts);
-
-struct PredictInput {
-  std::vector<double> U;       // imposed U_x at the bin centres
-  std::vector<double> U_face;  // U_x at the faces y_{l+1/2}; empty: means of the centres
-  std::vector<double> sign;    // sgn(gammadot_inf) per bin; empty: from centred differences of U
-  double ly = 100, phi_bar = 0.55, eta = 1, a = 1, drag_length = 1;
-  std::vector<double> phi_start;  // optional start for phi_l (default: uniform phi_bar)
-  double P_start = std::nan(""), c_start = std::nan("");  // with phi_start; NaN: from U
-  std::size_t max_iterations = 2000;
-  double tolerance = 1e-10;  // on max |residual|
-};
-
-struct PredictResult {
-  std::vector<double> y, U, phi, J, mu, theta, sign;
-  double P = 0, c = 0, residual = 0, net_drag = 0;
-  std::size_t iterations = 0, restarts = 0, continuation_steps = 0;
-};
-
-PredictResult predict_profiles(const PredictInput& in, const Closure& closure);
-
-// The paper's method (Sec. 4): phi(y) = phi_0 + sum_k a_k/((y - y_k)^2 + b_k^2) with a bump at
-// each stagnation point y_k of U (periodic images included), phi_0 set by mean(phi) = phi_bar,
-// and a_k, b_k, P, c adjusted (Levenberg-Marquardt on the momentum-balance residuals) until the
-// balance holds as well as this family allows. `residual` is the max |residual| reached; it
-// is a start for predict_profiles (PredictInput::phi_start) or a result in its own right.
-struct LorentzianResult {
-  std::vector<double> phi;
-  double P = 0, c = 0, residual = 0;
-  std::size_t iterations = 0;
-  bool converged = false;  // residual within 10x the tolerance of predict_profiles
-};
-LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl);
-
-// Forward model for given phi_l (tests, manufactured solutions): returns U at the faces.
-std::vector<double> forward_U(const std::vector<double>& phi, const std::vector<double>& sign,
-                              double P, double c, const PredictInput& in, const Closure& cl);
-
-// RMS relative error sqrt(mean(((pred - meas)/meas)^2)) over bins where both are finite and
-// |meas| > 1e-12 max|meas|.
-double rms_relative_error(const std::vector<double>& pred, const std::vector<double>& meas);
 
 }  // namespace densus::analysis

@@ -1,4 +1,4 @@
-#include "momentum_balance.hpp"
+#include "predict/momentum_balance.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "laws/points.hpp"
-#include "predict.hpp"
+#include "predict/predict.hpp"
 
 namespace densus::analysis {
 

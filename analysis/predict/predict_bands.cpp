@@ -1,4 +1,4 @@
-#include "predict_bands.hpp"
+#include "predict/predict_bands.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,10 +7,10 @@
 #include <limits>
 #include <random>
 
-#include "closure_calibration.hpp"
 #include "core/error.hpp"
 #include "core/text_io.hpp"
 #include "laws/resampling.hpp"
+#include "predict/closure_calibration.hpp"
 
 namespace densus::analysis {
 

@@ -3,8 +3,7 @@
 // Why: an inhomogeneous run contributes one point per bin, and most bins of a Kolmogorov or
 // two-harmonic run lie near its stagnation planes, slow and dense. With one unit weight per bin
 // those points decide the fit in log space, and the closure then misses the sheared bins that
-// carry the flow (reduced-scale spheres: closure J 0.35-0.8x the measured J at phi 0.48-0.53),
-// which sets the predicted pressure (P ~ eta gammadot / J). The choices:
+// carry the flow, which sets the predicted pressure (P ~ eta gammadot / J). The choices:
 //   bins              every IH bin weight 1 (the calibration as first written)
 //   phi-intervals     every phi interval of kCalibrationInterval the same total weight, shared
 //                     by its IH bins (no phi range dominates through its number of bins)

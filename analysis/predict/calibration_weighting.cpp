@@ -1,4 +1,4 @@
-#include "calibration_weighting.hpp"
+#include "predict/calibration_weighting.hpp"
 
 #include <algorithm>
 #include <cmath>
