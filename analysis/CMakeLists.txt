@@ -14,7 +14,8 @@ add_library(densus_analysis STATIC
   predict/balance_system.cpp predict/calibration_weighting.cpp predict/closure.cpp
   predict/closure_calibration.cpp predict/closure_check.cpp predict/diagnosis.cpp
   predict/momentum_balance.cpp predict/predict.cpp predict/predict_bands.cpp
-  lib/figures.cpp lib/plot_gnuplot.cpp lib/report.cpp lib/results_io.cpp)
+  output/collapse_results.cpp output/figures.cpp output/fit_results.cpp output/plot_gnuplot.cpp
+  output/prediction_results.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl

@@ -12,8 +12,8 @@
 #include "laws/master_curves.hpp"
 #include "laws/points.hpp"
 #include "option_checks.hpp"
+#include "output/collapse_results.hpp"
 #include "profiles/drag_length.hpp"
-#include "results_io.hpp"
 
 namespace {
 struct CollapseArgs {

@@ -6,7 +6,7 @@
 #include "core/text_io.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/points.hpp"
-#include "results_io.hpp"
+#include "output/fit_results.hpp"
 
 namespace {
 struct FitArgs {

@@ -4,10 +4,12 @@
 #include <memory>
 
 #include "core/error.hpp"
-#include "figures.hpp"
+#include "output/collapse_results.hpp"
+#include "output/figures.hpp"
+#include "output/fit_results.hpp"
+#include "output/prediction_results.hpp"
 #include "profiles/profile_io.hpp"
 #include "profiles/run_reader.hpp"
-#include "results_io.hpp"
 
 namespace {
 struct PlotArgs {

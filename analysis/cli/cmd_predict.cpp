@@ -8,12 +8,13 @@
 #include "core/error.hpp"
 #include "core/text_io.hpp"
 #include "option_checks.hpp"
+#include "output/collapse_results.hpp"
+#include "output/prediction_results.hpp"
 #include "predict/closure_calibration.hpp"
 #include "predict/closure_check.hpp"
 #include "predict/predict.hpp"
 #include "predict/predict_bands.hpp"
 #include "profiles/profile_io.hpp"
-#include "results_io.hpp"
 
 namespace {
 struct PredictArgs {

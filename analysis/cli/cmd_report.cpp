@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "report.hpp"
+#include "output/report.hpp"
 
 void setup_report(CLI::App& app) {
   auto args = std::make_shared<densus::analysis::ReportInputs>();

@@ -17,6 +17,18 @@ foreach(t ${DENSUS_ANALYSIS_TESTS})
   endif()
 endforeach()
 
+# The stages of analysis/ include only those below them; the second test shows that the check
+# fails on a stage that includes upwards, a sibling, or a header without its stage folder.
+add_test(NAME analysis_layering COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/analysis
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(analysis_layering PROPERTIES PASS_REGULAR_EXPRESSION "analysis layering ok"
+  FAIL_REGULAR_EXPRESSION "layering broken")
+add_test(NAME analysis_layering_detects COMMAND ${CMAKE_COMMAND}
+  -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_broken
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+set_tests_properties(analysis_layering_detects PROPERTIES PASS_REGULAR_EXPRESSION
+  "core/upward.hpp includes profiles/profiles.hpp: core/ may include only core.*laws/bare.hpp includes .points.hpp. without its stage folder.*predict/sibling.hpp includes collapse/relations.hpp")
+
 # CLI: a synthetic run, a foreign file, a truncated file, bad options.
 add_executable(make_synthetic_run make_synthetic_run.cpp)
 target_include_directories(make_synthetic_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

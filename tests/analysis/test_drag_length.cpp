@@ -10,10 +10,10 @@
 
 #include "core/error.hpp"
 #include "laws/points.hpp"
+#include "output/collapse_results.hpp"
 #include "predict/momentum_balance.hpp"
 #include "profiles/drag_length.hpp"
 #include "profiles/profile_io.hpp"
-#include "results_io.hpp"
 
 using namespace densus::analysis;
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "figures.hpp"
-#include "plot_gnuplot.hpp"
+#include "output/figures.hpp"
+#include "output/plot_gnuplot.hpp"
 #include "profiles/run_reader.hpp"
 #include "synthetic_run.hpp"
 

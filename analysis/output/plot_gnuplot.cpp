@@ -1,4 +1,4 @@
-#include "plot_gnuplot.hpp"
+#include "output/plot_gnuplot.hpp"
 
 #include <algorithm>
 #include <cmath>

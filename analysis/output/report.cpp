@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "output/report.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,9 +7,11 @@
 
 #include "core/error.hpp"
 #include "core/text_io.hpp"
-#include "figures.hpp"
+#include "output/collapse_results.hpp"
+#include "output/figures.hpp"
+#include "output/fit_results.hpp"
+#include "output/prediction_results.hpp"
 #include "profiles/profile_io.hpp"
-#include "results_io.hpp"
 
 namespace densus::analysis {
 

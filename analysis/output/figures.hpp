@@ -4,10 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "plot_gnuplot.hpp"
+#include "output/collapse_results.hpp"
+#include "output/plot_gnuplot.hpp"
+#include "output/prediction_results.hpp"
 #include "profiles/profiles.hpp"
 #include "profiles/run_reader.hpp"
-#include "results_io.hpp"
 
 namespace densus::analysis {
 

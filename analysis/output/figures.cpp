@@ -1,4 +1,4 @@
-#include "figures.hpp"
+#include "output/figures.hpp"
 
 #include <algorithm>
 #include <cmath>

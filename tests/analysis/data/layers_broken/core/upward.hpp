@@ -1,0 +1,4 @@
+// Fixture of the layering check: core/ must not include profiles/.
+#pragma once
+
+#include "profiles/profiles.hpp"
