@@ -5,8 +5,9 @@ find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (profiles/lammps_dump
 
 add_library(densus_analysis STATIC
   core/block_average.cpp core/levmar.cpp core/steady_state.cpp core/text_io.cpp
-  profiles/drag_length.cpp profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
-  profiles/profile_average.cpp profiles/profile_io.cpp profiles/profiles.cpp profiles/run_reader.cpp
+  profiles/accumulator.cpp profiles/compute_profiles.cpp profiles/drag_length.cpp
+  profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
+  profiles/profile_average.cpp profiles/profile_io.cpp profiles/run_reader.cpp
   profiles/slab_overlap.cpp profiles/velocity_fluctuation.cpp
   laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
   laws/resampling.cpp

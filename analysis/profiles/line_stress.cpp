@@ -3,14 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace densus::analysis {
+#include "profiles/slab_overlap.hpp"
 
-namespace {
-double wrap(double y, double ly) {
-  double w = std::fmod(y, ly);
-  return w < 0 ? w + ly : w;
-}
-}  // namespace
+namespace densus::analysis {
 
 std::vector<double> line_split_stress(const std::vector<PairForce>& pairs, const SlabGeometry& g) {
   const std::size_t nb = g.nbins;
@@ -23,7 +18,7 @@ std::vector<double> line_split_stress(const std::vector<PairForce>& pairs, const
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
         c[3 * a + b] = -p.r[static_cast<std::size_t>(a)] * p.force[static_cast<std::size_t>(b)];
-    const double y0 = wrap(p.yi, g.ly);
+    const double y0 = wrap_periodic(p.yi, g.ly);
     const double ya = std::min(y0, y0 + p.r[1]), yb = std::max(y0, y0 + p.r[1]);
     const double len = yb - ya;
     auto deposit = [&](long k, double frac) {
@@ -53,7 +48,7 @@ std::vector<double> centre_split_stress(const std::vector<PairForce>& pairs,
   const double w = g.width();
   for (const auto& p : pairs) {
     for (double y : {p.yi, p.yi + p.r[1]}) {
-      auto b = static_cast<std::size_t>(std::floor(wrap(y, g.ly) / w));
+      auto b = static_cast<std::size_t>(std::floor(wrap_periodic(y, g.ly) / w));
       b = std::min(b, nb - 1);
       for (std::size_t a = 0; a < 3; ++a)
         for (std::size_t c = 0; c < 3; ++c)
@@ -67,10 +62,10 @@ std::array<double, 3> plane_stress(const std::vector<PairForce>& pairs, const Sl
                                    double y) {
   std::array<double, 3> t{0, 0, 0};
   const double area = g.lx * g.lz;
-  const double yp = wrap(y, g.ly);
+  const double yp = wrap_periodic(y, g.ly);
   for (const auto& p : pairs) {
     if (p.r[1] == 0) continue;
-    const double y0 = wrap(p.yi, g.ly);
+    const double y0 = wrap_periodic(p.yi, g.ly);
     const double ya = std::min(y0, y0 + p.r[1]), yb = std::max(y0, y0 + p.r[1]);
     // the segment may reach past ly or below 0: test the plane and its periodic images
     bool crosses = false;

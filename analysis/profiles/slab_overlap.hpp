@@ -2,10 +2,17 @@
 // distribution over equal-width bins in y.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace densus::analysis {
+
+// y wrapped into the periodic box [0, ly).
+inline double wrap_periodic(double y, double ly) {
+  double w = std::fmod(y, ly);
+  return w < 0 ? w + ly : w;
+}
 
 // Volume of the sphere (centre yc, radius r) between the planes y0 < y1 (no periodicity).
 double sphere_slab_volume(double yc, double r, double y0, double y1);

@@ -1,11 +1,14 @@
-# Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files.
-set(DENSUS_ANALYSIS_TESTS test_profiles test_line_stress test_blocking test_fit test_collapse
-    test_predict test_predict_runs test_predict_small_v1 test_predict_small
-    test_predict_small_seeds test_closure_weights test_calibration_weighting test_errors
-    test_figures)
-foreach(t ${DENSUS_ANALYSIS_TESTS})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-    add_executable(${t} ${t}.cpp)
+# Analysis tests: unit tests on synthetic data, plus CLI tests on synthetic and bad files. The
+# unit tests mirror the stages of analysis/ (core/test_blocking.cpp tests analysis/core/).
+set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/test_blocking
+    laws/test_fit collapse/test_collapse predict/test_predict predict/test_predict_runs
+    predict/test_predict_small_v1 predict/test_predict_small predict/test_predict_small_seeds
+    collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
+    output/test_figures)
+foreach(path ${DENSUS_ANALYSIS_TESTS})
+  get_filename_component(t ${path} NAME)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${path}.cpp)
+    add_executable(${t} ${path}.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${t} PRIVATE densus_analysis GTest::gtest_main densus_warnings)
     target_compile_definitions(${t} PRIVATE
@@ -238,7 +241,7 @@ small_seeds_rods_test(predict_small_seeds_rods_kol_optimum_free "the closure can
 # LAMMPS runs (docs/ANALYSIS.md): the dump reader on hand-written dumps, and end to end with
 # Debian's LAMMPS from a densus state (skipped when lmp is missing)
 find_package(ZLIB REQUIRED)  # the test writes a gzip dump
-add_executable(test_lammps_dump test_lammps_dump.cpp)
+add_executable(test_lammps_dump profiles/test_lammps_dump.cpp)
 target_link_libraries(test_lammps_dump PRIVATE densus_analysis GTest::gtest_main densus_warnings
   ZLIB::ZLIB)
 gtest_discover_tests(test_lammps_dump PROPERTIES LABELS lammps)
@@ -250,7 +253,7 @@ set_tests_properties(analysis_lammps_profiles PROPERTIES LABELS lammps SKIP_RETU
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=1")
 
 # The momentum balance's l_d from the radii and the measured-balance check (balance).
-add_executable(test_drag_length test_drag_length.cpp)
+add_executable(test_drag_length predict/test_drag_length.cpp)
 target_link_libraries(test_drag_length PRIVATE densus_analysis GTest::gtest_main densus_warnings)
 gtest_discover_tests(test_drag_length)
 # balance on the committed profiles of the reduced-scale study: the measured stress gradient

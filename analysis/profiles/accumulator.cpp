@@ -1,0 +1,228 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/text_io.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/slab_overlap.hpp"
+#include "profiles/velocity_fluctuation.hpp"
+
+namespace densus::analysis {
+
+namespace {
+// layout of one bin's sample vector
+constexpr std::size_t kN = 0, kPhi = 1, kPhiOv = 2, kUx = 3, kDu = 4, kSig = 5, kBinDim = 14;
+// layout of the box sample vector
+constexpr std::size_t bPhi = 0, bDu = 1, bSig = 2, bDim = 11;
+constexpr std::size_t kDiag[3] = {0, 4, 8};
+
+}  // namespace
+
+std::size_t bins_for_width(double bin_width, double ly) {
+  require(std::isfinite(bin_width) && bin_width > 0 && bin_width <= ly, "bin_width", bin_width,
+          "0 < bin_width <= Ly = " + format_number(ly));
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(ly / bin_width)));
+}
+
+ProfileAccumulator::ProfileAccumulator(const SlabGeometry& g, double delta)
+    : g_(g), delta_(delta), box_(bDim), row_(kBinDim) {
+  require(g.nbins >= 1, "nbins", static_cast<double>(g.nbins), ">= 1");
+  require(std::isfinite(delta) && delta > 0 && 2 * delta < g.ly, "delta", delta,
+          "0 < delta < Ly/2");
+  bins_.assign(g.nbins, BlockingAccumulator(kBinDim));
+}
+
+void ProfileAccumulator::add(const ParticleData& p, const std::vector<PairForce>* pairs) {
+  const std::size_t n = p.y.size(), nb = g_.nbins;
+  if (p.ux.size() != n || p.uy.size() != n || p.uz.size() != n || p.volume.size() != n ||
+      p.stress.size() != 9 * n)
+    throw InputError("ProfileAccumulator::add: per-particle arrays of different lengths");
+  const double w = g_.width(), vb = g_.bin_volume(), vbox = g_.lx * g_.ly * g_.lz;
+  std::size_t alone = 0;
+  const auto du = velocity_fluctuation(p.y, p.uy, p.uz, g_.ly, delta_, &alone);
+  alone_ += alone;
+  records_ += n;
+  std::vector<double> acc(nb * kBinDim, 0.0);
+  std::vector<double> boxrow(bDim, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto b = static_cast<std::size_t>(std::floor(wrap_periodic(p.y[i], g_.ly) / w));
+    b = std::min(b, nb - 1);
+    double* r = &acc[b * kBinDim];
+    r[kN] += 1;
+    r[kPhi] += p.volume[i] / vb;
+    r[kUx] += p.ux[i];
+    r[kDu] += du[i];
+    for (std::size_t q = 0; q < 9; ++q) {
+      r[kSig + q] += p.stress[9 * i + q] / vb;
+      boxrow[bSig + q] += p.stress[9 * i + q] / vbox;
+    }
+    boxrow[bPhi] += p.volume[i] / vbox;
+    boxrow[bDu] += du[i] / static_cast<double>(n);
+  }
+  std::vector<double> ov(nb, 0.0);
+  for (std::size_t s = 0; s < p.sphere_y.size(); ++s) {
+    const double r = p.sphere_r[s];
+    const double vs = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    add_sphere_to_bins(wrap_periodic(p.sphere_y[s], g_.ly), r, g_.ly, nb, p.sphere_volume[s] / vs,
+                       ov);
+  }
+  if (pairs) {
+    const auto ls = line_split_stress(*pairs, g_);
+    for (std::size_t b = 0; b < nb; ++b)
+      for (std::size_t q = 0; q < 9; ++q) acc[b * kBinDim + kSig + q] = ls[b * 9 + q];
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    acc[b * kBinDim + kPhiOv] = ov[b] / vb;
+    bins_[b].push(&acc[b * kBinDim]);
+  }
+  box_.push(boxrow.data());
+}
+
+ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode,
+                                         double gammadot_imposed) const {
+  if (frames() == 0) throw InputError("profiles: no frames were accumulated (empty time window?)");
+  const std::size_t nb = g_.nbins;
+  ProfileResult r;
+  r.geometry = g_;
+  r.delta = delta_;
+  r.eta = eta;
+  r.a = a;
+  r.n_frames = frames();
+  r.pressure = mode;
+  auto resize = [nb](Column& c) {
+    c.value.assign(nb, std::nan(""));
+    c.error.assign(nb, std::nan(""));
+  };
+  for (Column* c : {&r.n, &r.phi, &r.phi_overlap, &r.ux, &r.gammadot, &r.du, &r.P_local, &r.P,
+                    &r.mu, &r.J, &r.theta})
+    resize(*c);
+  r.sigma.assign(nb * 9, 0.0);
+  r.sigma_err.assign(nb * 9, 0.0);
+  r.y.resize(nb);
+  auto err = [&r](const BlockingAccumulator& acc, const std::vector<double>& g) {
+    const auto e = acc.error(g);
+    if (!e.plateau) r.plateau_all = false;
+    return e.error;
+  };
+
+  // whole box
+  {
+    const auto m = box_.means();
+    ProfileSummary& s = r.box;
+    s.phi = m[bPhi];
+    s.du = m[bDu];
+    s.du_err = err(box_, [] {
+      std::vector<double> g(bDim, 0.0);
+      g[bDu] = 1;
+      return g;
+    }());
+    for (std::size_t q = 0; q < 9; ++q) {
+      s.sigma[q] = m[bSig + q];
+      std::vector<double> g(bDim, 0.0);
+      g[bSig + q] = 1;
+      s.sigma_err[q] = err(box_, g);
+    }
+    s.P = -(s.sigma[0] + s.sigma[4] + s.sigma[8]) / 3;
+    std::vector<double> gp(bDim, 0.0), gm(bDim, 0.0), gt(bDim, 0.0);
+    for (auto d : kDiag) {
+      gp[bSig + d] = -1.0 / 3;
+      gm[bSig + d] = s.sigma[1] / (3 * s.P * s.P);
+      gt[bSig + d] = eta * s.du / (a * 3 * s.P * s.P);
+    }
+    gm[bSig + 1] = 1 / s.P;
+    gt[bDu] = eta / (a * s.P);
+    s.P_err = err(box_, gp);
+    s.mu = s.sigma[1] / s.P;
+    s.mu_err = err(box_, gm);
+    s.theta = eta * s.du / (a * s.P);
+    s.theta_err = err(box_, gt);
+    s.gammadot = gammadot_imposed;
+    s.J = eta * std::abs(gammadot_imposed) / s.P;
+    s.J_err = std::abs(s.J) * s.P_err / std::abs(s.P);
+  }
+
+  const double w = g_.width();
+  std::vector<double> ux_err(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    r.y[b] = (static_cast<double>(b) + 0.5) * w;
+    const auto& acc = bins_[b];
+    const auto m = acc.means();
+    auto grad = [](std::initializer_list<std::pair<std::size_t, double>> l) {
+      std::vector<double> g(kBinDim, 0.0);
+      for (auto [i, v] : l) g[i] += v;
+      return g;
+    };
+    r.n.value[b] = m[kN];
+    r.n.error[b] = err(acc, grad({{kN, 1}}));
+    r.phi.value[b] = m[kPhi];
+    r.phi.error[b] = err(acc, grad({{kPhi, 1}}));
+    r.phi_overlap.value[b] = m[kPhiOv];
+    r.phi_overlap.error[b] = err(acc, grad({{kPhiOv, 1}}));
+    for (std::size_t q = 0; q < 9; ++q) {
+      r.sigma[b * 9 + q] = m[kSig + q];
+      r.sigma_err[b * 9 + q] = err(acc, grad({{kSig + q, 1}}));
+    }
+    const double pl = -(m[kSig] + m[kSig + 4] + m[kSig + 8]) / 3;
+    r.P_local.value[b] = pl;
+    r.P_local.error[b] =
+        err(acc, grad({{kSig, -1.0 / 3}, {kSig + 4, -1.0 / 3}, {kSig + 8, -1.0 / 3}}));
+    if (m[kN] > 0) {
+      const double ux = m[kUx] / m[kN], du = m[kDu] / m[kN];
+      r.ux.value[b] = ux;
+      r.ux.error[b] = err(acc, grad({{kUx, 1 / m[kN]}, {kN, -ux / m[kN]}}));
+      r.du.value[b] = du;
+      r.du.error[b] = err(acc, grad({{kDu, 1 / m[kN]}, {kN, -du / m[kN]}}));
+    }
+    const double sxy = m[kSig + 1];
+    if (mode == PressureMode::local) {
+      r.P.value[b] = pl;
+      r.P.error[b] = r.P_local.error[b];
+      const double g3 = sxy / (3 * pl * pl);
+      r.mu.value[b] = sxy / pl;
+      r.mu.error[b] =
+          err(acc, grad({{kSig + 1, 1 / pl}, {kSig, g3}, {kSig + 4, g3}, {kSig + 8, g3}}));
+      if (m[kN] > 0) {
+        const double du = m[kDu] / m[kN];
+        const double c = eta / (a * pl);
+        const double t3 = eta * du / (a * 3 * pl * pl);
+        r.theta.value[b] = c * du;
+        r.theta.error[b] = err(acc, grad({{kDu, c / m[kN]},
+                                          {kN, -c * du / m[kN]},
+                                          {kSig, t3},
+                                          {kSig + 4, t3},
+                                          {kSig + 8, t3}}));
+      }
+    } else {
+      const double P = r.box.P, dP = r.box.P_err;
+      r.P.value[b] = P;
+      r.P.error[b] = dP;
+      r.mu.value[b] = sxy / P;
+      r.mu.error[b] = std::hypot(r.sigma_err[b * 9 + 1] / P, sxy * dP / (P * P));
+      r.theta.value[b] = eta * r.du.value[b] / (a * P);
+      r.theta.error[b] = std::hypot(eta * r.du.error[b] / (a * P), r.theta.value[b] * dP / P);
+    }
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t up = (b + 1) % nb, dn = (b + nb - 1) % nb;
+    if (nb < 3) {
+      r.gammadot.value[b] = 0;
+      r.gammadot.error[b] = 0;
+    } else {
+      r.gammadot.value[b] = (r.ux.value[up] - r.ux.value[dn]) / (2 * w);
+      r.gammadot.error[b] = std::hypot(r.ux.error[up], r.ux.error[dn]) / (2 * w);
+    }
+    const double P = r.P.value[b], dP = r.P.error[b];
+    const double gd = std::abs(r.gammadot.value[b]);
+    r.J.value[b] = eta * gd / P;
+    r.J.error[b] = std::hypot(eta * r.gammadot.error[b] / P, r.J.value[b] * dP / P);
+  }
+  if (!std::isfinite(gammadot_imposed)) {  // inhomogeneous: no imposed rate for the box
+    r.box.J = std::nan("");
+    r.box.J_err = std::nan("");
+  }
+  return r;
+}
+
+}  // namespace densus::analysis
