@@ -266,12 +266,12 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
   try {
     res = levmar(prob, true);
     // Two stages: the fit to the points alone, then, only where its J rises, the fit with the
-    // rises penalised, started from the first. Penalised from the start, the fit ended in a worse
-    // optimum where the first had no rise at all (small_v1's held-out runs: a rise of 0.17
-    // where there was none, and its fit to the points worse than the collapse fits)
+    // rises penalised, started from the first. Penalised from the start, the fit could end in a
+    // worse optimum where the first had no rise at all (a rise where there was none, and a fit
+    // to the points worse than the collapse fits)
     // (not where an F2 slope lies below the closure's coefficient, det < 0: that rise is a fold's,
-    // which no smooth closure removes; flattening it cost spheres mu_p 0.2 with the optimised
-    // weights its fit of phi_bar 0.55, J error 0.46 -> 4.1, and `predict` names the fold)
+    // which no smooth closure removes; flattening it costs the fit to the points, and `predict`
+    // names the fold)
     bool folded = false;
     apply(res.p.data(), work);
     for (const auto& l : work)

@@ -34,9 +34,9 @@
 
 namespace densus::analysis {
 
-// The weighting `predict` uses by default: the one that predicted the held-out runs of the
-// study best (docs/predict.md, Calibration weights). The library's default
-// argument stays `bins`, the calibration the library tests pin.
+// The weighting `predict` uses by default: the one that predicted held-out runs best
+// (docs/predict.md, Calibration weights). The library's default argument stays `bins`, the
+// calibration the library tests pin.
 inline constexpr CalibrationWeighting kDefaultCalibrationWeighting =
     CalibrationWeighting::with_homogeneous;
 
