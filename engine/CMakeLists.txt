@@ -12,8 +12,10 @@ add_library(densus_engine STATIC
   integrate/velocity_verlet.cpp
   integrate/lubrication_splitting.cpp
   integrate/pair_blocks.cpp
+  integrate/pressure_control.cpp
   setup/packing.cpp
   setup/rod_packing.cpp
+  setup/compression.cpp
   core/rod_geometry.cpp
   core/rigid_bodies.cpp
   bodies/rigid_body_integrator.cpp

@@ -112,6 +112,11 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
     const auto m = box_.means();
     ProfileSummary& s = r.box;
     s.phi = m[bPhi];
+    s.phi_err = err(box_, [] {
+      std::vector<double> g(bDim, 0.0);
+      g[bPhi] = 1;
+      return g;
+    }());
     s.du = m[bDu];
     s.du_err = err(box_, [] {
       std::vector<double> g(bDim, 0.0);

@@ -10,7 +10,9 @@ from .scenes import DEFAULT_SORT_EVERY
 def add_common_arguments(ap, out_default):
     """Options every scene script has (material, particles, output, run control)."""
     ap.add_argument("--phi", type=float, default=0.55,
-                    help="(mean) volume fraction (0, %.3f]" % core.MAX_PACKING_PHI)
+                    help="(mean) volume fraction: spheres (0, %.3f]; rods (0, 0.70], above %.2f "
+                         "started by compression under shear" % (core.MAX_PACKING_PHI,
+                                                                  core.MAX_ROD_PACKING_PHI))
     ap.add_argument("--mu-p", type=float, default=None,
                     help="interparticle friction >= 0 (default 0.2 for spheres, 0 for rods)")
     ap.add_argument("--rods", action="store_true",
@@ -197,6 +199,8 @@ def summarize(path, stream=sys.stdout):
         print(f"{path}: {flow}, {n} observable samples, strain {obs['strain/value'][-1]:.4f}",
               file=stream)
         names = _HOMOGENEOUS if flow == "simple_shear" else _ALWAYS
+        if "volume_fraction" in obs:  # pressure-imposed: phi is a result
+            names = names + ["volume_fraction"]
         for name in names:
             v = obs[name + "/value"][half]
             print(f"  {name:18s} mean {np.mean(v): .5g}  (second half of the run, {len(v)} samples)",
