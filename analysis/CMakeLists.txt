@@ -1,38 +1,24 @@
 # densus_analysis: coarse-graining, constitutive fits, scaling collapses, prediction, figures.
 # densus-analyze: the command-line front end (one file per subcommand in cli/).
 find_package(GSL REQUIRED)
-find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (lib/lammps_dump.cpp)
+find_package(ZLIB REQUIRED)  # LAMMPS dumps, plain or gzip (profiles/lammps_dump.cpp)
 
 add_library(densus_analysis STATIC
-  lib/run_reader.cpp
-  lib/lammps_dump.cpp
-  lib/lammps_run.cpp
-  lib/steady_state.cpp
-  lib/block_average.cpp
-  lib/slab_overlap.cpp
-  lib/line_stress.cpp
-  lib/velocity_fluctuation.cpp
-  lib/drag_length.cpp
-  lib/profiles.cpp
-  lib/profile_io.cpp
-  lib/profile_average.cpp
-  lib/momentum_balance.cpp
-  lib/points.cpp
-  lib/levmar.cpp
-  lib/fit_laws.cpp
-  lib/text_io.cpp
-  lib/results_io.cpp
-  lib/collapse.cpp
-  lib/predict.cpp
-  lib/predict_bands.cpp
-  lib/calibration_weighting.cpp
-  lib/closure_calibration.cpp
-  lib/closure_check.cpp
-  lib/closure_weights.cpp
-  lib/plot_gnuplot.cpp
-  lib/figures.cpp
-  lib/report.cpp)
-target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+  core/block_average.cpp core/levmar.cpp core/steady_state.cpp core/text_io.cpp
+  profiles/accumulator.cpp profiles/compute_profiles.cpp profiles/drag_length.cpp
+  profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
+  profiles/profile_average.cpp profiles/profile_io.cpp profiles/run_reader.cpp
+  profiles/slab_overlap.cpp profiles/velocity_fluctuation.cpp
+  laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
+  laws/resampling.cpp
+  collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
+  predict/balance_system.cpp predict/calibration_weighting.cpp predict/closure.cpp
+  predict/closure_calibration.cpp predict/closure_check.cpp predict/diagnosis.cpp
+  predict/momentum_balance.cpp predict/predict.cpp predict/predict_bands.cpp
+  output/collapse_results.cpp output/figures.cpp output/fit_results.cpp output/plot_gnuplot.cpp
+  output/prediction_results.cpp output/report.cpp)
+target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings ZLIB::ZLIB)
 

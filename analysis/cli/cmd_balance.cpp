@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "momentum_balance.hpp"
-#include "profile_io.hpp"
-#include "text_io.hpp"
+#include "core/text_io.hpp"
+#include "predict/momentum_balance.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace {
 struct BalanceArgs {

@@ -4,14 +4,16 @@
 #include <iostream>
 #include <memory>
 
-#include "closure_weights.hpp"
-#include "collapse.hpp"
-#include "drag_length.hpp"
-#include "fit_laws.hpp"
+#include "collapse/closure_weights.hpp"
+#include "collapse/optimiser.hpp"
+#include "collapse/relations.hpp"
+#include "core/text_io.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/master_curves.hpp"
+#include "laws/points.hpp"
 #include "option_checks.hpp"
-#include "points.hpp"
-#include "results_io.hpp"
-#include "text_io.hpp"
+#include "output/collapse_results.hpp"
+#include "profiles/drag_length.hpp"
 
 namespace {
 struct CollapseArgs {

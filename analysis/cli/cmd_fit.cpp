@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
-#include "fit_laws.hpp"
-#include "points.hpp"
-#include "results_io.hpp"
-#include "text_io.hpp"
+#include "core/text_io.hpp"
+#include "laws/fit_laws.hpp"
+#include "laws/points.hpp"
+#include "output/fit_results.hpp"
 
 namespace {
 struct FitArgs {

@@ -3,11 +3,13 @@
 #include <iostream>
 #include <memory>
 
-#include "error.hpp"
-#include "figures.hpp"
-#include "profile_io.hpp"
-#include "results_io.hpp"
-#include "run_reader.hpp"
+#include "core/error.hpp"
+#include "output/collapse_results.hpp"
+#include "output/figures.hpp"
+#include "output/fit_results.hpp"
+#include "output/prediction_results.hpp"
+#include "profiles/profile_io.hpp"
+#include "profiles/run_reader.hpp"
 
 namespace {
 struct PlotArgs {

@@ -5,15 +5,16 @@
 #include <memory>
 #include <numbers>
 
-#include "closure_calibration.hpp"
-#include "closure_check.hpp"
-#include "error.hpp"
+#include "core/error.hpp"
+#include "core/text_io.hpp"
 #include "option_checks.hpp"
-#include "predict.hpp"
-#include "predict_bands.hpp"
-#include "profile_io.hpp"
-#include "results_io.hpp"
-#include "text_io.hpp"
+#include "output/collapse_results.hpp"
+#include "output/prediction_results.hpp"
+#include "predict/closure_calibration.hpp"
+#include "predict/closure_check.hpp"
+#include "predict/predict.hpp"
+#include "predict/predict_bands.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace {
 struct PredictArgs {

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <random>
 
-#include "predict.hpp"
+#include "core/text_io.hpp"
+#include "predict/predict.hpp"
 #include "synthetic_run.hpp"
-#include "text_io.hpp"
 
 using namespace densus::testing;
 

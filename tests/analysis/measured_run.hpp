@@ -7,8 +7,8 @@
 #include <numbers>
 #include <string>
 
-#include "predict.hpp"
-#include "profile_io.hpp"
+#include "predict/predict.hpp"
+#include "profiles/profile_io.hpp"
 
 namespace densus::analysis::test {
 

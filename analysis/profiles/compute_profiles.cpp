@@ -1,0 +1,278 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/steady_state.hpp"
+#include "profiles/drag_length.hpp"
+#include "profiles/profiles.hpp"
+#include "profiles/slab_overlap.hpp"
+
+namespace densus::analysis {
+
+namespace {
+
+// Lens volume of two spheres (radii r1, r2, centre distance d); 0 when apart.
+double lens_volume(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0.0;
+  const double rmin = std::min(r1, r2);
+  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * std::numbers::pi * rmin * rmin * rmin;
+  const double s = r1 + r2 - d;
+  return std::numbers::pi * s * s * (d * d + 2 * d * (r1 + r2) - 3 * (r1 - r2) * (r1 - r2)) /
+         (12 * d);
+}
+
+double min_image(double d, double l) { return d - l * std::round(d / l); }
+
+// A number as %g prints it (std::to_string gives 30 digits for 1e30 and 0.000000 for 1e-7).
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<double> migration_amplitude(const RunReader& run, double ly) {
+  const std::size_t ns = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(ly / 4)));
+  const auto& rad = run.radius();
+  std::vector<double> out(run.n_snapshots()), c(ns);
+  Frame f;
+  for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
+    run.read(k, ParticleSet::spheres, f);
+    std::fill(c.begin(), c.end(), 0.0);
+    double total = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      auto s = static_cast<std::size_t>(
+          std::floor(wrap_periodic(f.position[3 * i + 1], ly) / ly * static_cast<double>(ns)));
+      s = std::min(s, ns - 1);
+      const double v = rad[i] * rad[i] * rad[i];
+      c[s] += v;
+      total += v;
+    }
+    const double mean = total / static_cast<double>(ns);
+    double ss = 0;
+    for (double x : c) ss += (x - mean) * (x - mean);
+    out[k] = mean > 0 ? std::sqrt(ss / static_cast<double>(ns)) / mean : 0.0;
+  }
+  return out;
+}
+
+ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
+                               ProfileRunInfo& info) {
+  const auto& prm = run.parameters();
+  auto box = run.box();
+  require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
+  if (run.n_snapshots() == 0)
+    throw InputError(run.filename() + ": the file holds no complete snapshot");
+
+  info = ProfileRunInfo{};
+  info.source = run.filename();
+  info.flow = prm.flow();
+  info.homogeneous = prm.homogeneous();
+  info.shear_rate = prm.number("shear_rate", std::nan(""));
+  info.kappa = prm.number("kappa", std::nan(""));
+  info.phi_bar = prm.number("phi", std::nan(""));
+  info.mu_p = prm.number("mu_p", std::nan(""));
+  info.n_snapshots_in_file = run.n_snapshots();
+  for (const auto& w : run.warnings()) info.notes.push_back(w);
+  if (info.flow == "unknown")
+    info.notes.push_back("/parameters@flow missing: treated as inhomogeneous");
+  const double eta = prm.number("eta", 1.0);
+  const double a = prm.number("radius_small", 1.0);
+
+  // particle set
+  ParticleMode mode = opt.particles;
+  if (mode == ParticleMode::automatic)
+    mode = run.has_bodies() ? ParticleMode::bodies : ParticleMode::spheres;
+  if ((mode == ParticleMode::bodies || mode == ParticleMode::members) && !run.has_bodies())
+    throw InputError("--particles " +
+                     std::string(mode == ParticleMode::bodies ? "bodies" : "members") +
+                     ": the file has no /particles/bodies and /particles/all/body");
+  info.particles = mode == ParticleMode::bodies    ? "bodies"
+                   : mode == ParticleMode::members ? "members"
+                                                   : "spheres";
+
+  // steady state
+  const auto& times = run.snapshot_times();
+  if (opt.t_start) {
+    info.t_start = *opt.t_start;
+    info.t_start_method = "user";
+  } else if (run.has_observable("pressure") && run.has_observable("mu")) {
+    const auto P = run.observable("pressure"), mu = run.observable("mu");
+    const auto sp = mser_start(P.time, P.value), sm = mser_start(mu.time, mu.value);
+    info.t_start = std::max(sp.start_time, sm.start_time);
+    info.steady_state_reliable = sp.reliable && sm.reliable;
+    info.t_start_method = "MSER-5 on /observables/pressure and /observables/mu";
+    if (!info.homogeneous) {
+      // shear-induced migration is slower than P and mu: the phi profile keeps changing
+      // after they have settled, so the start is also MSER's on the migration amplitude
+      const auto m = migration_amplitude(run, box[1]);
+      const auto sg = mser_start(times, m);
+      if (sg.start_time > info.t_start) info.t_start = sg.start_time;
+      info.steady_state_reliable = info.steady_state_reliable && sg.reliable;
+      info.t_start_method =
+          "MSER-5 on /observables/pressure, /observables/mu and the migration amplitude";
+    }
+  } else {
+    // no observables: box P and mu from the per-particle stresses of every snapshot
+    std::vector<double> pv, mv;
+    Frame f;
+    for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
+      run.read(k, ParticleSet::spheres, f);
+      double s[9] = {};
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t q = 0; q < 9; ++q) s[q] += f.stress[9 * i + q];
+      const double P = -(s[0] + s[4] + s[8]) / 3;
+      pv.push_back(P);
+      mv.push_back(P != 0 ? s[1] / P : 0.0);
+    }
+    const auto sp = mser_start(times, pv), sm = mser_start(times, mv);
+    info.t_start = std::max(sp.start_time, sm.start_time);
+    info.steady_state_reliable = sp.reliable && sm.reliable;
+    info.t_start_method = "MSER-5 on box P and mu from the snapshots (no /observables)";
+  }
+  if (!info.steady_state_reliable)
+    info.notes.push_back(
+        "steady state not clearly reached: MSER minimum at the edge of its "
+        "search range (run longer, or set --t-start)");
+  info.t_end = opt.t_end;
+  std::vector<std::size_t> frames;
+  for (std::size_t k = 0; k < times.size(); ++k)
+    if (times[k] >= info.t_start && times[k] <= opt.t_end) frames.push_back(k);
+  std::vector<std::size_t> chosen;
+  for (std::size_t k = 0; k < frames.size(); k += opt.stride) chosen.push_back(frames[k]);
+  if (chosen.empty())
+    throw InputError("--t-start/--t-end: the time window [" + fmt_g(info.t_start) + ", " +
+                     fmt_g(opt.t_end) + "] holds no snapshot; the file covers [" +
+                     fmt_g(times.front()) + ", " + fmt_g(times.back()) + "]");
+  info.n_frames = chosen.size();
+  if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
+  // Pressure-imposed runs: the box height changes from snapshot to snapshot. Each snapshot is
+  // mapped affinely onto the mean height of the window (y, volumes and stresses scaled by
+  // Ly_mean / Ly_k), so that a bin holds the same fraction of the box in every snapshot and
+  // its phi and stress are those of the snapshot's own volume.
+  if (run.dynamic_box()) {
+    double sum = 0;
+    for (std::size_t k : chosen) sum += run.box_height(k);
+    box[1] = sum / static_cast<double>(chosen.size());
+    info.notes.push_back("pressure-imposed run: box height " + fmt_g(box[1]) +
+                         " on average over the window; snapshots mapped onto it affinely");
+    info.phi_bar = std::nan("");  // the start's phi; the result is the box phi below
+  }
+  SlabGeometry g{box[0], box[1], box[2], bins_for_width(opt.bin_width, box[1])};
+
+  if (opt.stress == StressBinning::line)
+    info.notes.push_back(
+        "--stress line requested, but run files store per-particle stresses "
+        "S_i only, not pair forces: fell back to binning S_i by particle centre "
+        "(the library's line_split_stress() takes pair forces when available)");
+  info.stress_binning = "centre";
+
+  // static per-particle data
+  const auto& rad = run.radius();
+  const std::size_t ns = rad.size();
+  std::vector<double> sphere_volume(ns);
+  for (std::size_t i = 0; i < ns; ++i)
+    sphere_volume[i] = 4.0 / 3.0 * std::numbers::pi * rad[i] * rad[i] * rad[i];
+  std::vector<double> body_volume;
+  std::vector<std::size_t> members_per_body;
+  Frame members, bodies;
+  if (mode != ParticleMode::spheres) {
+    // union volume of each rod from the first chosen frame: sum of member volumes less the
+    // pairwise lens overlaps (exact when no three members overlap, i.e. spacing >= a)
+    run.read(chosen.front(), ParticleSet::spheres, members);
+    const std::size_t nbod = run.n_bodies();
+    body_volume.assign(nbod, 0.0);
+    members_per_body.assign(nbod, 0);
+    std::vector<std::vector<std::size_t>> list(nbod);
+    for (std::size_t i = 0; i < ns; ++i)
+      if (run.body()[i] >= 0) list[static_cast<std::size_t>(run.body()[i])].push_back(i);
+    for (std::size_t b = 0; b < nbod; ++b) {
+      members_per_body[b] = list[b].size();
+      for (std::size_t x = 0; x < list[b].size(); ++x) {
+        const std::size_t i = list[b][x];
+        body_volume[b] += sphere_volume[i];
+        for (std::size_t z = x + 1; z < list[b].size(); ++z) {
+          const std::size_t j = list[b][z];
+          double d2 = 0;
+          for (std::size_t c = 0; c < 3; ++c) {
+            const double d =
+                min_image(members.position[3 * j + c] - members.position[3 * i + c], box[c]);
+            d2 += d * d;
+          }
+          body_volume[b] -= lens_volume(rad[i], rad[j], std::sqrt(d2));
+        }
+      }
+    }
+  }
+
+  ProfileAccumulator acc(g, opt.delta);
+  ParticleData pd;
+  for (std::size_t k : chosen) {
+    run.read(k, ParticleSet::spheres, members);
+    // member/free-sphere volumes (members carry an equal share of their rod's union volume)
+    std::vector<double> vol(ns);
+    for (std::size_t i = 0; i < ns; ++i) {
+      const auto b = run.body().empty() ? -1 : run.body()[i];
+      vol[i] = b < 0 ? sphere_volume[i]
+                     : body_volume[static_cast<std::size_t>(b)] /
+                           static_cast<double>(members_per_body[static_cast<std::size_t>(b)]);
+    }
+    pd.sphere_y.resize(ns);
+    for (std::size_t i = 0; i < ns; ++i) pd.sphere_y[i] = members.position[3 * i + 1];
+    pd.sphere_r = rad;
+    pd.sphere_volume = vol;
+    const Frame* f = &members;
+    if (mode == ParticleMode::bodies) {
+      run.read(k, ParticleSet::bodies, bodies);
+      f = &bodies;
+      // free spheres (body -1) are not in /particles/bodies by the format: bodies only
+      pd.volume = body_volume;
+    } else {
+      pd.volume = vol;
+    }
+    const std::size_t n = f->size();
+    pd.y.resize(n);
+    pd.ux.resize(n);
+    pd.uy.resize(n);
+    pd.uz.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      pd.y[i] = f->position[3 * i + 1];
+      pd.ux[i] = f->velocity[3 * i];
+      pd.uy[i] = f->velocity[3 * i + 1];
+      pd.uz[i] = f->velocity[3 * i + 2];
+    }
+    pd.stress = f->stress;
+    if (run.dynamic_box()) {
+      const double scale = box[1] / run.box_height(k);
+      for (auto* v : {&pd.y, &pd.sphere_y, &pd.volume, &pd.sphere_volume, &pd.stress})
+        for (double& x : *v) x *= scale;
+    }
+    if (pd.volume.size() != n)
+      throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
+    acc.add(pd);
+  }
+  if (acc.alone_fraction() > 0.1)
+    info.notes.push_back(std::to_string(static_cast<int>(100 * acc.alone_fraction())) +
+                         "% of the particles had no neighbour within +-delta in y, so their du is "
+                         "0: raise --delta or use a larger box");
+  const double gd = info.homogeneous ? info.shear_rate : std::nan("");
+  if (info.homogeneous && !std::isfinite(gd))
+    throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
+  auto result = acc.result(eta, a, opt.pressure, gd);
+  // the drag acts on every sphere (free or member) with its own radius; phi counts the free
+  // spheres' volumes and the rods' union volumes
+  double solid = 0, radii = 0;
+  for (std::size_t i = 0; i < ns; ++i) {
+    radii += rad[i];
+    if (run.body().empty() || run.body()[i] < 0) solid += sphere_volume[i];
+  }
+  for (const double v : body_volume) solid += v;
+  result.drag_length = drag_length(solid, radii, a);
+  return result;
+}
+
+}  // namespace densus::analysis
