@@ -29,6 +29,9 @@ class Engine {
   virtual void apply(Scene& scene) = 0;
   // Engines that output per-particle stress say so, so the pair loop fills it only then.
   virtual bool wants_particle_stress(const Scene&) const { return false; }
+  // An engine that imposes a stress (PressureControl) gives it, so that checks scale the
+  // expected velocities with it (SanityCheck); 0: none.
+  virtual double imposed_stress() const { return 0.0; }
   // Engines that apply forces add their stability limits.
   virtual void add_time_step_limits(const Scene&, TimeStepLimits&) const {}
   // The engine is about to run on `scene` (Scene::attach_engines): an engine that keeps its

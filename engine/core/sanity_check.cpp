@@ -66,8 +66,15 @@ void SanityCheck::apply(Scene& scene) {
     }
   // Particle Stokes number rho a |u - U| / eta against the nominal one of the flow; the
   // largest slip also bounds how fast any overlap can have grown since the last step.
+  // Near jamming the velocity fluctuations grow as gammadot a J^(-1/2) (J = eta gammadot / P):
+  // under an imposed stress (pressure control: J is imposed and may be 1e-4) the nominal rate
+  // is gammadot max(1, J^(-1/2)) = max(gammadot, sqrt(gammadot P / eta)). The imposed stress,
+  // not the step's own: a blowing-up step has a huge stress of its own.
   const double rate = scene.flow().max_shear_rate();
-  const double nominal = scene.rho() * rate / scene.eta();  // a = 1
+  double imposed = 0;
+  for (const auto& e : scene.engines) imposed = std::max(imposed, e->imposed_stress());
+  const double nominal_rate = std::max(rate, std::sqrt(rate * imposed / scene.eta()));
+  const double nominal = scene.rho() * nominal_rate / scene.eta();  // a = 1
   const double c = nominal > 0 ? scene.eta() * stokes_factor_ * nominal / scene.rho()
                                : std::numeric_limits<double>::infinity();  // slip x a limit
   double max_slip2 = 0, a_max = 0;

@@ -8,7 +8,9 @@
 //     by more than max_overlap a'
 //     (a' = min(a_i, a_j), SPEC §2; stiff contacts keep overlaps near 1e-3 a');
 //   - the particle Stokes number rho a_i |u_i - U(r_i)| / eta stays below stokes_factor times
-//     the run's nominal St = rho gammadot a^2 / eta (slip speeds of order gammadot a).
+//     the run's nominal St = rho gammadot a^2 / eta (slip speeds of order gammadot a), or
+//     under an imposed stress P, rho gammadot J^(-1/2) a^2 / eta with J = eta gammadot / P
+//     (velocity fluctuations grow so near jamming).
 // A failure throws BlowUp naming the step, the particle or pair and the likely cause.
 #pragma once
 

@@ -29,6 +29,7 @@ class PressureControl final : public Engine {
   std::string name() const override { return "PressureControl"; }
   Stage stage() const override { return Stage::box; }
   void apply(Scene& scene) override;
+  double imposed_stress() const override { return target_; }
 
   // The stress this engine controls, from the scene's pair sums of the last step.
   double measured(const Scene& scene) const;

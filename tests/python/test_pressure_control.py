@@ -86,3 +86,24 @@ def test_profiles_of_a_pressure_imposed_run(tmp_path):
         np.testing.assert_allclose(s["phi"], np.mean(phi[window]), rtol=1e-10)
         assert 0 < s["phi_err"] < 0.01
         np.testing.assert_allclose(g["profiles/phi"][...].mean(), s["phi"], rtol=1e-10)
+
+
+def test_blowup_check_expects_the_velocities_of_an_imposed_stress():
+    """Near jamming velocity fluctuations grow as gammadot a J^(-1/2): under an imposed P the
+    Stokes-number check scales with sqrt(gammadot P / eta), not gammadot alone."""
+    import pytest
+    import densus
+    from densus import scenes
+    def scene_with_slip(slip):
+        scene, pairs, _ = scenes.shear_scene(phi=0.4, mu_p=0.2, n=40, seed=2, log_term=False,
+                                             pressure=10.0, shear_rate=1e-3)
+        e = scene.engines
+        k = next(i for i, x in enumerate(e) if x.stage == densus.Stage.integrate)
+        scene.engines = e[:k] + [densus.SanityCheck(pairs)] + e[k:]
+        scene.run(5)
+        y = scene.particles.x[3, 1]
+        scene.particles.v[3] = [scene.flow.ux(y) + slip, 0.0, 0.0]
+        scene.run(1)
+    scene_with_slip(0.5)  # 500 gammadot a, but J^(-1/2) = 100: expected near jamming
+    with pytest.raises(densus.BlowUpError, match="Stokes number"):
+        scene_with_slip(50.0)  # 100 x sqrt(gammadot P / eta) = 10 exceeded

@@ -242,6 +242,9 @@ def main():
                                  **fit_laws(prof, f"mup{mu_p}", work, unweighted)))
                 fits.append(dict(mu_p=mu_p, control="volume", fit=w,
                                  **fit_laws([vol], f"volume_mup{mu_p}", work, unweighted)))
+                # the small study's series gaining the pressure-imposed points
+                fits.append(dict(mu_p=mu_p, control="volume+pressure", fit=w, J_min=min(jr),
+                                 **fit_laws([vol] + prof, f"both_mup{mu_p}", work, unweighted)))
         if fits:
             write_csv(os.path.join(a.out, "fit_phiJ.csv"), fits)
         figure(js, os.path.join(a.out, "jseries.png"), fits)

@@ -24,7 +24,10 @@ RATE = 0.01
 # and at P = 100 (J = 1e-4 at rate 0.01) pairs reached the 0.1 a' overlap limit (k_n = 7000).
 # Below J = RATE / P_MAX the shear rate is lowered instead, gammadot = J P_MAX (rate
 # independence: only J matters, SPEC §1).
-P_MAX = 10.0
+# At mu_p 0.5, P = 10 still took pairs to 0.1 a' (the frictional network jams transiently at
+# twice the target before the loop expands the box): 4 there, about the volume-imposed
+# series' largest P.
+P_MAX = {0.2: 10.0, 0.5: 4.0}
 J_GRID = [10 ** (-k / 2) for k in range(2, 9)]  # 1e-1 ... 1e-4, 7 points
 # Starting packings: phi = phi_J - B J^beta of the small study's volume-imposed fits
 # (docs/reproduction/spheres_mup0.*/report.md), 0.005 below, so that the loop compresses.
@@ -106,7 +109,7 @@ def jseries(runs, pool, log):
     for mu_p, (phi_j, b, beta) in START.items():
         for j in J_GRID:
             phi0 = phi_j - b * j ** beta - 0.005
-            rate = min(RATE, j * P_MAX)
+            rate = min(RATE, j * P_MAX[mu_p])
             for seed in SEEDS:
                 out = os.path.join(runs, f"J_mup{mu_p}_J{j:.3g}_s{seed}.h5")
                 args = ["--phi", f"{phi0:.4f}", "--mu-p", str(mu_p), "--n", "300",
