@@ -55,7 +55,7 @@ add_test(NAME workflow_viscous_number
     --configfile ${CMAKE_CURRENT_SOURCE_DIR}/viscous_number.yaml --config ${WF_PATHS}
     --directory ${WF_BIN}/dry_viscous_number)
 set_tests_properties(workflow_viscous_number PROPERTIES LABELS workflow
-  PASS_REGULAR_EXPRESSION "shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1")
+  PASS_REGULAR_EXPRESSION "(shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1.*shear.py --phi 0.605 [^\n]*--shear-rate 0.001 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-04_s1|shear.py --phi 0.605 [^\n]*--shear-rate 0.001 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-04_s1.*shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1)")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

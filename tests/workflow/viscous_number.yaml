@@ -10,6 +10,7 @@ systems:
   spheres_mup0.2:
     particles: spheres
     mu_p: 0.2
-    homogeneous: {phi: [0.50], viscous_number: [1.0e-2, 1.0e-3], phi_start: [0.57, 0.6],
+    homogeneous: {phi: [0.50], viscous_number: [1.0e-2, 1.0e-3, 1.0e-4],
+                  phi_start: [0.57, 0.6, 0.605], max_pressure: 10,
                   n: 100, aspect: [1, 2, 1], shear_rate: 0.01, strain: 0.2}
     inhomogeneous: {phi_bar: [0.55], box: [8, 16, 8], kappa: 0.024, strain: 0.3}

@@ -67,7 +67,12 @@ systems:
     mu_p: 0.2
     # phi 0.61 is at jamming at N 300 (P ~10-20, J ~5e-4) and blew up with seed 2 (overlap
     # 0.1a' at strain 2.0): left out, so the series stops at 0.60 (study 1, N 150: up to 0.61)
-    homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60], n: 300, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    # Gains two J-imposed (pressure-imposed) points near jamming: they reach phi 0.607 and
+    # 0.613, past the volume-imposed series' end, and the fit of both series together gives
+    # phi_J^H with half the uncertainty of the volume-imposed one (docs/reproduction/pressure).
+    homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60], viscous_number: [1.0e-3, 1.0e-4],
+                  phi_start: [0.602, 0.6086], max_pressure: 10,
+                  n: 300, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
     # phi_bar 0.61 shear-jams here (no flow after strain 4; see docs/reproduction/README.md)
     inhomogeneous: {phi_bar: [0.50, 0.55, 0.59, 0.60], box: [10, 40, 10], kappa: 0.06, strain: 24}
     unseen:
@@ -80,7 +85,11 @@ systems:
     particles: spheres
     mu_p: 0.5
     # phi 0.585 is at jamming here (P ~20, J ~5e-4) and blew up (overlap 0.1a'): left out
-    homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575], n: 300, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
+    # Two J-imposed points near jamming, as for mu_p 0.2 (P at most 4: at 10 the frictional
+    # network took pairs to the 0.1 a' overlap limit).
+    homogeneous: {phi: [0.48, 0.51, 0.535, 0.55, 0.565, 0.575], viscous_number: [1.0e-3, 1.0e-4],
+                  phi_start: [0.5768, 0.5872], max_pressure: 4,
+                  n: 300, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}
     # phi_bar 0.59 and 0.62 shear-jam at mu_p 0.5 (u_x uniform, P constant; see
     # docs/reproduction/README.md), so the series stops at 0.57
     inhomogeneous: {phi_bar: [0.50, 0.55, 0.57], box: [10, 40, 10], kappa: 0.06, strain: 24}

@@ -89,11 +89,16 @@ def _runs():
         if len(starts) != len(js):
             raise ValueError(f"systems.{sname}.homogeneous: phi_start needs one value per "
                              f"viscous_number ({len(js)}), or one for all; got {len(starts)}")
+        # max_pressure: near jamming the rate is lowered instead, gammadot = J max_pressure, so
+        # that P stays where the contacts are stiff (docs/pressure_control.md, Limits).
+        p_max = h.get("max_pressure", float("inf"))
         for j, phi0 in zip(js, starts):
+            rate = min(h["shear_rate"], j * p_max)
+            args = size.replace(f"--shear-rate {h['shear_rate']}", f"--shear-rate {rate:.6g}")
             runs[f"{sname}/HJ_J{j:.2e}"] = dict(
                 system=sname, role="homogeneous", script="shear.py", phi=phi0,
-                args=f"{size} --pressure {h['shear_rate'] / j:.6g} --pressure-measure pressure",
-                strain=h["strain"], rate=h["shear_rate"], members=h["n"] * n_s)
+                args=f"{args} --pressure {rate / j:.6g} --pressure-measure pressure",
+                strain=h["strain"], rate=rate, members=h["n"] * n_s)
         ih = s["inhomogeneous"]
         box = " ".join(map(str, ih["box"]))
         vol = ih["box"][0] * ih["box"][1] * ih["box"][2]

@@ -56,6 +56,8 @@ properties:
             phi: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 0.70}}
             viscous_number: {type: array, minItems: 1, items: {type: number, minimum: 1.0e-6, maximum: 1},
                              description: "pressure-imposed points: J = eta gammadot / P imposed through P (docs/pressure_control.md)"}
+            max_pressure: {type: number, exclusiveMinimum: 0,
+                           description: "pressure-imposed points: P at most this; below J = shear_rate / max_pressure the shear rate is J max_pressure"}
             phi_start:
               description: "packing of the pressure-imposed points: one per viscous_number, or one for all"
               oneOf:

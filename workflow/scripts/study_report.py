@@ -172,8 +172,14 @@ def findings(out, systems, kinds, runs):
     if len(hj) >= 2:
         (s1, (a, ea)), (s2, (b, eb)) = sorted(hj.items(), key=lambda kv: MU_P[kv[0]])[:2]
         z = _z(a - b, ea, eb)
+        def series(s):
+            # which homogeneous points the fit rests on: volume- or pressure-imposed (HJ_)
+            keys = [k.split("/", 1)[1] for k in runs if k.startswith(s + "/H")]
+            nj = sum(k.startswith("HJ_") for k in keys)
+            return f" [{len(keys) - nj} volume-imposed, {nj} J-imposed points]" if nj else ""
         rows.append("| φ_J^H falls with μ_p (Fig. 3b inset) | "
-                    + ", ".join(f"{s} (μ_p {MU_P[s]:g}): {fmt(*v)}" for s, v in hj.items())
+                    + ", ".join(f"{s} (μ_p {MU_P[s]:g}): {fmt(*v)}{series(s)}"
+                                for s, v in hj.items())
                     + f" | φ_J^H(μ_p {MU_P[s1]:g}) − φ_J^H(μ_p {MU_P[s2]:g}) = {a - b:.3g} = "
                     f"{_sigmas(z)} > 2 σ: {'yes' if z > 2 else 'no'} |")
     # 1. phi_J^IH close to random close packing and independent of mu_p (spheres)
