@@ -58,6 +58,49 @@ inline bool hookean_contact_force(const ContactParams& p, const PairGeometry& g,
   return true;
 }
 
+// The contact law in the fused loop's form (forces/pair_law.hpp, PairLane): the steps of
+// hookean_contact_force with selects instead of branches (touch: the pair overlaps).
+struct HookeanContactLane {
+  static constexpr bool kForce = true;
+  static constexpr bool kSqueeze = false;
+  double k_n, k_t, mu_p;
+  double friction;  // 1 with a tangential spring (mu_p > 0 and k_t > 0), else 0
+
+  DENSUS_PAIR_KERNEL double operator()(const PairLane& g, const LaneStep& st, bool touch,
+                                       double& sx, double& sy, double& sz, LaneForce& out) const {
+    const double nx = g.nx, ny = g.ny, nz = g.nz;
+    const double delta = -g.h;
+    const double fn = touch ? -k_n * delta : 0.0;
+    const double len2 = sx * sx + sy * sy + sz * sz;
+    const double sn = sx * nx + sy * ny + sz * nz;
+    sx -= sn * nx;
+    sy -= sn * ny;
+    sz -= sn * nz;
+    const double now2 = sx * sx + sy * sy + sz * sz;
+    const double keep_all = std::sqrt(len2 / (now2 > 0 ? now2 : 1.0));
+    const double keep = now2 > 0 ? keep_all : 1.0;
+    sx = sx * keep + g.vtx * st.dt;
+    sy = sy * keep + g.vty * st.dt;
+    sz = sz * keep + g.vtz * st.dt;
+    const double cap = mu_p * k_n * delta;
+    const double ft_norm = k_t * std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double slide_all = cap / (ft_norm > 0 ? ft_norm : 1.0);
+    const double slide = ft_norm > cap ? slide_all : 1.0;
+    const double spring = (touch & (friction > 0)) ? slide : 0.0;
+    sx *= spring;
+    sy *= spring;
+    sz *= spring;
+    const double tcx = k_t * sx, tcy = k_t * sy, tcz = k_t * sz;
+    out.fx = fn * nx + tcx;
+    out.fy = fn * ny + tcy;
+    out.fz = fn * nz + tcz;
+    out.gx = tcx;
+    out.gy = tcy;
+    out.gz = tcz;
+    return touch ? 1.0 : 0.0;
+  }
+};
+
 // The contact law of the pair loop (forces/pair_law.hpp): the spring is the pair's history.
 struct HookeanContactLaw {
   ContactParams p;
@@ -73,6 +116,13 @@ struct HookeanContactLaw {
   DENSUS_PAIR_KERNEL bool force(const PairGeometry& g, const PairSite& s, Vec3& xi,
                                 PairForce& out) const {
     hookean_contact_force(p, g, s.step.dt, xi, out);
+    return true;
+  }
+
+  // The fused loop's kernel (HookeanContactLane).
+  template <class F>
+  bool with_lane(F&& f) const {
+    f(HookeanContactLane{p.k_n, p.k_t, p.mu_p, (p.mu_p > 0 && p.k_t > 0) ? 1.0 : 0.0});
     return true;
   }
 

@@ -101,6 +101,48 @@ inline bool lubrication_force(const LubricationParams& p, const PairGeometry& g,
   return true;
 }
 
+// The lubrication law in the fused loop's form (forces/pair_law.hpp, PairLane): the same
+// operations as squeeze_coefficient, shear_log_shape and LubricationLaw::force, in the same
+// order, with selects for the range. Log: the log term; Split: the squeeze is listed
+// (zeta, shift), not applied. No ambient-strain form (LubricationLaw::with_lane).
+template <bool Log, bool Split>
+struct LubricationLane {
+  static constexpr bool kForce = !Split || Log;
+  static constexpr bool kSqueeze = Split;
+  double six_pi_eta;  // 6 pi eta
+  double h_c;         // gap floor, units of a'
+
+  DENSUS_PAIR_KERNEL double operator()(const PairLane& g, const LaneStep& st, bool in,
+                                       LaneForce& out) const {
+    const double floor = h_c * g.a_min;
+    const double h_eff = g.h > floor ? g.h : floor;
+    const double zeta = six_pi_eta * g.prod * g.prod / (g.sum * g.sum * h_eff);
+    const double squeeze = (in && !Split) ? zeta * g.vn : 0.0;
+    double tlx = 0, tly = 0, tlz = 0;
+    if constexpr (Log) {
+      const double ai = g.ai, aj = g.aj, sum = g.sum;
+      const double shape =
+          six_pi_eta * 4 * ai * aj * (2 * ai * ai + ai * aj + 2 * aj * aj) / (15 * sum * sum * sum);
+      const double c_all = shape * std::log(g.a_min / h_eff);
+      const double c = in ? c_all : 0.0;
+      tlx = c * g.vtx;
+      tly = c * g.vty;
+      tlz = c * g.vtz;
+    }
+    out.fx = squeeze * g.nx + tlx;
+    out.fy = squeeze * g.ny + tly;
+    out.fz = squeeze * g.nz + tlz;
+    out.gx = tlx;
+    out.gy = tly;
+    out.gz = tlz;
+    if constexpr (Split) {
+      out.zeta = zeta;
+      out.shift = -g.ky * st.le_velocity * g.nx;  // j's image velocity along n
+    }
+    return in ? 1.0 : 0.0;
+  }
+};
+
 // The lubrication law of the pair loop (forces/pair_law.hpp): squeeze and log shear, or, with
 // the squeeze split (split = true: LubricationSplitting integrates it), the log shear alone
 // while the lubricated pairs are listed as SqueezePairs (the law's integrator coupling).
@@ -128,6 +170,20 @@ struct LubricationLaw {
         -s.ky * s.step.le_velocity * g.n.x() - (p.ambient_strain ? g.h * strain_rate(g, s) : 0.0);
     return SqueezePair{s.i,  s.j, s.slot, g.n, g.r, squeeze_coefficient(p.eta, g.ai, g.aj, h_eff),
                        shift};
+  }
+
+  // The fused loop's kernel (LubricationLane); the ambient-strain form is not in it.
+  template <class F>
+  bool with_lane(F&& f) const {
+    if (p.ambient_strain) return false;
+    const double six_pi_eta = 6 * pi * p.eta;
+    if (split)
+      p.log_term ? f(LubricationLane<true, true>{six_pi_eta, p.h_c})
+                 : f(LubricationLane<false, true>{six_pi_eta, p.h_c});
+    else
+      p.log_term ? f(LubricationLane<true, false>{six_pi_eta, p.h_c})
+                 : f(LubricationLane<false, false>{six_pi_eta, p.h_c});
+    return true;
   }
 
   DENSUS_PAIR_KERNEL bool force(const PairGeometry& g, const PairSite& s, PairForce& out) const {

@@ -1,7 +1,8 @@
-// The fast pair loop (issue 7 point 5): the same two built-in laws as the
-// generic loop of PairForces (regularised lubrication, SPEC §3.2; Hookean contact with a
-// Coulomb-capped spring, SPEC §3.3), computed on a compact list of the pairs that can
-// interact, in a loop without branches that the compiler vectorises.
+// The fused pair loop (issue 7 point 5): the pair laws of an engine's registry (PairForces,
+// PairLawEngine) computed on a compact list of the pairs that can interact, in a loop without
+// branches that the compiler vectorises. The loop itself is in forces/pair_batch_loop.hpp; it
+// takes each law's kernel through the law's traits (forces/pair_law.hpp: with_lane, or the
+// law's force() in each lane), so a law registered with an engine runs in it as it is.
 //
 // Why it is faster than the generic loop:
 // - Active pairs. The neighbour list holds every pair within reach + skin; a third to a half of
@@ -16,11 +17,12 @@
 // - Vector units chosen at run time (GCC target_clones: x86-64-v4, v3 or baseline), so
 //   binaries stay portable.
 //
-// It covers the steps without per-particle stress of both integrators: the explicit squeeze,
-// or the split squeeze of the implicit one (it lists the SqueezePairs), the log term on or
-// off, contact with or without friction. PairForces uses the generic loop for the rest
-// (ambient-strain form, per-particle stress).
-// Results agree with the generic loop to rounding (tests/engine/test_pair_batch.cpp).
+// It covers the steps without per-particle stress of both integrators: for the built-in laws
+// the explicit squeeze, or the split squeeze of the implicit one (it lists the SqueezePairs),
+// the log term on or off, contact with or without friction. The engines use the generic loop
+// for the rest (per-particle stress, a law whose with_lane declines it: the ambient-strain
+// form). Results agree with the generic loop to rounding (tests/engine/test_pair_batch.cpp,
+// test_pair_laws.cpp).
 #pragma once
 
 #include <cstdint>
@@ -33,6 +35,7 @@
 #include "core/types.hpp"
 #include "forces/hookean_contact.hpp"
 #include "forces/lubrication.hpp"
+#include "forces/pair_law.hpp"
 #include "forces/range_split.hpp"
 #include "forces/squeeze_pair.hpp"
 
@@ -40,6 +43,10 @@ namespace densus {
 
 class Scene;
 struct PairLoopBuffers;  // forces/pair_loop.hpp
+
+// Pairs per chunk of the fused loop: the chunk's outputs stay in the L1 cache between the
+// vector pass and the scatter. The active-pair arrays hold this many padding pairs more.
+inline constexpr int kPairChunk = 128;
 
 // The listed pairs within interaction reach + margin, as arrays.
 class ActivePairs {
@@ -51,8 +58,12 @@ class ActivePairs {
   // may have come from beyond reach + margin into reach: 2 max|displacement| + 3 |Lees-Edwards
   // offset change| > margin since its last build. Returns true when it rebuilt. The margin
   // starts at the constructor's and adapts to the rebuild interval (kFewSteps, kManySteps).
+  // gap_rel: the laws' largest reach, units of a' (lub: its h_out, none: touching pairs).
+  bool update(NeighbourList& list, const Particles& p, const Box& box, double gap_rel);
   bool update(NeighbourList& list, const Particles& p, const Box& box,
-              const std::optional<LubricationParams>& lub);
+              const std::optional<LubricationParams>& lub) {
+    return update(list, p, box, lub ? lub->h_out : 0.0);
+  }
   std::size_t size() const { return count_; }  // the arrays hold kChunk padding pairs more
   std::int64_t builds() const { return builds_; }
   double margin() const { return margin_; }
@@ -63,8 +74,7 @@ class ActivePairs {
   // in the kernel: stored, they were 40 of the ~100 bytes a pair streams per step.)
 
  private:
-  void build(const NeighbourList& list, const Particles& p, const Box& box,
-             const std::optional<LubricationParams>& lub);
+  void build(const NeighbourList& list, const Particles& p, const Box& box, double gap_rel);
   static constexpr std::int64_t kFewSteps = 10, kManySteps = 80;
   double margin_, min_margin_;  // the margin now (adaptive) and its floor
   bool adaptive_;
@@ -85,32 +95,36 @@ class ActivePairs {
 
 class PairBatch {
  public:
-  PairBatch(std::optional<LubricationParams> lub, std::optional<ContactParams> contact,
-            double margin = 0.06);
-  // True when this loop computes the step as the generic one would: no ambient-strain form,
-  // no per-particle stress requested. It knows only the two built-in laws: a law added to
-  // PairForces must make this false while engaged (docs/pair_laws.md).
+  explicit PairBatch(double margin = 0.06);
+  // Whether this loop can apply the engaged laws among `laws` as they are set (one at least):
+  // each law's lane kernel (with_lane, forces/pair_law.hpp) or its force() in each lane.
+  template <PairLaw... Laws>
+  static bool can_apply(const std::optional<Laws>&... laws);
+  // The owner's laws (re)set: whether this loop can apply them (can_apply).
+  void set_applicable(bool on) { applicable_ = on; }
+  // True when this loop computes the step as the generic one would: laws it can apply, no
+  // per-particle stress requested.
   bool handles(const Scene& scene) const;
-  // Adds the pair forces and torques to the particles, the virials and contact count to
-  // scene.sums; updates the springs in list.pair_state(). Rebuilds the list when due.
-  // buf: the per-range buffers it shares with the generic loop; buf.squeeze_pairs is cleared.
-  // split_squeeze (PairForces::set_squeeze_split, with lubrication): the squeeze force is not
-  // applied, the pairs in lubrication range are listed in buf.squeeze_pairs instead, in pair
-  // order, and the warm-start impulses of the pairs out of range are zeroed.
-  void apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf, bool split_squeeze);
+  // Applies the engaged laws among `laws`, in this order (the forces of a pair summed in it):
+  // adds the pair forces and torques to the particles, the virials and contact count to
+  // scene.sums; updates the history in list.pair_state(). Rebuilds the list when due.
+  // buf: the per-range buffers it shares with the generic loop; buf.squeeze_pairs is cleared,
+  // or, with a law that lists squeeze pairs (the split squeeze), holds the pairs in that law's
+  // range, in pair order (the warm-start impulses of the pairs out of range are zeroed).
+  // Defined in forces/pair_batch_loop.hpp.
+  template <PairLaw... Laws>
+  void apply(Scene& scene, NeighbourList& list, PairLoopBuffers& buf,
+             const std::optional<Laws>&... laws);
   const ActivePairs& active() const { return active_; }
 
  private:
   // The active pairs split among `ranges` ranges of particles, one thread's work each
   // (forces/range_split.hpp); remade when the active list or the thread count changes.
   void split_for(int ranges, Index n);
-  template <bool Split>
-  void run(Scene& scene, NeighbourList& list, bool log, PairLoopBuffers& buf);
-  std::optional<LubricationParams> lub_;
-  std::optional<ContactParams> contact_;
   ActivePairs active_;
   RangeSplit split_;
   std::int64_t split_build_ = -1;  // ActivePairs::builds() split_ was made for
+  bool applicable_ = false;
 };
 
 }  // namespace densus

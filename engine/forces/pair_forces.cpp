@@ -9,12 +9,25 @@ namespace densus {
 
 PairForces::PairForces(std::optional<LubricationParams> lubrication,
                        std::optional<ContactParams> contact, double skin)
-    : lub_(lubrication), contact_(contact), batch_(lubrication, contact) {
+    : lub_(lubrication), contact_(contact) {
   if (lub_) lub_->validate();
   if (contact_) contact_->validate();
   // The list reaches as far as the farthest law (contact alone needs only touching pairs).
   state_ = std::make_shared<PairState>(
-      key_, NeighbourList(skin, max_reach(lubrication_law(), contact_law())));
+      key_, NeighbourList(
+                skin, std::apply([](const auto&... law) { return max_reach(law...); }, laws())));
+  laws_changed();
+}
+
+void PairForces::set_squeeze_split(bool on, double contact_dt_factor) {
+  squeeze_split_ = on;
+  contact_dt_factor_ = contact_dt_factor;
+  laws_changed();
+}
+
+void PairForces::laws_changed() {
+  batch_.set_applicable(
+      std::apply([](const auto&... law) { return PairBatch::can_apply(law...); }, laws()));
 }
 
 void PairForces::attach(Scene& scene) {
@@ -50,12 +63,21 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
   const double rho = scene.rho();
-  if (const auto law = contact_law()) law->add_time_step_limits(radii, rho, lim);
-  if (const auto law = lubrication_law()) law->add_time_step_limits(radii, rho, lim);
+  std::apply(
+      [&](const auto&... law) {
+        (
+            [&] {
+              if constexpr (requires { law->add_time_step_limits(radii, rho, lim); })
+                if (law) law->add_time_step_limits(radii, rho, lim);
+            }(),
+            ...);
+      },
+      laws());
 }
 
 void PairForces::apply(Scene& scene) {
-  if (!lub_ && !contact_) return;
+  const auto laws = this->laws();
+  if (!std::apply([](const auto&... law) { return (law.has_value() || ...); }, laws)) return;
   if (squeeze_split_ && !squeeze_taken_)
     throw InputError(
         "PairForces leaves the squeeze term to LubricationSplitting, but no "
@@ -64,16 +86,18 @@ void PairForces::apply(Scene& scene) {
   squeeze_taken_ = !(squeeze_split_ && lub_);
   attach(scene);
   NeighbourList& list = state_->list();
-  if (fast_path_ && batch_.handles(scene)) {
-    // It keeps the list up to date; split: it lists the squeeze pairs instead of the force.
-    batch_.apply(scene, list, buf_, squeeze_split_);
-    return;
-  }
-  if (list.needs_rebuild(scene.particles, scene.box)) list.build(scene.particles, scene.box);
-  const bool stress = scene.particle_stress_requested();
-  // The registry of the built-in pair laws: each applied when its parameters are set, their
-  // forces summed in this order (a new law: one more entry, docs/pair_laws.md).
-  apply_pair_laws(scene, list, buf_, stress, lubrication_law(), contact_law());
+  std::apply(
+      [&](const auto&... law) {
+        if (fast_path_ && batch_.handles(scene)) {
+          // It keeps the list up to date; split: it lists the squeeze pairs instead of the
+          // squeeze force.
+          batch_.apply(scene, list, buf_, law...);
+          return;
+        }
+        if (list.needs_rebuild(scene.particles, scene.box)) list.build(scene.particles, scene.box);
+        apply_pair_laws(scene, list, buf_, scene.particle_stress_requested(), law...);
+      },
+      laws);
 }
 
 }  // namespace densus

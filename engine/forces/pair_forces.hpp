@@ -4,19 +4,20 @@
 // (forces/pair_loop.hpp), and adds the stress sums.
 //
 // Pair-law registry. A pair law is a kernel plus its traits (forces/pair_law.hpp: reach,
-// velocity need, history, stress part), and the loop is instantiated for a compile-time list
-// of laws (no run-time dispatch per pair). The built-in laws are registered in one line of
-// PairForces::apply,
-//   apply_pair_laws(scene, list, buf_, stress, lubrication_law(), contact_law());
-// (their order is the order in which their forces are summed). A new law is a kernel type and
-// one entry in such a list: here (with its parameters and a binding), or, without touching
-// PairForces, as `PairLawEngine<HookeanContactLaw, MyLaw>` (forces/pair_law_engine.hpp).
+// velocity need, history, stress part), and both loops, the fused vectorised one
+// (forces/pair_batch_loop.hpp) and the generic one (forces/pair_loop.hpp), are instantiated
+// for a compile-time list of laws (no run-time dispatch per pair, no law-specific code in
+// either loop). The built-in laws are registered in one line, PairForces::laws() (their order
+// is the order in which their forces are summed). A new law is a kernel type and one entry in
+// such a list: `PairLawEngine<HookeanContactLaw, MyLaw>` (forces/pair_law_engine.hpp), fast
+// path included, or here (with its parameters and a binding).
 // Details: docs/pair_laws.md; an example: tests/engine/test_pair_laws.cpp.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -54,17 +55,14 @@ class PairForces final : public Engine {
   // call take_squeeze_pairs(). Set by LubricationSplitting; off = explicit squeeze force.
   // contact_dt_factor scales the contact limit of the time step in split mode (see
   // TimeStepConstants::c_contact_implicit).
-  void set_squeeze_split(bool on, double contact_dt_factor = 1.0) {
-    squeeze_split_ = on;
-    contact_dt_factor_ = contact_dt_factor;
-  }
+  void set_squeeze_split(bool on, double contact_dt_factor = 1.0);
   bool squeeze_split() const { return squeeze_split_; }
   const std::vector<SqueezePair>& squeeze_pairs() const { return buf_.squeeze_pairs; }
   // Marks this step's squeeze pairs as integrated (checked at the next step).
   void take_squeeze_pairs() { squeeze_taken_ = true; }
 
-  // The vectorised loop over active pairs (forces/pair_batch.hpp) computes the steps it
-  // handles; off = the generic loop always (same results to rounding; for tests and
+  // The fused loop over active pairs (forces/pair_batch.hpp) computes the steps it handles;
+  // off = the generic loop always (same results to rounding; for tests and
   // benchmarks).
   void set_fast_path(bool on) { fast_path_ = on; }
   bool fast_path() const { return fast_path_; }
@@ -73,8 +71,14 @@ class PairForces final : public Engine {
   // The built-in laws as the loop applies them (disengaged when their parameters are unset).
   std::optional<LubricationLaw> lubrication_law() const;
   std::optional<HookeanContactLaw> contact_law() const;
+  // The registry: the laws both loops apply, each when engaged, their forces summed in this
+  // order (the fused loop for this list is instantiated in pair_batch.cpp).
+  std::tuple<std::optional<LubricationLaw>, std::optional<HookeanContactLaw>> laws() const {
+    return {lubrication_law(), contact_law()};
+  }
 
  private:
+  void laws_changed();  // tells the fused loop whether it applies them
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   std::uint64_t key_ = PairState::new_owner();  // owner key of the per-pair state it uses

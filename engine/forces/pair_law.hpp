@@ -31,6 +31,15 @@
 //                                         // the split squeeze without the log term)
 //   void add_time_step_limits(const std::vector<double>& radii, double rho,
 //                             TimeStepLimits& lim) const;  // radii: the distinct radii present
+// and, for the fused, vectorised loop (forces/pair_batch.hpp), optionally
+//   template <class F> bool with_lane(F&& f) const;
+//                                         // calls f(lane) with the law's branch-free kernel
+//                                         // for its parameters (a value type, see PairLane
+//                                         // below) and returns true, or returns false when
+//                                         // the fused loop must not apply the law as it is
+//                                         // set (PairForces then takes the generic loop).
+//                                         // Without it the fused loop calls force() above in
+//                                         // each lane (ScalarLane, forces/pair_batch_loop.hpp).
 // The PairLaw concept below checks the required part.
 #pragma once
 
@@ -92,6 +101,43 @@ concept PairLaw = requires(const L& law) {
 } : requires(const L& law, const PairGeometry& g, const PairSite& s, PairForce& out) {
   { law.force(g, s, out) } -> std::convertible_to<bool>;
 });
+
+// One pair in one lane of the fused loop (forces/pair_batch_loop.hpp): its geometry as plain
+// doubles, computed once for all laws.
+struct PairLane {
+  double nx, ny, nz;         // unit vector from i to j
+  double r, h;               // centre distance, surface gap
+  double ai, aj, a_min;      // radii, a' = min(a_i, a_j)
+  double sum, prod;          // a_i + a_j, a_i a_j
+  double vn, vtx, vty, vtz;  // relative surface velocity (PairGeometry::vn, vt)
+  double ky;                 // Lees-Edwards y periods subtracted from r_j - r_i
+};
+
+// What is the same for all pairs of one application of the fused loop.
+struct LaneStep {
+  double dt, le_velocity;
+};
+
+// What a lane kernel gives for one pair: the force on i (j gets minus it); its part that acts
+// at the contact point, g (torques a_i n x g on i and a_j n x g on j: the loop sums g over the
+// laws and takes one cross product); for a law that lists squeeze pairs, the SqueezePair's
+// resistance and shift.
+struct LaneForce {
+  double fx, fy, fz;
+  double gx, gy, gz;
+  double zeta, shift;
+};
+
+// A lane kernel: a small value type (the law's parameters as doubles) with
+//   static constexpr bool kForce;    // gives a force (else only the squeeze coupling)
+//   static constexpr bool kSqueeze;  // lists the pairs in range as SqueezePairs
+//   double operator()(const PairLane& g, const LaneStep& st, bool in, LaneForce& out) const;
+//   double operator()(const PairLane&, const LaneStep&, bool in, double& sx, double& sy,
+//                     double& sz, LaneForce& out) const;  // kHistory laws: the history in
+//                                                          // and out (zeroed when !in)
+// called for every pair of a chunk (in: the pair is within the law's range) with no branch:
+// what is out of range must come out as zero by selects. Returns 1 where the law acted on the
+// pair (counted as a contact for kContact laws), else 0.
 
 // Mass of a sphere of radius a and density rho (the time-step limits of the laws).
 inline double sphere_mass(double rho, double a) { return rho * 4.0 / 3.0 * pi * a * a * a; }

@@ -2,9 +2,12 @@
 //   using SoftPairs = PairLawEngine<HookeanContactLaw, SoftRepulsion>;  // the registration
 //   scene.engines = {std::make_shared<SoftPairs>(HookeanContactLaw{con}, SoftRepulsion{...}),
 //                    ...};
-// The same generic loop as PairForces (forces/pair_loop.hpp), for laws that PairForces does
-// not know: a disengaged law (std::nullopt) is not applied. No split squeeze (PairForces and
-// LubricationSplitting do that); see docs/pair_laws.md.
+// The same two loops as PairForces, for laws that PairForces does not know: the fused,
+// vectorised loop (forces/pair_batch_loop.hpp: each law's lane kernel, or its force() in each
+// lane) on the steps it handles, the generic loop (forces/pair_loop.hpp) on the others (per-
+// particle stress, a law whose with_lane declines). A disengaged law (std::nullopt) is not
+// applied. No split squeeze (PairForces and LubricationSplitting do that); see
+// docs/pair_laws.md.
 #pragma once
 
 #include <algorithm>
@@ -17,6 +20,7 @@
 #include "core/errors.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/scene.hpp"
+#include "forces/pair_batch_loop.hpp"
 #include "forces/pair_loop.hpp"
 
 namespace densus {
@@ -29,17 +33,28 @@ class PairLawEngine final : public Engine {
     const bool split = ((laws && pair_loop_detail::lists_squeeze(*laws)) || ...);
     if (split)
       throw InputError("PairLawEngine: a split squeeze needs PairForces and LubricationSplitting");
+    batch_.set_applicable(PairBatch::can_apply(laws...));
   }
   std::string name() const override { return "PairLawEngine"; }
 
   void apply(Scene& scene) override {
-    if (list_.needs_rebuild(scene.particles, scene.box)) list_.build(scene.particles, scene.box);
     std::apply(
         [&](const auto&... law) {
+          if (fast_path_ && batch_.handles(scene)) {
+            batch_.apply(scene, list_, buf_, law...);  // (it keeps the list up to date)
+            return;
+          }
+          if (list_.needs_rebuild(scene.particles, scene.box))
+            list_.build(scene.particles, scene.box);
           apply_pair_laws(scene, list_, buf_, scene.particle_stress_requested(), law...);
         },
         laws_);
   }
+
+  // The fused loop on the steps it handles (default); off: the generic loop always.
+  void set_fast_path(bool on) { fast_path_ = on; }
+  bool fast_path() const { return fast_path_; }
+  const PairBatch& batch() const { return batch_; }
 
   // The limits of the engaged laws that have any (add_time_step_limits, see pair_law.hpp).
   void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override {
@@ -73,6 +88,8 @@ class PairLawEngine final : public Engine {
   std::tuple<std::optional<Laws>...> laws_;
   NeighbourList list_;
   PairLoopBuffers buf_;
+  PairBatch batch_;
+  bool fast_path_ = true;
 };
 
 }  // namespace densus

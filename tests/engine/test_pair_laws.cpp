@@ -244,3 +244,80 @@ TEST(PairLaws, SplitSqueezeNeedsPairForces) {
   LubricationLaw lub{LubricationParams{}, /*split=*/true};
   EXPECT_THROW((void)std::make_shared<BuiltinPairs>(lub, std::nullopt), InputError);
 }
+
+// The registered law runs in the fused, vectorised loop (forces/pair_batch_loop.hpp) with no
+// edit of it: its force() in each lane, beside the built-in laws' lane kernels. Fast path on
+// and off give the same forces, torques, virials, contact count and springs, step after step,
+// and the fused loop did compute those steps (its active list was built).
+TEST(PairLaws, RegisteredLawRunsInTheFusedLoop) {
+  auto sys = test::sheared_packing(300, 0.56, 0.2, 0.3, 5, /*log_term=*/true);
+  sys.scene.run(200);  // contacts and springs
+  LubricationParams lub;
+  lub.log_term = true;
+  ContactParams con;
+  con.mu_p = 0.2;
+  for (double range : {0.2, 0.8}) {  // shorter and longer than the lubrication
+    const SoftRepulsion law{5.0, range};
+    auto fast = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law);
+    auto generic = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law);
+    generic->set_fast_path(false);
+    Scene a = sys.scene, b = sys.scene;
+    a.engines = {fast};
+    b.engines = {generic};
+    for (int step = 0; step < 5; ++step) {  // springs load over steps (no integrator)
+      a.run(1);
+      b.run(1);
+      double scale = 0, tscale = 0;
+      for (Index i = 0; i < a.particles.size(); ++i) {
+        scale = std::max(scale, b.particles.f[i].norm());
+        tscale = std::max(tscale, b.particles.t[i].norm());
+      }
+      for (Index i = 0; i < a.particles.size(); ++i) {
+        EXPECT_LE((a.particles.f[i] - b.particles.f[i]).norm(), 1e-11 * scale)
+            << "range " << range << " step " << step << " particle " << i;
+        EXPECT_LE((a.particles.t[i] - b.particles.t[i]).norm(), 1e-11 * tscale)
+            << "range " << range << " step " << step << " particle " << i;
+      }
+      EXPECT_EQ(a.sums.contacts, b.sums.contacts);
+      EXPECT_LE((a.sums.virial_contact - b.sums.virial_contact).norm(),
+                1e-11 * b.sums.virial_contact.norm());
+      EXPECT_LE((a.sums.virial_lubrication - b.sums.virial_lubrication).norm(),
+                1e-11 * b.sums.virial_lubrication.norm());
+    }
+    EXPECT_GT(a.sums.contacts, 10);
+    EXPECT_GT(fast->batch().active().builds(), 0);
+    EXPECT_EQ(generic->batch().active().builds(), 0);
+    // and the soft law's share is its formula
+    Scene c = sys.scene;
+    auto builtin = std::make_shared<BuiltinPairs>(LubricationLaw{lub}, HookeanContactLaw{con});
+    c.engines = {builtin};
+    Scene d = sys.scene;
+    d.engines = {std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law)};
+    c.run(1);
+    d.run(1);
+    const Reference ref = brute_force(sys.scene, law);
+    for (Index i = 0; i < c.particles.size(); ++i)
+      EXPECT_NEAR((d.particles.f[i] - c.particles.f[i] - ref.f[static_cast<std::size_t>(i)]).norm(),
+                  0, 1e-9 * (1 + c.particles.f[i].norm()))
+          << "range " << range << " particle " << i;
+  }
+}
+
+// Alone (a scalar lane only, no built-in lane kernel), fused and generic agree too.
+TEST(PairLaws, RegisteredLawAloneInTheFusedLoop) {
+  for (std::uint64_t seed : {1, 2}) {
+    Scene a = random_cluster(seed), b = a;
+    auto fast = std::make_shared<SoftPairs>(SoftRepulsion{});
+    auto generic = std::make_shared<SoftPairs>(SoftRepulsion{});
+    generic->set_fast_path(false);
+    a.engines = {fast};
+    b.engines = {generic};
+    a.run(1);
+    b.run(1);
+    for (Index i = 0; i < a.particles.size(); ++i)
+      EXPECT_NEAR((a.particles.f[i] - b.particles.f[i]).norm(), 0, 1e-12) << i;
+    EXPECT_NEAR((a.sums.virial_contact - b.sums.virial_contact).norm(), 0,
+                1e-12 * b.sums.virial_contact.norm());
+    EXPECT_GT(fast->batch().active().builds(), 0);
+  }
+}
