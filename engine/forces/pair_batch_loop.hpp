@@ -75,6 +75,9 @@ bool with_lanes(F&& f, const std::tuple<Done...>& done, const std::optional<Firs
     });
     return can && ok;
   } else {
+    // Its force() in each lane: not for an integrator coupling (that needs a lane kernel).
+    if (pair_loop_detail::lists_squeeze(*first) || !pair_loop_detail::applies_force(*first))
+      return false;
     using B = BoundLane<First, ScalarLane<First>>;
     return with_lanes(
         f, std::tuple_cat(done, std::tuple<B>(B{ScalarLane<First>{*first}, reach, false})),
@@ -376,16 +379,6 @@ void pairs_of_range(std::index_sequence<I...>, const RangeJob& job, const std::t
               else
                 fq = Vec3(fq[0] + fl[0], fq[1] + fl[1], fq[2] + fl[2]);
             }
-            if constexpr (decltype(Bd::lane)::kSqueeze) {
-              if (out.acted[I][q] != 0) {
-                squeeze.push_back(SqueezePair{Ip[s], Jp[s], K[s],
-                                              Vec3(out.nx[q], out.ny[q], out.nz[q]), out.r[q],
-                                              out.zeta[q], out.shift[q]});
-              } else {  // out of range: no warm start later
-                job.impulse[K[s]] = 0;
-                job.impulse_before[K[s]] = 0;
-              }
-            }
             if constexpr (Bd::kScalar) {
               if constexpr (requires { std::get<I>(bound).lane.law.forget(K[s], *c.pair_step); })
                 if (out.acted[I][q] < 0) std::get<I>(bound).lane.law.forget(K[s], *c.pair_step);
@@ -416,6 +409,22 @@ void pairs_of_range(std::index_sequence<I...>, const RangeJob& job, const std::t
         sp[1] = out.sy[q];
         sp[2] = out.sz[q];
       }
+      // The squeeze list last (a push_back may call out: nothing of this pair is left to keep).
+      (
+          [&]() DENSUS_INLINE_LAMBDA {
+            using Bd = std::tuple_element_t<I, std::tuple<B...>>;
+            if constexpr (decltype(Bd::lane)::kSqueeze) {
+              if (out.acted[I][q] != 0) {
+                squeeze.push_back(SqueezePair{Ip[s], Jp[s], K[s],
+                                              Vec3(out.nx[q], out.ny[q], out.nz[q]), out.r[q],
+                                              out.zeta[q], out.shift[q]});
+              } else {  // out of range: no warm start later
+                job.impulse[K[s]] = 0;
+                job.impulse_before[K[s]] = 0;
+              }
+            }
+          }(),
+          ...);
     }
   }
   if (lo < hi) {

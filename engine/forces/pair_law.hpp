@@ -39,7 +39,10 @@
 //                                         // the fused loop must not apply the law as it is
 //                                         // set (PairForces then takes the generic loop).
 //                                         // Without it the fused loop calls force() above in
-//                                         // each lane (ScalarLane, forces/pair_batch_loop.hpp).
+//                                         // each lane (ScalarLane, forces/pair_batch_loop.hpp),
+//                                         // unless the law has an integrator coupling
+//                                         // (lists_squeeze_pairs, applies_force false below):
+//                                         // that takes the generic loop.
 // The PairLaw concept below checks the required part.
 #pragma once
 
