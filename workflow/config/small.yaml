@@ -68,8 +68,8 @@ systems:
     # phi 0.61 is at jamming at N 300 (P ~10-20, J ~5e-4) and blew up with seed 2 (overlap
     # 0.1a' at strain 2.0): left out, so the series stops at 0.60 (study 1, N 150: up to 0.61)
     # Gains two J-imposed (pressure-imposed) points near jamming: they reach phi 0.607 and
-    # 0.613, past the volume-imposed series' end, and the fit of both series together gives
-    # phi_J^H with half the uncertainty of the volume-imposed one (docs/reproduction/pressure).
+    # 0.614, past the volume-imposed series' end; with them the fit's phi_J^H is ~3x better
+    # determined (docs/reproduction/pressure/README.md §3).
     homogeneous: {phi: [0.50, 0.53, 0.555, 0.575, 0.59, 0.60], viscous_number: [1.0e-3, 1.0e-4],
                   phi_start: [0.602, 0.6086], max_pressure: 10,
                   n: 300, aspect: [1, 2, 1], shear_rate: 0.01, strain: 5.0}

@@ -214,6 +214,48 @@ def figure(rows, path, fits=()):
     fig.savefig(path, dpi=150)
 
 
+def tables(eq, js, fits):
+    """The README's tables, in Markdown (tables.md)."""
+    out = []
+    if eq:
+        out += ["| phi (start) | control | phi | -sigma_yy | P | mu | J | Z |",
+                "|---|---|---|---|---|---|---|---|"]
+        for r in eq:
+            f = lambda q, d=4: f"{r[q]:.{d}f} ± {r[q + '_err']:.{d}f}"
+            out.append(f"| {r['state']} | {r['control']} | {f('phi')} | {r['syy']:.4g} ± "
+                       f"{r['syy_err']:.2g} | {r['P']:.4g} ± {r['P_err']:.2g} | {f('mu', 3)} | "
+                       f"{r['J']:.4g} ± {r['J_err']:.2g} | {f('Z', 3)} |")
+        out.append("")
+        for k in range(0, len(eq) - 1, 2):
+            v, p = eq[k], eq[k + 1]
+            if v["control"] != "volume" or p["control"] != "pressure":
+                continue
+            diffs = []
+            for q in ("phi", "mu", "J", "Z"):
+                d = p[q] - v[q]
+                e = (p[q + "_err"] ** 2 + v[q + "_err"] ** 2) ** 0.5
+                diffs.append(f"{q} {d:+.3g} ({abs(d) / e:.1f} σ)" if e > 0 else f"{q} {d:+.3g}")
+            out.append(f"- phi {v['state']}: pressure − volume: " + ", ".join(diffs))
+        out.append("")
+    if js:
+        out += ["| mu_p | J imposed | seed | shear rate x P | phi | mu | J measured | Z |",
+                "|---|---|---|---|---|---|---|---|"]
+        for r in js:
+            out.append(f"| {r['mu_p']:g} | {r['J_target']:.3g} | {r['seed']} | "
+                       f"{r['P'] * r['J']:.3g} x {r['P']:.3g} | {r['phi']:.4f} ± "
+                       f"{r['phi_err']:.4f} | {r['mu']:.3f} ± {r['mu_err']:.3f} | "
+                       f"{r['J']:.3g} ± {r['J_err']:.1g} | {r['Z']:.2f} |")
+        out.append("")
+    if fits:
+        out += ["| mu_p | points | fit | phi_J^H | chi2_red | mu_J | points |",
+                "|---|---|---|---|---|---|---|"]
+        for r in fits:
+            out.append(f"| {r['mu_p']:g} | {r['control']} | {r['fit']} | {r['phi_JH']:.4f} ± "
+                       f"{r['phi_JH_err']:.4f} | {r['phi_JH_chi2_red']:.3g} | {r['mu_J']:.3f} ± "
+                       f"{r['mu_J_err']:.3f} | {r['n_points']} |")
+    return "\n".join(out) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawTextHelpFormatter)
@@ -226,9 +268,9 @@ def main():
     if eq:
         write_csv(os.path.join(a.out, "equivalence.csv"), eq)
     js = jseries(a.runs)
+    fits = []
     if js:
         write_csv(os.path.join(a.out, "jseries.csv"), js)
-        fits = []
         for mu_p in sorted({r["mu_p"] for r in js}):
             files = runs_matching(a.runs, f"J_mup{mu_p}_J*_s*.h5")
             if len(files) < 4:
@@ -248,9 +290,8 @@ def main():
         if fits:
             write_csv(os.path.join(a.out, "fit_phiJ.csv"), fits)
         figure(js, os.path.join(a.out, "jseries.png"), fits)
-    for r in eq:
-        print({k: r[k] for k in ("state", "control", "phi", "phi_err", "mu", "mu_err", "J",
-                                 "J_err", "Z", "Z_err")})
+    with open(os.path.join(a.out, "tables.md"), "w") as fo:
+        fo.write(tables(eq, js, fits if js else []))
 
 
 if __name__ == "__main__":
