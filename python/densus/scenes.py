@@ -264,12 +264,16 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
 
 
 # Dense starts (rods above MAX_ROD_PACKING_PHI): pack this far below the packer's limit, then
-# compress under shear over this strain per unit of phi (at least one strain unit), up to
-# MAX_COMPRESSED_ROD_PHI. 50 strain units per unit phi keep the largest overlap during the
-# compression of frictionless AR 1.5-3 rods to 0.65 near the steady-state one.
+# compress under shear over (60 AR - 30) strain units per unit of phi (at least one), up to
+# MAX_COMPRESSED_ROD_PHI. Measured for 200 frictionless rods compressed from 0.61 to 0.65:
+# AR 1.5 at 50 per unit phi ends with a largest overlap of 0.011 a', AR 2 0.025 a'; AR 3
+# needed 150 (at 50: 0.103 a', past the 0.1 a' limit; at 150: 0.082 a').
 DENSE_START_BELOW = 0.01
-COMPRESSION_STRAIN_PER_PHI = 50.0
 MAX_COMPRESSED_ROD_PHI = 0.70
+
+
+def compression_strain_per_phi(aspect_ratio):
+    return 60.0 * aspect_ratio - 30.0
 
 
 def dense_packing(phi, mu_p, rods, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
@@ -298,7 +302,8 @@ def dense_packing(phi, mu_p, rods, n=None, box=None, aspect=(1.0, 1.0, 1.0), see
     phi0 = scene.observables().phi
     # With a box, end exactly at its height (the packer's phi is that of a whole number of rods).
     target = phi0 * scene.box.edges[1] / box[1] if box is not None else phi
-    core.compress_to(scene, target, max(1.0, COMPRESSION_STRAIN_PER_PHI * (target - phi0)))
+    core.compress_to(scene, target,
+                     max(1.0, compression_strain_per_phi(aspect_ratio) * (target - phi0)))
     return core.rod_packing_of(scene)
 
 
