@@ -244,15 +244,20 @@ std::string prediction_text(const PredictionOutput& p) {
     s << "  68 % band from " << b.n_ok << " of " << b.n_requested << " " << b.method << ": P in ["
       << format_number(b.P_lo) << ", " << format_number(b.P_hi) << "]"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";
-  if (b.n_ok >= 2 && b.with_scatter)
-    s << "  closure scatter in the band (RMS ln, J / mu / Theta_s, over " << b.scatter.n_points
-      << " IH points of " << b.scatter.n_sets << " runs): between runs "
-      << digits(b.scatter.between[0], 3) << " / " << digits(b.scatter.between[1], 3) << " / "
-      << digits(b.scatter.between[2], 3) << ", within a run " << digits(b.scatter.within[0], 3)
-      << " / " << digits(b.scatter.within[1], 3) << " / " << digits(b.scatter.within[2], 3) << "\n";
-  else if (b.n_requested > 0)
+  if (b.n_ok >= 2) {
+    // A band without the closure's scatter (e.g. read back from a prediction file, which
+    // does not keep it) is still a band: only the scatter line is left out.
+    if (b.with_scatter)
+      s << "  closure scatter in the band (RMS ln, J / mu / Theta_s, over " << b.scatter.n_points
+        << " IH points of " << b.scatter.n_sets << " runs): between runs "
+        << digits(b.scatter.between[0], 3) << " / " << digits(b.scatter.between[1], 3) << " / "
+        << digits(b.scatter.between[2], 3) << ", within a run " << digits(b.scatter.within[0], 3)
+        << " / " << digits(b.scatter.within[1], 3) << " / " << digits(b.scatter.within[2], 3)
+        << "\n";
+  } else if (b.n_requested > 0) {
     s << "  no band: " << b.n_ok << " of " << b.n_requested << " replicas solved"
       << (b.note.empty() ? "" : "; " + b.note) << "\n";
+  }
   if (p.has_measured) {
     s << "  against " << p.measured_source << " (measured P = " << format_number(p.measured_P)
       << ", P error " << format_number(100 * (r.P / p.measured_P - 1))

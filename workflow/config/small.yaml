@@ -78,7 +78,7 @@ systems:
     unseen:
       kolmogorov: [{phi_bar: 0.54, kappa: 0.045, strain: 20}]
       # predict_nbins 20: the momentum balance has no solution on bins of a here (the stress
-      # jump across the stagnation planes, docs/predict.md §8.1); on bins of 2a it has, with
+      # jump across the stagnation planes, docs/predict.md §8); on bins of 2a it has, with
       # both weight sets; predict says so itself when refused.
       two_harmonic: [{phi_bar: 0.575, kappa1: 0.044, kappa2: 0.008, strain: 20, predict_nbins: 20}]
   spheres_mup0.5:
