@@ -22,6 +22,8 @@ import subprocess
 import h5py
 import numpy as np
 
+from run_study import done  # a finished run (a running one is open for writing)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
 ANALYZE = os.path.join(ROOT, "build", "analysis", "densus-analyze")
@@ -36,17 +38,8 @@ def block(x):
     return float(np.mean(x)), float(np.std(means, ddof=1) / np.sqrt(BLOCKS))
 
 
-def complete(path):
-    """A finished run (a running one is open for writing, an interrupted one ends short)."""
-    try:
-        with h5py.File(path, "r") as f:
-            return f["observables/strain/value"][-1] >= f["parameters"].attrs["total_strain"] - 1e-9
-    except (OSError, KeyError, IndexError):
-        return False
-
-
 def runs_matching(runs, pattern):
-    return [p for p in sorted(glob.glob(os.path.join(runs, pattern))) if complete(p)]
+    return [p for p in sorted(glob.glob(os.path.join(runs, pattern))) if done(p)]
 
 
 def observables(path, start):
