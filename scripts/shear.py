@@ -31,7 +31,7 @@ def main(argv=None):
     pc.add_argument("--pressure", type=float, default=None,
                     help="imposed -sigma_yy > 0 (or P with --pressure-measure pressure)")
     pc.add_argument("--viscous-number", type=float, default=None,
-                    help="J in (0, 1] with --pressure: sets the shear rate J P / eta")
+                    help="J in [1e-6, 1] with --pressure: sets the shear rate J P / eta")
     pc.add_argument("--pressure-measure", default="normal_stress",
                     choices=("normal_stress", "pressure"),
                     help="the stress held at --pressure: -sigma_yy (default) or P = -tr(sigma)/3")
