@@ -8,7 +8,7 @@ target_link_libraries(bench_engine PRIVATE densus_bench_state benchmark::benchma
 # Instruction counts of the step under callgrind (valgrind's header only; no library).
 add_executable(count_instructions count_instructions.cpp)
 target_link_libraries(count_instructions PRIVATE densus_bench_state densus_warnings)
-# Rods against spheres: cost per body-step and per member-step (issue 3).
+# Rods against spheres: cost per body-step and per member-step.
 add_executable(bench_rods bench_rods.cpp)
 target_link_libraries(bench_rods PRIVATE densus_engine benchmark::benchmark densus_warnings)
 # Cost of an OpenMP region, barrier and short loop on this machine (bench/README.md).

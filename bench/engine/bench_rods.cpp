@@ -1,4 +1,4 @@
-// Cost of rods against spheres (issue 3): time per body-step and per member-step for rods of
+// Cost of rods against spheres: time per body-step and per member-step for rods of
 // AR 1.5 and 3 and for bidisperse spheres, all at phi = 0.55 in simple shear (rate 0.01),
 // frictionless, with lubrication (log term on), contact and drag; ~2000 spheres in each case.
 // Run: OMP_NUM_THREADS=1 build/bench/engine/bench_rods

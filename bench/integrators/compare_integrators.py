@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Same results from every integrator (issue: time to solution, point 3).
+"""Same results from every integrator: the faster schemes must not change the rheology.
 
 Runs scripts/shear.py (N = 1000, mu_p 0.2, shear rate 0.01, strain 2, seed 1, 1 thread) at
 phi 0.50 and 0.56 with the log term off and on, once per integrator, and the Kolmogorov run

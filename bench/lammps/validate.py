@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Same physics in densus and LAMMPS: densus' ambient-strain lubrication against LAMMPS'
-lubricate/poly with its drag-torque offset compensated (issue 7 point 6, bench/README.md).
+lubricate/poly with its drag-torque offset compensated (bench/README.md).
 
 For each phi and seed: a densus packing (N spheres, bidisperse), the warm-up of
 bench/run_benchmarks.py (3000 steps at shear rate 0.3, 300 at 0.01; explicit, dt 2e-4), and

@@ -113,8 +113,8 @@ set_tests_properties(analysis_cli_report PROPERTIES
 cli_test(bad_csv "needs columns phi, J, mu, Theta_s" fit ${CLI_DIR}/bad.csv)
 cli_test(fit_not_profile "not an HDF5 file|not a profile file" fit ${CLI_DIR}/foreign.h5)
 
-# issue 11 end to end on committed data: the reduced-scale study's spheres (mu_p 0.2) predict
-# the held-out runs with both weights (calibrated closure), and the issue's 300-particle set
+# Collapse and predict end to end on committed data: the reduced-scale study's spheres (mu_p 0.2) predict
+# the held-out runs with both weights (calibrated closure), and a 300-particle set (data/issue11)
 # predicts its Kolmogorov run with the F1b closure (it did not converge)
 set(I11 ${CMAKE_CURRENT_SOURCE_DIR}/data/issue11)
 set(SV1 ${CMAKE_CURRENT_SOURCE_DIR}/data/small_v1)
@@ -128,28 +128,28 @@ add_test(NAME analysis_cli_collapse_issue11 COMMAND densus-analyze collapse ${I1
 set_tests_properties(analysis_cli_collapse_small_v1 analysis_cli_collapse_small_v1_mup05
   analysis_cli_collapse_issue11 PROPERTIES
   FIXTURES_SETUP analysis_issue11)
-macro(issue11_test name regex)
+macro(study_data_test name regex)
   add_test(NAME analysis_cli_${name} COMMAND densus-analyze ${ARGN})
   set_tests_properties(analysis_cli_${name} PROPERTIES FIXTURES_REQUIRED analysis_issue11
     PASS_REGULAR_EXPRESSION "${regex}")
 endmacro()
-issue11_test(predict_small_v1_kolmogorov
+study_data_test(predict_small_v1_kolmogorov
   "closure calibrated on 72 IH points.*measured bins inside the band" predict
   --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/KOL_phi0.580_k0.030.h5 --bands 8
   -o ${CLI_DIR}/sv1_kol)
-issue11_test(predict_small_v1_two_harmonic "prediction: tabulated flow" predict
+study_data_test(predict_small_v1_two_harmonic "prediction: tabulated flow" predict
   --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/TH_phi0.560_k0.026_0.006.h5
   --table ${SV1}/TH_flow.csv --Ly 24 --bands 0 -o ${CLI_DIR}/sv1_th)
-issue11_test(predict_small_v1_optimum "prediction: sinusoidal flow.*measured P" predict
+study_data_test(predict_small_v1_optimum "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/sv1.h5 --measured ${SV1}/KOL_phi0.580_k0.030.h5 --weights optimum
   --bands 0 -o ${CLI_DIR}/sv1_kol_opt)
-issue11_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predict
+study_data_test(predict_issue11_f1b "prediction: sinusoidal flow.*measured P" predict
   --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   -o ${CLI_DIR}/i11_f1b)
 # The refusals and fall-backs below pin the calibration with one unit weight per bin
 # (--calibration-weights bins), the calibration they were found with.
 # mu_p 0.5, phi_bar 0.60 > phi_J^H: the auto blend's J(phi) has a maximum at the hand-over
-issue11_test(predict_small_v1_auto_to_f1b "solved with the F1b closure alone.*measured P" predict
+study_data_test(predict_small_v1_auto_to_f1b "solved with the F1b closure alone.*measured P" predict
   --relations ${CLI_DIR}/sv1_05.h5 --measured ${SV1}/mup0.5_IH_phi0.600.h5 --bands 0
   --calibration-weights bins -o ${CLI_DIR}/sv1_05_060)
 
@@ -298,11 +298,11 @@ set_tests_properties(analysis_cli_balance_derived PROPERTIES DEPENDS analysis_cl
 cli_test(profiles_balance_line "balance: l_d fitted .* derived 0[.]25 [(]radii[)]" profiles
   ${CLI_DIR}/sinus.h5 -o ${CLI_DIR}/sinus_bal.profiles.h5)
 # predict: l_d from --drag-length, else the relations', else --measured's, else 1 with a warning
-issue11_test(predict_drag_length_default
+study_data_test(predict_drag_length_default
   "momentum balance: l_d = 1 [(]default of the paper's Eq[.] 22"
   predict --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   -o ${CLI_DIR}/i11_f1b_ld1)
-issue11_test(predict_drag_length_option "momentum balance: l_d = 1[.]56 [(]--drag-length[)]"
+study_data_test(predict_drag_length_option "momentum balance: l_d = 1[.]56 [(]--drag-length[)]"
   predict --relations ${CLI_DIR}/i11.h5 --measured ${I11}/k055_prof.h5 --closure f1b --bands 0
   --drag-length 1.56 -o ${CLI_DIR}/i11_f1b_ld156)
 

@@ -1,39 +1,29 @@
-# Reduced-scale study for a 2-core workstation (measured times in docs/reproduction/README.md):
+# Reduced-scale study for a 2-core workstation:
 #   snakemake --cores 2 --configfile workflow/config/small.yaml
 # Frictional spheres at mu_p = 0.2 and 0.5, frictionless rods AR 1.5; every state point run
 # with two seeds (fit and collapse use both, predictions are compared with the seed average).
-# Cost: ~4500 CPU-s of simulation at the engine's automatic implicit dt 4.89e-3 (measured
-# 4515 CPU-s), ~40 min on an idle 2-core workstation (one run per core); 96 min on the shared
-# one (0.6-0.85 core). Calibrated with short runs (one thread, engine fa1cfd3): 6.7-6.8e-7 CPU-s
-# per sphere-step in the sinusoidal boxes, 8.7e-7 in simple shear at N 300, 1.27e-6 per rod
-# member-step (~13 % more with two runs per core); ~2.2e4 steps per strain unit at the
-# largest rate 0.0094.
-# Sized first to ~6000 CPU-s (about an hour idle): sinusoidal strain 40 (spheres), held-out
-# runs 30 (spheres) and 20 (rods), one more phi_bar per sphere series (0.57 at mu_p 0.2, 0.53
-# at mu_p 0.5). Cut twice while it ran, to finish simulating in ~100 min at the share the
-# shared machine gave (docs/reproduction/README.md; `git log` of this file): to the strains
-# below and without the two extra phi_bar. mu_p 0.2 IH_phi0.600 (both seeds) had finished at
-# strain 30 before the second cut and was kept; a fresh run of this file gives strain 24.
-# Where the time goes (issue 11 found one seed per state point, layering scatter 0.033 in
-# bins of width a and a seed spread of 10-20 % in P near jamming):
-# - two seeds per state point: the seed spread is measured instead of assumed (the report's
-#   "Seed spread" table), and the held-out profiles the predictions are judged on are
-#   averages over both;
-# - sinusoidal strain 24 (spheres) and 28 (rods), held-out runs 20 and 10 (study 1: 20, 14,
-#   12, 8): migration takes ~12 strain units at Ly = 40 (~8 at Ly = 32), and the steady
-#   window (MSER on P, mu and the migration amplitude) is what is left;
-# - homogeneous N 150 -> 300 (spheres; box 12.6 x 25.2 x 12.6): half the variance per strain
-#   unit and a box twice the volume near phi_J^H, for ~190 CPU-s per seed.
-# - Sinusoidal (training) boxes 10 x 40 x 10 (spheres, ~250-310 particles) and 8 x 32 x 8 (rods,
-#   ~320-350 member spheres), 0.4 of the paper's Ly. kappa keeps the largest shear rate
-#   2 pi kappa / Ly at 0.0094 (St < 0.01). Denser phi_bar than listed jam in these boxes
-#   (docs/reproduction/README.md, study 1).
-# - Homogeneous series: six points per sphere mu_p up to just below phi_J^H (~0.62 and ~0.60),
-#   enough for the split F1a fit (separate eta_0, phi_J for H and IH data) and
-#   eta_0^IH/eta_0^H; rods six points up to 0.61 (the rod packer reaches ~0.62).
-# - Held out (never in fit or collapse; phi_bar within 0.50-0.60, where issue 11 measures the
-#   prediction): spheres mu_p 0.2 Kolmogorov at a phi_bar and a kappa not trained on, and a
-#   two-harmonic flow; one Kolmogorov run at a new phi_bar for mu_p 0.5 and for rods.
+# Cost (measured, docs/reproduction/README.md "Time"): ~4100-4500 CPU-s, ~35-40 min on an
+# idle 2-core machine (one run per core), at the implicit integrator's automatic dt 4.89e-3.
+# Model for the estimates: ~7e-7 CPU-s per sphere-step (8.7e-7 in simple shear at N 300),
+# 1.3e-6 per rod member-step, ~2.2e4 steps per strain unit at the largest rate 0.0094.
+# Why these sizes:
+# - two seeds per state point: at 10a x 10a cross-sections layering makes phi(y) of one seed
+#   scatter ~0.03 per bin of width a and P 10-20 % near jamming, so the seed spread is measured
+#   (the report's "Seed spread" table) and predictions are judged on seed averages;
+# - sinusoidal strain 24 (spheres) and 28 (rods), held-out runs 20 and 10: migration takes
+#   ~12 strain units at Ly = 40 (~8 at Ly = 32), and the steady window (MSER on P, mu and the
+#   migration amplitude) is what is left;
+# - homogeneous N 300 (spheres; box 12.6 x 25.2 x 12.6): a box large enough near phi_J^H for
+#   ~190 CPU-s per seed;
+# - sinusoidal (training) boxes 10 x 40 x 10 (spheres, ~250-310 particles) and 8 x 32 x 8
+#   (rods, ~320-350 member spheres), 0.4 of the paper's Ly; kappa keeps the largest shear rate
+#   2 pi kappa / Ly at 0.0094 (St < 0.01); denser phi_bar than listed jam in these boxes;
+# - homogeneous series: six points per system up to just below phi_J^H (~0.62, ~0.60; rods to
+#   0.61, the rod packer reaches ~0.62), enough for the split F1a fit (separate eta_0, phi_J
+#   for H and IH data) and eta_0^IH/eta_0^H;
+# - held out (never in fit or collapse; phi_bar within 0.50-0.60): spheres mu_p 0.2 Kolmogorov
+#   at a phi_bar and a kappa not trained on, and a two-harmonic flow; one Kolmogorov run at a
+#   new phi_bar for mu_p 0.5 and for rods.
 name: small
 description: >-
   Reduced-scale reproduction of Bhowmik & Ness (2025): frictional spheres at mu_p = 0.2 and

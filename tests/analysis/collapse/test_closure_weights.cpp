@@ -1,5 +1,5 @@
-// Optimised weights kept where the F1b closure is invertible (issue 11 point 3,
-// closure_weights.hpp), on the two-seed reduced-scale study's collapse state points
+// Optimised weights kept where the F1b closure is invertible
+// (closure_weights.hpp), on the two-seed reduced-scale study's collapse state points
 // (tests/analysis/data/small_seeds/*_points.csv). The relations' own optima (spheres mu_p 0.2:
 // r = 0.254, s = 1.073; rods: 0.315, 1.149) put F2's slopes below the F1b closure's bound on
 // every branch; predict then refused the nearly jammed spheres run (the closure folds) and the

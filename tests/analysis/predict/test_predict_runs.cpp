@@ -1,4 +1,4 @@
-// Issue 11 on real runs: a committed set of profiles (homogeneous shear at phi 0.45, 0.52,
+// Collapse and predict on real runs: a committed set of profiles (homogeneous shear at phi 0.45, 0.52,
 // 0.56, 0.58 and a Kolmogorov run at phi_bar 0.55, 300 particles, tests/analysis/data/issue11) on
 // which collapse and predict used to fail. Each test pins one diagnosed cause:
 //   centre-binned phi layers in bins of 2a (and dragged phi_J onto an outlier),

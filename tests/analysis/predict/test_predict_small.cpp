@@ -1,4 +1,4 @@
-// Issue 11 on the larger reduced-scale study (results/small of workflow/config/small.yaml:
+// Predictions on the larger reduced-scale study (results/small of workflow/config/small.yaml:
 // spheres 10 x 40 x 10, rods 8 x 32 x 8, bins of width a): the collapse's state points
 // (tests/analysis/data/small/*_points.csv, as `collapse` reads them from the profiles, overlap
 // phi) and the measured profiles of the runs whose prediction failed before. Each test pins

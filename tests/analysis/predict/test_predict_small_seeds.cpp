@@ -1,4 +1,4 @@
-// Issue 11 on the reduced-scale study with two seeds per state point (results/small of
+// Predictions on the reduced-scale study with two seeds per state point (results/small of
 // workflow/config/small.yaml after the seed average: spheres 10 x 40 x 10, rods 8 x 32 x 8, bins
 // of width a): the collapse's state points as `collapse` wrote them (per seed, overlap phi;
 // tests/analysis/data/small_seeds/*_points.csv) and the seed-averaged profiles of the runs the

@@ -1,4 +1,4 @@
-// Issue 11 on the reduced-scale study (results/small_v1 of workflow/config/small.yaml): the
+// Predictions on the first reduced-scale study (results/small_v1 of workflow/config/small.yaml): the
 // collapse's state points (tests/analysis/data/small_v1/*_points.csv, as `collapse` read them
 // from the profiles) and the measured profiles of the runs predicted here. Each test pins one
 // diagnosed cause of a failed prediction:
