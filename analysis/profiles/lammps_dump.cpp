@@ -135,8 +135,9 @@ void LammpsDumpReader::read_box(const std::string& header, LammpsBox& box) {
   box.xy = xy;
 }
 
-void LammpsDumpReader::read_atoms(const std::string& header, std::size_t n, LammpsFrame& frame) {
-  const auto names = split(header.substr(std::strlen("ITEM: ATOMS")));
+// Which column holds what, from the `ITEM: ATOMS` header; the stress compute chosen.
+LammpsDumpReader::Columns LammpsDumpReader::parse_columns(
+    const std::vector<std::string>& names) const {
   Columns c;
   c.count = names.size();
   std::map<std::string, std::array<int, 6>> computes;  // c_ID[k] columns, k = 1..6
@@ -192,15 +193,21 @@ void LammpsDumpReader::read_atoms(const std::string& header, std::size_t n, Lamm
          "--lammps-stress ID");
   }
 
-  // rows, then sorted by id (dump_modify sort id is optional)
-  std::vector<std::int64_t> id(n);
-  std::vector<double> row(n * 13);  // radius, x[3], v[3], s[6]
+  return c;
+}
+
+// The n atom lines as read: ids and rows of radius, x[3], v[3], s[6].
+void LammpsDumpReader::read_rows(const Columns& c, const std::vector<std::string>& names,
+                                 std::size_t n, std::int64_t step, std::vector<std::int64_t>& id,
+                                 std::vector<double>& row) {
+  id.assign(n, 0);
+  row.assign(n * 13, 0.0);
   std::string line;
   std::vector<std::string> t;
   for (std::size_t r = 0; r < n; ++r) {
     if (!getline(line))
       fail("file ends after " + std::to_string(r) + " of the " + std::to_string(n) +
-           " atoms of step " + std::to_string(frame.step) + " (run killed while dumping?)");
+           " atoms of step " + std::to_string(step) + " (run killed while dumping?)");
     t = split(line);
     if (t.size() != c.count)
       fail("atom line has " + std::to_string(t.size()) + " values, ITEM: ATOMS names " +
@@ -226,6 +233,15 @@ void LammpsDumpReader::read_atoms(const std::string& header, std::size_t n, Lamm
     for (std::size_t q = 0; q < 6; ++q) num(c.s[q], out[7 + q]);
     if (!(out[0] > 0)) fail("radius " + std::to_string(out[0]) + " is not positive");
   }
+}
+
+void LammpsDumpReader::read_atoms(const std::string& header, std::size_t n, LammpsFrame& frame) {
+  const auto names = split(header.substr(std::strlen("ITEM: ATOMS")));
+  const Columns c = parse_columns(names);
+  // rows, then sorted by id (dump_modify sort id is optional)
+  std::vector<std::int64_t> id;
+  std::vector<double> row;
+  read_rows(c, names, n, frame.step, id, row);
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return id[a] < id[b]; });

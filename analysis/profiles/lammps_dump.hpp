@@ -55,6 +55,9 @@ class LammpsDumpReader {
   [[noreturn]] void fail(const std::string& what) const;
   void read_box(const std::string& header, LammpsBox& box);
   void read_atoms(const std::string& header, std::size_t n, LammpsFrame& frame);
+  Columns parse_columns(const std::vector<std::string>& names) const;
+  void read_rows(const Columns& c, const std::vector<std::string>& names, std::size_t n,
+                 std::int64_t step, std::vector<std::int64_t>& id, std::vector<double>& row);
 
   std::string filename_, stress_compute_;
   void* gz_ = nullptr;  // gzFile (zlib reads plain files too), kept out of this header

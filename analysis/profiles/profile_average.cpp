@@ -87,12 +87,46 @@ void check_match(const ProfileInput& a, const ProfileInput& b, const std::string
   num("shear_rate", a.info.shear_rate, b.info.shear_rate);
 }
 
-}  // namespace
+// Weighted means over the runs of one column, bin or whole-box value (buffers reused).
+class RunMeans {
+ public:
+  explicit RunMeans(const std::vector<ProfileInput>& runs)
+      : runs_(runs), q_(runs.size()), e_(runs.size()) {}
+  std::size_t size() const { return runs_.size(); }
+  const ProfileResult& result(std::size_t k) const { return runs_[k].result; }
 
-ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRunInfo& info) {
+  // any quantity: value(k) and error(k) of run k
+  template <class V, class E>
+  Mean of(V value, E error, const std::vector<double>& weights) {
+    for (std::size_t k = 0; k < q_.size(); ++k) {
+      q_[k] = value(result(k));
+      e_[k] = error(result(k));
+    }
+    return combine(q_, e_, weights);
+  }
+  Mean column(Column ProfileResult::*col, std::size_t b, const std::vector<double>& weights) {
+    return of([&](const ProfileResult& r) { return (r.*col).value[b]; },
+              [&](const ProfileResult& r) { return (r.*col).error[b]; }, weights);
+  }
+  Mean box(double ProfileSummary::*v, double ProfileSummary::*ve,
+           const std::vector<double>& weights) {
+    return of([&](const ProfileResult& r) { return r.box.*v; },
+              [&](const ProfileResult& r) { return r.box.*ve; }, weights);
+  }
+
+ private:
+  const std::vector<ProfileInput>& runs_;
+  std::vector<double> q_, e_;
+};
+
+void assign(Column& c, std::size_t b, const Mean& m) {
+  c.value[b] = m.value;
+  c.error[b] = m.error;
+}
+
+void check_runs(const std::vector<ProfileInput>& runs) {
   if (runs.empty()) throw InputError("profiles: no runs to average");
-  const std::size_t K = runs.size();
-  for (std::size_t k = 0; k < K; ++k) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k].result;
     if (r.n_frames == 0)
       throw InputError("profiles: " + runs[k].info.source + " averages no snapshots");
@@ -101,11 +135,12 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
       throw InputError("profiles: " + runs[k].info.source + ": columns of the wrong length");
     if (k > 0) check_match(runs[0], runs[k], runs[k].info.source);
   }
+}
+
+// The result's geometry and settings (the first run's), columns sized and empty.
+ProfileResult empty_average(const std::vector<ProfileInput>& runs) {
   const auto& r0 = runs[0].result;
   const std::size_t nb = r0.geometry.nbins;
-  std::vector<double> w(K);
-  for (std::size_t k = 0; k < K; ++k) w[k] = static_cast<double>(runs[k].result.n_frames);
-
   ProfileResult r;
   r.geometry = r0.geometry;
   r.delta = r0.delta;
@@ -119,21 +154,6 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
     r.n_frames += in.result.n_frames;
     r.plateau_all = r.plateau_all && in.result.plateau_all;
   }
-  const double eta = r.eta, a = r.a;
-
-  std::vector<double> q(K), e(K), W(K);
-  // column c of every run at bin b, weights W
-  auto column = [&](Column ProfileResult::*col, std::size_t b, const std::vector<double>& wt) {
-    for (std::size_t k = 0; k < K; ++k) {
-      q[k] = (runs[k].result.*col).value[b];
-      e[k] = (runs[k].result.*col).error[b];
-    }
-    return combine(q, e, wt);
-  };
-  auto assign = [](Column& c, std::size_t b, const Mean& m) {
-    c.value[b] = m.value;
-    c.error[b] = m.error;
-  };
   for (Column* c : {&r.n, &r.phi, &r.phi_overlap, &r.ux, &r.gammadot, &r.du, &r.P_local, &r.P,
                     &r.mu, &r.J, &r.theta}) {
     c->value.assign(nb, std::nan(""));
@@ -141,78 +161,75 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
   }
   r.sigma.assign(9 * nb, 0.0);
   r.sigma_err.assign(9 * nb, 0.0);
+  return r;
+}
 
-  // whole box
-  {
-    ProfileSummary& s = r.box;
-    auto box = [&](double ProfileSummary::*v, double ProfileSummary::*ve) {
-      for (std::size_t k = 0; k < K; ++k) {
-        q[k] = runs[k].result.box.*v;
-        e[k] = runs[k].result.box.*ve;
-      }
-      return combine(q, e, w);
-    };
-    std::vector<double> zero(K, 0.0);
-    for (std::size_t k = 0; k < K; ++k) q[k] = runs[k].result.box.phi;
-    s.phi = combine(q, zero, w).value;
-    const auto phi = box(&ProfileSummary::phi, &ProfileSummary::phi_err);
-    s.phi_err = phi.error;
-    const auto du = box(&ProfileSummary::du, &ProfileSummary::du_err);
-    s.du = du.value;
-    s.du_err = du.error;
-    for (std::size_t c = 0; c < 9; ++c) {
-      for (std::size_t k = 0; k < K; ++k) {
-        q[k] = runs[k].result.box.sigma[c];
-        e[k] = runs[k].result.box.sigma_err[c];
-      }
-      const auto m = combine(q, e, w);
-      s.sigma[c] = m.value;
-      s.sigma_err[c] = m.error;
-    }
-    s.P = -(s.sigma[0] + s.sigma[4] + s.sigma[8]) / 3;
-    s.P_err = box(&ProfileSummary::P, &ProfileSummary::P_err).error;
-    s.mu = s.sigma[1] / s.P;
-    s.mu_err = box(&ProfileSummary::mu, &ProfileSummary::mu_err).error;
-    s.theta = eta * s.du / (a * s.P);
-    s.theta_err = box(&ProfileSummary::theta, &ProfileSummary::theta_err).error;
-    s.gammadot = r0.box.gammadot;
-    if (std::isfinite(s.gammadot)) {
-      s.J = eta * std::abs(s.gammadot) / s.P;
-      s.J_err = box(&ProfileSummary::J, &ProfileSummary::J_err).error;
-    } else {
-      s.J = std::nan("");
-      s.J_err = std::nan("");
-    }
+// Whole box: the stress components averaged, P, mu, Theta_s and J derived from them; their
+// errors from the runs' own derived values.
+void average_box(RunMeans& m, const std::vector<double>& w, ProfileResult& r) {
+  ProfileSummary& s = r.box;
+  const double eta = r.eta, a = r.a;
+  s.phi = m.of([](const ProfileResult& x) { return x.box.phi; },
+               [](const ProfileResult&) { return 0.0; }, w)
+              .value;
+  s.phi_err = m.box(&ProfileSummary::phi, &ProfileSummary::phi_err, w).error;
+  const auto du = m.box(&ProfileSummary::du, &ProfileSummary::du_err, w);
+  s.du = du.value;
+  s.du_err = du.error;
+  for (std::size_t c = 0; c < 9; ++c) {
+    const auto sc = m.of([&](const ProfileResult& x) { return x.box.sigma[c]; },
+                         [&](const ProfileResult& x) { return x.box.sigma_err[c]; }, w);
+    s.sigma[c] = sc.value;
+    s.sigma_err[c] = sc.error;
   }
+  s.P = -(s.sigma[0] + s.sigma[4] + s.sigma[8]) / 3;
+  s.P_err = m.box(&ProfileSummary::P, &ProfileSummary::P_err, w).error;
+  s.mu = s.sigma[1] / s.P;
+  s.mu_err = m.box(&ProfileSummary::mu, &ProfileSummary::mu_err, w).error;
+  s.theta = eta * s.du / (a * s.P);
+  s.theta_err = m.box(&ProfileSummary::theta, &ProfileSummary::theta_err, w).error;
+  s.gammadot = m.result(0).box.gammadot;
+  if (std::isfinite(s.gammadot)) {
+    s.J = eta * std::abs(s.gammadot) / s.P;
+    s.J_err = m.box(&ProfileSummary::J, &ProfileSummary::J_err, w).error;
+  } else {
+    s.J = std::nan("");
+    s.J_err = std::nan("");
+  }
+}
 
-  // bins: the linear columns first, with the snapshot weights
-  for (std::size_t b = 0; b < nb; ++b) {
-    assign(r.n, b, column(&ProfileResult::n, b, w));
-    assign(r.phi, b, column(&ProfileResult::phi, b, w));
-    assign(r.phi_overlap, b, column(&ProfileResult::phi_overlap, b, w));
-    assign(r.P_local, b, column(&ProfileResult::P_local, b, w));
+// Bins, the linear columns: snapshot weights; per-particle ratios (u_x, du) with weights
+// w_k n_k,b, which gives the pooled <sum u>/<n>.
+void average_linear_bins(RunMeans& m, const std::vector<double>& w, ProfileResult& r) {
+  std::vector<double> W(m.size());
+  for (std::size_t b = 0; b < r.geometry.nbins; ++b) {
+    assign(r.n, b, m.column(&ProfileResult::n, b, w));
+    assign(r.phi, b, m.column(&ProfileResult::phi, b, w));
+    assign(r.phi_overlap, b, m.column(&ProfileResult::phi_overlap, b, w));
+    assign(r.P_local, b, m.column(&ProfileResult::P_local, b, w));
     for (std::size_t c = 0; c < 9; ++c) {
-      for (std::size_t k = 0; k < K; ++k) {
-        q[k] = runs[k].result.sigma[9 * b + c];
-        e[k] = runs[k].result.sigma_err[9 * b + c];
-      }
-      const auto m = combine(q, e, w);
-      r.sigma[9 * b + c] = m.value;
-      r.sigma_err[9 * b + c] = m.error;
+      const auto sc = m.of([&](const ProfileResult& x) { return x.sigma[9 * b + c]; },
+                           [&](const ProfileResult& x) { return x.sigma_err[9 * b + c]; }, w);
+      r.sigma[9 * b + c] = sc.value;
+      r.sigma_err[9 * b + c] = sc.error;
     }
-    // per-particle ratio estimators: weights w_k n_k,b (the pooled <sum u>/<n>)
-    for (std::size_t k = 0; k < K; ++k) {
-      const double n = runs[k].result.n.value[b];
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const double n = m.result(k).n.value[b];
       W[k] = std::isfinite(n) && n > 0 ? w[k] * n : 0.0;
     }
-    assign(r.ux, b, column(&ProfileResult::ux, b, W));
-    assign(r.du, b, column(&ProfileResult::du, b, W));
+    assign(r.ux, b, m.column(&ProfileResult::ux, b, W));
+    assign(r.du, b, m.column(&ProfileResult::du, b, W));
   }
-  // derived columns by the single-run formulas; errors from the runs' own derived columns
-  const double bw = r.geometry.width();
+}
+
+// Bins, the derived columns: the single-run formulas on the averaged columns; errors from the
+// runs' own derived columns.
+void derive_bins(RunMeans& m, const std::vector<double>& w, ProfileResult& r) {
+  const std::size_t nb = r.geometry.nbins;
+  const double bw = r.geometry.width(), eta = r.eta, a = r.a;
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t up = (b + 1) % nb, dn = (b + nb - 1) % nb;
-    const auto gd = column(&ProfileResult::gammadot, b, w);
+    const auto gd = m.column(&ProfileResult::gammadot, b, w);
     r.gammadot.value[b] = nb < 3 ? 0.0 : (r.ux.value[up] - r.ux.value[dn]) / (2 * bw);
     r.gammadot.error[b] = nb < 3 ? 0.0 : gd.error;
     if (r.pressure == PressureMode::local) {
@@ -224,15 +241,17 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
     }
     const double P = r.P.value[b];
     r.mu.value[b] = r.sigma[9 * b + 1] / P;
-    r.mu.error[b] = column(&ProfileResult::mu, b, w).error;
+    r.mu.error[b] = m.column(&ProfileResult::mu, b, w).error;
     r.J.value[b] = eta * std::abs(r.gammadot.value[b]) / P;
-    r.J.error[b] = column(&ProfileResult::J, b, w).error;
+    r.J.error[b] = m.column(&ProfileResult::J, b, w).error;
     r.theta.value[b] = eta * r.du.value[b] / (a * P);
-    r.theta.error[b] = column(&ProfileResult::theta, b, w).error;
+    r.theta.error[b] = m.column(&ProfileResult::theta, b, w).error;
   }
+}
 
-  // bookkeeping: the first run's, with every run's window kept
-  info = runs[0].info;
+// Bookkeeping: the first run's, with every run's window kept.
+ProfileRunInfo merged_info(const std::vector<ProfileInput>& runs) {
+  ProfileRunInfo info = runs[0].info;
   info.notes.clear();
   info.averaged_from.clear();
   info.averaged_t_start.clear();
@@ -255,10 +274,17 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
     info.t_end = std::max(info.t_end, in.info.t_end);
     for (const auto& n : in.info.notes) info.notes.push_back(base(in.info.source) + ": " + n);
   }
-  // l_d depends on the composition only; seeds of one state point share it, so a difference
-  // beyond rounding is reported and the runs' weighted mean kept
+  info.source = "mean of " + std::to_string(runs.size()) + " runs (" + names + ")";
+  info.t_start_method = "per run (averaged_t_start): " + runs[0].info.t_start_method;
+  return info;
+}
+
+// l_d depends on the composition only; seeds of one state point share it, so a difference
+// beyond rounding is reported and the runs' weighted mean kept.
+void average_drag_length(const std::vector<ProfileInput>& runs, const std::vector<double>& w,
+                         ProfileResult& r, ProfileRunInfo& info) {
   double ld = 0, wsum = 0, ld_min = runs[0].result.drag_length, ld_max = ld_min;
-  for (std::size_t k = 0; k < K; ++k) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
     const double v = runs[k].result.drag_length;
     ld += w[k] * v;
     wsum += w[k];
@@ -269,8 +295,22 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
   if (std::isfinite(r.drag_length) && !same(ld_min, ld_max))
     info.notes.push_back("drag_length differs between the runs (" + format_number(ld_min) + " to " +
                          format_number(ld_max) + "): their weighted mean is kept");
-  info.source = "mean of " + std::to_string(K) + " runs (" + names + ")";
-  info.t_start_method = "per run (averaged_t_start): " + runs[0].info.t_start_method;
+}
+
+}  // namespace
+
+ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRunInfo& info) {
+  check_runs(runs);
+  std::vector<double> w(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    w[k] = static_cast<double>(runs[k].result.n_frames);
+  ProfileResult r = empty_average(runs);
+  RunMeans means(runs);
+  average_box(means, w, r);
+  average_linear_bins(means, w, r);
+  derive_bins(means, w, r);
+  info = merged_info(runs);
+  average_drag_length(runs, w, r, info);
   return r;
 }
 
