@@ -415,6 +415,7 @@ double run_predict(const PredictArgs& a) {
   }
   out.closure_check = at.check;
   if (at.calibrated) out.calibration_weights = a.calibration_weights;
+  if (at.calibrated) out.calibrated_laws = at.cal.laws;  // parameters with their errors
   write_prediction_h5(a.output + ".h5", out);
   const auto& r = out.result;
   const auto& bd = out.bands;

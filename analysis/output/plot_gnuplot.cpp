@@ -32,6 +32,19 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 const int kPoints[] = {6, 4, 8, 10, 12, 14, 1, 2, 3};
 
 std::string quote(const std::string& s) {
+  if (s.find('\n') != std::string::npos) {
+    // gnuplot breaks lines only in double-quoted strings (\n); escape what they interpret
+    std::string o = "\"";
+    for (char c : s) {
+      if (c == '\n')
+        o += "\\n";
+      else if (c == '"' || c == '\\')
+        o += std::string("\\") + c;
+      else
+        o += c;
+    }
+    return o + "\"";
+  }
   std::string o = "'";
   for (char c : s) {
     if (c == '\'')
@@ -142,6 +155,8 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
     if (std::isfinite(panel.xmin) && std::isfinite(panel.xmax))
       gp << "set xrange [" << format_number(panel.xmin) << ":" << format_number(panel.xmax)
          << "]\n";
+    if (std::isfinite(panel.xtics) && panel.xtics > 0 && !panel.logx)
+      gp << "set xtics " << format_number(panel.xtics) << "\n";
     if (panel.logx) gp << "set logscale x\nset format x '10^{%T}'\n";
     if (panel.logy) gp << "set logscale y\nset format y '10^{%T}'\n";
     std::ostringstream plot;

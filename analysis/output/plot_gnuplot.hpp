@@ -28,13 +28,14 @@ struct Panel {
   std::vector<double> vlines;     // vertical guide lines (dashed grey)
   double ymin = NAN, ymax = NAN;  // fixed y range when both finite
   double xmin = NAN, xmax = NAN;  // fixed x range when both finite
+  double xtics = NAN;             // x tic step (linear axis); NaN: gnuplot's choice
 };
 
 struct Figure {
   std::vector<Panel> panels;
   int columns = 2;
   double panel_width = 4.2, panel_height = 3.2;  // inches
-  std::string title;
+  std::string title;                             // may hold '\n': a title of two lines
 };
 
 // Writes the data and script and runs gnuplot; throws InputError if gnuplot fails or is

@@ -84,6 +84,7 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
                              "Theta_s_data", "J_ratio", "mu_ratio", "Theta_s_ratio", "flowing"};
     for (int k = 0; k < 10; ++k) cg.write(names[k], cols[k].data(), {m});
   }
+  if (!p.calibrated_laws.empty()) write_laws_group(root, "calibrated_laws", p.calibrated_laws);
   root.set_attr("has_measured", p.has_measured);
   if (p.has_measured) {
     const auto m = root.create_group("measured");
@@ -107,7 +108,24 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   }
 }
 
+namespace {
+bool has_group(const std::string& filename, const std::string& group) {
+  h5::File f(filename, h5::File::Mode::read);
+  return f.root().exists(group);
+}
+PredictionOutput read_without_laws(const std::string& filename);
+}  // namespace
+
 PredictionOutput read_prediction_h5(const std::string& filename) {
+  PredictionOutput p = read_without_laws(filename);
+  // read_laws_h5 opens the file itself: after the first reader has closed it
+  if (has_group(filename, "calibrated_laws"))
+    p.calibrated_laws = read_laws_h5(filename, "calibrated_laws");
+  return p;
+}
+
+namespace {
+PredictionOutput read_without_laws(const std::string& filename) {
   if (kind_of_result(filename) != "prediction")
     throw InputError(filename + " is not a prediction (densus-analyze predict)");
   h5::File f(filename, h5::File::Mode::read);
@@ -197,6 +215,7 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
   }
   return p;
 }
+}  // namespace
 
 namespace {
 std::string digits(double v, int n) {
@@ -239,6 +258,17 @@ std::string prediction_text(const PredictionOutput& p) {
     s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
       << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";
   for (const auto& l : p.notes) s << "  " << l << "\n";
+  if (!p.calibrated_laws.empty()) {
+    // one line per law, "<law>: <name> = <value> +- <error>, ...": read back by the study report
+    s << "  calibrated closure parameters (value +- one sd from the calibration's covariance):\n";
+    for (const auto& l : p.calibrated_laws) {
+      s << "    " << l.name << ":";
+      for (std::size_t k = 0; k < l.value.size() && k < l.names.size(); ++k)
+        s << (k ? ", " : " ") << l.names[k] << " = " << digits(l.value[k], 6) << " +- "
+          << digits(k < l.error.size() ? l.error[k] : std::nan(""), 3);
+      s << "\n";
+    }
+  }
   const auto& b = p.bands;
   if (b.n_ok >= 2)
     s << "  68 % band from " << b.n_ok << " of " << b.n_requested << " " << b.method << ": P in ["

@@ -36,6 +36,10 @@ struct PredictionOutput {
   // the measured points per phi interval (closure_check.hpp), /closure_check in the file
   std::string calibration_weights;
   std::vector<IntervalCheck> closure_check;
+  // the closure's master curves after calibration, values and one-sd errors from its
+  // covariance (CalibrationResult::laws); empty when not calibrated, and in files written
+  // before they were recorded. /calibrated_laws in the file, one line per law in the text.
+  std::vector<LawFit> calibrated_laws;
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);
