@@ -165,3 +165,101 @@ def test_study_report_fitted_values_without_error():
     assert m._z(0.1, 0.0, 0.0) == float("inf")
     assert abs(m._z(0.1, 0.03, 0.04) - 2.0) < 1e-12
     assert not (0 < e <= 0.03)  # "resolved" is false for an unknown error
+
+
+def _study_report():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("study_report",
+                                                  os.path.join(SCRIPTS, "study_report.py"))
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+# predict's text as it is now (fraction, counts, error-bar counts) and as older versions wrote it
+BAND_NOW = ("  measured bins inside the band (fraction of values; nominal 0.68): phi 0.75 (30/40; "
+            "36 with error bars), J 0.95 (38/40; 40 with error bars), mu 1 (40/40; 40 with error "
+            "bars), Theta_s 0.65 (26/40; 29 with error bars); P inside\n")
+BAND_OLD = "  measured bins inside the band: phi 30/40, J 38/40, mu 40/40, Theta_s 26/40; P outside\n"
+
+
+def test_study_report_band_coverage_reads_predict_text():
+    """The band column reads predict's text (it showed '—' for every row when predict began to
+    print the fraction before the counts) and flags a band that holds every bin."""
+    m = _study_report()
+    cov = m.band_coverage(BAND_NOW)
+    assert cov["phi"] == (0.75, 30, 40) and cov["J"] == (0.95, 38, 40)
+    assert cov["mu"] == (1.0, 40, 40) and cov["Theta_s"] == (0.65, 26, 40)
+    assert cov["P"] == "inside"
+    text = m.coverage_text(cov)
+    assert text == "φ 0.75, J 0.95, μ 1.00 **too wide**, Θ_s 0.65, P inside"
+    old = m.band_coverage(BAND_OLD)
+    assert old["Theta_s"] == (0.65, 26, 40) and old["P"] == "outside"
+    assert m.band_coverage("no band here\n") == {} and m.coverage_text({}) == "—"
+
+
+def _prediction_files(tmp_path, txt):
+    """One finished prediction (status, text, h5 with predicted and measured bins)."""
+    import h5py
+    import numpy as np
+    d = tmp_path / "predict" / "sys"
+    d.mkdir(parents=True)
+    (d / "KOL_a.status").write_text("ok\n")
+    (d / "KOL_a.txt").write_text(txt)
+    with h5py.File(d / "KOL_a.h5", "w") as f:
+        f.attrs["P"] = 0.4
+        g, m = f.create_group("prediction"), f.create_group("measured")
+        m.attrs["P"] = 0.5
+        f.create_group("bands").attrs.update({"P_lo": 0.3, "P_hi": 0.55})
+        y = np.linspace(0.5, 3.5, 4)
+        for q, v in (("phi", 0.6), ("J", 1e-3), ("mu", -0.4), ("Theta_s", 1e-2)):
+            g[q] = np.full(4, v) * (1 + 0.1 * y)
+            m[q] = np.full(4, v)
+            m[q + "_err"] = np.full(4, 0.05 * abs(v))
+        m["y"] = y
+    return d
+
+
+PRED_TXT = ("prediction: sinusoidal flow\n  P = 0.4, max |residual| = 1e-12\n"
+            "  calibrated closure parameters (value +- one sd from the calibration's covariance):\n"
+            "    F1b: ln_A0 = 0.708976 +- 0.0669, phi_J^IH = 0.667565 +- 0.00157\n"
+            "    F2: ln_F2(J_hi) = -3.39919 +- 0.0446, alpha_1 = 0.990431 +- 0.0128\n"
+            "  68 % band from 40 of 40 draws: P in [0.3, 0.55]\n"
+            "  against m.h5 (measured P = 0.5, P error -20 %): RMS absolute error phi 0.0103; "
+            "RMS relative error phi 0.0169, J 0.96, mu 0.105, Theta_s 1.2\n" + BAND_NOW)
+
+
+def test_study_report_prediction_errors_parameters_and_parity(tmp_path):
+    """One prediction read back: absolute phi RMS (the table's), P ratio, coverage, the
+    calibrated parameters with errors; the parity figure drawn from the h5 file, and the
+    prediction section's one table of errors with its parameter table."""
+    m = _study_report()
+    _prediction_files(tmp_path, PRED_TXT)
+    st, err = m.prediction(str(tmp_path), "sys/KOL_a")
+    assert st == "ok"
+    assert err["phi_abs"] == 0.0103 and err["phi"] == 0.0169 and abs(err["P_ratio"] - 0.8) < 1e-12
+    assert err["closure"]["F1b"]["phi_J^IH"] == (0.667565, 0.00157)
+    assert err["closure"]["F2"]["ln_F2(J_hi)"] == (-3.39919, 0.0446)
+    d = m.read_prediction(str(tmp_path / "predict" / "sys" / "KOL_a.h5"))
+    assert d["P_band"] == (0.3, 0.55) and (d["mu"] > 0).all() and (d["mu_meas"] > 0).all()
+    runs = {"sys/KOL_a": {"role": "unseen", "phi": 0.595, "args": "--kappa 0.045"},
+            "sys/H_b": {"role": "homogeneous", "phi": 0.5}}
+    stem = str(tmp_path / "report" / "sys" / "parity")
+    assert m.parity_figure(str(tmp_path), "sys", runs, "predict", stem) == [("unseen", "sys/KOL_a")]
+    assert os.path.getsize(stem + ".png") > 10000 and os.path.getsize(stem + ".svg") > 10000
+    text = "\n".join(m.predictions_section(str(tmp_path), runs, systems=["sys"]))
+    assert "| sys | KOL_a | held out | Kolmogorov κ 0.045 | 0.595 | ok | 0.8 | 0.0103 | 0.96 |" in text
+    assert "μ 1.00 **too wide**" in text and "Bands too wide" in text
+    assert "(sys/parity.png)" in text
+    assert "| `F1b` | phi_J^IH | — | 0.6676 ± 0.0016 | — |" in text
+
+
+def test_study_report_paper_column_of_mu_j():
+    """mu_J's paper entry is the paper's statement on mu_J, not the one on phi_J^H."""
+    m = _study_report()
+    mu = m.param_rows("spheres", "s", {"mu_J": {"mu_J": {"value": 0.33, "error": 0.01}}}, "fit")[0]
+    phi = m.param_rows("spheres", "s", {"phi_J": {"phi_J^H": {"value": 0.63, "error": 0.002}}},
+                       "fit")[0]
+    assert mu.split("|")[-2] != phi.split("|")[-2]
+    assert "falls with μ_p" not in mu and "μ_p" in mu
+    assert "falls with μ_p" in phi

@@ -32,8 +32,12 @@ PAPER = {
     ("rods", "F2", "alpha_1"): "1.06 (AR 1.5), 0.94 (AR 3)",
     ("rods", "F2", "alpha_2"): "0.83 (AR 1.5), 0.78 (AR 3)",
     ("rods", "F2", "alpha_3"): "0.59 (AR 1.5), 0.48 (AR 3)",
-    ("any", "mu_J", "mu_J"): "falls with μ_p (Fig. 3b inset); AR-dependent, max near AR 1.5",
-    ("any", "phi_J", "phi_J^H"): "falls with μ_p from φ_RCP (Fig. 3b inset)",
+    # mu_J: the paper shows it against mu_p (Fig. 3b inset) and says only that it depends
+    # strongly on mu_p, not in which direction; phi_J^H falls with mu_p from phi_RCP
+    ("spheres", "mu_J", "mu_J"): "depends strongly on μ_p (Fig. 3b inset)",
+    ("rods", "mu_J", "mu_J"): "non-monotonic in AR, largest near AR 1.5 (Fig. 5b inset)",
+    ("spheres", "phi_J", "phi_J^H"): "φ_RCP at μ_p → 0, falls with μ_p (Fig. 3b inset)",
+    ("rods", "phi_J", "phi_J^H"): "non-monotonic in AR, largest near AR 1.5 (Fig. 5b inset)",
     ("any", "mu_J", "alpha"): "independent of μ_p",
 }
 PAPER_RATIO = {"spheres": "≈ 2 (μ_p 0.1), ≈ 3 (μ_p 0.5)"}
@@ -312,9 +316,67 @@ def flow_of(r):
     return f"Kolmogorov κ {float(k.group(1)):g}" if k else "—"
 
 
+def band_coverage(txt):
+    """Fraction of measured bins inside the prediction's 68 % band, per quantity, from predict's
+    text: {"phi": (fraction, inside, bins), ...} and "P" -> "inside"/"outside"; {} without a band.
+    predict writes "phi 0.75 (30/40; 36 with error bars), ..."; files of older versions
+    "phi 30/40, ...": both are read, the fraction computed from the counts."""
+    line = re.search(r"inside the band[^:]*:(.*)$", txt, flags=re.M)
+    if not line:
+        return {}
+    body = line.group(1)
+    cov = {}
+    for q in PRED_Q:
+        m = re.search(rf"(?:^|[\s,]){re.escape(q)} (?:(\S+) \()?(\d+)/(\d+)", body)
+        if m:
+            k, n = int(m.group(2)), int(m.group(3))
+            cov[q] = (k / n if n else float("nan"), k, n)
+    pm = re.search(r"\bP (inside|outside)", body)
+    if pm:
+        cov["P"] = pm.group(1)
+    return cov
+
+
+# a band that holds every measured bin is wider than the scatter it should carry
+BAND_NOMINAL = 0.68
+
+
+def coverage_text(cov):
+    """The band column: fraction inside per quantity, a band holding every bin flagged."""
+    if not cov:
+        return "—"
+    parts = []
+    for q, sym in zip(PRED_Q, ("φ", "J", "μ", "Θ_s")):
+        if q in cov:
+            f, k, n = cov[q]
+            parts.append(f"{sym} {f:.2f}" + (" **too wide**" if n and k == n else ""))
+    if "P" in cov:
+        parts.append(f"P {cov['P']}")
+    return ", ".join(parts)
+
+
+def calibrated_parameters(txt):
+    """The calibrated closure's parameters from predict's text: {law: {name: (value, error)}};
+    {} when predict did not calibrate, or did not record them (older versions)."""
+    head = txt.find("calibrated closure parameters")
+    if head < 0:
+        return {}
+    laws = {}
+    for line in txt[head:].splitlines()[1:]:
+        m = re.match(r"^ {4}(\S+): (.*)$", line)
+        if not m:
+            break
+        laws[m.group(1)] = {
+            n: (float(v), float(e))
+            for n, v, e in re.findall(r"(\S+) = (\S+) \+- ([^,\s]+)", m.group(2))}
+    return laws
+
+
 def prediction(out, key, folder="predict"):
-    """(status, errors) of one prediction; errors: dict phi, J, mu, Theta_s, P_ratio or None.
-    folder: predict (the config's weights) or predict_weights/<set> (analysis.weights_also)."""
+    """(status, errors) of one prediction; errors: dict phi, J, mu, Theta_s (RMS relative),
+    phi_abs (RMS absolute), P_ratio, coverage (band_coverage), band (its text), closure
+    (calibrated_parameters) or None. folder: predict (the config's weights) or
+    predict_weights/<set> (analysis.weights_also)."""
     st = status(f"{out}/{folder}/{key}.status")
     if st != "ok":
         return st, None
@@ -327,15 +389,134 @@ def prediction(out, key, folder="predict"):
     if not m:
         return "ok, but no RMS errors in its output", None
     err = dict(zip(("phi", "J", "mu", "Theta_s"), (float(x.rstrip(",;")) for x in m.groups())))
+    a = re.search(r"RMS absolute error phi ([^;,\s]+)", txt)
+    err["phi_abs"] = float(a.group(1)) if a else float("nan")
     p = re.search(r"^\s*P = ([^,\s]+),", txt, flags=re.M)
     pm = re.search(r"measured P = ([^,)\s]+)", txt)
     err["P_ratio"] = float(p.group(1)) / float(pm.group(1)) if p and pm else float("nan")
-    # bins whose measured value lies inside the prediction's 68 % band (when predict drew one)
-    b = re.search(r"inside the band.*?: phi (\d+/\d+), J (\d+/\d+), mu (\d+/\d+), "
-                  r"Theta_s (\d+/\d+); P (\w+)", txt)
-    err["band"] = ", ".join(f"{q} {v}" for q, v in zip(("φ", "J", "μ", "Θ_s", "P"), b.groups())) \
-        if b else ""
+    err["coverage"] = band_coverage(txt)
+    err["band"] = coverage_text(err["coverage"]) if err["coverage"] else ""
+    err["closure"] = calibrated_parameters(txt)
     return st, err
+
+
+def read_prediction(path):
+    """Predicted and measured values per bin (|mu|), the measured errors, and P predicted (with
+    its 68 % band where there is one) and measured, of one prediction file; None without
+    measured profiles or h5py."""
+    try:
+        import h5py
+        import numpy as np
+        with h5py.File(path, "r") as f:
+            if "measured" not in f:
+                return None
+            pr, m = f["prediction"], f["measured"]
+            d = {"P": float(f.attrs["P"]), "P_meas": float(m.attrs["P"])}
+            if "bands" in f:
+                d["P_band"] = (float(f["bands"].attrs["P_lo"]), float(f["bands"].attrs["P_hi"]))
+            for q in PRED_Q:
+                pred, meas = pr[q][()], m[q][()]
+                n = min(len(pred), len(meas))  # equal: predict compares bin by bin
+                d[q] = np.abs(pred[:n]) if q == "mu" else pred[:n]
+                d[q + "_meas"] = np.abs(meas[:n]) if q == "mu" else meas[:n]
+                d[q + "_err"] = m[q + "_err"][()][:n]
+            return d
+    except (OSError, KeyError, ImportError):
+        return None
+
+
+PARITY_AXES = (("P", "$P$ (units $\\eta = a = 1$)", False), ("phi", "$\\phi$", False),
+               ("J", "$J$", True), ("mu", "$|\\mu|$", False), ("Theta_s", "$\\Theta_s$", True))
+
+
+def parity_figure(out, system, runs, folder, stem, weights="paper"):
+    """Predicted against measured for every prediction of one system: P per run (bar: its
+    68 % band), phi, J, |mu|, Theta_s per bin (bar: the measured error); held-out runs filled,
+    in-sample runs open. Writes stem.png and stem.svg; returns the runs drawn (role, key)."""
+    data = []
+    for key, r in runs.items():
+        if not key.startswith(system + "/") or r["role"] not in ("unseen", "inhomogeneous"):
+            continue
+        if status(f"{out}/{folder}/{key}.status") != "ok":
+            continue
+        d = read_prediction(f"{out}/{folder}/{key}.h5")
+        if d:
+            data.append((key, r, d))
+    if not data:
+        return []
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+    except ImportError:
+        return []
+    # held-out runs first, then by phi_bar: the legend reads in that order
+    data.sort(key=lambda t: (t[1]["role"] != "unseen", t[1]["phi"], t[0]))
+    fig, axes = plt.subplots(2, 3, figsize=(13.5, 8.6))
+    axes = axes.ravel()
+    colours = plt.get_cmap("tab10").colors
+    marks = "osD^vP*Xph"
+    for ax, (q, label, log) in zip(axes, PARITY_AXES):
+        lo, hi = np.inf, -np.inf
+        for i, (key, r, d) in enumerate(data):
+            held = r["role"] == "unseen"
+            c = colours[i % len(colours)]
+            style = dict(marker=marks[i % len(marks)], ls="none", ms=7 if q == "P" else 4.5,
+                         mec=c, mfc=c if held else "white", ecolor=c, elinewidth=0.8,
+                         capsize=2 if q == "P" else 0, alpha=0.9, zorder=3 if held else 2)
+            if q == "P":
+                x, y = np.array([d["P_meas"]]), np.array([d["P"]])
+                yerr = None
+                if "P_band" in d:
+                    yerr = np.array([[d["P"] - d["P_band"][0]], [d["P_band"][1] - d["P"]]])
+                ax.errorbar(x, y, yerr=yerr, **style)
+                vals = [x[0], y[0]] + (list(d["P_band"]) if "P_band" in d else [])
+            else:
+                x, y, e = d[q + "_meas"], d[q], d[q + "_err"]
+                ok = np.isfinite(x) & np.isfinite(y)
+                if log:
+                    ok &= (x > 0) & (y > 0)
+                    e = np.minimum(e, 0.95 * x)  # keep the bar's lower end on the log axis
+                ax.errorbar(x[ok], y[ok], xerr=e[ok], **style)
+                vals = list(x[ok]) + list(y[ok])
+            if vals:
+                lo, hi = min(lo, min(vals)), max(hi, max(vals))
+        if np.isfinite(lo) and hi > lo:
+            pad = (hi / lo) ** 0.08 if log else 0.08 * (hi - lo)
+            a, b = (lo / pad, hi * pad) if log else (lo - pad, hi + pad)
+            ax.plot([a, b], [a, b], "k--", lw=1, zorder=1)
+            ax.set_xlim(a, b)
+            ax.set_ylim(a, b)
+        if log:
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlabel("measured " + label)
+        ax.set_ylabel("predicted " + label)
+        ax.set_title(("per run (bar: 68 % band)" if q == "P" else "per bin (bar: measured error)"),
+                     fontsize=10)
+        ax.grid(alpha=0.3)
+    leg = axes[5]
+    leg.axis("off")
+    handles = []
+    for i, (key, r, d) in enumerate(data):
+        held = r["role"] == "unseen"
+        c = colours[i % len(colours)]
+        handles.append(plt.Line2D([], [], marker=marks[i % len(marks)], ls="none", ms=7, mec=c,
+                                  mfc=c if held else "white",
+                                  label=f"{key.split('/', 1)[1]} (φ̄ {r['phi']:g}, "
+                                        f"{'held out' if held else 'in-sample'})"))
+    handles.append(plt.Line2D([], [], color="k", ls="--", label="predicted = measured"))
+    leg.legend(handles=handles, loc="center", frameon=False, fontsize=10,
+               title="filled: held out; open: in the collapse")
+    fig.suptitle(f"Predicted against measured, {system} ({weights} weights)", fontsize=13)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(stem), exist_ok=True)
+    for ext in ("png", "svg"):
+        fig.savefig(f"{stem}.{ext}", dpi=110)
+    plt.close(fig)
+    return [(r["role"], key) for key, r, d in data]
 
 
 def _profile(path):
@@ -400,67 +581,126 @@ PRED_Q = ("phi", "J", "mu", "Theta_s")
 PRED_TOL = {"phi": 0.05, "J": 0.3, "mu": 0.3, "Theta_s": 0.3}
 
 
-def predictions_section(out, runs, weights="paper", weights_also=()):
-    head = ["| system | run | flow | φ̄ | status | P pred / meas | φ | J | μ | Θ_s | measured inside "
-            "the 68 % band |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    held, train, done = [], [], []
-    for key, r in runs.items():
-        if r["role"] not in ("unseen", "inhomogeneous"):
-            continue
-        st, err = prediction(out, key)
+ERR_HEAD = ("| system | run | role | flow | φ̄ | status | P pred / meas | φ RMS (abs.) | J | μ | "
+            "Θ_s | measured bins inside the 68 % band |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def error_rows(out, runs, folder="predict"):
+    """One row per prediction (held-out runs first): the errors of the report's one table."""
+    rows, done = [], []
+    keys = [k for k, r in runs.items() if r["role"] in ("unseen", "inhomogeneous")]
+    keys.sort(key=lambda k: runs[k]["role"] != "unseen")
+    for key in keys:
+        r = runs[key]
+        st, err = prediction(out, key, folder)
         sys_, run = key.split("/", 1)
-        cells = f"| {sys_} | {run} | {flow_of(r)} | {r['phi']:g} |"
+        role = "held out" if r["role"] == "unseen" else "in-sample"
+        cells = f"| {sys_} | {run} | {role} | {flow_of(r)} | {r['phi']:g} |"
         if err:
-            row = (f"{cells} ok | {fmt(err['P_ratio'])} | "
-                   + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + f" | {err['band'] or '—'} |")
-            if r["role"] == "unseen":
-                done.append((key, err))
+            rows.append(f"{cells} ok | {fmt(err['P_ratio'])} | {fmt(err['phi_abs'])} | "
+                        + " | ".join(f"{err[q]:.3g}" for q in PRED_Q[1:])
+                        + f" | {err['band'] or '—'} |")
+            done.append((key, r, err))
         else:
-            row = f"{cells} {st.replace('|', '/')} | | | | | | |"
-        (held if r["role"] == "unseen" else train).append(row)
+            rows.append(f"{cells} {st.replace('|', '/')} | | | | | | |")
+    return rows, done
+
+
+def closure_table(out, runs, systems, folder="predict"):
+    """The calibrated closure's parameters (one calibration per system and weight set: every
+    prediction of the system calibrates on the same IH points) next to the collapse's fit."""
+    lines = []
+    for s in systems:
+        found = None
+        for key, r in runs.items():
+            if key.startswith(s + "/") and r["role"] in ("unseen", "inhomogeneous"):
+                st, err = prediction(out, key, folder)
+                if err and err["closure"]:
+                    found = (key, err["closure"])
+                    break
+        if not found:
+            continue
+        col = load_json(f"{out}/collapse/{s}.json") or {}
+        weights = "master_curves_optimised_weights" if folder != "predict" else \
+            "master_curves_paper_weights"
+        fitted = col.get(weights, {})
+        lines += [f"| law | parameter | collapse ({s}) | calibrated closure | shift / collapse σ |",
+                  "|---|---|---|---|---|"]
+        for law, pars in found[1].items():
+            for name, (v, e) in pars.items():
+                c = _value_error(fitted.get(law, {}).get(name))
+                z = _z(v - c[0], c[1]) if c else float("nan")
+                # the text gives 6 digits: equal to those, the calibration left it alone
+                same = c and math.isclose(v, c[0], rel_tol=1e-5, abs_tol=1e-9) and \
+                    math.isclose(e, c[1], rel_tol=1e-2)
+                shift = "not calibrated" if same else (
+                    f"{z:+.1f}" if math.isfinite(z) else "—")
+                lines.append(f"| `{law}` | {name} | {fmt(*c) if c else '—'} | {fmt(v, e)} | "
+                             f"{shift} |")
+        lines += ["", f"(read from the output of `{folder}/{found[0]}`)", ""]
+    return lines
+
+
+def predictions_section(out, runs, weights="paper", weights_also=(), systems=()):
+    rows, done = error_rows(out, runs)
+    held = [d for d in done if d[1]["role"] == "unseen"]
+    n_held = sum(r["role"] == "unseen" for r in runs.values())
     lines = ["## Predictions from U(y) alone", "",
              "`densus-analyze predict --measured`: the profiles predicted from the imposed U(y) "
              f"alone (scaling relations of the collapse, `--weights {weights}`) against the "
-             "simulated ones "
-             "(each state point's profile averaged over its seeds, `average/`); "
-             "RMS relative error sqrt(mean(((pred − meas)/meas)²)) over the bins, and the ratio of "
-             "the predicted to the measured mean pressure.", "",
-             "### Held-out runs (never used in fit or collapse)", "",
-             "Kolmogorov runs at a φ̄ (and κ) not in the collapse, as the paper's Fig. 6, and the "
-             "two-harmonic flow `U_x = κ1 sin(2πy/Ly) + κ2 sin(4πy/Ly)`, a flow shape the paper "
-             "never tried (driven through `--profile`, predicted with `predict --table`).", ""]
-    lines += (head + held) if held else ["No held-out runs in this config."]
-    lines.append("")
-    if done:
-        mean = {q: sum(e[q] for _, e in done) / len(done) for q in PRED_Q}
-        ok = [k for k, e in done if all(e[q] <= PRED_TOL[q] for q in PRED_Q)]
-        lines += [f"Mean over the {len(done)} held-out predictions that converged: "
-                  + ", ".join(f"{q} {mean[q]:.3g}" for q in PRED_Q)
-                  + f". Within φ ≤ {PRED_TOL['phi']:g} and J, μ, Θ_s ≤ {PRED_TOL['J']:g}: "
-                  f"{len(ok)} of {len(held)} held-out runs"
+             "simulated ones (each state point's profile averaged over its seeds, `average/`). "
+             "Held-out runs were never used in fit or collapse: Kolmogorov runs at a φ̄ (and κ) "
+             "not in the collapse, as the paper's Fig. 7, and flow shapes the paper never tried "
+             "(two-harmonic, tabulated U(y)); in-sample runs are those of the collapse, for "
+             "reference.", "",
+             "Errors: φ as the RMS over the bins of φ_pred − φ_meas; J, μ, Θ_s as the RMS "
+             "relative error sqrt(mean(((pred − meas)/meas)²)); P as the ratio of the predicted "
+             "to the measured mean pressure. Last column: the fraction of measured bins whose "
+             f"value lies inside the prediction's 68 % band (nominal {BAND_NOMINAL:g}); a band "
+             "that holds every bin is marked **too wide**: it is wider than the spread of the "
+             "data about the prediction, so it overstates the uncertainty.", ""]
+    if rows:
+        lines += list(ERR_HEAD) + rows + [""]
+    else:
+        lines += ["No predictions in this config.", ""]
+    if held:
+        mean = {q: sum(e[q] for _, _, e in held) / len(held) for q in PRED_Q}
+        mean_abs = sum(e["phi_abs"] for _, _, e in held) / len(held)
+        ok = [k for k, _, e in held if all(e[q] <= PRED_TOL[q] for q in PRED_Q)]
+        lines += [f"Mean over the {len(held)} held-out predictions that converged: φ "
+                  f"{mean_abs:.3g} (abs.; relative {mean['phi']:.3g}), "
+                  + ", ".join(f"{q} {mean[q]:.3g}" for q in PRED_Q[1:])
+                  + f". Within φ ≤ {PRED_TOL['phi']:g} (relative) and J, μ, Θ_s ≤ "
+                  f"{PRED_TOL['J']:g}: {len(ok)} of {n_held} held-out runs"
                   + (f" ({', '.join(ok)})" if ok else "") + ".", ""]
-    if train:
-        lines += ["### Runs of the collapse (in-sample, for reference)", ""] + head + train + [""]
+    wide = [(k, q) for k, _, e in done for q in PRED_Q
+            if q in e["coverage"] and e["coverage"][q][1] == e["coverage"][q][2] > 0]
+    if wide:
+        lines += [f"**Bands too wide**: {len(wide)} of the bands hold every measured bin ("
+                  + ", ".join(f"{k.split('/', 1)[1]} {q}" for k, q in wide)
+                  + "); their width, not the prediction, is what these rows question.", ""]
+    for s in systems:
+        drawn = parity_figure(out, s, runs, "predict", f"{out}/report/{s}/parity", weights)
+        if drawn:
+            lines += [f"![parity {s}]({s}/parity.png)  ",
+                      f"*{s}: predicted against measured, every prediction of the table above "
+                      f"({sum(r == 'unseen' for r, _ in drawn)} held out, filled; "
+                      f"{sum(r != 'unseen' for r, _ in drawn)} in-sample, open). "
+                      f"[SVG]({s}/parity.svg)*", ""]
+    closure = closure_table(out, runs, systems)
+    if closure:
+        lines += ["### The calibrated closure", "",
+                  "The closure's master curves after the joint calibration on the IH points "
+                  "(`predict`, docs/predict.md): value ± one standard deviation from the "
+                  "calibration's covariance (scaled by its χ²/dof), next to the collapse's own "
+                  "fit. The 68 % bands are drawn from this covariance.", ""] + closure
     for w in weights_also:
-        rows, n_ok, n = [], 0, 0
-        for key, r in runs.items():
-            if r["role"] not in ("unseen", "inhomogeneous"):
-                continue
-            n += 1
-            st, err = prediction(out, key, f"predict_weights/{w}")
-            sys_, run = key.split("/", 1)
-            role = "held out" if r["role"] == "unseen" else "in-sample"
-            if err:
-                n_ok += 1
-                rows.append(f"| {sys_} | {run} | {role} | ok | {fmt(err['P_ratio'])} | "
-                            + " | ".join(f"{err[q]:.3g}" for q in PRED_Q) + " |")
-            else:
-                rows.append(f"| {sys_} | {run} | {role} | {st.replace('|', '/')} | | | | | |")
-        lines += [f"### The same runs with `--weights {w}` (the main tables: `--weights {weights}`)",
-                  "", f"{n_ok} of {n} converge (the optimised weights: report section \"Optimised "
-                  "weights\", moved where needed so that the F1b closure stays invertible).", "",
-                  "| system | run | role | status | P pred / meas | φ | J | μ | Θ_s |",
-                  "|---|---|---|---|---|---|---|---|---|"] + rows + [""]
+        rows_w, done_w = error_rows(out, runs, f"predict_weights/{w}")
+        lines += [f"### The same runs with `--weights {w}` (the main table: `--weights {weights}`)",
+                  "", f"{len(done_w)} of {len(rows_w)} converge (the optimised weights: report "
+                  "section \"Optimised weights\", moved where needed so that the F1b closure "
+                  "stays invertible).", ""] + list(ERR_HEAD) + rows_w + [""]
     return lines
 
 
@@ -611,7 +851,8 @@ def main(sm):
 
     lines += findings(out, systems, sm.params.kinds, runs)
 
-    lines += predictions_section(out, runs, sm.params.weights, list(sm.params.weights_also))
+    lines += predictions_section(out, runs, sm.params.weights, list(sm.params.weights_also),
+                                 systems)
 
     lines += seed_spread_section(out, runs)
 
