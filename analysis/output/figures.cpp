@@ -144,8 +144,9 @@ Figure figure_profiles(const ProfileResult& r, const ProfileRunInfo& info) {
   std::string window;
   if (rate > 0 && std::isfinite(rate) && info.t_end > info.t_start)
     window = "strain " + fmt(info.t_start * rate, 2) + "–" + fmt(info.t_end * rate, 2) + ", ";
-  f.title = "Profiles of " + info.source + " (" + info.flow + ", " + window +
-            std::to_string(info.n_frames) + " snapshots)";
+  // two lines: the source of a seed average names every run and would run off the figure
+  f.title = "Profiles of " + info.source + "\n" + info.flow + ", " + window +
+            std::to_string(info.n_frames) + " snapshots; simulation units a = η = ρ = 1";
   auto prof = [&](const std::string& t, const std::string& yl, const Column& c, bool logy = false) {
     Panel p;
     p.title = t;
@@ -304,11 +305,10 @@ Figure figure_collapse(const CollapseOutput& c, bool opt) {
   const double p = f2 ? f2->get("p") : 1.4, q = f2 ? f2->get("q") : 0.6;
   const double r = f3 ? f3->get("r") : 1.1, s = f1b ? f1b->get("s") : 1.0;
   const bool moved = opt && c.closure_constraint.moved;
-  f.title = std::string("Scaling relations (") + c.system + ", " +
-            (opt ? (moved ? "optimised weights, constrained to an invertible closure"
-                          : "optimised weights")
-                 : "paper's weights") +
-            "; bars: one standard error)";
+  f.title =
+      std::string("Scaling relations (") + c.system + ", " +
+      (opt ? (moved ? "optimised weights, constrained" : "optimised weights") : "paper's weights") +
+      "; bars: 1 s.e.)";
   const auto [plo, phi_hi] = range(c.points, [](const Point& pt) { return pt.phi; });
   const auto [jlo, jhi] = range(c.points, [](const Point& pt) { return pt.J; });
   // a master curve over the phi range of its own data (beyond, it is an extrapolation that a
@@ -431,11 +431,15 @@ Figure figure_quality(const CollapseOutput& c) {
     p.series.push_back(series("S", o.scan_w, o.scan_S, SeriesStyle::line, 0));
     p.series.push_back(series(differs ? "free optimum" : "optimum", {o.optimum}, {o.S_min},
                               SeriesStyle::homogeneous));
-    if (differs && S_used > 0)
+    p.series.back().point_scale = 2.2;  // one point each: large enough to find on the curve
+    if (differs && S_used > 0) {
       p.series.push_back(
           series("constrained (used)", {used}, {S_used}, SeriesStyle::inhomogeneous, 2));
+      p.series.back().point_scale = 2.2;
+    }
     p.series.push_back(series("paper (" + fmt(o.paper_value) + ")", {o.paper_value}, {o.S_paper},
                               SeriesStyle::measured));
+    p.series.back().point_scale = 2.2;
     p.vlines = {o.lo_S1, o.hi_S1};
     f.panels.push_back(p);
   }

@@ -60,11 +60,12 @@ std::string style_of(const PlotSeries& s, bool with_err) {
   const int k = s.index;
   switch (s.style) {
     case SeriesStyle::homogeneous:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps 0.9 lc rgb '#000000'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps " << 0.9 * s.point_scale
+        << " lc rgb '#000000'";
       break;
     case SeriesStyle::inhomogeneous:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt " << kPoints[k % 9]
-        << " ps 0.7 lc rgb '" << kColours[k % 10] << "'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt " << kPoints[k % 9] << " ps "
+        << 0.7 * s.point_scale << " lc rgb '" << kColours[k % 10] << "'";
       break;
     case SeriesStyle::fit:
       o << "with lines lw 2 dt " << 1 + k % 4 << " lc rgb '#000000'";
@@ -76,7 +77,8 @@ std::string style_of(const PlotSeries& s, bool with_err) {
       o << "with lines lw 1.2 dt 2 lc rgb '#2ca02c'";
       break;
     case SeriesStyle::measured:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps 0.6 lc rgb '#d62728'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps " << 0.6 * s.point_scale
+        << " lc rgb '#d62728'";
       break;
     case SeriesStyle::line:
       o << "with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '" << kColours[k % 10] << "'";

@@ -18,7 +18,8 @@ struct PlotSeries {
   std::string title;
   std::vector<double> x, y, yerr;  // yerr empty: no error bars
   SeriesStyle style = SeriesStyle::line;
-  int index = 0;  // colour/symbol index among inhomogeneous sets or lines
+  int index = 0;           // colour/symbol index among inhomogeneous sets or lines
+  double point_scale = 1;  // symbol size relative to the style's
 };
 
 struct Panel {
