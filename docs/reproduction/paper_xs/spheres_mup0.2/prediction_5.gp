@@ -1,6 +1,6 @@
 # densus-analyze figure; data in prediction_5.dat
 set encoding utf8
-set multiplot layout 2,2 title 'Prediction from the imposed flow (sinusoidal, φ̄ = 0.595)' @FT noenhanced
+set multiplot layout 2,2 title "Prediction from the imposed flow (sinusoidal, φ̄ = 0.595)\nP = 0.374 (68 % band 0.292–0.486), measured 0.469 (error -20 %)" @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -9,7 +9,7 @@ set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox maxcols 3
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
 set bmargin 4.8
-set title '(a) φ (RMS rel. error 0.017)' @FL
+set title '(a) φ (RMS error 0.0103)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'φ' @FL
 set tics @FS

@@ -1,6 +1,6 @@
 # densus-analyze figure; data in prediction_6.dat
 set encoding utf8
-set multiplot layout 2,2 title 'Prediction from the imposed flow (sinusoidal, φ̄ = 0.54)' @FT noenhanced
+set multiplot layout 2,2 title "Prediction from the imposed flow (sinusoidal, φ̄ = 0.54)\nP = 0.0563 (68 % band 0.0381–0.0817), measured 0.0489 (error 15 %)" @FT noenhanced
 reset
 set border lw 1.2
 set tics nomirror out scale 0.6
@@ -9,7 +9,7 @@ set mytics
 set key below horizontal Left reverse samplen 1.5 spacing 1.0 @FK nobox maxcols 3
 set grid xtics ytics lc rgb '#dddddd' lw 0.5
 set bmargin 4.8
-set title '(a) φ (RMS rel. error 0.023)' @FL
+set title '(a) φ (RMS error 0.0131)' @FL
 set xlabel 'y / a' @FL
 set ylabel 'φ' @FL
 set tics @FS
