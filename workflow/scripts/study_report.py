@@ -513,8 +513,10 @@ def parity_figure(out, system, runs, folder, stem, weights="paper"):
     fig.suptitle(f"Predicted against measured, {system} ({weights} weights)", fontsize=13)
     fig.tight_layout()
     os.makedirs(os.path.dirname(stem), exist_ok=True)
+    # no date and fixed element ids: a rerun on the same data writes the same files
+    plt.rcParams["svg.hashsalt"] = "densus"
     for ext in ("png", "svg"):
-        fig.savefig(f"{stem}.{ext}", dpi=110)
+        fig.savefig(f"{stem}.{ext}", dpi=110, metadata={"Date": None})
     plt.close(fig)
     return [(r["role"], key) for key, r, d in data]
 
