@@ -70,6 +70,7 @@ void add_points(Panel& p, const std::vector<Point>& pts, F f) {
   auto key = [&](int set) { return static_cast<long>(std::lround(phibar.at(set) * 200)); };
   std::map<long, PlotSeries> ih;
   PlotSeries h = series("homogeneous", {}, {}, SeriesStyle::homogeneous);
+  h.point_scale = 1.6;  // a few points among hundreds of bins: large enough to find
   for (const auto& q : pts) {
     const auto [x, y, e] = f(q);
     auto& s = q.homogeneous ? h : ih[key(q.set)];

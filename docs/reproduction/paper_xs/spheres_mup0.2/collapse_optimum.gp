@@ -23,7 +23,7 @@ plot 'collapse_optimum.dat' index 0 using 1:2:3 with yerrorbars pt 6 ps 0.7 lc r
      'collapse_optimum.dat' index 1 using 1:2:3 with yerrorbars pt 4 ps 0.7 lc rgb '#d62728' title 'IH φ̄ 0.550' noenhanced, \
      'collapse_optimum.dat' index 2 using 1:2:3 with yerrorbars pt 8 ps 0.7 lc rgb '#2ca02c' title 'IH φ̄ 0.590' noenhanced, \
      'collapse_optimum.dat' index 3 using 1:2:3 with yerrorbars pt 10 ps 0.7 lc rgb '#9467bd' title 'IH φ̄ 0.600' noenhanced, \
-     'collapse_optimum.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 4 using 1:2:3 with yerrorbars pt 7 ps 1.44 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_optimum.dat' index 5 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1a_H' noenhanced, \
      'collapse_optimum.dat' index 6 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title 'F1a_IH' noenhanced
 reset
@@ -47,7 +47,7 @@ plot 'collapse_optimum.dat' index 7 using 1:2:3 with yerrorbars pt 6 ps 0.7 lc r
      'collapse_optimum.dat' index 8 using 1:2:3 with yerrorbars pt 4 ps 0.7 lc rgb '#d62728' title 'IH φ̄ 0.550' noenhanced, \
      'collapse_optimum.dat' index 9 using 1:2:3 with yerrorbars pt 8 ps 0.7 lc rgb '#2ca02c' title 'IH φ̄ 0.590' noenhanced, \
      'collapse_optimum.dat' index 10 using 1:2:3 with yerrorbars pt 10 ps 0.7 lc rgb '#9467bd' title 'IH φ̄ 0.600' noenhanced, \
-     'collapse_optimum.dat' index 11 using 1:2:3 with yerrorbars pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 11 using 1:2:3 with yerrorbars pt 7 ps 1.44 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_optimum.dat' index 12 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F1b' noenhanced
 reset
 set border lw 1.2
@@ -72,7 +72,7 @@ plot 'collapse_optimum.dat' index 13 using 1:2:3 with yerrorbars pt 6 ps 0.7 lc 
      'collapse_optimum.dat' index 14 using 1:2:3 with yerrorbars pt 4 ps 0.7 lc rgb '#d62728' title 'IH φ̄ 0.550' noenhanced, \
      'collapse_optimum.dat' index 15 using 1:2:3 with yerrorbars pt 8 ps 0.7 lc rgb '#2ca02c' title 'IH φ̄ 0.590' noenhanced, \
      'collapse_optimum.dat' index 16 using 1:2:3 with yerrorbars pt 10 ps 0.7 lc rgb '#9467bd' title 'IH φ̄ 0.600' noenhanced, \
-     'collapse_optimum.dat' index 17 using 1:2:3 with yerrorbars pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 17 using 1:2:3 with yerrorbars pt 7 ps 1.44 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_optimum.dat' index 18 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F2' noenhanced
 reset
 set border lw 1.2
@@ -95,6 +95,6 @@ plot 'collapse_optimum.dat' index 19 using 1:2:3 with yerrorbars pt 6 ps 0.7 lc 
      'collapse_optimum.dat' index 20 using 1:2:3 with yerrorbars pt 4 ps 0.7 lc rgb '#d62728' title 'IH φ̄ 0.550' noenhanced, \
      'collapse_optimum.dat' index 21 using 1:2:3 with yerrorbars pt 8 ps 0.7 lc rgb '#2ca02c' title 'IH φ̄ 0.590' noenhanced, \
      'collapse_optimum.dat' index 22 using 1:2:3 with yerrorbars pt 10 ps 0.7 lc rgb '#9467bd' title 'IH φ̄ 0.600' noenhanced, \
-     'collapse_optimum.dat' index 23 using 1:2:3 with yerrorbars pt 7 ps 0.9 lc rgb '#000000' title 'homogeneous' noenhanced, \
+     'collapse_optimum.dat' index 23 using 1:2:3 with yerrorbars pt 7 ps 1.44 lc rgb '#000000' title 'homogeneous' noenhanced, \
      'collapse_optimum.dat' index 24 using 1:2 with lines lw 2 dt 1 lc rgb '#000000' title 'F3' noenhanced
 unset multiplot
