@@ -1,7 +1,9 @@
 # figures -> report: `densus-analyze report` draws every figure of one system (profiles, laws
 # with the inhomogeneous points, collapses with master curves, S scans, predictions); the last
 # rule writes the study's report.md around them: state points, steady-state windows, fitted
-# parameters next to the paper's, prediction errors, run times.
+# parameters next to the paper's, one table of prediction errors with the coverage of the 68 %
+# bands, a parity figure per system (report/<system>/parity.png), the calibrated closure's
+# parameters, run times.
 
 
 def _results(system):
