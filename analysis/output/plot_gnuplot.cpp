@@ -32,6 +32,19 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 const int kPoints[] = {6, 4, 8, 10, 12, 14, 1, 2, 3};
 
 std::string quote(const std::string& s) {
+  if (s.find('\n') != std::string::npos) {
+    // gnuplot breaks lines only in double-quoted strings (\n); escape what they interpret
+    std::string o = "\"";
+    for (char c : s) {
+      if (c == '\n')
+        o += "\\n";
+      else if (c == '"' || c == '\\')
+        o += std::string("\\") + c;
+      else
+        o += c;
+    }
+    return o + "\"";
+  }
   std::string o = "'";
   for (char c : s) {
     if (c == '\'')
@@ -47,11 +60,12 @@ std::string style_of(const PlotSeries& s, bool with_err) {
   const int k = s.index;
   switch (s.style) {
     case SeriesStyle::homogeneous:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps 0.9 lc rgb '#000000'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps " << 0.9 * s.point_scale
+        << " lc rgb '#000000'";
       break;
     case SeriesStyle::inhomogeneous:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt " << kPoints[k % 9]
-        << " ps 0.7 lc rgb '" << kColours[k % 10] << "'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt " << kPoints[k % 9] << " ps "
+        << 0.7 * s.point_scale << " lc rgb '" << kColours[k % 10] << "'";
       break;
     case SeriesStyle::fit:
       o << "with lines lw 2 dt " << 1 + k % 4 << " lc rgb '#000000'";
@@ -63,7 +77,8 @@ std::string style_of(const PlotSeries& s, bool with_err) {
       o << "with lines lw 1.2 dt 2 lc rgb '#2ca02c'";
       break;
     case SeriesStyle::measured:
-      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps 0.6 lc rgb '#d62728'";
+      o << (with_err ? "with yerrorbars" : "with points") << " pt 7 ps " << 0.6 * s.point_scale
+        << " lc rgb '#d62728'";
       break;
     case SeriesStyle::line:
       o << "with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '" << kColours[k % 10] << "'";
@@ -142,6 +157,8 @@ std::vector<std::string> render(const Figure& fig, const std::string& prefix) {
     if (std::isfinite(panel.xmin) && std::isfinite(panel.xmax))
       gp << "set xrange [" << format_number(panel.xmin) << ":" << format_number(panel.xmax)
          << "]\n";
+    if (std::isfinite(panel.xtics) && panel.xtics > 0 && !panel.logx)
+      gp << "set xtics " << format_number(panel.xtics) << "\n";
     if (panel.logx) gp << "set logscale x\nset format x '10^{%T}'\n";
     if (panel.logy) gp << "set logscale y\nset format y '10^{%T}'\n";
     std::ostringstream plot;
