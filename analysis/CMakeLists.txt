@@ -19,7 +19,7 @@ add_library(densus_analysis STATIC
   output/prediction_results.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(densus_analysis PUBLIC densus_h5 Eigen3::Eigen GSL::gsl
+target_link_libraries(densus_analysis PUBLIC densus_h5 densus_params Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings ZLIB::ZLIB)
 
 add_executable(densus-analyze

@@ -43,7 +43,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     COMPILE_OPTIONS "--param=inline-unit-growth=100")
 endif()
 find_package(GSL REQUIRED)
-target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 GSL::gsl
+target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 densus_params GSL::gsl
   PRIVATE densus_warnings)
 # The pair loop is the hot path: let the compiler use the host's vector units only when asked
 # (portable binaries by default).

@@ -4,7 +4,7 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is buil
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_densus MODULE NO_EXTRAS export_module.cpp export_core.cpp export_engines.cpp
-  export_io.cpp export_bodies.cpp export_kernels.cpp)
+  export_io.cpp export_bodies.cpp export_kernels.cpp export_parameters.cpp)
 target_link_libraries(_densus PRIVATE densus_engine)
 # Put the compiled module next to the pure-Python package so that PYTHONPATH=<build>/python
 # gives `import densus`.
@@ -14,4 +14,5 @@ configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py 
 configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)
 configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
 configure_file(densus/resume_check.py ${CMAKE_BINARY_DIR}/python/densus/resume_check.py COPYONLY)
+configure_file(densus/parameters.py ${CMAKE_BINARY_DIR}/python/densus/parameters.py COPYONLY)
 configure_file(densus/xdmf.py ${CMAKE_BINARY_DIR}/python/densus/xdmf.py COPYONLY)

@@ -56,7 +56,8 @@ void export_engines(py::module_& m) {
              p.validate();
              return p;
            }),
-           py::arg("k_n") = 7000.0, py::arg("k_t") = 7000.0, py::arg("mu_p") = 0.0)
+           py::arg("k_n") = ContactParams{}.k_n, py::arg("k_t") = ContactParams{}.k_t,
+           py::arg("mu_p") = ContactParams{}.mu_p)
       .def_readonly("k_n", &ContactParams::k_n)
       .def_readonly("k_t", &ContactParams::k_t)
       .def_readonly("mu_p", &ContactParams::mu_p);

@@ -170,7 +170,7 @@ void export_io(py::module_& m) {
       },
       py::arg("phi"), py::arg("n") = py::none(), py::arg("box") = py::none(),
       py::arg("aspect") = std::vector<double>{1, 1, 1}, py::arg("seed") = 1,
-      py::arg("size_ratio") = 1.4,
+      py::arg("size_ratio") = PackingParams{}.size_ratio,
       "Random overlap-free 1:size_ratio bidisperse packing (equal numbers) at volume fraction "
       "phi, with n particles in a box of the given aspect, or as many as fill `box`.");
 }

@@ -13,6 +13,7 @@ void export_engines(py::module_& m);
 void export_io(py::module_& m);
 void export_bodies(py::module_& m);
 void export_kernels(py::module_& m);
+void export_parameters(py::module_& m);
 
 PYBIND11_MODULE(_densus, m) {
   m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
@@ -33,4 +34,5 @@ PYBIND11_MODULE(_densus, m) {
   export_io(m);
   export_bodies(m);
   export_kernels(m);
+  export_parameters(m);
 }

@@ -18,6 +18,7 @@ import _bootstrap  # noqa: E402
 
 _bootstrap.ensure_densus()  # before numpy: may re-execute with the module's interpreter
 from densus import cli, scenes  # noqa: E402
+from densus import parameters as table  # noqa: E402
 
 
 def read_profile(path):
@@ -41,10 +42,10 @@ def read_profile(path):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     cli.add_common_arguments(ap, "runs/kolmogorov.h5")
-    ap.add_argument("--kappa", type=float, default=0.03, help="amplitude of U_x > 0")
+    table.add_option(ap, "kappa")
     ap.add_argument("--profile", default=None, help="file of U_x samples (tabulated flow)")
     ap.add_argument("--box", type=float, nargs=3, default=(12.0, 40.0, 12.0), metavar=("LX", "LY", "LZ"))
-    ap.add_argument("--strain", type=float, default=5.0, help="max shear rate x time > 0")
+    table.add_option(ap, "total_strain", default=5.0)
     a = ap.parse_args(argv)
     try:
         cli.apply_common_arguments(a)

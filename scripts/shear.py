@@ -18,25 +18,19 @@ import _bootstrap  # noqa: E402
 
 _bootstrap.ensure_densus()  # before numpy: may re-execute with the module's interpreter
 from densus import cli, scenes  # noqa: E402
+from densus import parameters as table  # noqa: E402
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     cli.add_common_arguments(ap, "runs/shear.h5")
-    ap.add_argument("--shear-rate", type=float, default=None,
-                    help="gammadot > 0 (St = gammadot a^2; default 0.01)")
+    table.add_option(ap, "shear_rate")
     pc = ap.add_argument_group(
         "pressure-imposed shear", "impose the particle normal stress instead of the volume: "
         "the box height follows it and --phi only sets the start (docs/pressure_control.md)")
-    pc.add_argument("--pressure", type=float, default=None,
-                    help="imposed -sigma_yy > 0 (or P with --pressure-measure pressure)")
-    pc.add_argument("--viscous-number", type=float, default=None,
-                    help="J in [1e-6, 1] with --pressure: sets the shear rate J P / eta")
-    pc.add_argument("--pressure-measure", default="normal_stress",
-                    choices=("normal_stress", "pressure"),
-                    help="the stress held at --pressure: -sigma_yy (default) or P = -tr(sigma)/3")
-    pc.add_argument("--barostat-strain", type=float, default=scenes.DEFAULT_BAROSTAT_STRAIN,
-                    help="relaxation strain of the pressure loop (default %(default)g)")
+    for name in ("pressure_target", "viscous_number_target", "pressure_measure",
+                 "barostat_strain"):
+        table.add_option(pc, name)
     size = ap.add_mutually_exclusive_group()
     size.add_argument("--n", type=int, default=None,
                       help="number of particles, or of rods with --rods (default 1000)")
@@ -44,7 +38,7 @@ def main(argv=None):
                       help="box edges; the particle number follows from phi")
     ap.add_argument("--aspect", type=float, nargs=3, default=(1.0, 1.0, 1.0),
                     help="box aspect with --n (paper: 1 5 1)")
-    ap.add_argument("--strain", type=float, default=2.0, help="total strain > 0")
+    table.add_option(ap, "total_strain", default=2.0)
     a = ap.parse_args(argv)
     if a.n is None and a.box is None:
         a.n = 1000

@@ -355,8 +355,8 @@ Figure figure_rheology(const RunReader& run) {
   if (const auto k = src.find_last_of('/'); k != std::string::npos) src = src.substr(k + 1);
   f.title = "Box averages of " + src + " (" + prm.flow() + "; dashed line: steady state starts)";
   // x: strain (the imposed shear rate, or the largest one of an inhomogeneous flow, x time)
-  double rate = prm.number("shear_rate", NAN);
-  if (!(rate > 0)) rate = prm.number("max_shear_rate", NAN);
+  double rate = prm.number(params::find("shear_rate"));
+  if (!(rate > 0)) rate = prm.number(params::find("max_shear_rate"));
   const bool by_strain = rate > 0;
   const std::string xlabel = by_strain ? "strain" : "t";
   auto strain_of = [&](const std::vector<double>& t) {

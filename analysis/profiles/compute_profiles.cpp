@@ -72,16 +72,16 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   info.source = run.filename();
   info.flow = prm.flow();
   info.homogeneous = prm.homogeneous();
-  info.shear_rate = prm.number("shear_rate", std::nan(""));
-  info.kappa = prm.number("kappa", std::nan(""));
-  info.phi_bar = prm.number("phi", std::nan(""));
-  info.mu_p = prm.number("mu_p", std::nan(""));
+  info.shear_rate = prm.number(params::find("shear_rate"));
+  info.kappa = prm.number(params::find("kappa"));
+  info.phi_bar = prm.number(params::find("phi"));
+  info.mu_p = prm.number(params::find("mu_p"));
   info.n_snapshots_in_file = run.n_snapshots();
   for (const auto& w : run.warnings()) info.notes.push_back(w);
   if (info.flow == "unknown")
     info.notes.push_back("/parameters@flow missing: treated as inhomogeneous");
-  const double eta = prm.number("eta", 1.0);
-  const double a = prm.number("radius_small", 1.0);
+  const double eta = prm.number(params::find("eta"));
+  const double a = prm.number(params::find("radius_small"));
 
   // particle set
   ParticleMode mode = opt.particles;

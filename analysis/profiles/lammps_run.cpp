@@ -9,9 +9,11 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "h5/h5.hpp"
+#include "params/parameter_table.hpp"
 #include "profiles/lammps_dump.hpp"
 
 namespace densus::analysis {
@@ -103,6 +105,9 @@ class RunWriter {
     p.set_attr("Lz", e[2]);
     p.set_attr("source", source);
     p.set_attr("source_format", "LAMMPS dump custom");
+    for (const auto& name : p.attr_names())  // the names the densus scenes write, no others
+      if (!params::lookup(name))
+        throw std::logic_error("/parameters@" + name + " is not a declared run parameter");
     const auto all = root.create_group("particles").create_group("all");
     const auto box = all.create_group("box");
     box.set_attr("dimension", std::int64_t{3});

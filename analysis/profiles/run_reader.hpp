@@ -11,16 +11,23 @@
 #include <vector>
 
 #include "h5/h5.hpp"
+#include "params/parameter_table.hpp"
 
 namespace densus::analysis {
 
-// All /parameters attributes, numeric and string, plus typed accessors with defaults.
+// All /parameters attributes, numeric and string, plus typed accessors with defaults. Read a
+// run parameter by its declaration, number(params::find("mu_p")): the name and the value
+// assumed for a file without it then come from the parameter table.
 struct RunParameters {
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> strings;
   double number(const std::string& name, double fallback) const;
   std::string string(const std::string& name, const std::string& fallback) const;
-  std::string flow() const { return string("flow", "unknown"); }
+  double number(const params::Parameter& p) const { return number(std::string(p.name), p.absent); }
+  std::string string(const params::Parameter& p) const {
+    return string(std::string(p.name), std::string(p.absent_text));
+  }
+  std::string flow() const { return string(params::find("flow")); }
   bool homogeneous() const { return flow() == "simple_shear"; }
 };
 

@@ -23,7 +23,7 @@ constexpr int kSteps = 50;  // per benchmark iteration
 
 void add_engines(Scene& s) {
   auto pairs =
-      std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.0}, 0.3);
+      std::make_shared<PairForces>(LubricationParams{}, ContactParams{}, 0.3);
   s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
   if (s.bodies.size() > 0) s.engines.push_back(std::make_shared<RigidBodyIntegrator>());
   s.choose_time_step();

@@ -10,13 +10,14 @@
 #include "core/time_step.hpp"
 #include "forces/pair_geometry.hpp"
 #include "forces/pair_law.hpp"
+#include "params/model.hpp"
 
 namespace densus {
 
 struct ContactParams {
-  double k_n = 7000.0;  // normal stiffness
-  double k_t = 7000.0;  // tangential stiffness
-  double mu_p = 0.0;    // interparticle (Coulomb) friction coefficient; 0 = frictionless
+  double k_n = model::contact_stiffness;  // normal stiffness
+  double k_t = model::contact_stiffness;  // tangential stiffness
+  double mu_p = 0.0;  // interparticle (Coulomb) friction coefficient; 0 = frictionless
 
   void validate() const {
     require_positive("k_n", k_n);

@@ -15,13 +15,14 @@
 
 #include "core/box.hpp"
 #include "core/types.hpp"
+#include "params/model.hpp"
 
 namespace densus {
 
 struct PackingParams {
-  double phi = 0.5;           // target solid volume fraction (exact volume of the spheres)
-  double radius_small = 1.0;  // a
-  double size_ratio = 1.4;    // large / small radius; equal numbers of each
+  double phi = 0.5;  // target solid volume fraction (exact volume of the spheres)
+  double radius_small = model::radius_small;  // a
+  double size_ratio = model::size_ratio;      // large / small radius; equal numbers of each
   std::uint64_t seed = 1;
   double inflate = 1e-3;        // relative inflation while packing = minimum final gap / a'
   int max_iterations = 400000;  // FIRE iterations over all stages before giving up

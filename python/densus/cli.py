@@ -4,46 +4,34 @@ import os
 import sys
 
 from . import _densus as core
-from .scenes import DEFAULT_SORT_EVERY
+from . import parameters as table
 
 
 def add_common_arguments(ap, out_default):
-    """Options every scene script has (material, particles, output, run control)."""
-    ap.add_argument("--phi", type=float, default=0.55,
-                    help="(mean) volume fraction: spheres (0, %.3f]; rods (0, 0.70], above %.2f "
-                         "started by compression under shear" % (core.MAX_PACKING_PHI,
-                                                                  core.MAX_ROD_PACKING_PHI))
-    ap.add_argument("--mu-p", type=float, default=None,
-                    help="interparticle friction >= 0 (default 0.2 for spheres, 0 for rods)")
-    ap.add_argument("--rods", action="store_true",
-                    help="rigid rods of --aspect-ratio instead of bidisperse spheres (SPEC 3.4)")
-    ap.add_argument("--aspect-ratio", type=float, default=2.0,
-                    help="rod aspect ratio with --rods: 1.5, 2, 3, ... (n_s = 2 AR - 1 spheres at spacing a)")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--no-log-term", action="store_true", help="switch the log shear lubrication off")
-    ap.add_argument("--ambient-strain", action="store_true",
-                    help="squeeze on v_n - h n.E.n (LAMMPS lubricate/poly's form); default: v_n")
-    ap.add_argument("--integrator", default="implicit", choices=("implicit", "shardlow", "explicit"),
-                    help="squeeze lubrication: implicit (default; backward Euler pair by pair), "
-                         "shardlow (exact pairwise splitting) or explicit (dt ~6x smaller)")
-    ap.add_argument("--dt", type=float, default=None, help="override the automatic time step")
+    """Options every scene script has (material, particles, output, run control). The run
+    parameters' options, defaults and help come from the parameter table (densus.parameters);
+    the others (threads, output, resume) are not recorded as run parameters."""
+    for name in ("phi_target", "mu_p", "rods", "aspect_ratio", "seed", "log_term",
+                 "ambient_strain", "integrator", "dt"):
+        table.add_option(ap, name)
     # The run length comes from --strain alone; an interval longer than the run writes the
     # first and the last step only (the last step is always written).
-    ap.add_argument("--snapshot-every", type=int, default=None,
-                    help="steps between particle snapshots (default: 0.01 strain)")
-    ap.add_argument("--observable-every", type=int, default=None,
-                    help="steps between observables (default: snapshot interval / 10, at most 0.001 strain)")
-    ap.add_argument("--checkpoint-every", type=int, default=None,
-                    help="steps between checkpoints (default: 10 snapshot intervals, at most 0.1 strain)")
+    for name in ("snapshot_every", "observable_every", "checkpoint_every"):
+        table.add_option(ap, name)
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
-    ap.add_argument("--sort-every", type=int, default=DEFAULT_SORT_EVERY,
-                    help="steps between spatial sorts of the particles in memory (speed only; "
-                         f"0 = never; default {DEFAULT_SORT_EVERY})")
+    table.add_option(ap, "sort_every")
     ap.add_argument("--out", default=out_default)
     ap.add_argument("--resume", action="store_true", help="continue from <out>.checkpoint.h5")
     ap.add_argument("--compress", action="store_true",
                     help="lossless compression (shuffle + deflate) of the per-particle series")
     ap.add_argument("--quiet", action="store_true")
+
+
+# Checked here, under their option names, against the table's ranges; the other options are
+# checked where the scene uses them (densus.scenes, the engine), so that the Python API gets
+# the same checks.
+_CHECKED_OPTIONS = ("seed", "sort_every", "snapshot_every", "observable_every",
+                    "checkpoint_every")
 
 
 def apply_common_arguments(a):
@@ -52,20 +40,14 @@ def apply_common_arguments(a):
         if not 1 <= a.threads <= MAX_THREADS:
             raise ValueError(f"--threads = {a.threads} is invalid: must be in [1, {MAX_THREADS}]")
         core.set_num_threads(a.threads)
-    if not 0 <= a.seed < 2 ** 64:
-        raise ValueError(f"--seed = {a.seed} is invalid: must be in [0, 2^64)")
+    table.check_option(a, "seed")
     warning = shared_cpu_warning(core.get_num_threads())
     if warning and not a.quiet:
         print(warning, file=sys.stderr)
     if a.mu_p is None:
         a.mu_p = 0.0 if a.rods else 0.2
-    if a.sort_every < 0:
-        raise ValueError(f"--sort-every = {a.sort_every} is invalid: must be >= 0 (steps; "
-                         "0 = never sort)")
-    for name in ("snapshot_every", "observable_every", "checkpoint_every"):
-        v = getattr(a, name)
-        if v is not None and v < 1:
-            raise ValueError(f"--{name.replace('_', '-')} = {v} is invalid: must be >= 1 (steps)")
+    for name in _CHECKED_OPTIONS[1:]:
+        table.check_option(a, name)
     check_output_path(a.out)
 
 
@@ -75,8 +57,8 @@ MAX_THREADS = 1024
 BYTES_PER_SPHERE = 3000
 PACKING_SECONDS_PER_SPHERE = 8e-5
 _SPHERE_VOLUME = 4.0 / 3.0 * 3.141592653589793
-# mean volume of the bidisperse spheres (radii 1 and 1.4 in equal numbers)
-_MEAN_SPHERE_VOLUME = _SPHERE_VOLUME * (1.0 + 1.4 ** 3) / 2.0
+# mean volume of the bidisperse spheres (radii 1 and SIZE_RATIO in equal numbers)
+_MEAN_SPHERE_VOLUME = _SPHERE_VOLUME * (1.0 + core.SIZE_RATIO ** 3) / 2.0
 
 
 def memory_available():

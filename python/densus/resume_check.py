@@ -3,19 +3,12 @@ run file records (every /parameters attribute that defines the physics or the ou
 import math
 import os
 
-# Recorded but allowed to differ on resume: the command line itself, and how long to run.
-# sort_every only changes where particles sit in memory (the physics is the same).
-_MAY_DIFFER = {"command", "total_strain", "total_steps", "engines", "checkpoint_every",
-               "sort_every"}
+from .parameters import MAY_DIFFER as _MAY_DIFFER
+from .parameters import OPTIONS as _OPTIONS
 
-
-_OPTIONS = {"flow": "scene script", "phi_target": "--phi", "mu_p": "--mu-p",
-            "shear_rate": "--shear-rate", "kappa": "--kappa", "seed": "--seed",
-            "rods": "--rods", "aspect_ratio": "--aspect-ratio", "log_term": "--no-log-term",
-            "Lx": "--n/--box", "Ly": "--n/--box", "Lz": "--n/--box", "dt": "--dt",
-            "snapshot_every": "--snapshot-every", "observable_every": "--observable-every",
-            "pressure_target": "--pressure", "viscous_number_target": "--viscous-number",
-            "pressure_measure": "--pressure-measure", "barostat_strain": "--barostat-strain"}
+# Which parameters --resume may change (the command line, how long to run, how often to
+# checkpoint, where particles sit in memory) and the options that set the others, for the
+# message, come from the parameter table (densus.parameters).
 
 
 def _same(a, b):

@@ -8,6 +8,7 @@ import os
 import sys
 
 from . import _densus as core
+from . import parameters as table
 from .progress import Progress
 
 
@@ -45,7 +46,7 @@ def _number(name, value):
            "a number")
 
 
-FLOWS = ("simple_shear", "sinusoidal", "tabulated")
+FLOWS = table.choices("flow")
 
 
 def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
@@ -59,17 +60,20 @@ def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
     raise ValueError(f"flow = {name!r} is invalid: must be one of {', '.join(FLOWS)}")
 
 
-INTEGRATORS = ("implicit", "shardlow", "explicit")
-DEFAULT_INTEGRATOR = "implicit"
+INTEGRATORS = table.choices("integrator")
+DEFAULT_INTEGRATOR = table.default("integrator")
 # Steps between spatial sorts of the particles (Scene.sort_every; LAMMPS' atom_modify sort
 # default): keeps neighbours close in memory over long runs. Run files are in id order.
-DEFAULT_SORT_EVERY = 1000
+DEFAULT_SORT_EVERY = table.default("sort_every")
 
 # Relaxation strain of the pressure loop: at least 4x the strain over which the suspension's
 # stress answers a change of phi (~0.1-0.25 near jamming), so that the loop does not ring
 # (docs/pressure_control.md).
-DEFAULT_BAROSTAT_STRAIN = 1.0
-PRESSURE_MEASURES = ("normal_stress", "pressure")
+DEFAULT_BAROSTAT_STRAIN = table.default("barostat_strain")
+PRESSURE_MEASURES = table.choices("pressure_measure")
+# The model constants of the Python API (k_n = k_t: the engine's contact stiffness).
+K_N = K_T = core.CONTACT_STIFFNESS
+H_C, H_OUT, SKIN = (table.default(k) for k in ("h_c", "h_out", "skin"))
 
 
 def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
@@ -80,11 +84,9 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
     (backward Euler by pairwise Gauss-Seidel, LubricationSplitting), "shardlow" (exact
     pairwise splitting) or "explicit" (velocity Verlet on every force; dt ~6x smaller)."""
-    _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
-           "a finite number >= 0")
-    _check("integrator", integrator, integrator in INTEGRATORS, "one of " + ", ".join(INTEGRATORS))
-    _check("sort_every", sort_every, isinstance(sort_every, int) and sort_every >= 0,
-           "an integer >= 0 (steps; 0 = never sort)")
+    table.check("mu_p", mu_p)
+    table.check("integrator", integrator)
+    table.check("sort_every", sort_every)
     scene = core.Scene(packing.box, flow)
     scene.sort_every = sort_every
     rods = isinstance(packing, core.RodPacking)
@@ -122,7 +124,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     parameters = dict(
         flow=flow.name, phi=float(packing.phi), mu_p=float(mu_p), k_n=float(k_n),
         k_t=float(k_t), h_c=float(h_c), h_out=float(h_out), log_term=bool(log_term),
-        Lx=lx, Ly=ly, Lz=lz, radius_small=1.0, radius_large=1.4, skin=float(skin),
+        Lx=lx, Ly=ly, Lz=lz, radius_small=core.RADIUS_SMALL,
+        radius_large=core.RADIUS_SMALL * core.SIZE_RATIO, skin=float(skin),
         dt_limit_contact=limits.contact, dt_limit_lubrication=limits.lubrication,
         dt_limit_drag=limits.drag, dt_limiting=limits.limiting,
         packing_min_gap=float(packing.min_gap), max_shear_rate=flow.max_shear_rate,
@@ -132,12 +135,12 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     if rods:
         parameters.update(rods=True, aspect_ratio=float(packing.shape.aspect_ratio),
                           n_s=int(packing.shape.n_s), spacing=float(packing.shape.spacing),
-                          n_bodies=len(scene.bodies), radius_large=1.0)
+                          n_bodies=len(scene.bodies), radius_large=core.RADIUS_SMALL)
     return scene, pairs, parameters
 
 
 def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
-                log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, skin=0.3,
+                log_term=True, k_n=K_N, k_t=K_T, h_c=H_C, h_out=H_OUT, skin=SKIN,
                 dt=None, packing=None, rods=False, aspect_ratio=2.0,
                 integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
                 sort_every=DEFAULT_SORT_EVERY, pressure=None, viscous_number=None,
@@ -162,7 +165,7 @@ def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 
                                 barostat_strain, k_n)
     if control is not None:
         shear_rate = control["shear_rate"]
-    _finite_positive("shear_rate", shear_rate)
+    table.check("shear_rate", shear_rate)
     _max_rate("shear_rate", shear_rate, shear_rate)
     _number("phi", phi)
     if packing is None and rods and phi > core.MAX_ROD_PACKING_PHI:
@@ -189,7 +192,7 @@ def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 
                           viscous_number_target=float(control["viscous_number"]),
                           barostat_strain=float(barostat_strain),
                           barostat_stiffness=float(control["stiffness"]))
-    return scene, pairs, parameters
+    return scene, pairs, table.record(parameters)
 
 
 # The contacts stay stiff (overlap ~ P a / k_n, SPEC §1's hard-sphere limit) up to this
@@ -197,8 +200,8 @@ def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 
 MAX_PRESSURE_OVER_KN = 0.05
 # J below this needs more than 1e6 time units per strain unit at P ~ 1 and is jammed for
 # every practical purpose; J above 1 is the dilute, inertia-free limit of no interest here.
-VISCOUS_NUMBER_RANGE = (1e-6, 1.0)
-MAX_BAROSTAT_STRAIN = 1000.0
+VISCOUS_NUMBER_RANGE = table.declared("viscous_number_target")["range"][:2]
+MAX_BAROSTAT_STRAIN = table.declared("barostat_strain")["range"][1]
 
 
 def _pressure_control(pressure, viscous_number, shear_rate, measure, barostat_strain, k_n):
@@ -212,37 +215,30 @@ def _pressure_control(pressure, viscous_number, shear_rate, measure, barostat_st
            and 0 < pressure <= MAX_PRESSURE_OVER_KN * k_n,
            f"in (0, {MAX_PRESSURE_OVER_KN * k_n:g}] (at most {MAX_PRESSURE_OVER_KN:g} k_n / a, "
            "so that overlaps ~ P a / k_n stay small)")
-    _check("pressure_measure", measure, measure in PRESSURE_MEASURES,
-           "one of " + ", ".join(PRESSURE_MEASURES))
-    _check("barostat_strain", barostat_strain,
-           isinstance(barostat_strain, (int, float)) and math.isfinite(barostat_strain) and
-           0 < barostat_strain <= MAX_BAROSTAT_STRAIN,
-           f"in (0, {MAX_BAROSTAT_STRAIN:g}] (strain units)")
+    table.check("pressure_measure", measure)
+    table.check("barostat_strain", barostat_strain)
     eta = 1.0
     if viscous_number is not None:
-        lo, hi = VISCOUS_NUMBER_RANGE
-        _check("viscous_number", viscous_number,
-               isinstance(viscous_number, (int, float)) and math.isfinite(viscous_number) and
-               lo <= viscous_number <= hi, f"in [{lo:g}, {hi:g}] (J = eta gammadot / P)")
+        table.check("viscous_number_target", viscous_number, "viscous_number")
         if shear_rate is not None:
             raise ValueError("give shear_rate or viscous_number with pressure, not both "
                              "(J = eta gammadot / P sets the shear rate)")
         shear_rate = viscous_number * pressure / eta
-    _finite_positive("shear_rate", shear_rate)
+    table.check("shear_rate", shear_rate)
     j = eta * shear_rate / pressure
     return dict(pressure=float(pressure), shear_rate=float(shear_rate), viscous_number=j,
                 stiffness=core.PressureControl.stiffness_at(j))
 
 
-def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k_t=7000.0,
-                     h_c=1e-3, h_out=0.5, skin=0.3, dt=None, profile=None, packing=None,
+def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=K_N, k_t=K_T,
+                     h_c=H_C, h_out=H_OUT, skin=SKIN, dt=None, profile=None, packing=None,
                      rods=False, aspect_ratio=2.0, integrator=DEFAULT_INTEGRATOR,
                      ambient_strain=False, sort_every=DEFAULT_SORT_EVERY):
     """Spheres (or, rods=True, rigid rods of aspect_ratio) in the sinusoidal flow
     U_x = kappa sin(2 pi y / Ly) (fixed periodic box), or in a tabulated periodic profile
     (`profile`: U_x samples at y_k = k Ly / n)."""
     if profile is None:
-        _finite_positive("kappa", kappa)
+        table.check("kappa", kappa)
     _number("phi", phi)
     if packing is None and rods and phi > core.MAX_ROD_PACKING_PHI:
         packing = dense_packing(phi, mu_p, rods=True, box=box, seed=seed,
@@ -260,7 +256,7 @@ def kolmogorov_scene(phi, mu_p, kappa, box, seed=1, log_term=True, k_n=7000.0, k
                                            skin, dt, integrator, ambient_strain, sort_every)
     parameters.update(shear_rate=0.0, kappa=float(kappa or 0.0), phi_target=float(phi),
                       seed=int(seed))
-    return scene, pairs, parameters
+    return scene, pairs, table.record(parameters)
 
 
 # Dense starts (rods above MAX_ROD_PACKING_PHI): pack this far below the packer's limit, then
@@ -277,8 +273,8 @@ def compression_strain_per_phi(aspect_ratio):
 
 
 def dense_packing(phi, mu_p, rods, n=None, box=None, aspect=(1.0, 1.0, 1.0), seed=1,
-                  aspect_ratio=2.0, log_term=True, k_n=7000.0, k_t=7000.0, h_c=1e-3,
-                  h_out=0.5, skin=0.3, integrator=DEFAULT_INTEGRATOR, shear_rate=0.01):
+                  aspect_ratio=2.0, log_term=True, k_n=K_N, k_t=K_T, h_c=H_C,
+                  h_out=H_OUT, skin=SKIN, integrator=DEFAULT_INTEGRATOR, shear_rate=0.01):
     """A packing at phi beyond the packer's reach: the packer's densest start in a box taller
     by phi / phi_start, sheared and compressed affinely (core.compress_to) to the box that
     holds phi (given box or n and aspect, as for the packer). Returns a Packing or

@@ -18,8 +18,11 @@ from .runner import engine, engine_of
 from .forces import Lubrication, StokesDrag
 from .yade_io import omega
 
+# densus' contact stiffness (k_n = k_t), so that the YADE scene is the densus one.
+K_N = K_T = densus.CONTACT_STIFFNESS
 
-def materials(O, radii, k_n=7000.0, k_t=7000.0, mu_p=0.2, rho=1.0):
+
+def materials(O, radii, k_n=K_N, k_t=K_T, mu_p=0.2, rho=1.0):
     """One FrictMat per radius (see the module doc); returns {radius: material id}."""
     from yade.wrapper import FrictMat
     ids = {}
@@ -84,7 +87,7 @@ def yade_engines(O, densus_runner, extra=()):
 
 
 def build(phi=0.55, n=500, mu_p=0.2, shear_rate=0.01, kappa=None, box=None, aspect=(1, 1, 1),
-          seed=1, log_term=False, k_n=7000.0, k_t=7000.0, eta=1.0, rho=1.0, dt=2e-4,
+          seed=1, log_term=False, k_n=K_N, k_t=K_T, eta=1.0, rho=1.0, dt=2e-4,
           rods=False, aspect_ratio=2.0, n_rods=None, hydro=True, gather="c", O=None):
     """Builds the scene in O: periodic cell, spheres (or rods), materials, engines.
 

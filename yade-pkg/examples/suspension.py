@@ -100,9 +100,10 @@ def main():
     edges = O.cell.hSize
     nb = len([b for b in O.bodies if b.isClump])
     params = dict(flow=flow.name, phi=o["phi"], phi_target=o["phi"], mu_p=o["mu_p"],
-                  k_n=7000.0, k_t=7000.0, h_c=1e-3, h_out=0.5, log_term=o["log_term"],
+                  k_n=suspension.K_N, k_t=suspension.K_T, h_c=1e-3, h_out=0.5,
+                  log_term=o["log_term"],
                   Lx=edges[0, 0], Ly=edges[1, 1], Lz=edges[2, 2], radius_small=1.0,
-                  radius_large=1.0 if o["rods"] else 1.4, dt_limiting="user",
+                  radius_large=1.0 if o["rods"] else dy.densus.SIZE_RATIO, dt_limiting="user",
                   max_shear_rate=rate, seed=o["seed"],
                   shear_rate=o["shear_rate"] if o["flow"] == "shear" else 0.0,
                   kappa=o["kappa"] if o["flow"] == "sinusoidal" else 0.0,
@@ -120,7 +121,7 @@ def main():
     n = len(forces.spheres.snapshot().ids)
     print(f"YADE + densus: {n} spheres ({nb} clumps), box {edges[0, 0]:.3g} x {edges[1, 1]:.3g}"
           f" x {edges[2, 2]:.3g}, {flow.name}, max shear rate {rate}, dt {O.dt}, "
-          f"{steps} steps, St = {rate * 1.4 ** 2:.2e}", flush=True)
+          f"{steps} steps, St = {rate * dy.densus.SIZE_RATIO ** 2:.2e}", flush=True)
     t0, c0 = time.time(), time.process_time()
     chunk = max(1, steps // 10)
     done = 0
