@@ -190,3 +190,24 @@ def test_file_format_table_is_current():
         text = f.read()
     assert text == parameters_table.updated(text), \
         "docs/FILE_FORMAT.md: rerun /usr/bin/python3 tools/parameters_table.py"
+
+
+# Python API arguments that are recorded under another name.
+_API_NAMES = {"phi": "phi_target", "pressure": "pressure_target",
+              "viscous_number": "viscous_number_target"}
+
+
+@pytest.mark.parametrize("function", [scenes.shear_scene, scenes.kolmogorov_scene,
+                                      scenes.dense_packing])
+def test_api_defaults_are_the_table_defaults(function):
+    import inspect
+    checked = 0
+    for arg, p in inspect.signature(function).parameters.items():
+        name = _API_NAMES.get(arg, arg)
+        if p.default is inspect.Parameter.empty or name not in parameters.TABLE:
+            continue
+        if name == "shear_rate" and function is scenes.dense_packing:
+            continue  # the compression's own rate, not a run's
+        assert p.default == parameters.default(name), (function.__name__, arg)
+        checked += 1
+    assert checked >= 8
