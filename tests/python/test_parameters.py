@@ -92,14 +92,14 @@ def test_engine_constants_are_the_table_defaults():
                                         densus.RADIUS_SMALL * densus.SIZE_RATIO]
 
 
-def _parser(script):
+def _parser():
     ap = argparse.ArgumentParser()
     cli.add_common_arguments(ap, "x.h5")
     return ap
 
 
 def test_common_options_follow_from_the_table():
-    ap = _parser("shear")
+    ap = _parser()
     actions = {a.option_strings[0]: a for a in ap._actions if a.option_strings}
     for p in densus.RUN_PARAMETERS:
         if "common" not in p["scripts"].split():
@@ -134,9 +134,9 @@ def test_script_options_follow_from_the_table(script):
 
 def test_range_checks_use_the_table_wording():
     with pytest.raises(ValueError, match=r"^--sort-every = -1 is invalid: must be >= 0 "):
-        cli.apply_common_arguments(_parser("shear").parse_args(["--sort-every", "-1"]))
+        cli.apply_common_arguments(_parser().parse_args(["--sort-every", "-1"]))
     with pytest.raises(ValueError, match=r"^--seed = -1 is invalid: must be in \[0, 2\^64\)$"):
-        cli.apply_common_arguments(_parser("shear").parse_args(["--seed", "-1"]))
+        cli.apply_common_arguments(_parser().parse_args(["--seed", "-1"]))
     with pytest.raises(ValueError, match=r"^barostat_strain = 0 is invalid: must be in \(0, "
                                          r"1000\] \(strain units\)$"):
         scenes.shear_scene(phi=0.3, mu_p=0.2, n=20, pressure=1.0, viscous_number=0.01,
