@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -14,6 +15,7 @@
 #include "predict/closure_check.hpp"
 #include "predict/predict.hpp"
 #include "predict/predict_bands.hpp"
+#include "predict_closure_options.hpp"
 #include "profiles/profile_io.hpp"
 
 namespace {
@@ -28,6 +30,9 @@ struct PredictArgs {
   std::string calibrate = "yes", closure_table;
   std::string calibration_weights =
       densus::analysis::calibration_weighting_name(densus::analysis::kDefaultCalibrationWeighting);
+  double phi_JIH = std::nan("");    // F1b's and F3's jamming point fixed (NaN: the collapse's)
+  double xi = 0;                    // cooperativity length of the nonlocal Theta_s (0: local)
+  std::vector<std::string> xi_fit;  // training IH profiles: xi fitted on them instead
   bool probe = false;  // only solve (no bands, no output, no warnings): see coarser_bins_note
 };
 
@@ -83,10 +88,10 @@ double run_predict(const PredictArgs& a) {
   const System sys = col.system == "rods" ? System::rods : System::spheres;
   // optimum: the optimised weights under the F1b closure's invertibility (what collapse puts
   // in laws_optimum); optimum-free: the relations' own optima, where the constraint moved them
-  const auto& fitted = a.weights == "paper" ? col.laws_paper
-                       : a.weights == "optimum" || col.laws_optimum_free.empty()
-                           ? col.laws_optimum
-                           : col.laws_optimum_free;
+  auto fitted = a.weights == "paper"                                      ? col.laws_paper
+                : a.weights == "optimum" || col.laws_optimum_free.empty() ? col.laws_optimum
+                                                                          : col.laws_optimum_free;
+  if (std::isfinite(a.phi_JIH)) densus::cli::fix_jamming_point(fitted, a.phi_JIH, col.points);
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
@@ -212,6 +217,8 @@ double run_predict(const PredictArgs& a) {
     out.flow = "sinusoidal";
   }
   in.ly = ly;
+  in.xi = a.xi;
+  if (a.xi > 0) out.xi_source = "--xi";
   out.phi_bar = phi_bar;
   out.kappa = kappa;
   // The closure from the collapse fits as they are, or calibrated on the IH points; solved,
@@ -262,6 +269,11 @@ double run_predict(const PredictArgs& a) {
     at.check = closure_interval_check(cl, col.points, col.phi_JH);
     at.start = a.start;
     cl.restrict_to_data(data_range(col.points).phi_lo, in.phi_bar);
+    if (!a.xi_fit.empty()) {
+      const auto fit = densus::cli::fit_xi(cl, a.xi_fit, a.phi == "overlap");
+      in.xi = fit.xi;
+      out.xi_source = densus::cli::xi_fit_note(fit, a.xi_fit.size());
+    }
     at.scatter = closure_scatter(cl, col.points);
     {  // how far the closure misses its own IH data: the scatter the prediction inherits
       const auto cf = closure_fit(cl, col.points);
@@ -371,6 +383,7 @@ double run_predict(const PredictArgs& a) {
   }
   for (const auto& l : at.notes) notes.push_back(l);
   out.result = at.result;
+  out.xi = in.xi;
   out.start = at.start;
   out.closure_rms_lnJ = at.cons;
   out.closure_n = at.n_cons;
@@ -527,6 +540,17 @@ void setup_predict(CLI::App& app) {
       ->check(CLI::IsMember(densus::analysis::calibration_weighting_names()));
   sub->add_option("--closure-table", args->closure_table,
                   "also write the closure J, mu, Theta_s(phi) on the solver's phi range (CSV)");
+  sub->add_option("--phi-JIH", args->phi_JIH,
+                  "fix phi_J^IH of F1b and F3 at this value in the closure and its calibration "
+                  "(default: the collapse's, kept above the densest IH bin by the calibration)")
+      ->check(number_in(0.5, 0.74, false, true, "0.5 <= phi_J^IH < 0.74"));
+  sub->add_option("--xi", args->xi,
+                  "cooperativity length of the nonlocal Theta_s closure, Theta_s - xi^2 "
+                  "Theta_s'' = Theta_s^local (units of a; default 0: the paper's local closure)")
+      ->check(number_in(0, 1e6, false, false, "0 <= xi <= 1e6 (units of a; at most Ly)"));
+  sub->add_option("--xi-fit", args->xi_fit,
+                  "fit xi on these inhomogeneous profiles (the training runs) instead of --xi")
+      ->excludes("--xi");
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
                 "predict even when master-curve parameters are not constrained by the data");
   sub->add_option("-o,--output", args->output, "output prefix (default: prediction)");

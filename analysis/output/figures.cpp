@@ -319,9 +319,11 @@ Figure figure_prediction(const PredictionOutput& pr) {
   const bool bands = bd.n_ok >= 2 && bd.phi_lo.size() == r.y.size();
   auto panel = [&](const std::string& t, const std::string& yl, const std::vector<double>& pred,
                    const std::vector<double>& meas, const std::vector<double>& err, bool logy,
-                   double rms, const std::vector<double>& lo, const std::vector<double>& hi) {
+                   double rms, const std::vector<double>& lo, const std::vector<double>& hi,
+                   const char* kind = "rel.") {
     Panel p;
-    p.title = t + (pr.has_measured ? " (RMS rel. error " + fmt(rms, 2) + ")" : "");
+    p.title =
+        t + (pr.has_measured ? " (RMS " + std::string(kind) + " error " + fmt(rms, 2) + ")" : "");
     p.xlabel = "y / a";
     p.ylabel = yl;
     p.logy = logy;
@@ -334,8 +336,9 @@ Figure figure_prediction(const PredictionOutput& pr) {
     }
     return p;
   };
-  f.panels.push_back(
-      panel("(a) φ", "φ", r.phi, pr.m_phi, pr.m_phi_err, false, pr.rms_phi, bd.phi_lo, bd.phi_hi));
+  // phi varies by a few per cent across a run: its relative error says little, the absolute does
+  f.panels.push_back(panel("(a) φ", "φ", r.phi, pr.m_phi, pr.m_phi_err, false, pr.rms_abs_phi,
+                           bd.phi_lo, bd.phi_hi, "abs."));
   f.panels.push_back(
       panel("(b) J", "J", r.J, pr.m_J, pr.m_J_err, true, pr.rms_J, bd.J_lo, bd.J_hi));
   f.panels.push_back(

@@ -70,6 +70,8 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
     bg.write("Theta_s_hi", b.theta_hi.data(), {n});
   }
   if (!p.calibration_weights.empty()) root.set_attr("calibration_weights", p.calibration_weights);
+  root.set_attr("xi", p.xi);
+  root.set_attr("xi_source", p.xi_source);
   if (!p.closure_check.empty()) {  // closure/data per phi interval, one row per interval
     const auto cg = root.create_group("closure_check");
     const hsize_t m = p.closure_check.size();
@@ -175,6 +177,8 @@ PredictionOutput read_prediction_h5(const std::string& filename) {
     b.theta_lo = get(bg, "Theta_s_lo");
     b.theta_hi = get(bg, "Theta_s_hi");
   }
+  if (root.has_attr("xi")) p.xi = root.attr_double("xi");
+  if (root.has_attr("xi_source")) p.xi_source = root.attr_string("xi_source");
   p.has_measured = root.attr_int("has_measured") != 0;
   if (p.has_measured) {
     const auto m = root.open_group("measured");
@@ -234,7 +238,12 @@ std::string prediction_text(const PredictionOutput& p) {
     << r.continuation_steps << " continuation steps, start " << p.start
     << "), net drag = " << format_number(r.net_drag) << "\n"
     << "  momentum balance: l_d = " << format_number(p.drag_length) << " (" << p.drag_length_source
-    << ")\n";
+    << ")\n"
+    << "  Theta_s closure: "
+    << (p.xi > 0 ? "nonlocal, Theta_s - xi^2 Theta_s'' = Theta_s^local, xi = " +
+                       format_number(p.xi) + " a"
+                 : std::string("local (xi = 0)"))
+    << (p.xi_source.empty() ? "" : " (" + p.xi_source + ")") << "\n";
   if (p.closure_n > 0)
     s << "  closure (" << p.root_rule << " root of F2) against its own " << p.closure_n
       << " IH points: RMS |ln(J_closure/J)| = " << format_number(p.closure_rms_lnJ) << "\n";
@@ -261,9 +270,9 @@ std::string prediction_text(const PredictionOutput& p) {
   if (p.has_measured) {
     s << "  against " << p.measured_source << " (measured P = " << format_number(p.measured_P)
       << ", P error " << format_number(100 * (r.P / p.measured_P - 1))
-      << " %): RMS absolute error phi " << format_number(p.rms_abs_phi)
-      << "; RMS relative error phi " << format_number(p.rms_phi) << ", J " << format_number(p.rms_J)
-      << ", mu " << format_number(p.rms_mu) << ", Theta_s " << format_number(p.rms_theta) << "\n";
+      << " %): RMS absolute error phi " << format_number(p.rms_abs_phi) << "; RMS relative error J "
+      << format_number(p.rms_J) << ", mu " << format_number(p.rms_mu) << ", Theta_s "
+      << format_number(p.rms_theta) << "\n";
     if (b.n_ok >= 2)
       s << "  measured bins inside the band (fraction of values; nominal 0.68): phi "
         << inside(b.phi_lo, b.phi_hi, p.m_phi, p.m_phi_err) << ", J "

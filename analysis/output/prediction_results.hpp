@@ -36,6 +36,10 @@ struct PredictionOutput {
   // the measured points per phi interval (closure_check.hpp), /closure_check in the file
   std::string calibration_weights;
   std::vector<IntervalCheck> closure_check;
+  // Theta_s closure: local (xi = 0) or nonlocal with cooperativity length xi (nonlocal.hpp),
+  // and where xi came from (--xi, or the fit on the training runs with its error)
+  double xi = 0;
+  std::string xi_source;
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);

@@ -110,8 +110,9 @@ std::string write_report(const ReportInputs& in) {
   }
   if (!in.predictions.empty()) {
     s << "## 4. Predictions from the imposed flow\n\n"
-         "RMS relative error sqrt(mean(((pred - meas)/meas)^2)) over the bins, mu as |mu|.\n\n"
-         "| run | flow | phi_bar | P predicted | P measured | max residual | phi | J | mu | "
+         "phi: RMS absolute error over the bins; J, mu (as |mu|), Theta_s: RMS relative error "
+         "sqrt(mean(((pred - meas)/meas)^2)).\n\n"
+         "| run | flow | phi_bar | P predicted | P measured | max residual | phi (abs.) | J | mu | "
          "Theta_s |\n|---|---|---|---|---|---|---|---|---|---|\n";
     std::vector<PredictionOutput> ps;
     for (const auto& f : in.predictions) ps.push_back(read_prediction_h5(f));
@@ -120,7 +121,7 @@ std::string write_report(const ReportInputs& in) {
         << " | " << num(p.phi_bar) << " | " << num(p.result.P) << " | "
         << (p.has_measured ? num(p.measured_P) : "") << " | " << num(p.result.residual) << " | ";
       if (p.has_measured)
-        s << num(p.rms_phi) << " | " << num(p.rms_J) << " | " << num(p.rms_mu) << " | "
+        s << num(p.rms_abs_phi) << " | " << num(p.rms_J) << " | " << num(p.rms_mu) << " | "
           << num(p.rms_theta) << " |\n";
       else
         s << " | | | |\n";

@@ -8,12 +8,29 @@
 
 #include "core/error.hpp"
 #include "core/text_io.hpp"
+#include "predict/nonlocal.hpp"
 
 namespace densus::analysis {
 
 bool state_of(const BalanceSystem& s, double z, double& phi, double& J, double& mu, double& th) {
   phi = s.cl->phi_min() + (s.cl->phi_max() - s.cl->phi_min()) / (1 + std::exp(-z));
   return s.cl->eval(phi, J, mu, th);
+}
+
+bool bin_states(const BalanceSystem& s, const double* x, std::vector<double>& phi,
+                std::vector<double>& J, std::vector<double>& mu, std::vector<double>& th) {
+  const std::size_t n = s.n;
+  phi.assign(n, 0.0);
+  J.assign(n, 0.0);
+  mu.assign(n, 0.0);
+  th.assign(n, 0.0);
+  bool ok = true;
+  for (std::size_t l = 0; l < n; ++l)
+    if (!state_of(s, x[l], phi[l], J[l], mu[l], th[l])) ok = false;
+  if (ok && !s.kernel.empty())
+    ok = nonlocal_states(s.kernel, s.cl->f1b_s(), s.cl->f3_r(), J, mu, th);
+  if (!ok) J.assign(n, 0.0), mu.assign(n, 0.0);
+  return ok;
 }
 
 std::vector<double> faces_of(const PredictInput& in) {
@@ -32,16 +49,11 @@ bool residuals(const BalanceSystem& s, const double* x, double* R, std::vector<d
   const auto& in = *s.in;
   // x[n+1] = c + 1: keeps the finite-difference step (relative to |x|) from vanishing at c = 0
   const double dy = in.ly / static_cast<double>(n), P = std::exp(x[n]), c = x[n + 1] - 1;
-  std::vector<double> phi(n), Js(n), ms(n);
-  bool ok = true;
+  std::vector<double> phi, Js, ms, th;
+  const bool ok = bin_states(s, x, phi, Js, ms, th);
   for (std::size_t l = 0; l < n; ++l) {
-    double J, mu, th;
-    if (!state_of(s, x[l], phi[l], J, mu, th)) {
-      ok = false;
-      J = mu = 0;
-    }
-    Js[l] = s.sign[l] * J;
-    ms[l] = s.sign[l] * mu;
+    Js[l] *= s.sign[l];
+    ms[l] *= s.sign[l];
   }
   double cum = 0, mean_phi = 0;
   for (std::size_t l = 0; l < n; ++l) {  // balance at the face l + 1/2

@@ -15,8 +15,14 @@ struct BalanceSystem {
   const Closure* cl;
   std::vector<double> sign, U_face;
   std::size_t n;
-  double lambda = 1;  // continuation factor on the stress-gradient term
+  double lambda = 1;                // continuation factor on the stress-gradient term
+  std::vector<double> kernel = {};  // nonlocal Theta_s (nonlocal.hpp); empty: the local closure
 };
+
+// All bins' states from x: the closure's at each bin's phi, made nonlocal where sys.kernel is
+// set; false where the closure has no answer.
+bool bin_states(const BalanceSystem& s, const double* x, std::vector<double>& phi,
+                std::vector<double>& J, std::vector<double>& mu, std::vector<double>& th);
 
 // A bin's state from its solver coordinate z: phi = phi_min + (phi_max - phi_min)/(1 + e^-z);
 // false where the closure has no answer.

@@ -58,6 +58,10 @@ class Closure {
     off_[0] = dlnJ, off_[1] = dlnmu, off_[2] = dlntheta;
   }
   bool largest_root() const { return largest_root_; }
+  // The exponents of Theta_s in F1b (s) and of mu in F3 (r): how J and mu follow a Theta_s
+  // other than the closure's at fixed phi (the nonlocal closure, nonlocal.hpp).
+  double f1b_s() const { return f1b_.get("s"); }
+  double f3_r() const { return f3_.get("r"); }
 
  private:
   bool solve(bool use_f1a, double phi, double& j, double& m, double& t) const;

@@ -155,6 +155,8 @@ CalibrationResult calibrate_closure(const std::vector<LawFit>& laws, const std::
       if (l.name == "F2" && (i == 1 || i == 3) && l.value[i] == l.value[2]) continue;
       Param p{k, i};
       p.jam = l.name != "F2" && i == 2;
+      // a jamming point the user fixed (collapse or predict --phi-JIH) stays where it was put
+      if (p.jam && jamming_point_fixed(l)) continue;
       if (l.name == "F2" && i > 0 && use_f1b && std::isfinite(slope_min)) {
         const double e = i < l.error.size() ? l.error[i] : std::nan("");
         const double sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));

@@ -12,13 +12,44 @@
 #include "core/text_io.hpp"
 #include "predict/balance_system.hpp"
 #include "predict/diagnosis.hpp"
+#include "predict/nonlocal.hpp"
 
 namespace densus::analysis {
+
+namespace {
+// From the local solution in x to the nonlocal one at in.xi: the cooperativity length is
+// raised from 0 in adaptive steps, each solved from the previous state (Theta_s spreading
+// into the quiet bins moves their phi towards jamming, far from the local state at once).
+int nonlocal_continuation(BalanceSystem& sys, std::vector<double>& x, const PredictInput& in,
+                          std::size_t& it, std::size_t& restarts, std::size_t& steps) {
+  const double dy = in.ly / static_cast<double>(sys.n);
+  double nu = 0, h = 1;
+  int st = GSL_SUCCESS;
+  while (nu < 1 && it < in.max_iterations) {
+    const std::vector<double> x_prev = x;
+    const double nu_try = std::min(1.0, nu + h);
+    sys.kernel = nonlocal_kernel(sys.n, dy, nu_try * in.xi);
+    st = solve_stage(sys, x, in, it, restarts);
+    ++steps;
+    if (st == GSL_SUCCESS) {
+      nu = nu_try;
+      h = std::min(0.5, 1.5 * h);
+    } else {
+      x = x_prev;
+      h *= 0.5;
+      if (h < 1e-3) break;
+    }
+  }
+  sys.kernel = nonlocal_kernel(sys.n, dy, in.xi);
+  return nu >= 1 ? GSL_SUCCESS : (st == GSL_SUCCESS ? GSL_EMAXITER : st);
+}
+}  // namespace
 
 PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
   require_solvable(in, cl);
   require(in.ly > 0, "Ly", in.ly, "> 0");
+  require(in.xi >= 0 && in.xi <= in.ly, "--xi (cooperativity length)", in.xi, "0 <= xi <= Ly");
   double umax = 0;
   for (double u : in.U) umax = std::max(umax, std::abs(u));
   if (!(umax > 0)) throw InputError("predict: the imposed flow U is zero everywhere");
@@ -95,6 +126,8 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   // closure is singular (phi at the edge of its range): then the default start
   if (status != GSL_SUCCESS && !in.phi_start.empty() && it < in.max_iterations)
     status = attempt(x_uniform);
+  if (status == GSL_SUCCESS && in.xi > 0)
+    status = nonlocal_continuation(sys, x, in, it, restarts, steps);
   const std::vector<double>& xs = x;
   std::vector<double> R(n + 2);
   std::vector<double> phi;
@@ -114,14 +147,9 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   out.sign = sys.sign;
   out.U = in.U;
   out.phi = phi;
-  for (std::size_t l = 0; l < n; ++l) {
-    out.y.push_back((static_cast<double>(l) + 0.5) * dy);
-    double J, mu, th, ph;
-    state_of(sys, xs[l], ph, J, mu, th);
-    out.J.push_back(J);
-    out.mu.push_back(mu);
-    out.theta.push_back(th);
-  }
+  for (std::size_t l = 0; l < n; ++l) out.y.push_back((static_cast<double>(l) + 0.5) * dy);
+  std::vector<double> ph;
+  bin_states(sys, xs.data(), ph, out.J, out.mu, out.theta);
   // net drag (dimensionless) = sum_faces phi_f (U'_f - u'_f) = -(2 l_d/9) sum dmu*/dy, which
   // telescopes to zero on the periodic grid: a consistency check
   double drag = 0;

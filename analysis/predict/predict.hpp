@@ -34,6 +34,9 @@ struct PredictInput {
   double ly = 100, phi_bar = 0.55, eta = 1, a = 1, drag_length = 1;
   std::vector<double> phi_start;  // optional start for phi_l (default: uniform phi_bar)
   double P_start = std::nan(""), c_start = std::nan("");  // with phi_start; NaN: from U
+  // cooperativity length of the nonlocal Theta_s (nonlocal.hpp), units of y; 0: local closure.
+  // Solved by continuation from the local solution, xi raised in adaptive steps.
+  double xi = 0;
   std::size_t max_iterations = 2000;
   double tolerance = 1e-10;  // on max |residual|
 };

@@ -4,7 +4,7 @@ set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/
     laws/test_fit collapse/test_collapse predict/test_predict predict/test_predict_runs
     predict/test_predict_small_v1 predict/test_predict_small predict/test_predict_small_seeds
     collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
-    output/test_figures output/test_prediction_results)
+    output/test_figures output/test_prediction_results predict/test_nonlocal)
 foreach(path ${DENSUS_ANALYSIS_TESTS})
   get_filename_component(t ${path} NAME)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${path}.cpp)
@@ -196,6 +196,17 @@ small_seeds_test(predict_small_seeds_two_harmonic_2a
   "max \\|residual\\| = [0-9.e-]+ after.*averaged over groups of 2 bins.*measured P" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/TH_phi0.575_k0.044_0.008.h5
   --table ${SS}/TH_flow.csv --Ly 40 --nbins 20 --bands 0 -o ${CLI_DIR}/ss_th_2a)
+# the nonlocal Theta_s: xi fitted on a training profile and reported; a negative xi and a phi_J^IH
+# outside its range are refused naming the option and the range
+small_seeds_test(predict_nonlocal_xi_fit
+  "Theta_s closure: nonlocal, .*xi = [0-9.e-]+ a .fitted on 1 training runs, 40 bins: xi = [0-9.e-]+ .- [0-9.e-]+, per run"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --xi-fit
+  ${SS}/IH_phi0.600.h5 --bands 0 -o ${CLI_DIR}/ss_nonlocal)
+small_seeds_test(predict_negative_xi "--xi: -1 is out of range; allowed: 0 <= xi" predict
+  --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --xi -1 -o ${CLI_DIR}/ss_bad_xi)
+small_seeds_test(predict_bad_phi_JIH "--phi-JIH: 0.8 is out of range; allowed: 0.5 <= phi_J\\^IH < 0.74"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --phi-JIH 0.8
+  -o ${CLI_DIR}/ss_bad_jam)
 small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 bins" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --nbins 30 --bands 0
   -o ${CLI_DIR}/ss_30)
