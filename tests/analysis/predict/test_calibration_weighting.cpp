@@ -3,6 +3,7 @@
 // phi interval recovers it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -158,4 +159,31 @@ TEST(ClosureCalibrationWeighting, IntervalCheckOfTheTruthIsOne) {
   }
   EXPECT_NEAR(worst_flowing_ratio(c), 1, 1e-9);
   EXPECT_NE(interval_check_text(c).find("largest miss a factor 1"), std::string::npos);
+}
+
+TEST(ClosureCalibrationWeighting, AFixedJammingPointStaysWhereItWasPut) {
+  // F1b's and F3's phi_J^IH fixed below the densest IH bin (as collapse/predict --phi-JIH do):
+  // the calibration must not move them back above the data, as it does with fitted ones
+  const auto t = truth();
+  double densest = 0;
+  for (const auto& p : t.rel.set.points)
+    if (!p.homogeneous) densest = std::max(densest, p.phi);
+  const double x = densest - 0.005;
+  auto fixed = t.rel.laws;
+  for (auto& l : fixed)
+    if (l.name == "F1b" || l.name == "F3") {
+      l.value[2] = x;
+      l.error[2] = 0;
+      l.message += "; phi_J^IH fixed at " + std::to_string(x);
+    }
+  const auto cal =
+      calibrate_closure(fixed, t.rel.set.points, t.rel.sys, ClosureMode::f1b, t.rel.phi_JH, 0.005);
+  for (const auto& l : cal.laws)
+    if (l.name == "F1b" || l.name == "F3") {
+      EXPECT_EQ(l.value[2], x) << l.name;
+    }
+  for (const auto& l : t.cal.laws)  // fitted: kept above the densest bin
+    if (l.name == "F1b" || l.name == "F3") {
+      EXPECT_GT(l.value[2], densest) << l.name;
+    }
 }
