@@ -91,11 +91,16 @@ double run_predict(const PredictArgs& a) {
   auto fitted = a.weights == "paper"                                      ? col.laws_paper
                 : a.weights == "optimum" || col.laws_optimum_free.empty() ? col.laws_optimum
                                                                           : col.laws_optimum_free;
-  if (std::isfinite(a.phi_JIH)) densus::cli::fix_jamming_point(fitted, a.phi_JIH, col.points);
   const ClosureMode mode = a.closure == "f1a"   ? ClosureMode::f1a
                            : a.closure == "f1b" ? ClosureMode::f1b
                                                 : ClosureMode::automatic;
   std::vector<std::string> notes;
+  if (std::isfinite(a.phi_JIH)) {
+    const std::size_t above = densus::cli::fix_jamming_point(fitted, a.phi_JIH, col.points);
+    notes.push_back("phi_J^IH of F1b and F3 fixed at " + format_number(a.phi_JIH) +
+                    " (--phi-JIH); " + std::to_string(above) +
+                    " IH points at or above it, which the closure cannot reproduce");
+  }
   const auto& cc = col.closure_constraint;
   if (a.weights == "optimum" && cc.checked && !cc.feasible) {
     if (!a.probe) std::cerr << "warning: collapse: " << cc.note << "\n";

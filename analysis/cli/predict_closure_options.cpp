@@ -12,7 +12,7 @@ namespace densus::cli {
 // --phi-JIH: F1b's and F3's phi_J^IH set to X and marked fixed (as collapse --phi-JIH does), so
 // that the calibration keeps them there. IH bins at or above X cannot be reproduced (J > 0
 // there, the closure's J vanishes at X): they are counted in the note.
-void fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
+std::size_t fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
                        const std::vector<analysis::Point>& pts) {
   using namespace analysis;
   std::size_t above = 0;
@@ -25,6 +25,7 @@ void fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
       l.message += "; phi_J^IH fixed at " + format_number(x) + " (predict --phi-JIH; " +
                    std::to_string(above) + " IH points at or above it)";
     }
+  return above;
 }
 
 std::string xi_fit_note(const analysis::XiFit& fit, std::size_t runs) {

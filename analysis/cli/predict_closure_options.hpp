@@ -14,8 +14,8 @@
 namespace densus::cli {
 
 // F1b's and F3's phi_J^IH set to x and marked fixed (as collapse --phi-JIH does), so that the
-// calibration keeps them there.
-void fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
+// calibration keeps them there. Returns the number of IH points at or above x.
+std::size_t fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
                        const std::vector<analysis::Point>& pts);
 
 // xi fitted on the inhomogeneous profile files with the prediction's closure.

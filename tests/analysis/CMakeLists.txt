@@ -207,6 +207,10 @@ small_seeds_test(predict_negative_xi "--xi: -1 is out of range; allowed: 0 <= xi
 small_seeds_test(predict_bad_phi_JIH "--phi-JIH: 0.8 is out of range; allowed: 0.5 <= phi_J\\^IH < 0.74"
   predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --phi-JIH 0.8
   -o ${CLI_DIR}/ss_bad_jam)
+small_seeds_test(predict_fixed_phi_JIH
+  "phi_J.IH of F1b and F3 fixed at 0.64 .--phi-JIH.; [0-9]+ IH points at or above it.*measured P"
+  predict --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --phi-JIH 0.64 --bands 0
+  -o ${CLI_DIR}/ss_jam)
 small_seeds_test(predict_nbins_not_dividing "--nbins 30 does not divide the 40 bins" predict
   --relations ${CLI_DIR}/ss.h5 --measured ${SS}/IH_phi0.600.h5 --nbins 30 --bands 0
   -o ${CLI_DIR}/ss_30)
