@@ -13,7 +13,7 @@ namespace densus::cli {
 // that the calibration keeps them there. IH bins at or above X cannot be reproduced (J > 0
 // there, the closure's J vanishes at X): they are counted in the note.
 std::size_t fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
-                       const std::vector<analysis::Point>& pts) {
+                              const std::vector<analysis::Point>& pts) {
   using namespace analysis;
   std::size_t above = 0;
   for (const auto& p : pts)
