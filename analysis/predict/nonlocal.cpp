@@ -70,8 +70,8 @@ struct Scan {
   double xi = 0, ss_min = 0;
 };
 
-// minimum of ss(xi) on [0, xi_max]: a grid, then golden-section refinement of the bracket;
-// the error from where ss rises by one residual variance
+// minimum of ss(xi) on [0, xi_max]: a grid (ss need not be unimodal), then golden-section
+// refinement of the bracket around the best grid point
 template <class F>
 Scan minimise(F ss, double xi_max) {
   const int grid = 200;
@@ -93,8 +93,8 @@ Scan minimise(F ss, double xi_max) {
   }
   Scan out;
   out.xi = 0.5 * (a + b);
-  out.ss_min = std::min(ss(out.xi), sbest);
-  if (sbest < out.ss_min) out.xi = best * h;
+  out.ss_min = ss(out.xi);
+  if (sbest < out.ss_min) out.xi = best * h, out.ss_min = sbest;
   return out;
 }
 }  // namespace
