@@ -57,8 +57,10 @@ double run_ss(const XiRun& run, double xi, std::size_t& n_used) {
       nonlocal_apply(nonlocal_kernel(run.theta_local.size(), run.dy, xi), run.theta_local);
   double ss = 0;
   n_used = 0;
+  // the same bins at every xi: where the local closure has a Theta_s of its own (a jammed bin,
+  // theta_local = 0, is a source of no agitation in G but has no local value to compare)
   for (std::size_t l = 0; l < th.size(); ++l) {
-    if (!(th[l] > 0 && run.theta_measured[l] > 0)) continue;
+    if (!(run.theta_local[l] > 0 && th[l] > 0 && run.theta_measured[l] > 0)) continue;
     const double d = std::log(th[l] / run.theta_measured[l]);
     ss += d * d;
     ++n_used;

@@ -35,7 +35,8 @@ bool nonlocal_states(const std::vector<double>& kernel, double s, double r, std:
                      std::vector<double>& mu, std::vector<double>& theta);
 
 // xi that makes G(xi) theta_local closest to theta_measured (least squares in ln Theta_s over
-// the bins where both are positive), on one or more runs sharing one xi. Each run: its bins'
+// the bins where theta_local and theta_measured are positive: the same bins at every xi), on
+// one or more runs sharing one xi. Each run: its bins'
 // local and measured Theta_s and its bin width. The error is the half-width of the interval
 // where the summed squared residual rises by one residual variance (bins taken as
 // independent), or, with several runs, the larger of that and the spread of the runs' own
