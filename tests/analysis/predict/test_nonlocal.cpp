@@ -127,6 +127,22 @@ TEST(Nonlocal, FitRecoversAKnownXi) {
   EXPECT_EQ(both.bins, 2 * n);
 }
 
+TEST(Nonlocal, FitWithJammedBinsComparesTheSameBinsAtEveryXi) {
+  // bins without a local Theta_s (at or above the jamming point: 0) only receive agitation from
+  // their neighbours; scored at xi = 0 they would drop out and make xi = 0 look best
+  const std::size_t n = 40;
+  const double ly = 40, dy = 1, xi_true = 1.5;
+  XiRun r;
+  r.dy = dy;
+  r.theta_local = localised(n, ly);
+  for (std::size_t l : {9u, 10u, 29u, 30u}) r.theta_local[l] = 0;
+  r.theta_measured = nonlocal_apply(nonlocal_kernel(n, dy, xi_true), r.theta_local);
+  const auto fit = fit_cooperativity_length({r}, 10);
+  EXPECT_NEAR(fit.xi, xi_true, 0.05);
+  EXPECT_EQ(fit.bins, n - 4);
+  EXPECT_LT(fit.rms, 1e-3);
+}
+
 TEST(Nonlocal, BadInputIsAClearError) {
   try {
     nonlocal_kernel(10, 1.0, -0.5);
