@@ -40,6 +40,10 @@ struct PredictionOutput {
   // covariance (CalibrationResult::laws); empty when not calibrated, and in files written
   // before they were recorded. /calibrated_laws in the file, one line per law in the text.
   std::vector<LawFit> calibrated_laws;
+  // Theta_s closure: local (xi = 0) or nonlocal with cooperativity length xi (nonlocal.hpp),
+  // and where xi came from (--xi, or the fit on the training runs with its error)
+  double xi = 0;
+  std::string xi_source;
 };
 void write_prediction_h5(const std::string& filename, const PredictionOutput& p);
 PredictionOutput read_prediction_h5(const std::string& filename);
