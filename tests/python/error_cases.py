@@ -161,6 +161,8 @@ SWEEP_OPTIONS = [
     ("densus-analyze", "--drag-length", 1, _FLOATS, _PREDICT_BASE, ["--drag-length"]),
     ("densus-analyze", "--blend-width", 1, _FLOATS, _PREDICT_BASE, ["--blend-width"]),
     ("densus-analyze", "--bands", 1, _INTS, _PREDICT_BASE, ["--bands"]),
+    ("densus-analyze", "--xi", 1, _FLOATS, _PREDICT_BASE, ["--xi"]),
+    ("densus-analyze", "--phi-JIH", 1, _FLOATS, _PREDICT_BASE, ["--phi-JIH"]),
 ]
 # Legal extremes: friction 0 or practically infinite (no sliding), seed 0, an output interval
 # longer than the run (first and last step only), never sorting, a uniformly scaled box
@@ -173,7 +175,8 @@ SWEEP_LEGAL = {("shear.py", "--mu-p", "zero"), ("shear.py", "--mu-p", "huge"),
                ("shear.py", "--sort-every", "huge"), ("shear.py", "--aspect", "huge"),
                ("densus-analyze", "--t-start", "zero"), ("densus-analyze", "--t-end", "huge"),
                ("densus-analyze", "--bootstrap", "zero"), ("densus-analyze", "--bands", "zero"),
-               ("densus-analyze", "--lammps-dt", "huge")}
+               ("densus-analyze", "--lammps-dt", "huge"),
+               ("densus-analyze", "--xi", "zero")}
 
 
 def _without(base, option, nargs):
