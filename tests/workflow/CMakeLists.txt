@@ -56,6 +56,13 @@ add_test(NAME workflow_viscous_number
     --directory ${WF_BIN}/dry_viscous_number)
 set_tests_properties(workflow_viscous_number PROPERTIES LABELS workflow
   PASS_REGULAR_EXPRESSION "(shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1.*shear.py --phi 0.605 [^\n]*--shear-rate 0.001 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-04_s1|shear.py --phi 0.605 [^\n]*--shear-rate 0.001 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-04_s1.*shear.py --phi 0.6 [^\n]*--pressure 10 --pressure-measure pressure[^\n]*HJ_J1.00e-03_s1)")
+# predict's closure options from the config (analysis.xi: fit, analysis.phi_JIH)
+add_test(NAME workflow_nonlocal_closure
+  COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --cores 1 --snakefile ${WF}/Snakefile
+    --configfile ${CMAKE_CURRENT_SOURCE_DIR}/nonlocal_closure.yaml --config ${WF_PATHS}
+    --directory ${WF_BIN}/dry_nonlocal_closure)
+set_tests_properties(workflow_nonlocal_closure PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "predict --relations [^\n]*KOL_phi0.520[^\n]*--xi-fit [^ ]*/average/spheres_mup0.2/IH_phi0.500.h5 [^ ]*/average/spheres_mup0.2/IH_phi0.550.h5 --phi-JIH 0.64 -o")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

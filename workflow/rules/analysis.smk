@@ -75,6 +75,39 @@ def _table(wc):
     return [OUT + f"/flows/{wc.system}/{wc.run}.csv"] if "flow_ly" in r else []
 
 
+def _xi_training(wc):
+    """The training (in-sample IH) seed averages that fit the nonlocal closure's xi, when the
+    config asks for it (analysis.xi: fit)."""
+    return averages_of(wc.system, "inhomogeneous") if str(ANALYSIS.get("xi", 0)) == "fit" else []
+
+
+def _closure_options(wc, input):
+    """predict's closure options from the config: the Theta_s closure (analysis.xi: 0 = the
+    paper's local one, a length in a, or fit = fitted on the training runs) and a fixed
+    phi_J^IH (analysis.phi_JIH)."""
+    xi = ANALYSIS.get("xi", 0)
+    opts = f"--xi-fit {' '.join(input.xi_training)}" if str(xi) == "fit" else \
+        (f"--xi {xi}" if float(xi) > 0 else "")
+    if ANALYSIS.get("phi_JIH") is not None:
+        opts += f" --phi-JIH {ANALYSIS['phi_JIH']}"
+    return opts
+
+
+def _predict_shell(weights):
+    """One prediction, compared with the seed-averaged profile; the two predict rules differ
+    only in the weights and where they write."""
+    return (
+        "if grep -q '^ok' {input.collapse}; then "
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
+        "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
+        "$( [ -n '{params.nbins}' ] && echo --nbins {params.nbins} ) "
+        f"--weights {weights} --closure {{ANALYSIS[closure]}} --phi {{ANALYSIS[phi]}} "
+        "{params.closure} -o {params.prefix}; "
+        "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
+        "echo 'collapse failed, see its status' > {log}; fi")
+
+
 rule predict:
     """Prediction of a state point's profiles from its imposed U(y) alone; compared with its
     profile averaged over the seeds."""
@@ -82,6 +115,7 @@ rule predict:
         collapse=OUT + "/collapse/{system}.status",
         measured=OUT + "/average/{system}/{run}.h5",
         table=_table,
+        xi_training=_xi_training,
     output:
         status=OUT + "/predict/{system}/{run}.status",
     log:
@@ -93,16 +127,9 @@ rule predict:
         ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("flow_ly", ""),
         # predict_nbins (config, per unseen run): solve and compare on coarser bins
         nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
+        closure=_closure_options,
     shell:
-        "if grep -q '^ok' {input.collapse}; then "
-        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
-        "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
-        "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
-        "$( [ -n '{params.nbins}' ] && echo --nbins {params.nbins} ) "
-        "--weights {ANALYSIS[weights]} --closure {ANALYSIS[closure]} --phi {ANALYSIS[phi]} "
-        "-o {params.prefix}; "
-        "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
-        "echo 'collapse failed, see its status' > {log}; fi"
+        _predict_shell("{ANALYSIS[weights]}")
 
 rule predict_weights:
     """The same prediction with another weight set (config analysis.weights_also, e.g.
@@ -113,6 +140,7 @@ rule predict_weights:
         collapse=OUT + "/collapse/{system}.status",
         measured=OUT + "/average/{system}/{run}.h5",
         table=_table,
+        xi_training=_xi_training,
     output:
         status=OUT + "/predict_weights/{weights}/{system}/{run}.status",
     log:
@@ -122,15 +150,7 @@ rule predict_weights:
         relations=OUT + "/collapse/{system}.h5",
         table=lambda wc, input: f"--table {input.table[0]}" if input.table else "",
         ly=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("flow_ly", ""),
-        # predict_nbins (config, per unseen run): solve and compare on coarser bins
         nbins=lambda wc: POINTS[f"{wc.system}/{wc.run}"].get("predict_nbins") or "",
+        closure=_closure_options,
     shell:
-        "if grep -q '^ok' {input.collapse}; then "
-        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
-        "{ANALYZE} predict --relations {params.relations} --measured {input.measured} "
-        "{params.table} $( [ -n '{params.ly}' ] && echo --Ly {params.ly} ) "
-        "$( [ -n '{params.nbins}' ] && echo --nbins {params.nbins} ) "
-        "--weights {wildcards.weights} --closure {ANALYSIS[closure]} --phi {ANALYSIS[phi]} "
-        "-o {params.prefix}; "
-        "else echo 'failed: no scaling relations (collapse failed)' > {output.status}; "
-        "echo 'collapse failed, see its status' > {log}; fi"
+        _predict_shell("{wildcards.weights}")

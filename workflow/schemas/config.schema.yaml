@@ -36,6 +36,10 @@ properties:
       bootstrap: {type: integer, minimum: 0, default: 100}
       weights: {type: string, enum: [paper, optimum], default: paper}
       closure: {type: string, enum: [auto, f1a, f1b], default: auto}
+      xi: {oneOf: [{type: number, minimum: 0}, {type: string, enum: [fit]}], default: 0,
+           description: "Theta_s closure of predict: 0 = the paper's local one; a cooperativity length in a (nonlocal, docs/predict.md); fit = xi fitted on the system's training IH runs (--xi-fit)"}
+      phi_JIH: {type: [number, "null"], default: null,
+                description: "fix phi_J^IH of F1b and F3 in predict (--phi-JIH; 0.5 <= phi_J^IH < 0.74); null: the collapse's"}
   systems:
     type: object
     minProperties: 1
