@@ -42,10 +42,14 @@ def make_scene(box, radius, species, rate, mu_p=MU_P, integrate=True, integrator
         scene.particles.add([0.0, 0.0, 0.0], float(a), 1.0, int(s))
     pairs = densus.PairForces(densus.Lubrication(log_term=False, ambient_strain=ambient_strain),
                               densus.HookeanContact(mu_p=mu_p))
-    forces = [pairs, densus.StokesDrag()]
-    if integrator != "explicit":
-        forces.append(densus.LubricationSplitting(pairs, scheme=integrator))
-    scene.engines = forces + ([densus.VelocityVerlet()] if integrate else [])
+    scene.forces = [pairs, densus.StokesDrag()]
+    if integrate:
+        squeeze = None
+        if integrator != "explicit":
+            squeeze = densus.LubricationSplitting(pairs, scheme=integrator)
+        scene.integrator = densus.SplitIntegrator(squeeze)
+    elif integrator != "explicit":
+        raise ValueError("a split squeeze is solved by the integrator: integrate=True")
     if integrator == "explicit":
         scene.dt = DT
     else:

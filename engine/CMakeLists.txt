@@ -10,6 +10,7 @@ add_library(densus_engine STATIC
   forces/range_split.cpp
   forces/drag_engine.cpp
   integrate/velocity_verlet.cpp
+  integrate/split_integrator.cpp
   integrate/lubrication_splitting.cpp
   integrate/pair_blocks.cpp
   integrate/pressure_control.cpp

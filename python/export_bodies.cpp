@@ -161,8 +161,8 @@ void export_bodies(py::module_& m) {
 
   py::class_<RigidBodyIntegrator, Engine, std::shared_ptr<RigidBodyIntegrator>>(
       m, "RigidBodyIntegrator",
-      "Leapfrog + quaternion rotation of rigid bodies from their members' forces and torques; "
-      "place it last, after VelocityVerlet.")
+      "Leapfrog + quaternion rotation of rigid bodies from their members' forces and torques: "
+      "the sub-step of SplitIntegrator after VelocityVerlet, in scenes with bodies.")
       .def(py::init<>());
 
   py::class_<RodPacking>(m, "RodPacking")

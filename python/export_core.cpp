@@ -154,9 +154,36 @@ void export_core(py::module_& m) {
       .def_readonly("phi", &Observables::phi, "solid volume fraction (rods: union volume)")
       .def_readonly("box_height", &Observables::box_height, "Ly");
 
+  py::class_<Trigger, std::shared_ptr<Trigger>>(
+      m, "Trigger", "When an operation of the scene runs: a test of the step (HOOMD-blue's).")
+      .def(
+          "__call__", [](const Trigger& t, Index step) { return t(step); }, py::arg("step"));
+  py::class_<PeriodicTrigger, Trigger, std::shared_ptr<PeriodicTrigger>>(
+      m, "Periodic", "Fires at the steps with step % period == phase.")
+      .def(py::init<Index, Index>(), py::arg("period") = 1, py::arg("phase") = 0)
+      .def_property_readonly("period", &PeriodicTrigger::period)
+      .def_property_readonly("phase", &PeriodicTrigger::phase);
+  py::class_<OnTrigger, Trigger, std::shared_ptr<OnTrigger>>(m, "On", "Fires at one step.")
+      .def(py::init<Index>(), py::arg("step"))
+      .def_property_readonly("step", &OnTrigger::step);
+  py::class_<OrTrigger, Trigger, std::shared_ptr<OrTrigger>>(m, "Or",
+                                                             "Fires when any of its triggers does.")
+      .def(py::init<std::vector<std::shared_ptr<Trigger>>>(), py::arg("triggers"))
+      .def_property_readonly("triggers", &OrTrigger::triggers);
+  py::class_<Integrator, std::shared_ptr<Integrator>>(
+      m, "Integrator",
+      "The scene's integrator: sub-steps before the observers (squeeze solve) and the advance.")
+      .def_property_readonly("name", &Integrator::name);
+
+  auto no_none = [](const std::vector<std::shared_ptr<Engine>>& e, const char* what) {
+    for (const auto& x : e)
+      if (!x) throw InputError(std::string(what) + " must not contain None");
+  };
   py::class_<Scene>(m, "Scene",
-                    "Particles + box + flow + an ordered list of engines (YADE's idiom).\n"
-                    "Typical engine order: PairForces, StokesDrag, [H5MDWriter], VelocityVerlet.")
+                    "Particles + box + flow, and a step of fixed structure: `forces` (force "
+                    "engines, in order), the integrator's pre-observe part (squeeze solve), the "
+                    "`operations` whose trigger fires (writers, checks: add_operation), the "
+                    "integrator's advance, `updaters` (PressureControl).")
       .def(py::init<Box, std::shared_ptr<Flow>, double, double>(), py::arg("box"), py::arg("flow"),
            py::arg("eta") = 1.0, py::arg("rho") = 1.0)
       .def_property_readonly(
@@ -167,12 +194,37 @@ void export_core(py::module_& m) {
           py::return_value_policy::reference_internal)
       .def_property_readonly("flow", &Scene::flow_ptr)
       .def_property(
-          "engines", [](const Scene& s) { return s.engines; },
-          [](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
-            for (const auto& x : e)
-              if (!x) throw InputError("engines must not contain None");
-            s.engines = std::move(e);
-          })
+          "forces", [](const Scene& s) { return s.forces; },
+          [no_none](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
+            no_none(e, "forces");
+            s.forces = std::move(e);
+          },
+          "The force engines, run first in each step in this order.")
+      .def_property("integrator", &Scene::integrator, &Scene::set_integrator,
+                    "The integrator (SplitIntegrator); None: forces are evaluated only.")
+      .def_property(
+          "updaters", [](const Scene& s) { return s.updaters; },
+          [no_none](Scene& s, std::vector<std::shared_ptr<Engine>> e) {
+            no_none(e, "updaters");
+            s.updaters = std::move(e);
+          },
+          "Run after the advance: changes of the box (PressureControl).")
+      .def_property_readonly(
+          "operations",
+          [](const Scene& s) {
+            std::vector<std::pair<std::shared_ptr<Engine>, std::shared_ptr<Trigger>>> out;
+            for (const auto& o : s.operations) out.emplace_back(o.engine, o.trigger);
+            return out;
+          },
+          "(engine, trigger) of each operation, in order.")
+      .def("add_operation", &Scene::add_operation, py::arg("engine"),
+           py::arg("trigger") = std::make_shared<PeriodicTrigger>(),
+           "Adds an observer (H5MDWriter, SanityCheck) run when `trigger` fires (default: every "
+           "step), after the step's forces are complete and before the state advances.")
+      .def("remove_operation", &Scene::remove_operation, py::arg("engine"),
+           "Removes the operations of `engine`; False if it had none.")
+      .def_property_readonly("engines", &Scene::engines,
+                             "Every engine in the order of a step (read only).")
       .def_property("dt", &Scene::dt, &Scene::set_dt)
       .def_property_readonly("time", &Scene::time)
       .def_property_readonly("step", &Scene::step)

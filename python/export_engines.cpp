@@ -9,6 +9,7 @@
 #include "forces/pair_forces.hpp"
 #include "integrate/lubrication_splitting.hpp"
 #include "integrate/pressure_control.hpp"
+#include "integrate/split_integrator.hpp"
 #include "integrate/velocity_verlet.hpp"
 
 namespace py = pybind11;
@@ -16,16 +17,17 @@ using namespace densus;
 
 void export_engines(py::module_& m) {
   py::enum_<Stage>(m, "Stage",
-                   "Where an engine belongs in a step, in order: force, force_split (the "
+                   "What part of a step an engine is, in order: force, force_split (the "
                    "integrator's sub-steps that need every force first), observe (reads the "
                    "step's forces: SanityCheck, H5MDWriter), integrate, box (changes of the box "
-                   "that follow the step's stress: PressureControl).")
+                   "that follow the step's stress: PressureControl). A description: the "
+                   "scene's structure sets the order.")
       .value("force", Stage::force)
       .value("force_split", Stage::force_split)
       .value("observe", Stage::observe)
       .value("integrate", Stage::integrate)
       .value("box", Stage::box);
-  py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation applied every step.")
+  py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation of a step.")
       .def_property_readonly("name", &Engine::name)
       .def_property_readonly("stage", &Engine::stage);
 
@@ -90,8 +92,9 @@ void export_engines(py::module_& m) {
       "symmetric Gauss-Seidel over the pairs, warm-started, passes until the largest impulse "
       "change "
       "is below `tolerance` times the largest impulse) or 'shardlow' (exact pairwise "
-      "relaxation, forward + backward sweep). Place it after every force engine and before "
-      "VelocityVerlet; the time step is then set by the contacts and the drag.")
+      "relaxation, forward + backward sweep). Give it to SplitIntegrator (the scene's "
+      "integrator runs it after every force engine); the time step is then set by the "
+      "contacts and the drag.")
       .def(py::init([](std::shared_ptr<PairForces> pairs, const std::string& scheme,
                        double tolerance, int max_sweeps) {
              return std::make_shared<LubricationSplitting>(
@@ -118,7 +121,7 @@ void export_engines(py::module_& m) {
       "Pressure-imposed simple shear (docs/pressure_control.md): after each step the box "
       "height follows d ln Ly = dt/(K tau) clamp((m - target)/target, -1, max_error), m the "
       "step's -sigma_yy (measure 'normal_stress') or P (measure 'pressure'); the particles "
-      "follow affinely. Place it last.")
+      "follow affinely. An updater of the scene (scene.updaters).")
       .def(py::init([](double target, double relaxation_time, double stiffness,
                        const std::string& measure, double max_error) {
              if (measure != "normal_stress" && measure != "pressure")
@@ -150,6 +153,14 @@ void export_engines(py::module_& m) {
       m, "StokesDrag", "F = 6 pi eta a (U - u), T = 8 pi eta a^3 (Omega - w).")
       .def(py::init<>());
   py::class_<VelocityVerlet, Engine, std::shared_ptr<VelocityVerlet>>(
-      m, "VelocityVerlet", "Velocity Verlet (kick-drift form) with rotation; place it last.")
+      m, "VelocityVerlet",
+      "Velocity Verlet (kick-drift form) with rotation: the advance of SplitIntegrator.")
       .def(py::init<>());
+  py::class_<SplitIntegrator, Integrator, std::shared_ptr<SplitIntegrator>>(
+      m, "SplitIntegrator",
+      "The scenes' integrator: velocity Verlet for the particles, the rigid-body update when "
+      "the scene has bodies, and with `squeeze` (a LubricationSplitting) the squeeze term "
+      "split off and solved before the observers; squeeze=None: explicit.")
+      .def(py::init<std::shared_ptr<LubricationSplitting>>(), py::arg("squeeze") = py::none())
+      .def_property_readonly("squeeze", &SplitIntegrator::squeeze);
 }

@@ -38,8 +38,9 @@ RunParameters to_parameters(const py::dict& d) {
 void export_io(py::module_& m) {
   py::class_<H5MDWriter, Engine, std::shared_ptr<H5MDWriter>>(
       m, "H5MDWriter",
-      "Writes the run as H5MD (docs/FILE_FORMAT.md). Place after the force engines, before "
-      "the integrator. resume=True reopens the file and drops samples at or after the "
+      "Writes the run as H5MD (docs/FILE_FORMAT.md). An operation of the scene: "
+      "scene.add_operation(writer, writer.trigger). resume=True reopens the file and drops samples "
+      "at or after the "
       "scene's current step. compress=True: lossless shuffle + deflate of the per-particle "
       "series. live=True (densus.scenes.run): SWMR mode, h5py.File(name, 'r', swmr=True) "
       "reads it while the run goes on; close() it at the end. last_step: also sample at this "
@@ -60,6 +61,8 @@ void export_io(py::module_& m) {
            py::arg("resume") = false, py::arg("compress") = false, py::arg("live") = false,
            py::arg("last_step") = -1)
       .def_property_readonly("filename", &H5MDWriter::filename)
+      .def_property_readonly("trigger", &H5MDWriter::trigger,
+                             "The steps it writes at (either interval, and last_step).")
       .def_property_readonly("live_readable", &H5MDWriter::live_readable,
                              "True when the file is written in SWMR mode (readable while running)")
       .def("flush", &H5MDWriter::flush)
@@ -73,8 +76,9 @@ void export_io(py::module_& m) {
       "Stops the run (BlowUpError naming the step, particle or pair and the likely cause) "
       "when a position, velocity, force or torque is not finite, a pair of the scene's "
       "neighbour list overlaps by more than max_overlap a' (check_overlaps), or a particle "
-      "Stokes number exceeds stokes_factor x the nominal one. Place it after the force "
-      "engines. check_overlaps defaults to whether `pairs` is given (the form of old scripts: "
+      "Stokes number exceeds stokes_factor x the nominal one. An operation of the scene "
+      "(scene.add_operation(check)). check_overlaps defaults to whether `pairs` is given (the form "
+      "of old scripts: "
       "any PairForces turns the overlap check on; the list is the scene's).")
       .def(py::init([](std::shared_ptr<const PairForces> pairs, double max_overlap,
                        double stokes_factor, std::optional<bool> check_overlaps) {

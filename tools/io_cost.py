@@ -72,13 +72,13 @@ def measure(scene, compress, snapshots, folder):
     particles do not move (no integrator), so every step costs the same."""
     out = os.path.join(folder, f"io_{len(scene.particles)}_{int(compress)}.h5")
     forces = force_engines()
-    scene.engines = forces
+    scene.forces = forces
     scene.run(1)
     t0 = time.perf_counter()
     scene.run(snapshots)
     t_base = time.perf_counter() - t0
     w = densus.H5MDWriter(scene, out, 1, 1, {}, compress=compress, live=True)
-    scene.engines = forces + [w]
+    scene.add_operation(w, w.trigger)
     scene.run(1)  # first snapshot: creates the first chunks
     size0 = os.path.getsize(out)
     t0 = time.perf_counter()

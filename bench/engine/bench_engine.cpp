@@ -58,7 +58,7 @@ void BM_Step(benchmark::State& state) {
   // neighbour list rebuilds).
   const auto& sec = c.scene->engine_seconds();
   for (std::size_t k = 0; k < sec.size(); ++k)
-    state.counters["us_" + c.scene->engines[k]->name()] =
+    state.counters["us_" + c.scene->engines()[k]->name()] =
         1e6 * sec[k] / (steps * static_cast<double>(n));
 }
 

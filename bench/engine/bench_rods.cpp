@@ -6,11 +6,10 @@
 
 #include <memory>
 
-#include "bodies/rigid_body_integrator.hpp"
 #include "core/scene.hpp"
 #include "forces/drag_engine.hpp"
 #include "forces/pair_forces.hpp"
-#include "integrate/velocity_verlet.hpp"
+#include "integrate/split_integrator.hpp"
 #include "setup/packing.hpp"
 #include "setup/rod_packing.hpp"
 
@@ -24,8 +23,8 @@ constexpr int kSteps = 50;  // per benchmark iteration
 void add_engines(Scene& s) {
   auto pairs =
       std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.0}, 0.3);
-  s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
-  if (s.bodies.size() > 0) s.engines.push_back(std::make_shared<RigidBodyIntegrator>());
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  s.set_integrator(std::make_shared<SplitIntegrator>());  // (with the bodies' update)
   s.choose_time_step();
 }
 

@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   if (c.splitting) std::printf("  Gauss-Seidel passes per step %.3f\n", c.splitting->mean_sweeps());
   const auto& sec = c.scene->engine_seconds();
   for (std::size_t k = 0; k < sec.size(); ++k)
-    std::printf("  %-22s %.3f us per particle-step\n", c.scene->engines[k]->name().c_str(),
+    std::printf("  %-22s %.3f us per particle-step\n", c.scene->engines()[k]->name().c_str(),
                 1e6 * sec[k] / static_cast<double>(steps * n));
   return 0;
 }

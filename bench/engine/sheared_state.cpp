@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "forces/drag_engine.hpp"
-#include "integrate/velocity_verlet.hpp"
+#include "integrate/split_integrator.hpp"
 #include "setup/packing.hpp"
 
 namespace densus::bench {
@@ -31,7 +31,8 @@ std::unique_ptr<Scene> shear_scene(const Box& box, double rate) {
 }
 
 void set_engines(Scene& s, std::shared_ptr<PairForces> pairs) {
-  s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  s.set_integrator(std::make_shared<SplitIntegrator>());
 }
 
 std::shared_ptr<PairForces> make_pairs() {
@@ -92,8 +93,8 @@ Copy copy_of(const Prepared& pr, bool implicit) {
   c.pairs = std::make_shared<PairForces>(*pr.pairs);
   if (implicit) {
     c.splitting = std::make_shared<LubricationSplitting>(c.pairs);
-    c.scene->engines = {c.pairs, std::make_shared<StokesDrag>(), c.splitting,
-                        std::make_shared<VelocityVerlet>()};
+    c.scene->forces = {c.pairs, std::make_shared<StokesDrag>()};
+    c.scene->set_integrator(std::make_shared<SplitIntegrator>(c.splitting));
     c.scene->choose_time_step();
   } else {
     set_engines(*c.scene, c.pairs);

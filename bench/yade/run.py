@@ -41,7 +41,8 @@ def native(n, steps):
     for x, a, s in zip(pack.x, pack.radius, pack.species):
         scene.particles.add(x, a, 1.0, s)
     pairs = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
-    scene.engines = [pairs, densus.StokesDrag(), densus.VelocityVerlet()]
+    scene.forces = [pairs, densus.StokesDrag()]
+    scene.integrator = densus.SplitIntegrator()
     scene.dt = 2e-4
     scene.run(200)
     t0 = time.process_time()

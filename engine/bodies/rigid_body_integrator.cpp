@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.hpp"
 #include "core/scene.hpp"
 
 namespace densus {
@@ -18,21 +17,6 @@ Quat rotation_step(const Vec3& omega, double dt) {
 }  // namespace
 
 void RigidBodyIntegrator::apply(Scene& scene) {
-  if (!checked_) {
-    // VelocityVerlet, the integrator stage before us, must run first in the same step: it
-    // advances the sliding images (the wrap below uses the new offset) and moves the free
-    // spheres.
-    bool vv_before = false;
-    for (const auto& e : scene.engines) {
-      if (e.get() == this) break;
-      if (e->stage() == Stage::integrate) vv_before = true;
-    }
-    if (!vv_before)
-      throw InputError(
-          "RigidBodyIntegrator must come after VelocityVerlet in scene.engines "
-          "(VelocityVerlet moves free spheres and advances the box)");
-    checked_ = true;
-  }
   RigidBodies& B = scene.bodies;
   Particles& p = scene.particles;
   const Box& box = scene.box;

@@ -1,7 +1,7 @@
 // Rigid-body integrator for rods (SPEC §3.4, §4), consistent with VelocityVerlet's
-// kick-drift (leapfrog) form. Place it last, after VelocityVerlet (which moves the free
-// spheres and advances the Lees-Edwards images). Per body, with F and T summed from the
-// members (RigidBodies::loads):
+// kick-drift (leapfrog) form: a sub-step of SplitIntegrator, run after VelocityVerlet (which
+// moves the free spheres and advances the Lees-Edwards images). Per body, with F and T summed from
+// the members (RigidBodies::loads):
 //   V(n+1/2) = V(n-1/2) + F(n)/M dt,   L(n+1/2) = L(n-1/2) + T(n) dt,
 //   R(n+1)   = R(n) + V(n+1/2) dt,
 //   q(n+1)   = exp(W dt) q(n): exact rotation by the angle |W| dt about W, with
@@ -28,9 +28,6 @@ class RigidBodyIntegrator final : public Engine {
   // c_drag M / (n_s 6 pi eta a) and c_drag I_k / zeta_k for the rotational drag
   // zeta_axial = n_s 8 pi eta a^3, zeta_transverse = sum 6 pi eta a x_m^2 + n_s 8 pi eta a^3.
   void add_time_step_limits(const Scene& scene, TimeStepLimits& lim) const override;
-
- private:
-  bool checked_ = false;
 };
 
 }  // namespace densus

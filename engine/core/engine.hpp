@@ -1,5 +1,6 @@
-// An engine is one operation applied to the scene every step, in list order (YADE's idiom:
-// a scene is particles + box + flow + an ordered list of engines).
+// An engine is one operation on the scene within a step. The scene's structure (core/scene.hpp:
+// force engines, one integrator of sub-steps, operations on triggers, updaters) sets where it
+// runs; the engine says what it does.
 #pragma once
 
 #include <string>
@@ -12,13 +13,12 @@ namespace densus {
 
 class Scene;
 
-// Where an engine belongs in a step, in the order of the step: forces (add to the force and
+// What part of a step an engine is, in the order of the step: forces (add to the force and
 // torque arrays), the integrator's sub-steps that need every force of the step first
 // (LubricationSplitting), observers that read the step's forces before they are integrated
 // (SanityCheck, H5MDWriter), the integration (VelocityVerlet, then RigidBodyIntegrator), and
-// changes of the box that follow the step's stress (PressureControl).
-// The scene runs its engines in list order; engines that must sit at a place (and the scene
-// scripts that insert observers) find it by stage, not by type.
+// changes of the box that follow the step's stress (PressureControl). A description only:
+// the scene's structure, not the stage, decides the order.
 enum class Stage { force, force_split, observe, integrate, box };
 
 class Engine {

@@ -72,7 +72,7 @@ void SanityCheck::apply(Scene& scene) {
   // not the step's own: a blowing-up step has a huge stress of its own.
   const double rate = scene.flow().max_shear_rate();
   double imposed = 0;
-  for (const auto& e : scene.engines) imposed = std::max(imposed, e->imposed_stress());
+  for (const auto& e : scene.updaters) imposed = std::max(imposed, e->imposed_stress());
   const double nominal_rate = std::max(rate, std::sqrt(rate * imposed / scene.eta()));
   const double nominal = scene.rho() * nominal_rate / scene.eta();  // a = 1
   const double c = nominal > 0 ? scene.eta() * stokes_factor_ * nominal / scene.rho()

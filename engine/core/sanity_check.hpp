@@ -1,5 +1,5 @@
-// Blow-up detection: an engine placed after the force engines that stops the run, within the
-// step it happens, when the state can no longer be trusted (SPEC §4: too large a time step
+// Blow-up detection: an operation of the scene (Scene::add_operation) that stops the run, within
+// the step it happens, when the state can no longer be trusted (SPEC §4: too large a time step
 // makes the lubrication plateau or the contact springs unstable; the growth is geometric, so
 // a run that is not stopped ends in NaN after a few hundred steps and writes garbage until
 // then). It checks

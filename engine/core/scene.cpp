@@ -31,13 +31,42 @@ void Scene::set_dt(double dt) {
   dt_ = dt;
 }
 
+void Scene::set_integrator(std::shared_ptr<Integrator> integrator) {
+  integrator_ = std::move(integrator);
+  if (integrator_) integrator_->attach(*this);
+}
+
+void Scene::add_operation(std::shared_ptr<Engine> engine, std::shared_ptr<Trigger> trigger) {
+  if (!engine) throw InputError("add_operation: the engine must be given");
+  if (!trigger) throw InputError("add_operation: the trigger must be given");
+  operations.push_back(Operation{std::move(engine), std::move(trigger)});
+}
+
+bool Scene::remove_operation(const std::shared_ptr<Engine>& engine) {
+  const auto old = operations.size();
+  std::erase_if(operations, [&](const Operation& o) { return o.engine == engine; });
+  return operations.size() != old;
+}
+
+std::vector<std::shared_ptr<Engine>> Scene::engines() const {
+  std::vector<std::shared_ptr<Engine>> all(forces);
+  if (integrator_)
+    for (auto& e : integrator_->pre_observe_steps(*this)) all.push_back(std::move(e));
+  for (const auto& o : operations) all.push_back(o.engine);
+  if (integrator_)
+    for (auto& e : integrator_->advance_steps(*this)) all.push_back(std::move(e));
+  all.insert(all.end(), updaters.begin(), updaters.end());
+  return all;
+}
+
 TimeStepLimits Scene::time_step_limits() const {
   TimeStepLimits lim;
-  for (const auto& e : engines) e->add_time_step_limits(*this, lim);
+  for (const auto& e : engines()) e->add_time_step_limits(*this, lim);
   return lim;
 }
 
 TimeStepLimits Scene::choose_time_step() {
+  attach_engines();
   const TimeStepLimits lim = time_step_limits();
   if (!std::isfinite(lim.chosen()))
     throw InputError("no engine limits the time step: add force engines before choosing dt");
@@ -82,11 +111,12 @@ void Scene::reorder(const std::vector<Index>& order) {
   particles.permute(order);
   for (Index b = 0; b < bodies.size(); ++b) bodies.first[b] = first[b];
   pair_state_.p->list().permute(new_index);
-  for (const auto& e : engines) e->reorder_particles(new_index);
+  for (const auto& e : engines()) e->reorder_particles(new_index);
 }
 
 void Scene::attach_engines() {
-  for (const auto& e : engines) e->attach(*this);
+  if (integrator_) integrator_->attach(*this);
+  for (const auto& e : engines()) e->attach(*this);
 }
 
 void Scene::sort_particles() {
@@ -95,8 +125,17 @@ void Scene::sort_particles() {
 
 void Scene::step_once() {
   if (sort_every_ > 0 && step_ % sort_every_ == 0) sort_particles();
-  want_stress_ = std::any_of(engines.begin(), engines.end(),
-                             [&](const auto& e) { return e->wants_particle_stress(*this); });
+  if (integrator_) integrator_->attach(*this);
+  // The step's engines in order; operations whose trigger does not fire this step are null.
+  std::vector<std::shared_ptr<Engine>> steps(forces);
+  if (integrator_)
+    for (auto& e : integrator_->pre_observe_steps(*this)) steps.push_back(std::move(e));
+  for (const auto& o : operations) steps.push_back((*o.trigger)(step_) ? o.engine : nullptr);
+  if (integrator_)
+    for (auto& e : integrator_->advance_steps(*this)) steps.push_back(std::move(e));
+  steps.insert(steps.end(), updaters.begin(), updaters.end());
+  want_stress_ = std::any_of(steps.begin(), steps.end(),
+                             [&](const auto& e) { return e && e->wants_particle_stress(*this); });
   {
     // Cleared by the threads that write them next (the engines' loops split the particles
     // the same way), so that each thread's share of the force arrays stays in its own cache.
@@ -115,11 +154,12 @@ void Scene::step_once() {
               Mat3::Zero());
   }
   sums.clear();
-  if (engine_seconds_.size() != engines.size()) reset_timing();
+  if (engine_seconds_.size() != steps.size()) engine_seconds_.assign(steps.size(), 0.0);
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
-  for (std::size_t k = 0; k < engines.size(); ++k) {
-    engines[k]->apply(*this);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (!steps[k]) continue;
+    steps[k]->apply(*this);
     const auto t1 = clock::now();
     engine_seconds_[k] += std::chrono::duration<double>(t1 - t0).count();
     t0 = t1;

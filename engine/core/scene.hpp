@@ -1,4 +1,7 @@
-// The scene: particles + box + flow + an ordered list of engines, run step by step.
+// The scene: particles + box + flow, and the operations of a step in a fixed structure (as
+// HOOMD-blue's Simulation: forces, one integrator, operations on triggers, updaters):
+//   force engines -> integrator's pre-observe part -> triggered operations (observers)
+//   -> integrator's advance -> updaters (the box).
 #pragma once
 
 #include <memory>
@@ -7,9 +10,11 @@
 #include "core/box.hpp"
 #include "core/engine.hpp"
 #include "core/flow.hpp"
+#include "core/integrator.hpp"
 #include "core/pair_state.hpp"
 #include "core/particles.hpp"
 #include "core/rigid_bodies.hpp"
+#include "core/trigger.hpp"
 
 namespace densus {
 
@@ -35,6 +40,12 @@ struct Observables {
   double box_height = 0;      // Ly (changes under pressure control)
 };
 
+// An operation of the scene (an observer: writer, check) and when it runs.
+struct Operation {
+  std::shared_ptr<Engine> engine;
+  std::shared_ptr<Trigger> trigger;
+};
+
 class Scene {
  public:
   Scene(Box box, std::shared_ptr<Flow> flow, double eta = 1.0, double rho = 1.0);
@@ -42,8 +53,28 @@ class Scene {
   Particles particles;
   RigidBodies bodies;  // rods; their members are entries of `particles` (body >= 0)
   Box box;
-  std::vector<std::shared_ptr<Engine>> engines;
   PairSums sums;  // of the last step
+
+  // The step's structure. Force engines add to the force and torque arrays, in this order.
+  std::vector<std::shared_ptr<Engine>> forces;
+  // Observers (writers, checks): run after the integrator's pre-observe part, when their
+  // trigger fires for the step, so they see the step's forces complete (squeeze impulses / dt
+  // included) and the state before it is advanced.
+  std::vector<Operation> operations;
+  // Run after the integrator's advance: changes of the box that follow the step's stress
+  // (PressureControl). A scene with updaters has a box that changes.
+  std::vector<std::shared_ptr<Engine>> updaters;
+  // The integrator (none: the state is not advanced, forces are only evaluated). Setting it
+  // attaches it (Integrator::attach).
+  void set_integrator(std::shared_ptr<Integrator> integrator);
+  const std::shared_ptr<Integrator>& integrator() const { return integrator_; }
+  void add_operation(std::shared_ptr<Engine> engine,
+                     std::shared_ptr<Trigger> trigger = std::make_shared<PeriodicTrigger>());
+  // Removes the operations of `engine`; false if it had none.
+  bool remove_operation(const std::shared_ptr<Engine>& engine);
+  // Every engine in the order of a step (forces, pre-observe sub-steps, operations, advance
+  // sub-steps, updaters), whatever the triggers.
+  std::vector<std::shared_ptr<Engine>> engines() const;
 
   // The per-pair state (neighbour list, contact springs, squeeze impulses; core/pair_state.hpp)
   // is the scene's: a copy of the scene copies it, and a checkpoint needs nothing else.
@@ -52,8 +83,9 @@ class Scene {
   // The same object, for engines that refer to the state of the scene they last ran on. It
   // keeps its address when the scene is moved.
   std::shared_ptr<PairState> pair_state_ptr() const { return pair_state_.p; }
-  // Lets every engine take its part of the scene's state before a step (Engine::attach);
-  // restore_checkpoint calls it before it puts the per-pair state back.
+  // Lets the integrator and every engine take their part of the scene's state before a step
+  // (Integrator::attach, Engine::attach); restore_checkpoint calls it before it puts the
+  // per-pair state back.
   void attach_engines();
 
   const Flow& flow() const { return *flow_; }
@@ -83,7 +115,8 @@ class Scene {
   void set_sort_every(Index steps);
   Index sort_every() const { return sort_every_; }
 
-  // Limits of every engine; choose_time_step() sets dt to the smallest and returns them.
+  // Limits of every engine; choose_time_step() attaches them, sets dt to the smallest and
+  // returns them.
   TimeStepLimits time_step_limits() const;
   TimeStepLimits choose_time_step();
 
@@ -100,11 +133,11 @@ class Scene {
   // flow change (restoring a checkpoint, whose positions follow).
   void set_box_height(double ly, bool move_particles = true);
 
-  // Wall seconds spent in each engine (same order as `engines`) since the last
-  // reset_timing(), as LAMMPS' timing breakdown: where a run's time goes. An engine list
+  // Wall seconds spent in each engine (same order as engines()) since the last
+  // reset_timing(), as LAMMPS' timing breakdown: where a run's time goes. A structure
   // changed since gets fresh zeros.
   const std::vector<double>& engine_seconds() const { return engine_seconds_; }
-  void reset_timing() { engine_seconds_.assign(engines.size(), 0.0); }
+  void reset_timing() { engine_seconds_.assign(engines().size(), 0.0); }
 
  private:
   void step_once();
@@ -121,6 +154,7 @@ class Scene {
     OwnedPairState& operator=(OwnedPairState&&) = default;
   };
   OwnedPairState pair_state_;
+  std::shared_ptr<Integrator> integrator_;
   std::shared_ptr<Flow> flow_;
   double eta_, rho_;
   double dt_ = 0;

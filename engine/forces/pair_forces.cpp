@@ -19,9 +19,10 @@ PairForces::PairForces(std::optional<LubricationParams> lubrication,
   laws_changed();
 }
 
-void PairForces::set_squeeze_split(bool on, double contact_dt_factor) {
-  squeeze_split_ = on;
-  contact_dt_factor_ = contact_dt_factor;
+void PairForces::follow_split(const Scene& scene) {
+  const SqueezeSplit& s = scene.pair_state().squeeze_split();
+  if (s == split_) return;
+  split_ = s;
   laws_changed();
 }
 
@@ -31,22 +32,36 @@ void PairForces::laws_changed() {
 }
 
 void PairForces::attach(Scene& scene) {
-  if (state_.get() == &scene.pair_state()) return;
-  // A scene whose per-pair state is another engine's (or nobody's) takes this engine's list
-  // with its springs, as the engine's own list went with it before the scene held it; a copy
-  // of a scene this engine ran on keeps its own.
-  if (scene.pair_state().owner() != key_) scene.pair_state() = *state_;
-  state_ = scene.pair_state_ptr();
+  if (state_.get() != &scene.pair_state()) {
+    // A scene whose per-pair state is another engine's (or nobody's) takes this engine's list
+    // with its springs, as the engine's own list went with it before the scene held it; a
+    // copy of a scene this engine ran on keeps its own. The integrator's request stays.
+    if (scene.pair_state().owner() != key_) {
+      const SqueezeSplit split = scene.pair_state().squeeze_split();
+      scene.pair_state() = *state_;
+      scene.pair_state().set_squeeze_split(split);
+    }
+    state_ = scene.pair_state_ptr();
+  }
+  follow_split(scene);
 }
 
 std::optional<LubricationLaw> PairForces::lubrication_law() const {
-  if (!lub_) return std::nullopt;
-  return LubricationLaw{*lub_, squeeze_split_};
+  return std::get<0>(laws_for(split_));
 }
 
 std::optional<HookeanContactLaw> PairForces::contact_law() const {
-  if (!contact_) return std::nullopt;
-  return HookeanContactLaw{*contact_, (squeeze_split_ && lub_) ? contact_dt_factor_ : 1.0};
+  return std::get<1>(laws_for(split_));
+}
+
+std::tuple<std::optional<LubricationLaw>, std::optional<HookeanContactLaw>> PairForces::laws_for(
+    const SqueezeSplit& split) const {
+  std::optional<LubricationLaw> lub;
+  std::optional<HookeanContactLaw> con;
+  if (lub_) lub = LubricationLaw{*lub_, split.on};
+  if (contact_)
+    con = HookeanContactLaw{*contact_, (split.on && lub_) ? split.contact_dt_factor : 1.0};
+  return {lub, con};
 }
 
 void PairForces::update_neighbours(Scene& scene) {
@@ -72,19 +87,18 @@ void PairForces::add_time_step_limits(const Scene& scene, TimeStepLimits& lim) c
             }(),
             ...);
       },
-      laws());
+      laws_for(scene.pair_state().squeeze_split()));  // the scene's integrator's request
 }
 
 void PairForces::apply(Scene& scene) {
+  attach(scene);
   const auto laws = this->laws();
   if (!std::apply([](const auto&... law) { return (law.has_value() || ...); }, laws)) return;
-  if (squeeze_split_ && !squeeze_taken_)
+  if (split_.on && !squeeze_taken_)
     throw InputError(
-        "PairForces leaves the squeeze term to LubricationSplitting, but no "
-        "LubricationSplitting ran after it last step: add it to scene.engines after the force "
-        "engines and before VelocityVerlet");
-  squeeze_taken_ = !(squeeze_split_ && lub_);
-  attach(scene);
+        "PairForces leaves the squeeze term to LubricationSplitting, but none took it last "
+        "step: the scene's integrator must hold a LubricationSplitting made with this engine");
+  squeeze_taken_ = !(split_.on && lub_);
   NeighbourList& list = state_->list();
   std::apply(
       [&](const auto&... law) {

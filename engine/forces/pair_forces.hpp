@@ -52,11 +52,11 @@ class PairForces final : public Engine {
 
   // Split squeeze: the loop does not apply the squeeze term but lists the lubricated pairs
   // (squeeze_pairs()) for a splitting integrator, which must run later in the same step and
-  // call take_squeeze_pairs(). Set by LubricationSplitting; off = explicit squeeze force.
-  // contact_dt_factor scales the contact limit of the time step in split mode (see
-  // TimeStepConstants::c_contact_implicit).
-  void set_squeeze_split(bool on, double contact_dt_factor = 1.0);
-  bool squeeze_split() const { return squeeze_split_; }
+  // call take_squeeze_pairs(). Asked for by the scene's integrator through the scene's
+  // per-pair state (SqueezeSplit, core/pair_state.hpp), which the engine follows when it
+  // attaches and at each step; off = explicit squeeze force. Its contact_dt_factor scales the
+  // contact limit of the time step in split mode (TimeStepConstants::c_contact_implicit).
+  bool squeeze_split() const { return split_.on; }
   const std::vector<SqueezePair>& squeeze_pairs() const { return buf_.squeeze_pairs; }
   // Marks this step's squeeze pairs as integrated (checked at the next step).
   void take_squeeze_pairs() { squeeze_taken_ = true; }
@@ -74,18 +74,20 @@ class PairForces final : public Engine {
   // The registry: the laws both loops apply, each when engaged, their forces summed in this
   // order (the fused loop for this list is instantiated in pair_batch.cpp).
   std::tuple<std::optional<LubricationLaw>, std::optional<HookeanContactLaw>> laws() const {
-    return {lubrication_law(), contact_law()};
+    return laws_for(split_);
   }
 
  private:
-  void laws_changed();  // tells the fused loop whether it applies them
+  std::tuple<std::optional<LubricationLaw>, std::optional<HookeanContactLaw>> laws_for(
+      const SqueezeSplit& split) const;
+  void laws_changed();                    // tells the fused loop whether it applies them
+  void follow_split(const Scene& scene);  // takes the scene's SqueezeSplit
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
   std::uint64_t key_ = PairState::new_owner();  // owner key of the per-pair state it uses
   std::shared_ptr<PairState> state_;
   PairLoopBuffers buf_;  // per-range buffers and the squeeze pairs
-  bool squeeze_split_ = false;
-  double contact_dt_factor_ = 1.0;
+  SqueezeSplit split_;
   bool squeeze_taken_ = true;
   PairBatch batch_;
   bool fast_path_ = true;

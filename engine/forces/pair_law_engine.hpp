@@ -1,6 +1,6 @@
 // A pair-force engine for any list of pair laws (forces/pair_law.hpp), e.g.
 //   using SoftPairs = PairLawEngine<HookeanContactLaw, SoftRepulsion>;  // the registration
-//   scene.engines = {std::make_shared<SoftPairs>(HookeanContactLaw{con}, SoftRepulsion{...}),
+//   scene.forces = {std::make_shared<SoftPairs>(HookeanContactLaw{con}, SoftRepulsion{...}),
 //                    ...};
 // The same two loops as PairForces, for laws that PairForces does not know: the fused,
 // vectorised loop (forces/pair_batch_loop.hpp: each law's lane kernel, or its force() in each

@@ -67,10 +67,6 @@ LubricationSplitting::LubricationSplitting(std::shared_ptr<PairForces> pairs, Sc
           "LubricationSplitting tolerance", tolerance, "in (0, 1)");
   require(max_sweeps >= 2 && max_sweeps <= 10000, "LubricationSplitting max_sweeps", max_sweeps,
           "in [2, 10000]");
-  pairs_->set_squeeze_split(
-      true, scheme == Scheme::Implicit
-                ? TimeStepConstants::c_contact_implicit / TimeStepConstants::c_contact
-                : 1.0);
 }
 
 LubricationSplitting::~LubricationSplitting() = default;
@@ -87,27 +83,16 @@ LubricationSplitting::Scheme LubricationSplitting::scheme_from_name(const std::s
 }
 
 void LubricationSplitting::check_order(const Scene& scene) {
-  // By the engines' stages (Engine::stage): it needs every force of the step, and the
-  // integrators need its impulses.
-  Index me = -1, pair_pos = -1, first_integrator = -1;
-  const auto& e = scene.engines;
-  for (std::size_t k = 0; k < e.size(); ++k) {
-    const auto pos = static_cast<Index>(k);
-    const Stage stage = e[k]->stage();
-    if (e[k].get() == this) me = pos;
-    if (e[k] == pairs_) pair_pos = pos;
-    if (stage == Stage::integrate && first_integrator < 0) first_integrator = pos;
-    if (me >= 0 && pos > me && stage == Stage::force && e[k] != pairs_)
-      throw InputError("LubricationSplitting must come after every force engine: " + e[k]->name() +
-                       " is after it in scene.engines");
-  }
-  if (pair_pos < 0 || pair_pos > me)
+  // Its squeeze pairs come from the pair engine it was made with, which must be one of the
+  // scene's force engines (the scene runs them all before this sub-step).
+  if (std::find(scene.forces.begin(), scene.forces.end(), pairs_) == scene.forces.end())
     throw InputError(
-        "LubricationSplitting must come after the PairForces engine it was made with, in "
-        "scene.engines");
-  if (first_integrator >= 0 && first_integrator < me)
-    throw InputError("LubricationSplitting must come before the integrators (" +
-                     e[static_cast<std::size_t>(first_integrator)]->name() + ") in scene.engines");
+        "LubricationSplitting: the PairForces engine it was made with is not one of "
+        "scene.forces");
+  if (!scene.pair_state().squeeze_split().on)
+    throw InputError(
+        "LubricationSplitting runs, but the scene's pair engine does not split the squeeze: "
+        "give it to the scene's integrator (SplitIntegrator), not as an engine of its own");
   checked_ = true;
 }
 

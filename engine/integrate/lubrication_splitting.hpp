@@ -2,7 +2,8 @@
 // by the contacts and the drag alone.
 //
 // PairForces (in split mode) lists the lubricated pairs instead of applying their squeeze
-// force. This engine, run after every force engine and before the integrators, finds for
+// force. This sub-step of the integrator (SplitIntegrator, integrate/split_integrator.hpp),
+// run after every force engine and before the particles are advanced, finds for
 // each listed pair the impulse J_k along n_k that the squeeze transmits over the step, from
 // the velocities that the other forces give at the end of the step:
 //   v* = v(n-1/2) + dt F_other / m            (rigid bodies: V*, L* = L + dt T_other)
@@ -51,8 +52,9 @@ class LubricationSplitting final : public Engine {
  public:
   enum class Scheme { Implicit, Shardlow };
 
-  // Puts `pairs` in split mode (its squeeze term comes here). Implicit scheme: Gauss-Seidel
-  // passes until max |dJ| <= tolerance max |J| (at least 1, at most max_sweeps).
+  // Solves the squeeze term of `pairs` (in split mode once the integrator that holds this is
+  // the scene's). Implicit scheme: Gauss-Seidel passes until max |dJ| <= tolerance max |J|
+  // (at least 1, at most max_sweeps).
   explicit LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme = Scheme::Implicit,
                                 double tolerance = 1e-3, int max_sweeps = 100);
   ~LubricationSplitting() override;

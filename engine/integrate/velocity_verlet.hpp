@@ -1,9 +1,10 @@
-// Velocity Verlet for spheres, in its kick-drift (leapfrog) form, run as the last engine:
+// Velocity Verlet for spheres, in its kick-drift (leapfrog) form, the advance of
+// SplitIntegrator (integrate/split_integrator.hpp):
 //   v(n+1/2) = v(n-1/2) + F(n)/m dt,  x(n+1) = x(n) + v(n+1/2) dt   (same for w with T/I).
 // Forces of step n see the half-step velocities v(n-1/2), as in LAMMPS' fix nve; the
 // full-step velocity v(n) = v(n-1/2) + F(n) dt / (2m) is what writers report.
-// Members of rigid bodies (Particles::body >= 0) are skipped: RigidBodyIntegrator, placed
-// after this engine, moves them. This engine also advances the Lees-Edwards images.
+// Members of rigid bodies (Particles::body >= 0) are skipped: RigidBodyIntegrator, the next
+// sub-step, moves them. This sub-step also advances the Lees-Edwards images.
 #pragma once
 
 #include "core/engine.hpp"

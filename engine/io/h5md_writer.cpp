@@ -42,7 +42,7 @@ struct H5MDWriter::Impl {
     if (last % every != 0 && last != last_step) ts.truncate_after(last - 1);
   }
   std::vector<h5::TimeSeries> obs;  // in observable_names order
-  // A box whose height changes (pressure control, an engine of Stage::box): box/edges is an
+  // A box whose height changes (pressure control, an updater of the scene): box/edges is an
   // H5MD time-dependent element, sampled with the snapshots, and the observables gain
   // volume_fraction and box_height.
   bool dynamic_box = false;
@@ -112,7 +112,7 @@ struct H5MDWriter::Impl {
     particle_storage.compress = options.compress;
     const auto n = static_cast<hsize_t>(scene.particles.size());
     const h5::Group root = file().root();
-    for (const auto& e : scene.engines) dynamic_box = dynamic_box || e->stage() == Stage::box;
+    dynamic_box = !scene.updaters.empty();  // (updaters change the box)
     if (create) {
       auto h5md = root.create_group("h5md");
       h5md.set_attr("version", std::vector<std::int64_t>{1, 1});
@@ -131,7 +131,7 @@ struct H5MDWriter::Impl {
       pg.set_attr("snapshot_every", static_cast<std::int64_t>(snap));
       pg.set_attr("observable_every", static_cast<std::int64_t>(obs_every));
       std::vector<std::string> engines;
-      for (const auto& e : scene.engines) engines.push_back(e->name());
+      for (const auto& e : scene.engines()) engines.push_back(e->name());
       pg.set_attr("engines", engines);
       auto all = root.create_group("particles").create_group("all");
       auto box = all.create_group("box");
@@ -284,6 +284,14 @@ void H5MDWriter::close(bool complete) {
 
 bool H5MDWriter::wants_particle_stress(const Scene& scene) const {
   return impl_->snapshot_due(scene.step());
+}
+
+std::shared_ptr<Trigger> H5MDWriter::trigger() const {
+  const Impl& m = *impl_;
+  std::vector<std::shared_ptr<Trigger>> any{std::make_shared<PeriodicTrigger>(m.snapshot_every),
+                                            std::make_shared<PeriodicTrigger>(m.observable_every)};
+  if (m.last_step >= 0) any.push_back(std::make_shared<OnTrigger>(m.last_step));
+  return std::make_shared<OrTrigger>(std::move(any));
 }
 
 void H5MDWriter::apply(Scene& scene) {

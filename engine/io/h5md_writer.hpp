@@ -1,6 +1,6 @@
-// Writes a run as H5MD (layout: docs/FILE_FORMAT.md). Place it after the force engines and
-// before the integrator, so that a snapshot holds positions, forces, stresses and the
-// full-step velocities of one and the same step. The file is flushed after every write, so
+// Writes a run as H5MD (layout: docs/FILE_FORMAT.md). An operation of the scene
+// (Scene::add_operation, with trigger()), so that a snapshot holds positions, forces, stresses
+// and the full-step velocities of one and the same step. The file is flushed after every write, so
 // an interrupted run keeps every completed sample; it is written in SWMR mode (HDF5 1.10),
 // so h5py (swmr=True) and densus-analyze can read it while the run goes on.
 #pragma once
@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/engine.hpp"
+#include "core/trigger.hpp"
 #include "core/types.hpp"
 #include "io/run_parameters.hpp"
 
@@ -41,6 +42,8 @@ class H5MDWriter final : public Engine {
   Stage stage() const override { return Stage::observe; }
   void apply(Scene& scene) override;
   bool wants_particle_stress(const Scene& scene) const override;
+  // The steps it writes at: multiples of either interval, and the last step.
+  std::shared_ptr<Trigger> trigger() const;
   const std::string& filename() const;
   void flush();
   // Closes the file (clearing its open-for-writing mark) and marks it complete; with

@@ -2,7 +2,8 @@
 
 Units (SPEC.md §1): small radius a = 1, viscosity eta = 1, density rho = 1.
 
-A scene is particles + box + flow + an ordered list of engines, as in YADE::
+A scene is particles + box + flow and a step of fixed structure (as HOOMD-blue's): force
+engines, one integrator, operations on triggers (writers, checks), updaters::
 
     import densus
     pack = densus.random_packing(phi=0.55, n=1000, seed=1)
@@ -10,7 +11,9 @@ A scene is particles + box + flow + an ordered list of engines, as in YADE::
     for x, a, s in zip(pack.x, pack.radius, pack.species):
         scene.particles.add(x, a, 1.0, s)
     pairs = densus.PairForces(densus.Lubrication(), densus.HookeanContact(mu_p=0.2))
-    scene.engines = [pairs, densus.StokesDrag(), densus.VelocityVerlet()]
+    scene.forces = [pairs, densus.StokesDrag()]
+    scene.integrator = densus.SplitIntegrator()  # explicit; or SplitIntegrator(
+    #     densus.LubricationSplitting(pairs)) for the implicit squeeze
     scene.choose_time_step()
     scene.run(1000)
     print(scene.observables().mu)

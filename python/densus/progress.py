@@ -31,7 +31,7 @@ class Progress:
         rheology = (f"mu {obs.mu:.4f}  P {obs.pressure:.4g}  J {obs.viscous_number:.3g}"
                     if homogeneous else f"P {obs.pressure:.4g}")
         # Under pressure control phi is a result: show it.
-        if any(e.stage.name == "box" for e in scene.engines):
+        if scene.updaters:  # (they change the box)
             rheology += f"  phi {obs.phi:.4f}"
         line = (f"step {scene.step}/{self.total}  strain {obs.strain:.4f}  "
                 f"{rate:,.0f} steps/s  left {_fmt(left)}  {rheology}  "

@@ -79,7 +79,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
 
     integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
     (backward Euler by pairwise Gauss-Seidel, LubricationSplitting), "shardlow" (exact
-    pairwise splitting) or "explicit" (velocity Verlet on every force; dt ~6x smaller)."""
+    pairwise splitting) or "explicit" (velocity Verlet on every force; dt ~6x smaller), the
+    scene's SplitIntegrator."""
     _check("mu_p", mu_p, isinstance(mu_p, (int, float)) and math.isfinite(mu_p) and mu_p >= 0,
            "a finite number >= 0")
     _check("integrator", integrator, integrator in INTEGRATORS, "one of " + ", ".join(INTEGRATORS))
@@ -105,12 +106,13 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     lub = core.Lubrication(h_c=h_c, h_out=h_out, log_term=log_term,
                            ambient_strain=bool(ambient_strain))
     pairs = core.PairForces(lub, core.HookeanContact(k_n=k_n, k_t=k_t, mu_p=mu_p), skin)
-    forces = [pairs, core.StokesDrag()]
+    scene.forces = [pairs, core.StokesDrag()]
+    # One integrator: the squeeze split off and solved (implicit, shardlow) or not (explicit),
+    # velocity Verlet, and the rigid-body update when the scene has rods.
+    squeeze = None
     if integrator != "explicit":
-        forces.append(core.LubricationSplitting(pairs, scheme=integrator))
-    scene.engines = forces + [core.VelocityVerlet()]
-    if rods:
-        scene.engines = scene.engines + [core.RigidBodyIntegrator()]
+        squeeze = core.LubricationSplitting(pairs, scheme=integrator)
+    scene.integrator = core.SplitIntegrator(squeeze)
     limits = scene.choose_time_step()
     if dt is not None:
         auto = scene.dt
@@ -183,7 +185,7 @@ def shear_scene(phi, mu_p, shear_rate=None, n=None, box=None, aspect=(1.0, 1.0, 
         barostat = core.PressureControl(
             control["pressure"], relaxation_time=barostat_strain / shear_rate,
             stiffness=control["stiffness"], measure=pressure_measure)
-        scene.engines = scene.engines + [barostat]
+        scene.updaters = scene.updaters + [barostat]
         parameters.update(pressure_control=True, pressure_target=float(control["pressure"]),
                           pressure_measure=pressure_measure,
                           viscous_number_target=float(control["viscous_number"]),
@@ -371,16 +373,19 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
                              resume=resume, compress=compress, live=True,
                              last_step=total_steps)
-    engines = scene.engines
-    # The writer goes just before the integrators (the first engine of the integrate stage).
-    k = next((i for i, e in enumerate(engines) if e.stage == core.Stage.integrate),
-             len(engines) - 1)
-    # The blow-up check sees this step's forces before anything is written.
+    # The blow-up check sees this step's forces before anything is written; both run as the
+    # scene's operations, after the step's forces (squeeze impulses included) and before the
+    # state advances.
     # Above St = 0.01 (warned below) inertia legitimately drives overlaps past 0.1 a'.
     st_nominal = scene.rho * rate / scene.eta
     check = core.SanityCheck(max_overlap=0.1 if st_nominal <= 0.01 else 0.2,
                              check_overlaps=True)
-    scene.engines = engines[:k] + [check, writer] + engines[k:]
+    scene.add_operation(check, core.Periodic(1))
+    scene.add_operation(writer, writer.trigger)
+
+    def leave():  # the run's operations leave with it (the writer with its closed file)
+        scene.remove_operation(check)
+        scene.remove_operation(writer)
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
@@ -410,7 +415,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
             if not quiet:
                 progress.update(scene)
     except BaseException as e:
-        scene.engines = engines
+        leave()
         writer.close(complete=False)  # still "running": never mistaken for a result
         if not isinstance(e, core.BlowUpError):
             raise
@@ -422,7 +427,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
         raise core.BlowUpError(f"{e}. State of that step written to {diag}; {kept}") from None
     if not quiet:
         progress.close(scene)
-    scene.engines = engines  # the writer leaves with its closed file
+    leave()
     writer.close()
     from .xdmf import write_xdmf
     write_xdmf(out)  # ParaView / VisIt sidecar: <out minus .h5>.xdmf

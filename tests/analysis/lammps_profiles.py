@@ -57,8 +57,7 @@ def densus_run(d):
     out = os.path.join(d, "densus.h5")
     writer = densus.H5MDWriter(scene, out, EVERY, 10, dict(
         flow="simple_shear", shear_rate=rb.RATE, mu_p=0.0, eta=1.0, radius_small=1.0))
-    engines = list(scene.engines)  # pairs, drag, integrator
-    scene.engines = engines[:-1] + [writer, engines[-1]]
+    scene.add_operation(writer, writer.trigger)
     scene.run(STEPS)
     # in.profiles' first dump is at the set-up of its run, after in.validate's two set-up steps
     # have each moved the tilt on by rate Ly dtpre: the data file's tilt is set back by both
@@ -67,7 +66,7 @@ def densus_run(d):
     rb.write_lammps_data(data, scene, dipoles=True, tilt_shift=2 * rb.RATE * ly * vl.DT_PRE)
     # last snapshot: the same state, forces on it, no integration; dt -> 0 makes the file's
     # full-step velocity v + dt/2 F/m the half-step v that the forces (and LAMMPS) see
-    scene.engines = engines[:-1] + [writer]
+    scene.integrator = None
     scene.dt = 1e-16
     scene.run(1)
     writer.close()

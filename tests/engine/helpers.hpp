@@ -11,6 +11,7 @@
 #include "forces/drag_engine.hpp"
 #include "forces/pair_forces.hpp"
 #include "integrate/lubrication_splitting.hpp"
+#include "integrate/split_integrator.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "setup/packing.hpp"
 
@@ -36,6 +37,33 @@ class StressRequest final : public Engine {
   void apply(Scene&) override {}
   bool wants_particle_stress(const Scene&) const override { return true; }
 };
+
+// Sets the scene's integrator: velocity Verlet (and the bodies' update), with the squeeze
+// split off and solved by `squeeze` when given.
+inline void integrate(Scene& s, std::shared_ptr<LubricationSplitting> squeeze = nullptr) {
+  s.set_integrator(std::make_shared<SplitIntegrator>(std::move(squeeze)));
+}
+
+// An integrator that solves the split squeeze but moves nothing (tests of the solve alone).
+class SqueezeOnly final : public Integrator {
+ public:
+  explicit SqueezeOnly(std::shared_ptr<LubricationSplitting> squeeze)
+      : full_(squeeze), squeeze_(std::move(squeeze)) {}
+  std::string name() const override { return "SqueezeOnly"; }
+  std::vector<std::shared_ptr<Engine>> pre_observe_steps(const Scene&) const override {
+    return {squeeze_};
+  }
+  std::vector<std::shared_ptr<Engine>> advance_steps(const Scene&) const override { return {}; }
+  void attach(Scene& s) override { full_.attach(s); }
+
+ private:
+  SplitIntegrator full_;  // (what it asks of the pair engine)
+  std::shared_ptr<LubricationSplitting> squeeze_;
+};
+
+inline void solve_squeeze_only(Scene& s, std::shared_ptr<LubricationSplitting> squeeze) {
+  s.set_integrator(std::make_shared<SqueezeOnly>(std::move(squeeze)));
+}
 
 // Sheared bidisperse suspension from the engine's own packing.
 struct ShearSystem {
@@ -63,11 +91,11 @@ inline ShearSystem sheared_packing(Index n, double phi, double mu_p, double rate
   ContactParams con;
   con.mu_p = mu_p;
   auto pairs = std::make_shared<PairForces>(lub, con, 0.3);
-  s.engines = {pairs, std::make_shared<StokesDrag>()};
-  if (integrator != "explicit")
-    s.engines.push_back(std::make_shared<LubricationSplitting>(
-        pairs, LubricationSplitting::scheme_from_name(integrator)));
-  s.engines.push_back(std::make_shared<VelocityVerlet>());
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  integrate(s, integrator == "explicit"
+                   ? nullptr
+                   : std::make_shared<LubricationSplitting>(
+                         pairs, LubricationSplitting::scheme_from_name(integrator)));
   s.choose_time_step();
   return {pairs, std::move(s)};
 }

@@ -43,8 +43,9 @@ std::array<Vec3, 2> pair_forces(std::shared_ptr<Flow> flow, const Pair& q, bool 
   // Both forms from the same (generic) loop, so that where they agree they agree exactly; the
   // fast loop of the default form is checked against it in test_pair_batch.cpp.
   pairs->set_fast_path(false);
-  s.engines = {pairs};
-  if (path == Path::Implicit) s.engines.push_back(std::make_shared<LubricationSplitting>(pairs));
+  s.forces = {pairs};
+  if (path == Path::Implicit)
+    test::solve_squeeze_only(s, std::make_shared<LubricationSplitting>(pairs));
   s.set_dt(dt);
   s.run(1);
   EXPECT_EQ(s.particles.t[0].norm(), 0.0);  // squeeze only: no torque

@@ -77,7 +77,7 @@ TEST(Contact, PairLoopKeepsHistoryAndDropsItOnSeparation) {
   ContactParams con;
   con.mu_p = 0.2;
   auto pairs = std::make_shared<PairForces>(std::nullopt, con, 0.3);
-  s.engines = {pairs};  // no integrator: geometry frozen, spring keeps loading
+  s.forces = {pairs};  // no integrator: geometry frozen, spring keeps loading
   s.set_dt(1e-4);
   s.run(10);
   ASSERT_EQ(pairs->neighbours().pair_count(), 1u);

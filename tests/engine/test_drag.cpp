@@ -14,7 +14,8 @@ TEST_P(LoneSphere, RelaxesToShearFlowVelocityAndSpin) {
   Scene s(Box(30, ly, 30), std::make_shared<SimpleShear>(rate, ly));
   const double y0 = 22.0;  // U = rate (y0 - Ly/2) = 0.35
   s.particles.add(Vec3(15, y0, 15), a, 1.0);
-  s.engines = {std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+  s.forces = {std::make_shared<StokesDrag>()};
+  test::integrate(s);
   s.choose_time_step();
   const double m = s.particles.mass[0], I = s.particles.inertia[0];
   const double tau = m / (6 * pi * a), tau_r = I / (8 * pi * a * a * a);
@@ -48,7 +49,8 @@ TEST(LoneSphere, RelaxesInSinusoidalFlow) {
   Scene s(Box(20, L, 20), std::make_shared<Sinusoidal>(kappa, L));
   const double y0 = 7.0;
   s.particles.add(Vec3(5, y0, 5), 1.0, 1.0);
-  s.engines = {std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+  s.forces = {std::make_shared<StokesDrag>()};
+  test::integrate(s);
   s.choose_time_step();
   s.run(static_cast<Index>(30 * (2.0 / 9.0) / s.dt()));
   const double k = 2 * pi / L;

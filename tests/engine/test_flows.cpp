@@ -21,8 +21,9 @@ TEST(Flows, TabulatedSinusoidGivesSameForcesAndTorques) {
       s.particles.add(sys.scene.particles.x[i], sys.scene.particles.radius[i], 1.0);
       s.particles.v[i] = Vec3(0.01 * std::cos(static_cast<double>(i)), 0, 0);
     }
-    s.engines = {std::make_shared<PairForces>(LubricationParams{}, ContactParams{}),
-                 std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+    s.forces = {std::make_shared<PairForces>(LubricationParams{}, ContactParams{}),
+                std::make_shared<StokesDrag>()};
+    test::integrate(s);
     s.choose_time_step();
     s.run(200);
     return std::pair{s.particles.f, s.particles.t};
@@ -71,8 +72,9 @@ TEST(Flows, DiluteSuspensionFollowsSinusoidalFlow) {
   for (std::size_t i = 0; i < pk.x.size(); ++i) s.particles.add(pk.x[i], pk.radius[i], 1.0);
   ContactParams con;
   con.mu_p = 0.2;
-  s.engines = {std::make_shared<PairForces>(LubricationParams{}, con),
-               std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>()};
+  s.forces = {std::make_shared<PairForces>(LubricationParams{}, con),
+              std::make_shared<StokesDrag>()};
+  test::integrate(s);
   s.choose_time_step();
   s.run(5000);  // ~5 drag times: start-up from rest is over
   const int bins = 8;

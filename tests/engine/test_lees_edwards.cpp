@@ -50,7 +50,7 @@ TEST(LeesEdwards, PairAcrossBoundaryFeelsSameForceAsUnwrappedPair) {
     s.particles.add(xj, 1.4, 1.0);
     s.particles.v[1] = vj;
     auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.3});
-    s.engines = {pairs};
+    s.forces = {pairs};
     s.set_dt(1e-4);
     s.run(1);
     return std::pair{s.particles.f[0], s.particles.t[0]};
@@ -67,7 +67,7 @@ TEST(LeesEdwards, PairAcrossBoundaryFeelsSameForceAsUnwrappedPair) {
   ref.particles.add(Vec3(6, 19.4, 6) + dj, 1.4, 1.0);
   ref.particles.v[1] = vrel;
   auto pr = std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.3});
-  ref.engines = {pr};
+  ref.forces = {pr};
   ref.set_dt(1e-4);
   ref.run(1);
   Vec3 xj = Vec3(6, 19.4, 6) + dj;

@@ -105,7 +105,7 @@ TEST(PairLoop, NewtonThirdLawAllLawsUnequalRadii) {
   for (bool log_term : {false, true}) {
     auto sys = test::sheared_packing(60, 0.5, 0.3, 0.05, 7, log_term);
     Scene& s = sys.scene;
-    s.engines = {sys.pairs};  // pair forces only: no drag, no motion
+    s.forces = {sys.pairs};  // pair forces only: no drag, no motion
     // Random velocities and spins so every term is exercised.
     std::mt19937 rng(3);
     std::normal_distribution<double> nd(0, 0.1);

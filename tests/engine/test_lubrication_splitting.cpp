@@ -45,10 +45,9 @@ struct PlateauPair {
     s.particles.add(Vec3(11.9, 10, 10), 1.0, 1.0);
     s.particles.v[1].x() = -1e-3;
     pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
-    s.engines = {pairs};
-    if (push != 0) s.engines.push_back(std::make_shared<PushTogether>(push));
-    s.engines.push_back(std::make_shared<LubricationSplitting>(pairs, scheme));
-    s.engines.push_back(std::make_shared<VelocityVerlet>());
+    s.forces = {pairs};
+    if (push != 0) s.forces.push_back(std::make_shared<PushTogether>(push));
+    test::integrate(s, std::make_shared<LubricationSplitting>(pairs, scheme));
     zeta = squeeze_coefficient(1.0, 1.0, 1.0, 1e-3);
     kinv = 2 * s.particles.inv_mass[0];
   }
@@ -92,8 +91,9 @@ TEST(LubricationSplitting, ImplicitKeepsTheTerminalVelocityOfAPushedPairShardlow
   Scene s = test::still_scene(20);
   s.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
   s.particles.add(Vec3(11.9, 10, 10), 1.0, 1.0);
-  s.engines = {std::make_shared<PairForces>(squeeze_only(), std::nullopt),
-               std::make_shared<PushTogether>(f), std::make_shared<VelocityVerlet>()};
+  s.forces = {std::make_shared<PairForces>(squeeze_only(), std::nullopt),
+              std::make_shared<PushTogether>(f)};
+  test::integrate(s);
   s.choose_time_step();
   s.run(2000);
   EXPECT_NEAR((s.particles.v[1].x() - s.particles.v[0].x()) / terminal, 1.0, 1e-9);
@@ -135,8 +135,8 @@ TEST(LubricationSplitting, ConservesMomentumAndNeverHeatsADenseCluster) {
   for (const Scheme scheme : {Scheme::Implicit, Scheme::Shardlow}) {
     Scene s = random_cluster(300, 0.55, 3);
     auto pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
-    s.engines = {pairs, std::make_shared<LubricationSplitting>(pairs, scheme),
-                 std::make_shared<VelocityVerlet>()};
+    s.forces = {pairs};
+    test::integrate(s, std::make_shared<LubricationSplitting>(pairs, scheme));
     s.set_dt(5e-3);  // 25x the explicit limit
     const Vec3 p0 = momentum(s);
     double e = kinetic_energy(s);
@@ -160,7 +160,7 @@ TEST(LubricationSplitting, GaussSeidelPassesConvergeToTheBackwardEulerSolution) 
     auto sys = test::sheared_packing(300, 0.56, 0.2, 0.05, 2, false, "explicit");
     auto split =
         std::make_shared<LubricationSplitting>(sys.pairs, Scheme::Implicit, tolerance, 10000);
-    sys.scene.engines.insert(sys.scene.engines.end() - 1, split);
+    test::integrate(sys.scene, split);
     sys.scene.choose_time_step();
     sys.scene.run(200);
     const double r = split->residual(sys.scene);
@@ -209,8 +209,8 @@ TEST(LubricationSplitting, RigidBodyPairRelaxesWithItsEffectiveMassIncludingRota
   LubricationParams lub = squeeze_only();
   lub.h_out = 0.1;
   auto pairs = std::make_shared<PairForces>(lub, std::nullopt);
-  s.engines = {pairs, std::make_shared<LubricationSplitting>(pairs, Scheme::Implicit),
-               std::make_shared<VelocityVerlet>(), std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs};
+  test::integrate(s, std::make_shared<LubricationSplitting>(pairs, Scheme::Implicit));
   const double dt = 1.2e-3;
   s.set_dt(dt);
   s.run(1);
@@ -238,13 +238,20 @@ TEST(LubricationSplitting, EngineOrderIsChecked) {
     s.particles.add(Vec3(12.1, 10, 10), 1.0, 1.0);
     auto pairs = std::make_shared<PairForces>(LubricationParams{}, ContactParams{});
     auto split = std::make_shared<LubricationSplitting>(pairs);
-    if (!with_split_engine)
-      s.engines = {pairs, std::make_shared<VelocityVerlet>()};
-    else if (split_first)
-      s.engines = {split, pairs, std::make_shared<VelocityVerlet>()};
-    else
-      s.engines = {pairs, split, std::make_shared<StokesDrag>(),
-                   std::make_shared<VelocityVerlet>()};
+    // The structure orders the step; what can still be wrong: split squeeze pairs that
+    // nothing takes, a splitting run as an engine of its own (not the integrator's), and a
+    // splitting made with a pair engine that is not the scene's.
+    if (!with_split_engine) {
+      s.forces = {pairs};
+      s.pair_state().set_squeeze_split({true, 1.0});
+    } else if (split_first) {
+      s.forces = {split, pairs};
+      test::integrate(s);
+    } else {
+      s.forces = {std::make_shared<PairForces>(LubricationParams{}, ContactParams{}),
+                  std::make_shared<StokesDrag>()};
+      test::integrate(s, split);
+    }
     s.set_dt(1e-3);
     return s;
   };
@@ -324,8 +331,8 @@ TEST(LubricationSplitting, RodMemberWrappedAcrossTheShearedBoundaryUsesItsImageV
     const Index sphere = s.particles.add(at, 1.0, 1.0);
     s.particles.v[sphere].x() = s.flow().ux(at.y());
     auto pairs = std::make_shared<PairForces>(squeeze_only(), std::nullopt);
-    s.engines = {pairs};
-    if (split) s.engines.push_back(std::make_shared<LubricationSplitting>(pairs));
+    s.forces = {pairs};
+    if (split) test::solve_squeeze_only(s, std::make_shared<LubricationSplitting>(pairs));
     s.set_dt(1e-7);
     s.run(1);
     if (split) {

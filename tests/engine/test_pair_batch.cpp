@@ -28,8 +28,8 @@ Snapshot forces_of(const Scene& s, const PairForces& laws, const PairForces& his
   Scene c = s;  // shares nothing that the evaluation changes: a fresh PairForces below
   auto p = std::make_shared<PairForces>(laws.lubrication(), laws.contact(), 0.3);
   p->set_fast_path(fast);
-  p->set_squeeze_split(split);
   p->update_neighbours(c);
+  c.pair_state().set_squeeze_split({split, 1.0});  // as a splitting integrator asks
   // Carry the springs over, so that the contact history is the same in both.
   const auto& from = history.neighbours();
   for (Index i = 0; i < c.particles.size(); ++i)

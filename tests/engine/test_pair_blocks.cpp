@@ -22,9 +22,7 @@ test::ShearSystem sheared_1000() {
 }
 
 std::shared_ptr<LubricationSplitting> splitting_of(const Scene& s) {
-  for (const auto& e : s.engines)
-    if (auto p = std::dynamic_pointer_cast<LubricationSplitting>(e)) return p;
-  return nullptr;
+  return std::dynamic_pointer_cast<SplitIntegrator>(s.integrator())->squeeze();
 }
 }  // namespace
 
@@ -77,8 +75,8 @@ TEST(PairBlocks, ThreadedPassesGiveTheOneThreadResultBitForBit) {
     std::fill(s.particles.f.begin(), s.particles.f.end(), Vec3::Zero());
     std::fill(s.particles.t.begin(), s.particles.t.end(), Vec3::Zero());
     s.sums.clear();
-    s.engines[0]->apply(s);  // PairForces
-    s.engines[1]->apply(s);  // StokesDrag
+    s.forces[0]->apply(s);  // PairForces
+    s.forces[1]->apply(s);  // StokesDrag
     omp_set_num_threads(threads);
     const auto split = splitting_of(s);
     split->apply(s);

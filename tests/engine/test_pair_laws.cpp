@@ -96,7 +96,7 @@ TEST(PairLaws, RegisteredLawMatchesItsFormulaForTwoSpheres) {
     Scene s = test::still_scene(20);
     s.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
     s.particles.add(Vec3(10, 10 + 2.4 + h, 10), 1.4, 1.0);  // n = +y
-    s.engines = {std::make_shared<SoftPairs>(law), std::make_shared<test::StressRequest>()};
+    s.forces = {std::make_shared<SoftPairs>(law), std::make_shared<test::StressRequest>()};
     s.set_dt(1e-4);
     s.run(1);
     const double fj = h < 0.2 ? 50.0 * (0.2 - h) : 0.0;  // on j, along +y
@@ -121,7 +121,7 @@ TEST(PairLaws, RegisteredLawObeysNewtonsThirdLawAndItsVirialOnARandomCluster) {
   for (std::uint64_t seed : {1, 2, 3}) {
     Scene s = random_cluster(seed);
     auto engine = std::make_shared<SoftPairs>(law);
-    s.engines = {engine};
+    s.forces = {engine};
     s.run(1);
     const Reference ref = brute_force(s, law);
     Vec3 total = Vec3::Zero();
@@ -147,8 +147,8 @@ TEST(PairLaws, RegisteredLawAddsToTheBuiltInContact) {
   con.mu_p = 0.3;
   Scene s = random_cluster(4);
   Scene c = s;  // contact alone (PairForces)
-  s.engines = {std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, law)};
-  c.engines = {std::make_shared<PairForces>(std::nullopt, con)};
+  s.forces = {std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, law)};
+  c.forces = {std::make_shared<PairForces>(std::nullopt, con)};
   for (int step = 0; step < 3; ++step) {  // springs load over steps (no integrator)
     s.run(1);
     c.run(1);
@@ -176,7 +176,7 @@ TEST(PairLaws, BuiltInLawsThroughTheRegistryAreBitIdenticalToPairForces) {
   con.mu_p = 0.2;
   auto one_step = [&](std::shared_ptr<Engine> e) {
     Scene s = sys.scene;
-    s.engines = {e, std::make_shared<test::StressRequest>()};
+    s.forces = {e, std::make_shared<test::StressRequest>()};
     s.run(1);
     return s;
   };
@@ -232,8 +232,8 @@ TEST(PairLaws, BuiltInLawsThroughTheRegistryAreBitIdenticalToPairForces) {
 TEST(PairLaws, DisengagedLawIsNotApplied) {
   Scene s = random_cluster(5);
   Scene c = s;
-  s.engines = {std::make_shared<SoftContactPairs>(std::nullopt, SoftRepulsion{})};
-  c.engines = {std::make_shared<SoftPairs>(SoftRepulsion{})};
+  s.forces = {std::make_shared<SoftContactPairs>(std::nullopt, SoftRepulsion{})};
+  c.forces = {std::make_shared<SoftPairs>(SoftRepulsion{})};
   s.run(1);
   c.run(1);
   for (Index i = 0; i < s.particles.size(); ++i) EXPECT_EQ(s.particles.f[i], c.particles.f[i]);
@@ -262,8 +262,8 @@ TEST(PairLaws, RegisteredLawRunsInTheFusedLoop) {
     auto generic = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law);
     generic->set_fast_path(false);
     Scene a = sys.scene, b = sys.scene;
-    a.engines = {fast};
-    b.engines = {generic};
+    a.forces = {fast};
+    b.forces = {generic};
     for (int step = 0; step < 5; ++step) {  // springs load over steps (no integrator)
       a.run(1);
       b.run(1);
@@ -290,9 +290,9 @@ TEST(PairLaws, RegisteredLawRunsInTheFusedLoop) {
     // and the soft law's share is its formula
     Scene c = sys.scene;
     auto builtin = std::make_shared<BuiltinPairs>(LubricationLaw{lub}, HookeanContactLaw{con});
-    c.engines = {builtin};
+    c.forces = {builtin};
     Scene d = sys.scene;
-    d.engines = {std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law)};
+    d.forces = {std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law)};
     c.run(1);
     d.run(1);
     const Reference ref = brute_force(sys.scene, law);
@@ -310,8 +310,8 @@ TEST(PairLaws, RegisteredLawAloneInTheFusedLoop) {
     auto fast = std::make_shared<SoftPairs>(SoftRepulsion{});
     auto generic = std::make_shared<SoftPairs>(SoftRepulsion{});
     generic->set_fast_path(false);
-    a.engines = {fast};
-    b.engines = {generic};
+    a.forces = {fast};
+    b.forces = {generic};
     a.run(1);
     b.run(1);
     for (Index i = 0; i < a.particles.size(); ++i)

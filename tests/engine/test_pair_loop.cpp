@@ -32,14 +32,16 @@ Step step_of(const test::ShearSystem& sys, Form form, int threads) {
   auto lub = sys.pairs->lubrication();
   lub->ambient_strain = form == Form::ambient_strain;
   auto p = std::make_shared<PairForces>(lub, sys.pairs->contact(), 0.3);
-  p->set_squeeze_split(form == Form::split_squeeze);
   p->update_neighbours(c);
+  // As a splitting integrator asks (none is set: nothing takes the squeeze pairs).
+  c.pair_state().set_squeeze_split({form == Form::split_squeeze, 1.0});
   const auto& from = sys.pairs->neighbours();
   for (Index i = 0; i < c.particles.size(); ++i)
     for (std::int64_t k = from.offsets()[i]; k < from.offsets()[i + 1]; ++k)
       if (from.pair_state()[k].squaredNorm() > 0)
         p->neighbours().set_pair_state(i, from.partners()[k], from.pair_state()[k]);
-  c.engines = {p, std::make_shared<test::StressRequest>()};
+  c.forces = {p, std::make_shared<test::StressRequest>()};
+  c.set_integrator(nullptr);
   omp_set_num_threads(threads);
   c.run(1);  // the forces of the step stay in the particles: nothing integrates them
   omp_set_num_threads(1);

@@ -41,8 +41,9 @@ Columns columns(double delta0, double target, double tau, double stiffness) {
   con.mu_p = 0.0;
   auto pairs = std::make_shared<PairForces>(std::nullopt, con, 0.3);
   c.control = std::make_shared<PressureControl>(target, tau, stiffness);
-  c.scene.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
-                     c.control};
+  c.scene.forces = {pairs, std::make_shared<StokesDrag>()};
+  test::integrate(c.scene);
+  c.scene.updaters = {c.control};
   c.scene.choose_time_step();
   return c;
 }
@@ -131,7 +132,7 @@ TEST(PressureControl, ColumnsRelaxToTheHeightThatHoldsTheTarget) {
 // A loop with the wrong sign runs away from the target instead: the test above would catch it.
 TEST(PressureControl, ColumnsWithoutControlKeepTheirHeight) {
   Columns c = columns(0.1, 1.0, 2.0, 39.0);
-  c.scene.engines.pop_back();
+  c.scene.updaters.pop_back();
   const double ly = c.scene.box.edges().y();
   run_for(c.scene, 10.0);
   EXPECT_EQ(c.scene.box.edges().y(), ly);
@@ -159,7 +160,7 @@ TEST(PressureControl, BadSettingsAreRejectedWithTheirName) {
 TEST(PressureControl, CheckpointRestoreContinuesBitwise) {
   auto make = [] {
     auto sys = test::sheared_packing(150, 0.55, 0.2, 0.02, 5, true, "implicit");
-    sys.scene.engines.push_back(
+    sys.scene.updaters.push_back(
         std::make_shared<PressureControl>(2.0, 0.5 / 0.02, PressureControl::stiffness_at(0.01)));
     return sys;
   };
@@ -199,13 +200,10 @@ TEST(PressureControl, RodsStayRigidWhileTheBoxChanges) {
   LubricationParams lub;
   auto pairs = std::make_shared<PairForces>(lub, con, 0.3);
   // A target far above the suspension's stress: the box shrinks at the loop's top rate.
-  s.engines = {
-      pairs,
-      std::make_shared<StokesDrag>(),
-      std::make_shared<LubricationSplitting>(pairs, LubricationSplitting::Scheme::Implicit),
-      std::make_shared<VelocityVerlet>(),
-      std::make_shared<RigidBodyIntegrator>(),
-      std::make_shared<PressureControl>(50.0, 2.0, 1.0)};
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  test::integrate(
+      s, std::make_shared<LubricationSplitting>(pairs, LubricationSplitting::Scheme::Implicit));
+  s.updaters = {std::make_shared<PressureControl>(50.0, 2.0, 1.0)};
   s.choose_time_step();
   const double ly0 = s.box.edges().y();
   s.run(4000);

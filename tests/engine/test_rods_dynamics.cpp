@@ -84,8 +84,8 @@ TEST(RodDynamics, LoneRodInSimpleShearFollowsFreeDrainingModel) {
       s.bodies.add_rod(s.particles, s.box, shape, R, Quat::FromTwoVectors(Vec3::UnitX(), p0), 1.0);
       s.bodies.set_velocity(0, Vec3::Zero(), model.w(p0));
       s.bodies.place_all_members(s.particles, s.box);
-      s.engines = {std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
-                   std::make_shared<RigidBodyIntegrator>()};
+      s.forces = {std::make_shared<StokesDrag>()};
+      test::integrate(s);
       const TimeStepLimits lim = s.choose_time_step();
       EXPECT_EQ(lim.limiting(), "drag");
       const double dt = s.dt();
@@ -156,7 +156,8 @@ Scene colliding_cluster(std::uint64_t seed, bool tangential, bool lubrication,
   ContactParams con;
   con.mu_p = tangential ? 0.5 : 0.0;
   pairs = std::make_shared<PairForces>(lubrication ? std::optional(lub) : std::nullopt, con, 0.3);
-  s.engines = {pairs, std::make_shared<VelocityVerlet>(), std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs};
+  test::integrate(s);
   s.choose_time_step();
   return s;
 }
@@ -299,7 +300,8 @@ TEST(RodDynamics, NetTorqueIsTheLeverArmMismatch) {
   s.bodies.place_all_members(s.particles, s.box);
   LubricationParams lub;
   auto pairs = std::make_shared<PairForces>(lub, ContactParams{}, 0.3);
-  s.engines = {pairs, std::make_shared<VelocityVerlet>(), std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs};
+  test::integrate(s);
   s.set_dt(1e-12);  // one evaluation, (almost) no motion
   const Particles before = s.particles;
   const std::vector<Vec3> x = unwrapped_positions(s);
@@ -337,8 +339,8 @@ TEST(RodDynamics, MembersOfOneRodExertNothingOnEachOther) {
   s.bodies.place_all_members(s.particles, s.box);
   auto pairs =
       std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.5}, 0.3);
-  s.engines = {pairs, std::make_shared<test::StressRequest>(), std::make_shared<VelocityVerlet>(),
-               std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs, std::make_shared<test::StressRequest>()};
+  test::integrate(s);
   s.set_dt(1e-4);
   for (int k = 0; k < 100; ++k) {
     s.run(1);
@@ -364,11 +366,19 @@ TEST(RodDynamics, MembersOfOneRodExertNothingOnEachOther) {
   (void)i;
 }
 
-TEST(RodDynamics, IntegratorMustFollowVelocityVerlet) {
+TEST(RodDynamics, IntegratorUpdatesBodiesAfterVelocityVerlet) {
+  // The order is the integrator's own: VelocityVerlet (free spheres, the images' offset that
+  // the bodies' wrap uses), then the bodies, in scenes that have any.
   Scene s = test::still_scene(20);
   s.bodies.add_rod(s.particles, s.box, RodShape::preset(2.0), Vec3(10, 10, 10), Quat::Identity(),
                    1.0);
-  s.engines = {std::make_shared<StokesDrag>(), std::make_shared<RigidBodyIntegrator>()};
-  s.set_dt(1e-3);
-  EXPECT_THROW(s.run(1), InputError);
+  s.forces = {std::make_shared<StokesDrag>()};
+  test::integrate(s);
+  const auto steps = s.integrator()->advance_steps(s);
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0]->name(), "VelocityVerlet");
+  EXPECT_EQ(steps[1]->name(), "RigidBodyIntegrator");
+  Scene spheres = test::still_scene(20);
+  spheres.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
+  EXPECT_EQ(s.integrator()->advance_steps(spheres).size(), 1u);
 }

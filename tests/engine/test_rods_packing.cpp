@@ -95,8 +95,8 @@ TEST(RodPacking, MixedRodsAndSpheres) {
   // Runs, mixed, with friction: spheres by VelocityVerlet, rods by the rigid-body integrator.
   auto pairs =
       std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.3}, 0.3);
-  s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
-               std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  test::integrate(s);
   s.choose_time_step();
   s.run(2000);
   for (Index i = 0; i < s.particles.size(); ++i) ASSERT_TRUE(s.particles.x[i].allFinite());
@@ -128,8 +128,8 @@ RodShear rod_shear(std::uint64_t seed) {
   add_to_scene(pk, s);
   auto pairs =
       std::make_shared<PairForces>(LubricationParams{}, ContactParams{7000, 7000, 0.2}, 0.3);
-  s.engines = {pairs, std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
-               std::make_shared<RigidBodyIntegrator>()};
+  s.forces = {pairs, std::make_shared<StokesDrag>()};
+  test::integrate(s);
   s.choose_time_step();
   return {pairs, std::move(s)};
 }

@@ -252,16 +252,16 @@ TEST(SpatialOrder, SortedRodsRunIsTheSameRunByParticleId) {
     s->bodies.place_all_members(s->particles, s->box);
     ContactParams con;  // no lubrication, so that contacts form within the few steps
     con.mu_p = 0.5;
-    s->engines = {std::make_shared<PairForces>(std::nullopt, con, 0.3),
-                  std::make_shared<StokesDrag>(), std::make_shared<VelocityVerlet>(),
-                  std::make_shared<RigidBodyIntegrator>()};
+    s->forces = {std::make_shared<PairForces>(std::nullopt, con, 0.3),
+                 std::make_shared<StokesDrag>()};
+    test::integrate(*s);  // (with the bodies' update)
     s->choose_time_step();
     return s;
   };
   auto plain = make(), sorted = make();
   plain->run(300);
   sorted->run(300);
-  ASSERT_GT(stretched_springs(dynamic_cast<PairForces&>(*sorted->engines[0]).neighbours()), 10);
+  ASSERT_GT(stretched_springs(dynamic_cast<PairForces&>(*sorted->forces[0]).neighbours()), 10);
   // Units in reverse order (every body's pairs relabelled), then sorted every 5 steps.
   std::vector<Index> reverse;
   const Particles& sp = sorted->particles;

@@ -38,7 +38,8 @@ double plateau_pair_speed(double dt_multiple, Index steps) {
   s.particles.v[1].x() = -1e-3;
   LubricationParams lub;
   lub.log_term = false;
-  s.engines = {std::make_shared<PairForces>(lub, std::nullopt), std::make_shared<VelocityVerlet>()};
+  s.forces = {std::make_shared<PairForces>(lub, std::nullopt)};
+  test::integrate(s);
   s.choose_time_step();
   s.set_dt(dt_multiple * s.dt());
   s.run(steps);

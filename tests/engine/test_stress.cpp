@@ -10,7 +10,7 @@ TEST(Stress, CompressedPairHasPositivePressureAndMatchesVirial) {
   s.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
   s.particles.add(Vec3(12.38, 10, 10), 1.4, 1.0);  // overlap 0.02
   auto pairs = std::make_shared<PairForces>(std::nullopt, ContactParams{});
-  s.engines = {pairs, std::make_shared<test::StressRequest>()};
+  s.forces = {pairs, std::make_shared<test::StressRequest>()};
   s.set_dt(1e-4);
   s.run(1);
   const Observables o = s.observables();
@@ -32,7 +32,8 @@ TEST(Stress, AffineShearGivesPositiveShearStress) {
   // r^2 n_x^2 n_y^2 > 0 for gammadot > 0, and < 0 when the shear is reversed.
   for (double rate : {0.01, -0.01}) {
     auto sys = test::sheared_packing(200, 0.5, 0.0, rate, 11);
-    sys.scene.engines = {sys.pairs};
+    sys.scene.forces = {sys.pairs};
+    sys.scene.set_integrator(nullptr);
     sys.scene.run(1);
     const Observables o = sys.scene.observables();
     EXPECT_GT(o.shear_stress * rate, 0) << "rate " << rate;

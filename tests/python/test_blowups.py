@@ -16,8 +16,7 @@ ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 def small_scene(n=40):
     scene, pairs, _ = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=n, seed=2,
                                          log_term=False)
-    e = scene.engines
-    scene.engines = e[:-1] + [densus.SanityCheck(pairs)] + e[-1:]
+    scene.add_operation(densus.SanityCheck(pairs))
     scene.run(5)  # fine as built
     return scene, pairs
 
@@ -37,7 +36,9 @@ def test_overlap_beyond_a_tenth_of_a_prime_names_the_pair():
     scene.particles.add([5.0 + 2.0 - 0.15, 5.0, 5.0], 1.4, 1.0, 1)  # 0.15 a' with a' = 1
     scene.particles.add([1.0, 1.0, 1.0], 1.0, 1.0, 0)
     pairs = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
-    scene.engines = [pairs, densus.StokesDrag(), densus.SanityCheck(pairs), densus.VelocityVerlet()]
+    scene.forces = [pairs, densus.StokesDrag()]
+    scene.add_operation(densus.SanityCheck(pairs))
+    scene.integrator = densus.SplitIntegrator()
     scene.choose_time_step()
     # 2 + 1.4 - 1.85 = 0.55 overlap: far beyond 0.1 a'
     with pytest.raises(densus.BlowUpError, match=r"step 0 .*pair \(0, 1\) overlaps by 0\.55 a'"):
@@ -47,7 +48,9 @@ def test_overlap_beyond_a_tenth_of_a_prime_names_the_pair():
     scene2.particles.add([5.0, 5.0, 5.0], 1.0, 1.0, 0)
     scene2.particles.add([5.0 + 2.4 - 0.09, 5.0, 5.0], 1.4, 1.0, 1)
     p2 = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
-    scene2.engines = [p2, densus.SanityCheck(p2), densus.VelocityVerlet()]
+    scene2.forces = [p2]
+    scene2.add_operation(densus.SanityCheck(p2))
+    scene2.integrator = densus.SplitIntegrator()
     scene2.choose_time_step()
     scene2.run(1)
 

@@ -148,7 +148,9 @@ def test_sanity_check_overlaps_without_the_pair_engine():
     scene.particles.add([5.0, 5.0, 5.0], 1.0, 1.0, 0)
     scene.particles.add([5.0 + 2.0 - 0.15, 5.0, 5.0], 1.4, 1.0, 1)
     pairs = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
-    scene.engines = [pairs, densus.SanityCheck(check_overlaps=True), densus.VelocityVerlet()]
+    scene.forces = [pairs]
+    scene.add_operation(densus.SanityCheck(check_overlaps=True))
+    scene.integrator = densus.SplitIntegrator()
     scene.choose_time_step()
     with pytest.raises(densus.BlowUpError, match=r"pair \(0, 1\) overlaps"):
         scene.run(1)
@@ -160,3 +162,27 @@ def test_engines_declare_their_stage():
     assert [e.stage for e in scene.engines] == [S.force, S.force, S.force_split, S.integrate]
     assert densus.SanityCheck().stage == S.observe
     assert densus.RigidBodyIntegrator().stage == S.integrate
+
+
+def test_scene_structure_and_triggers():
+    scene, pairs, _ = scenes.shear_scene(phi=0.5, mu_p=0.2, shear_rate=0.01, n=40, seed=3)
+    assert [e.name for e in scene.forces] == ["PairForces", "StokesDrag"]
+    assert isinstance(scene.integrator, densus.SplitIntegrator)
+    assert scene.integrator.squeeze.scheme == "implicit"
+    check = densus.SanityCheck(check_overlaps=True)
+    scene.add_operation(check, densus.Periodic(2, 1))
+    assert [e.name for e in scene.engines] == ["PairForces", "StokesDrag", "LubricationSplitting",
+                                               "SanityCheck", "VelocityVerlet"]
+    (engine, trigger), = scene.operations
+    assert engine is check and trigger.period == 2 and trigger.phase == 1
+    scene.run(4)
+    assert check.scans >= 1
+    assert scene.remove_operation(check) and not scene.operations
+    t = densus.Or([densus.Periodic(5), densus.On(7)])
+    assert [s for s in range(12) if t(s)] == [0, 5, 7, 10]
+    # Explicit: no squeeze split, the pair engine applies the squeeze force.
+    scene.integrator = densus.SplitIntegrator()
+    scene.run(1)
+    assert not pairs.squeeze_split
+    with pytest.raises(AttributeError):
+        scene.engines = []

@@ -97,9 +97,7 @@ def test_blowup_check_expects_the_velocities_of_an_imposed_stress():
     def scene_with_slip(slip):
         scene, pairs, _ = scenes.shear_scene(phi=0.4, mu_p=0.2, n=40, seed=2, log_term=False,
                                              pressure=10.0, shear_rate=1e-3)
-        e = scene.engines
-        k = next(i for i, x in enumerate(e) if x.stage == densus.Stage.integrate)
-        scene.engines = e[:k] + [densus.SanityCheck(pairs)] + e[k:]
+        scene.add_operation(densus.SanityCheck(pairs))
         scene.run(5)
         y = scene.particles.x[3, 1]
         scene.particles.v[3] = [scene.flow.ux(y) + slip, 0.0, 0.0]

@@ -34,8 +34,8 @@ def test_rod_packing_and_scene_views():
     assert np.allclose(np.linalg.norm(b.orientation, axis=1), 1)
     assert math.isclose(b.volume.sum() / pk.box.volume, 0.6, rel_tol=1e-12)
     pairs = densus.PairForces(densus.Lubrication(), densus.HookeanContact())
-    scene.engines = [pairs, densus.StokesDrag(), densus.VelocityVerlet(),
-                     densus.RigidBodyIntegrator()]
+    scene.forces = [pairs, densus.StokesDrag()]
+    scene.integrator = densus.SplitIntegrator()  # (with the bodies' update)
     scene.choose_time_step()
     scene.run(200)
     # Members move rigidly with their body: u_m = V + W x (r_m - R).

@@ -198,13 +198,11 @@ def to_densus(O=None, flow=None, eta=1.0, lubrication=None, contact=None, drag=T
     scene.particles.v, scene.particles.w = v_all, w_all
     if contact is None:
         contact = _contact_from_materials(O, {b.id: b.shape.radius for b in spheres})
-    engines = [densus.PairForces(lubrication, contact)]
+    forces = [densus.PairForces(lubrication, contact)]
     if drag:
-        engines.append(densus.StokesDrag())
-    engines.append(densus.VelocityVerlet())
-    if mp.clump_ids:
-        engines.append(densus.RigidBodyIntegrator())
-    scene.engines = engines
+        forces.append(densus.StokesDrag())
+    scene.forces = forces
+    scene.integrator = densus.SplitIntegrator()  # (the clumps' update when there are bodies)
     _maps[id(scene)] = (scene, mp)
     return scene
 

@@ -77,9 +77,9 @@ class H5MDOutput:
                                      float(m / (4 / 3 * math.pi * a ** 3)),
                                      radii.index(round(a, 12)))
         self.scene.dt = self.O.dt
-        # The mirror scene never steps; its engine list only names the physics in the file
+        # The mirror scene never steps; its force list only names the physics in the file
         # (/parameters@engines; the writer needs a non-empty list).
-        self.scene.engines = [densus.StokesDrag()]
+        self.scene.forces = [densus.StokesDrag()]
         params = dict(parameters or {})
         params.setdefault("engine", "yade")
         self.writer = densus.H5MDWriter(self.scene, filename, snapshot_every, observable_every,
