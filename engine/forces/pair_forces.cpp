@@ -9,13 +9,13 @@ namespace densus {
 
 PairForces::PairForces(std::optional<LubricationParams> lubrication,
                        std::optional<ContactParams> contact, double skin)
-    : lub_(lubrication), contact_(contact) {
+    : lub_(lubrication),
+      contact_(contact),
+      // The list reaches as far as the farthest law (contact alone needs only touching pairs).
+      state_(NeighbourList(
+          skin, std::apply([](const auto&... law) { return max_reach(law...); }, laws_for({})))) {
   if (lub_) lub_->validate();
   if (contact_) contact_->validate();
-  // The list reaches as far as the farthest law (contact alone needs only touching pairs).
-  state_ = std::make_shared<PairState>(
-      key_, NeighbourList(
-                skin, std::apply([](const auto&... law) { return max_reach(law...); }, laws())));
   laws_changed();
 }
 
@@ -32,17 +32,7 @@ void PairForces::laws_changed() {
 }
 
 void PairForces::attach(Scene& scene) {
-  if (state_.get() != &scene.pair_state()) {
-    // A scene whose per-pair state is another engine's (or nobody's) takes this engine's list
-    // with its springs, as the engine's own list went with it before the scene held it; a
-    // copy of a scene this engine ran on keeps its own. The integrator's request stays.
-    if (scene.pair_state().owner() != key_) {
-      const SqueezeSplit split = scene.pair_state().squeeze_split();
-      scene.pair_state() = *state_;
-      scene.pair_state().set_squeeze_split(split);
-    }
-    state_ = scene.pair_state_ptr();
-  }
+  state_.attach(scene);
   follow_split(scene);
 }
 
@@ -66,7 +56,7 @@ std::tuple<std::optional<LubricationLaw>, std::optional<HookeanContactLaw>> Pair
 
 void PairForces::update_neighbours(Scene& scene) {
   attach(scene);
-  NeighbourList& list = state_->list();
+  NeighbourList& list = state_.list();
   if (list.needs_rebuild(scene.particles, scene.box)) list.build(scene.particles, scene.box);
 }
 
@@ -99,7 +89,7 @@ void PairForces::apply(Scene& scene) {
         "PairForces leaves the squeeze term to LubricationSplitting, but none took it last "
         "step: the scene's integrator must hold a LubricationSplitting made with this engine");
   squeeze_taken_ = !(split_.on && lub_);
-  NeighbourList& list = state_->list();
+  NeighbourList& list = state_.list();
   std::apply(
       [&](const auto&... law) {
         if (fast_path_ && batch_.handles(scene)) {

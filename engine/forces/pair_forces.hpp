@@ -27,6 +27,7 @@
 #include "forces/lubrication.hpp"
 #include "forces/pair_batch.hpp"
 #include "forces/pair_loop.hpp"
+#include "forces/pair_state_owner.hpp"
 #include "forces/squeeze_pair.hpp"
 
 namespace densus {
@@ -45,8 +46,8 @@ class PairForces final : public Engine {
   const std::optional<ContactParams>& contact() const { return contact_; }
   // The neighbour list of the scene it last ran on or was attached to; before that, one of its
   // own (empty until filled), which the first scene it attaches to takes over.
-  NeighbourList& neighbours() { return state_->list(); }
-  const NeighbourList& neighbours() const { return state_->list(); }
+  NeighbourList& neighbours() { return state_.list(); }
+  const NeighbourList& neighbours() const { return state_.list(); }
   // Attaches to the scene and brings its list up to date.
   void update_neighbours(Scene& scene);
 
@@ -84,9 +85,8 @@ class PairForces final : public Engine {
   void follow_split(const Scene& scene);  // takes the scene's SqueezeSplit
   std::optional<LubricationParams> lub_;
   std::optional<ContactParams> contact_;
-  std::uint64_t key_ = PairState::new_owner();  // owner key of the per-pair state it uses
-  std::shared_ptr<PairState> state_;
-  PairLoopBuffers buf_;  // per-range buffers and the squeeze pairs
+  PairStateOwner state_;  // the scene's per-pair state once attached
+  PairLoopBuffers buf_;   // per-range buffers and the squeeze pairs
   SqueezeSplit split_;
   bool squeeze_taken_ = true;
   PairBatch batch_;

@@ -6,8 +6,9 @@
 // vectorised loop (forces/pair_batch_loop.hpp: each law's lane kernel, or its force() in each
 // lane) on the steps it handles, the generic loop (forces/pair_loop.hpp) on the others (per-
 // particle stress, a law whose with_lane declines). A disengaged law (std::nullopt) is not
-// applied. No split squeeze (PairForces and LubricationSplitting do that); see
-// docs/pair_laws.md.
+// applied. Its neighbour list, with the springs, is the scene's per-pair state, as PairForces'
+// (forces/pair_state_owner.hpp), so copies and checkpoints of the scene carry it. No split
+// squeeze (PairForces and LubricationSplitting do that); see docs/pair_laws.md.
 #pragma once
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include "core/scene.hpp"
 #include "forces/pair_batch_loop.hpp"
 #include "forces/pair_loop.hpp"
+#include "forces/pair_state_owner.hpp"
 
 namespace densus {
 
@@ -29,7 +31,7 @@ template <PairLaw... Laws>
 class PairLawEngine final : public Engine {
  public:
   explicit PairLawEngine(std::optional<Laws>... laws, double skin = 0.3)
-      : laws_(laws...), list_(skin, max_reach(laws...)) {
+      : laws_(laws...), state_(NeighbourList(skin, max_reach(laws...))) {
     const bool split = ((laws && pair_loop_detail::lists_squeeze(*laws)) || ...);
     if (split)
       throw InputError("PairLawEngine: a split squeeze needs PairForces and LubricationSplitting");
@@ -37,16 +39,20 @@ class PairLawEngine final : public Engine {
   }
   std::string name() const override { return "PairLawEngine"; }
 
+  void attach(Scene& scene) override { state_.attach(scene); }
+
   void apply(Scene& scene) override {
+    state_.attach(scene);
+    NeighbourList& list = state_.list();
     std::apply(
         [&](const auto&... law) {
           if (fast_path_ && batch_.handles(scene)) {
-            batch_.apply(scene, list_, buf_, law...);  // (it keeps the list up to date)
+            batch_.apply(scene, list, buf_, law...);  // (it keeps the list up to date)
             return;
           }
-          if (list_.needs_rebuild(scene.particles, scene.box))
-            list_.build(scene.particles, scene.box);
-          apply_pair_laws(scene, list_, buf_, scene.particle_stress_requested(), law...);
+          if (list.needs_rebuild(scene.particles, scene.box))
+            list.build(scene.particles, scene.box);
+          apply_pair_laws(scene, list, buf_, scene.particle_stress_requested(), law...);
         },
         laws_);
   }
@@ -75,18 +81,17 @@ class PairLawEngine final : public Engine {
         laws_);
   }
 
-  void reorder_particles(const std::vector<Index>& new_index) override { list_.permute(new_index); }
-
   template <class L>
   const std::optional<L>& law() const {
     return std::get<std::optional<L>>(laws_);
   }
-  NeighbourList& neighbours() { return list_; }
-  const NeighbourList& neighbours() const { return list_; }
+  // The scene's list once attached (before: its own, which the first scene takes over).
+  NeighbourList& neighbours() { return state_.list(); }
+  const NeighbourList& neighbours() const { return state_.list(); }
 
  private:
   std::tuple<std::optional<Laws>...> laws_;
-  NeighbourList list_;
+  PairStateOwner state_;
   PairLoopBuffers buf_;
   PairBatch batch_;
   bool fast_path_ = true;

@@ -321,3 +321,19 @@ TEST(PairLaws, RegisteredLawAloneInTheFusedLoop) {
     EXPECT_GT(fast->batch().active().builds(), 0);
   }
 }
+
+// The registered engine's list, with its springs, is the scene's per-pair state, as PairForces'.
+TEST(PairLaws, RegisteredEngineKeepsItsListInTheScene) {
+  Scene s = random_cluster(1);
+  ContactParams con;
+  con.mu_p = 0.5;
+  auto e = std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, SoftRepulsion{});
+  s.forces = {e};
+  s.run(3);
+  EXPECT_EQ(&e->neighbours(), &s.pair_state().list());
+  EXPECT_TRUE(s.pair_state().claimed());
+  EXPECT_GT(s.pair_state().list().pair_count(), 0u);
+  const Scene copy = s;  // a copy has its own
+  EXPECT_NE(&copy.pair_state().list(), &s.pair_state().list());
+  EXPECT_EQ(copy.pair_state().list().pair_count(), s.pair_state().list().pair_count());
+}
