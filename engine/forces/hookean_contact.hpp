@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/pair_state.hpp"
 #include "core/time_step.hpp"
 #include "forces/pair_geometry.hpp"
 #include "forces/pair_law.hpp"
@@ -105,6 +106,7 @@ struct HookeanContactLane {
 struct HookeanContactLaw {
   ContactParams p;
   double dt_factor = 1.0;  // scales the contact limit of the time step (split squeeze)
+  void follow(const SqueezeSplit& s) { dt_factor = s.on ? s.contact_dt_factor : 1.0; }
 
   static constexpr PairRange kRange = PairRange::touching;
   static constexpr StressPart kStress = StressPart::contact;

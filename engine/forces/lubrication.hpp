@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "core/flow.hpp"
+#include "core/pair_state.hpp"
 #include "core/time_step.hpp"
 #include "forces/pair_geometry.hpp"
 #include "forces/pair_law.hpp"
@@ -163,6 +164,7 @@ struct LubricationLaw {
   // (squeeze_pair) instead of applying the squeeze force, and sums a force only with the log
   // term.
   bool lists_squeeze_pairs() const { return split; }
+  void follow(const SqueezeSplit& s) { split = s.on; }  // the scene's integrator's request
   bool applies_force() const { return !split || p.log_term; }
   SqueezePair squeeze_pair(const PairGeometry& g, const PairSite& s) const {
     const double h_eff = effective_gap(p, g);

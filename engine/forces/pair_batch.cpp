@@ -160,8 +160,8 @@ void PairBatch::split_for(int ranges, Index n) {
       });
 }
 
-// The fused loop for PairForces' laws (PairForces::laws()), instantiated here: this file is
-// compiled with the options it vectorises with and sees libmvec's log above.
+// The fused loop for PairForces' laws (BuiltInPairLaws, forces/pair_forces.hpp), instantiated here:
+// this file is compiled with the options it vectorises with and sees libmvec's log above.
 template void PairBatch::apply(Scene&, NeighbourList&, PairLoopBuffers&,
                                const std::optional<LubricationLaw>&,
                                const std::optional<HookeanContactLaw>&);

@@ -53,16 +53,18 @@ struct LubricationSplitting::Mobility {
   }
 };
 
-LubricationSplitting::LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme,
-                                           double tolerance, int max_sweeps)
-    : pairs_(std::move(pairs)),
+LubricationSplitting::LubricationSplitting(std::shared_ptr<Engine> engine, SqueezeSource* pairs,
+                                           Scheme scheme, double tolerance, int max_sweeps)
+    : engine_(std::move(engine)),
+      pairs_(pairs),
       scheme_(scheme),
       tolerance_(tolerance),
       max_sweeps_(max_sweeps),
       mob_(std::make_unique<Mobility>()) {
   if (!pairs_) throw InputError("LubricationSplitting: pairs must be a PairForces engine");
-  if (!pairs_->lubrication())
+  if (!pairs_->squeeze_lubrication())
     throw InputError("LubricationSplitting: the PairForces engine has no lubrication to split");
+  lub_ = *pairs_->squeeze_lubrication();
   require(std::isfinite(tolerance) && tolerance > 0 && tolerance < 1,
           "LubricationSplitting tolerance", tolerance, "in (0, 1)");
   require(max_sweeps >= 2 && max_sweeps <= 10000, "LubricationSplitting max_sweeps", max_sweeps,
@@ -85,7 +87,7 @@ LubricationSplitting::Scheme LubricationSplitting::scheme_from_name(const std::s
 void LubricationSplitting::check_order(const Scene& scene) {
   // Its squeeze pairs come from the pair engine it was made with, which must be one of the
   // scene's force engines (the scene runs them all before this sub-step).
-  if (std::find(scene.forces.begin(), scene.forces.end(), pairs_) == scene.forces.end())
+  if (std::find(scene.forces.begin(), scene.forces.end(), engine_) == scene.forces.end())
     throw InputError(
         "LubricationSplitting: the PairForces engine it was made with is not one of "
         "scene.forces");
@@ -180,7 +182,7 @@ void LubricationSplitting::apply(Scene& scene) {
   Particles& p = scene.particles;
   const RigidBodies& B = scene.bodies;
   const bool bodies = B.size() > 0;
-  const LubricationParams& lub = *pairs_->lubrication();
+  const LubricationParams& lub = lub_;
   // Longest pair: a_i + a_j + h_out a' for the two largest radii.
   double a_max = 0;
   for (const double a : p.radius) a_max = std::max(a_max, a);

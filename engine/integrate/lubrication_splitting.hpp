@@ -44,6 +44,7 @@
 #include "core/engine.hpp"
 #include "core/types.hpp"
 #include "forces/pair_forces.hpp"
+#include "forces/squeeze_source.hpp"
 #include "integrate/pair_blocks.hpp"
 
 namespace densus {
@@ -56,7 +57,14 @@ class LubricationSplitting final : public Engine {
   // the scene's). Implicit scheme: Gauss-Seidel passes until max |dJ| <= tolerance max |J|
   // (at least 1, at most max_sweeps).
   explicit LubricationSplitting(std::shared_ptr<PairForces> pairs, Scheme scheme = Scheme::Implicit,
-                                double tolerance = 1e-3, int max_sweeps = 100);
+                                double tolerance = 1e-3, int max_sweeps = 100)
+      : LubricationSplitting(pairs, pairs.get(), scheme, tolerance, max_sweeps) {}
+  // The same for any pair engine with the lubrication among its laws (forces/pair_law_engine.hpp).
+  template <PairLaw... L>
+  explicit LubricationSplitting(std::shared_ptr<PairLawEngine<L...>> pairs,
+                                Scheme scheme = Scheme::Implicit, double tolerance = 1e-3,
+                                int max_sweeps = 100)
+      : LubricationSplitting(pairs, pairs.get(), scheme, tolerance, max_sweeps) {}
   ~LubricationSplitting() override;
   std::string name() const override { return "LubricationSplitting"; }
   Stage stage() const override { return Stage::force_split; }
@@ -84,8 +92,12 @@ class LubricationSplitting final : public Engine {
 
  private:
   struct Mobility;
+  LubricationSplitting(std::shared_ptr<Engine> engine, SqueezeSource* pairs, Scheme scheme,
+                       double tolerance, int max_sweeps);
   void check_order(const Scene& scene);
-  std::shared_ptr<PairForces> pairs_;
+  std::shared_ptr<Engine> engine_;  // the pair engine, one of the scene's forces
+  SqueezeSource* pairs_;            // the same engine: its squeeze pairs
+  LubricationParams lub_;
   Scheme scheme_;
   double tolerance_;
   int max_sweeps_;

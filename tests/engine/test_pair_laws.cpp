@@ -337,3 +337,34 @@ TEST(PairLaws, RegisteredEngineKeepsItsListInTheScene) {
   EXPECT_NE(&copy.pair_state().list(), &s.pair_state().list());
   EXPECT_EQ(copy.pair_state().list().pair_count(), s.pair_state().list().pair_count());
 }
+
+// A law added to the scenes' list of laws (PairForces is PairLawEngine<LubricationLaw,
+// HookeanContactLaw>) runs the scenes' whole path: the split squeeze solved by the integrator's
+// LubricationSplitting, the fused loop. At zero stiffness it leaves the built-in run as it is.
+TEST(PairLaws, LawAddedToTheScenesListRunsWithTheSplitSqueeze) {
+  auto sys = test::sheared_packing(300, 0.56, 0.2, 0.3, 5, /*log_term=*/false, "implicit");
+  sys.scene.run(100);
+  const LubricationParams lub = *sys.pairs->lubrication();
+  const ContactParams con = *sys.pairs->contact();
+  auto run_with = [&](auto engine) {
+    Scene s = sys.scene;
+    auto split = std::make_shared<LubricationSplitting>(engine);
+    s.forces = {engine, std::make_shared<StokesDrag>()};
+    test::integrate(s, split);
+    s.run(20);
+    return std::make_pair(std::move(s), split);
+  };
+  const auto [a, split_a] = run_with(std::make_shared<PairForces>(lub, con));
+  auto all = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con},
+                                        SoftRepulsion{0.0, 0.2});
+  const auto [b, split_b] = run_with(all);
+  EXPECT_TRUE(all->squeeze_split());
+  EXPECT_GT(all->batch().active().builds(), 0);  // the fused loop ran
+  ASSERT_GT(split_b->impulses().size(), 100u);
+  ASSERT_EQ(split_a->impulses().size(), split_b->impulses().size());
+  for (Index i = 0; i < a.particles.size(); ++i)
+    ASSERT_NEAR((a.particles.x[i] - b.particles.x[i]).norm(), 0, 1e-9) << i;
+  EXPECT_NEAR((a.sums.virial_lubrication - b.sums.virial_lubrication).norm(), 0,
+              1e-6 * a.sums.virial_lubrication.norm());
+  EXPECT_EQ(a.sums.contacts, b.sums.contacts);
+}
