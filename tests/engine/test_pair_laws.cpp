@@ -96,7 +96,7 @@ TEST(PairLaws, RegisteredLawMatchesItsFormulaForTwoSpheres) {
     Scene s = test::still_scene(20);
     s.particles.add(Vec3(10, 10, 10), 1.0, 1.0);
     s.particles.add(Vec3(10, 10 + 2.4 + h, 10), 1.4, 1.0);  // n = +y
-    s.engines = {std::make_shared<SoftPairs>(law), std::make_shared<test::StressRequest>()};
+    s.forces = {std::make_shared<SoftPairs>(law), std::make_shared<test::StressRequest>()};
     s.set_dt(1e-4);
     s.run(1);
     const double fj = h < 0.2 ? 50.0 * (0.2 - h) : 0.0;  // on j, along +y
@@ -121,7 +121,7 @@ TEST(PairLaws, RegisteredLawObeysNewtonsThirdLawAndItsVirialOnARandomCluster) {
   for (std::uint64_t seed : {1, 2, 3}) {
     Scene s = random_cluster(seed);
     auto engine = std::make_shared<SoftPairs>(law);
-    s.engines = {engine};
+    s.forces = {engine};
     s.run(1);
     const Reference ref = brute_force(s, law);
     Vec3 total = Vec3::Zero();
@@ -147,8 +147,8 @@ TEST(PairLaws, RegisteredLawAddsToTheBuiltInContact) {
   con.mu_p = 0.3;
   Scene s = random_cluster(4);
   Scene c = s;  // contact alone (PairForces)
-  s.engines = {std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, law)};
-  c.engines = {std::make_shared<PairForces>(std::nullopt, con)};
+  s.forces = {std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, law)};
+  c.forces = {std::make_shared<PairForces>(std::nullopt, con)};
   for (int step = 0; step < 3; ++step) {  // springs load over steps (no integrator)
     s.run(1);
     c.run(1);
@@ -176,7 +176,7 @@ TEST(PairLaws, BuiltInLawsThroughTheRegistryAreBitIdenticalToPairForces) {
   con.mu_p = 0.2;
   auto one_step = [&](std::shared_ptr<Engine> e) {
     Scene s = sys.scene;
-    s.engines = {e, std::make_shared<test::StressRequest>()};
+    s.forces = {e, std::make_shared<test::StressRequest>()};
     s.run(1);
     return s;
   };
@@ -232,8 +232,8 @@ TEST(PairLaws, BuiltInLawsThroughTheRegistryAreBitIdenticalToPairForces) {
 TEST(PairLaws, DisengagedLawIsNotApplied) {
   Scene s = random_cluster(5);
   Scene c = s;
-  s.engines = {std::make_shared<SoftContactPairs>(std::nullopt, SoftRepulsion{})};
-  c.engines = {std::make_shared<SoftPairs>(SoftRepulsion{})};
+  s.forces = {std::make_shared<SoftContactPairs>(std::nullopt, SoftRepulsion{})};
+  c.forces = {std::make_shared<SoftPairs>(SoftRepulsion{})};
   s.run(1);
   c.run(1);
   for (Index i = 0; i < s.particles.size(); ++i) EXPECT_EQ(s.particles.f[i], c.particles.f[i]);
@@ -262,8 +262,8 @@ TEST(PairLaws, RegisteredLawRunsInTheFusedLoop) {
     auto generic = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law);
     generic->set_fast_path(false);
     Scene a = sys.scene, b = sys.scene;
-    a.engines = {fast};
-    b.engines = {generic};
+    a.forces = {fast};
+    b.forces = {generic};
     for (int step = 0; step < 5; ++step) {  // springs load over steps (no integrator)
       a.run(1);
       b.run(1);
@@ -290,9 +290,9 @@ TEST(PairLaws, RegisteredLawRunsInTheFusedLoop) {
     // and the soft law's share is its formula
     Scene c = sys.scene;
     auto builtin = std::make_shared<BuiltinPairs>(LubricationLaw{lub}, HookeanContactLaw{con});
-    c.engines = {builtin};
+    c.forces = {builtin};
     Scene d = sys.scene;
-    d.engines = {std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law)};
+    d.forces = {std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con}, law)};
     c.run(1);
     d.run(1);
     const Reference ref = brute_force(sys.scene, law);
@@ -310,8 +310,8 @@ TEST(PairLaws, RegisteredLawAloneInTheFusedLoop) {
     auto fast = std::make_shared<SoftPairs>(SoftRepulsion{});
     auto generic = std::make_shared<SoftPairs>(SoftRepulsion{});
     generic->set_fast_path(false);
-    a.engines = {fast};
-    b.engines = {generic};
+    a.forces = {fast};
+    b.forces = {generic};
     a.run(1);
     b.run(1);
     for (Index i = 0; i < a.particles.size(); ++i)
@@ -320,4 +320,51 @@ TEST(PairLaws, RegisteredLawAloneInTheFusedLoop) {
                 1e-12 * b.sums.virial_contact.norm());
     EXPECT_GT(fast->batch().active().builds(), 0);
   }
+}
+
+// The registered engine's list, with its springs, is the scene's per-pair state, as PairForces'.
+TEST(PairLaws, RegisteredEngineKeepsItsListInTheScene) {
+  Scene s = random_cluster(1);
+  ContactParams con;
+  con.mu_p = 0.5;
+  auto e = std::make_shared<SoftContactPairs>(HookeanContactLaw{con}, SoftRepulsion{});
+  s.forces = {e};
+  s.run(3);
+  EXPECT_EQ(&e->neighbours(), &s.pair_state().list());
+  EXPECT_TRUE(s.pair_state().claimed());
+  EXPECT_GT(s.pair_state().list().pair_count(), 0u);
+  const Scene copy = s;  // a copy has its own
+  EXPECT_NE(&copy.pair_state().list(), &s.pair_state().list());
+  EXPECT_EQ(copy.pair_state().list().pair_count(), s.pair_state().list().pair_count());
+}
+
+// A law added to the scenes' list of laws (PairForces is PairLawEngine<LubricationLaw,
+// HookeanContactLaw>) runs the scenes' whole path: the split squeeze solved by the integrator's
+// LubricationSplitting, the fused loop. At zero stiffness it leaves the built-in run as it is.
+TEST(PairLaws, LawAddedToTheScenesListRunsWithTheSplitSqueeze) {
+  auto sys = test::sheared_packing(300, 0.56, 0.2, 0.3, 5, /*log_term=*/false, "implicit");
+  sys.scene.run(100);
+  const LubricationParams lub = *sys.pairs->lubrication();
+  const ContactParams con = *sys.pairs->contact();
+  auto run_with = [&](auto engine) {
+    Scene s = sys.scene;
+    auto split = std::make_shared<LubricationSplitting>(engine);
+    s.forces = {engine, std::make_shared<StokesDrag>()};
+    test::integrate(s, split);
+    s.run(20);
+    return std::make_pair(std::move(s), split);
+  };
+  const auto [a, split_a] = run_with(std::make_shared<PairForces>(lub, con));
+  auto all = std::make_shared<AllPairs>(LubricationLaw{lub}, HookeanContactLaw{con},
+                                        SoftRepulsion{0.0, 0.2});
+  const auto [b, split_b] = run_with(all);
+  EXPECT_TRUE(all->squeeze_split());
+  EXPECT_GT(all->batch().active().builds(), 0);  // the fused loop ran
+  ASSERT_GT(split_b->impulses().size(), 100u);
+  ASSERT_EQ(split_a->impulses().size(), split_b->impulses().size());
+  for (Index i = 0; i < a.particles.size(); ++i)
+    ASSERT_NEAR((a.particles.x[i] - b.particles.x[i]).norm(), 0, 1e-9) << i;
+  EXPECT_NEAR((a.sums.virial_lubrication - b.sums.virial_lubrication).norm(), 0,
+              1e-6 * a.sums.virial_lubrication.norm());
+  EXPECT_EQ(a.sums.contacts, b.sums.contacts);
 }
