@@ -198,6 +198,9 @@ def _sweep():
                 continue
             cid = "sweep_%s_%s_%s" % (where.split(".")[0].replace("-", "_"),
                                       option.strip("-").replace("-", "_"), label)
+            if cid in names:  # the same option of another subcommand: name the subcommand
+                cid = "sweep_%s_%s_%s_%s" % (where.split(".")[0].replace("-", "_"), base[0],
+                                             option.strip("-").replace("-", "_"), label)
             args = _without(base, option, nargs) + [option] + [value] * nargs
             cases.append((cid, where, args, None))
             names[cid] = named
