@@ -13,8 +13,9 @@ add_library(densus_analysis STATIC
   laws/resampling.cpp
   collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
   predict/balance_system.cpp predict/calibration_weighting.cpp predict/closure.cpp
-  predict/closure_calibration.cpp predict/closure_check.cpp predict/diagnosis.cpp
-  predict/momentum_balance.cpp predict/nonlocal.cpp predict/predict.cpp predict/predict_bands.cpp
+  predict/closure_calibration.cpp predict/closure_check.cpp predict/closure_options.cpp
+  predict/diagnosis.cpp predict/momentum_balance.cpp predict/nonlocal.cpp predict/pipeline.cpp
+  predict/pipeline_inputs.cpp predict/predict.cpp predict/predict_bands.cpp
   output/collapse_results.cpp output/figures.cpp output/fit_results.cpp output/plot_gnuplot.cpp
   output/prediction_results.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
@@ -28,7 +29,6 @@ add_executable(densus-analyze
   cli/cmd_fit.cpp
   cli/cmd_collapse.cpp
   cli/cmd_predict.cpp
-  cli/predict_closure_options.cpp
   cli/cmd_balance.cpp
   cli/cmd_plot.cpp
   cli/cmd_report.cpp)

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "common_options.hpp"
 #include "core/text_io.hpp"
 #include "predict/momentum_balance.hpp"
 #include "profiles/profile_io.hpp"
@@ -68,8 +69,9 @@ void setup_balance(CLI::App& app) {
       ->required();
   sub->add_option("--table", args->table,
                   "U of a tabulated flow: CSV with columns y, U (profile files do not store it)");
-  sub->add_option("-o,--output", args->output,
-                  "output prefix (default: balance): PREFIX.json, PREFIX[_<stem>].csv per bin "
-                  "(drag at the derived l_d, else the fitted)");
+  densus::cli::add_output_option(
+      sub, args->output,
+      "output prefix (default: balance): PREFIX.json, PREFIX[_<stem>].csv per bin "
+      "(drag at the derived l_d, else the fitted)");
   sub->callback([args] { run_balance(*args); });
 }

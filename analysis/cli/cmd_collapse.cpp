@@ -7,6 +7,7 @@
 #include "collapse/closure_weights.hpp"
 #include "collapse/optimiser.hpp"
 #include "collapse/relations.hpp"
+#include "common_options.hpp"
 #include "core/text_io.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/master_curves.hpp"
@@ -90,13 +91,13 @@ void setup_collapse(CLI::App& app) {
       "that optimise the collapse (Houdayer-Hartmann quality, S+1 and bootstrap)");
   sub->add_option("inputs", args->inputs, "profile files (H and IH runs) or CSV tables")
       ->required();
-  sub->add_option("-o,--output", args->output, "output prefix (default: collapse)");
+  densus::cli::add_output_option(sub, args->output, "output prefix (default: collapse)");
   sub->add_option("--system", args->system, "spheres (frictional) or rods (frictionless)")
       ->check(CLI::IsMember({"spheres", "rods"}));
-  sub->add_option("--phi", args->phi,
-                  "phi estimator of inhomogeneous profiles: overlap (default: exact slab-sphere "
-                  "overlap) or centre (the paper's; with bins of ~2a it layers: +-0.1 bin to bin)")
-      ->check(CLI::IsMember({"centre", "overlap"}));
+  densus::cli::add_phi_option(
+      sub, args->phi,
+      "phi estimator of inhomogeneous profiles: overlap (default: exact slab-sphere "
+      "overlap) or centre (the paper's; with bins of ~2a it layers: +-0.1 bin to bin)");
   sub->add_option("--bootstrap", args->bootstrap,
                   "bootstrap replicas over data sets for the weight uncertainty (default 100; "
                   "0: none)")

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common_options.hpp"
 #include "core/text_io.hpp"
 #include "laws/fit_laws.hpp"
 #include "laws/points.hpp"
@@ -43,9 +44,8 @@ void setup_fit(CLI::App& app) {
                   "profile files from `profiles` (homogeneous runs are used) or CSV tables "
                   "with columns phi,J,mu,Theta_s[,*_err][,kind]")
       ->required();
-  sub->add_option("-o,--output", args->output, "output prefix (default: fit)");
-  sub->add_option("--phi", args->phi, "phi estimator of profile files: centre or overlap")
-      ->check(CLI::IsMember({"centre", "overlap"}));
+  densus::cli::add_output_option(sub, args->output, "output prefix (default: fit)");
+  densus::cli::add_phi_option(sub, args->phi, "phi estimator of profile files: centre or overlap");
   sub->add_flag("--unweighted", args->unweighted,
                 "ignore errors; uncertainties scaled by reduced chi^2");
   sub->callback([args] { run_fit(*args); });

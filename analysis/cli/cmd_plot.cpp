@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common_options.hpp"
 #include "core/error.hpp"
 #include "output/collapse_results.hpp"
 #include "output/figures.hpp"
@@ -60,6 +61,6 @@ void setup_plot(CLI::App& app) {
                   "laws: also draw the inhomogeneous points of these collapse results");
   sub->add_option("--weights", args->weights, "collapse: paper or optimum weights")
       ->check(CLI::IsMember({"paper", "optimum"}));
-  sub->add_option("-o,--output", args->output, "output prefix (default: the kind)");
+  densus::cli::add_output_option(sub, args->output, "output prefix (default: the kind)");
   sub->callback([args] { run_plot(*args); });
 }

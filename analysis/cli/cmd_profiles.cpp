@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "common_options.hpp"
 #include "core/error.hpp"
 #include "option_checks.hpp"
 #include "predict/momentum_balance.hpp"
@@ -189,7 +190,7 @@ void setup_profiles(CLI::App& app) {
                   "their average (errors: the larger of the block errors and the spread "
                   "between the runs)")
       ->required();
-  sub->add_option("-o,--output", args->output, "output HDF5 (default: <run>.profiles.h5)");
+  densus::cli::add_output_option(sub, args->output, "output HDF5 (default: <run>.profiles.h5)");
   sub->add_option("--csv", args->csv, "also write the profiles as CSV to this file");
   sub->add_option("--bin-width", args->bin_width, "bin width in a (0 < w <= Ly; default 1)");
   sub->add_option("--delta", args->delta,

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common_options.hpp"
 #include "output/report.hpp"
 
 void setup_report(CLI::App& app) {
@@ -15,6 +16,6 @@ void setup_report(CLI::App& app) {
   sub->add_option("--prediction", args->predictions, "results of `predict` (.h5), one or more");
   sub->add_option("--profiles", args->profiles, "profile files (the first three are drawn)");
   sub->add_option("--title", args->title, "report title");
-  sub->add_option("-o,--output", args->output_dir, "output directory (default: report)");
+  densus::cli::add_output_option(sub, args->output_dir, "output directory (default: report)");
   sub->callback([args] { std::cout << "wrote " << densus::analysis::write_report(*args) << "\n"; });
 }

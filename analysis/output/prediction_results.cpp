@@ -314,4 +314,23 @@ std::string prediction_text(const PredictionOutput& p) {
   return s.str();
 }
 
+std::string write_prediction_files(const std::string& prefix, const PredictionOutput& p) {
+  write_prediction_h5(prefix + ".h5", p);
+  const auto& r = p.result;
+  const auto& bd = p.bands;
+  if (bd.n_ok >= 2)
+    write_csv(prefix + ".csv",
+              {"y", "U", "phi", "J", "mu", "Theta_s", "phi_lo", "phi_hi", "J_lo", "J_hi", "mu_lo",
+               "mu_hi", "Theta_s_lo", "Theta_s_hi"},
+              {r.y, r.U, r.phi, r.J, r.mu, r.theta, bd.phi_lo, bd.phi_hi, bd.J_lo, bd.J_hi,
+               bd.mu_lo, bd.mu_hi, bd.theta_lo, bd.theta_hi});
+  else
+    write_csv(prefix + ".csv", {"y", "U", "phi", "J", "mu", "Theta_s"},
+              {r.y, r.U, r.phi, r.J, r.mu, r.theta});
+  write_interval_check_csv(prefix + "_closure_check.csv", p.closure_check);
+  const auto text = prediction_text(p) + interval_check_text(p.closure_check);
+  write_text(prefix + ".txt", text);
+  return text;
+}
+
 }  // namespace densus::analysis

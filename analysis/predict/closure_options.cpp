@@ -1,4 +1,4 @@
-#include "predict_closure_options.hpp"
+#include "predict/closure_options.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -7,14 +7,12 @@
 #include "core/text_io.hpp"
 #include "profiles/profile_io.hpp"
 
-namespace densus::cli {
+namespace densus::analysis {
 
 // --phi-JIH: F1b's and F3's phi_J^IH set to X and marked fixed (as collapse --phi-JIH does), so
 // that the calibration keeps them there. IH bins at or above X cannot be reproduced (J > 0
 // there, the closure's J vanishes at X): they are counted in the note.
-std::size_t fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
-                              const std::vector<analysis::Point>& pts) {
-  using namespace analysis;
+std::size_t fix_jamming_point(std::vector<LawFit>& laws, double x, const std::vector<Point>& pts) {
   std::size_t above = 0;
   for (const auto& p : pts)
     if (!p.homogeneous && p.phi >= x) ++above;
@@ -28,8 +26,7 @@ std::size_t fix_jamming_point(std::vector<analysis::LawFit>& laws, double x,
   return above;
 }
 
-std::string xi_fit_note(const analysis::XiFit& fit, std::size_t runs) {
-  using analysis::format_number;
+std::string xi_fit_note(const XiFit& fit, std::size_t runs) {
   std::string per;
   for (double x : fit.per_run) per += (per.empty() ? "" : ", ") + format_number(x);
   return "fitted on " + std::to_string(runs) + " training runs, " + std::to_string(fit.bins) +
@@ -41,9 +38,7 @@ std::string xi_fit_note(const analysis::XiFit& fit, std::size_t runs) {
 // xi of the nonlocal Theta_s fitted on training profiles (inhomogeneous runs) with the
 // prediction's closure, over 0 <= xi <= Ly/4 of the shortest run (a longer xi smooths
 // Theta_s over the whole period: the local Theta_s no longer matters)
-analysis::XiFit fit_xi(const analysis::Closure& cl, const std::vector<std::string>& files,
-                       bool overlap) {
-  using namespace analysis;
+XiFit fit_xi(const Closure& cl, const std::vector<std::string>& files, bool overlap) {
   std::vector<XiRun> runs;
   double ly_min = std::numeric_limits<double>::infinity();
   for (const auto& f : files) {
@@ -58,4 +53,4 @@ analysis::XiFit fit_xi(const analysis::Closure& cl, const std::vector<std::strin
   return fit_cooperativity_length(runs, ly_min / 4);
 }
 
-}  // namespace densus::cli
+}  // namespace densus::analysis

@@ -1,0 +1,32 @@
+// The input and comparison steps of the prediction (pipeline.hpp), and the state the steps
+// pass on: kept apart from the closure and solve steps in pipeline.cpp.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+#include "predict/pipeline.hpp"
+#include "predict/predict.hpp"
+#include "predict/prediction.hpp"
+#include "profiles/profiles.hpp"
+
+namespace densus::analysis {
+
+// One prediction between its steps. quiet: a probe, which prints no warnings.
+struct PredictionRun {
+  PredictionOutput out;
+  PredictInput in;
+  ProfileResult meas;
+  double ly = std::nan(""), kappa = std::nan(""), phi_bar = std::nan("");
+  std::size_t nb = 0;
+  bool quiet = false;
+};
+
+// Step 1: what the balance is solved for (bins, phi_bar, l_d, U) and what it is compared with.
+PredictionRun prepare_inputs(const PredictRelations& rel, const PredictOptions& o, bool quiet);
+
+// Step 4: on coarser bins (--nbins dividing the measured number) against the measured profile
+// averaged over groups of neighbouring bins.
+void compare_with_measured(const PredictOptions& o, PredictionRun& r);
+
+}  // namespace densus::analysis
