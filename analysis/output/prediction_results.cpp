@@ -13,9 +13,10 @@
 
 namespace densus::analysis {
 
-void write_prediction_h5(const std::string& filename, const PredictionOutput& p) {
-  h5::File f(filename, h5::File::Mode::create);
-  const auto root = f.root();
+namespace {
+
+// Attributes of the run and /prediction: the solved profiles.
+void write_solution(const h5::Group& root, const PredictionOutput& p) {
   root.set_attr("densus_analysis", "prediction");
   root.set_attr("format_version", std::int64_t{1});
   root.set_attr("closure", p.closure);
@@ -46,68 +47,83 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   root.set_attr("closure_rms_lnJ", p.closure_rms_lnJ);
   root.set_attr("closure_n", static_cast<std::int64_t>(p.closure_n));
   root.set_attr("root_rule", p.root_rule);
-  {
-    std::string notes;
-    for (const auto& l : p.notes) notes += (notes.empty() ? "" : "\n") + l;
-    if (!notes.empty()) root.set_attr("notes", notes);
+  std::string notes;
+  for (const auto& l : p.notes) notes += (notes.empty() ? "" : "\n") + l;
+  if (!notes.empty()) root.set_attr("notes", notes);
+}
+
+// 68 % bands, /bands/<quantity>_{lo,hi}, where they have two draws or more
+void write_bands(const h5::Group& root, const PredictBands& b, hsize_t n) {
+  if (!(b.n_ok >= 2 && b.phi_lo.size() == n)) return;
+  const auto bg = root.create_group("bands");
+  bg.set_attr("n_requested", static_cast<std::int64_t>(b.n_requested));
+  bg.set_attr("n_ok", static_cast<std::int64_t>(b.n_ok));
+  bg.set_attr("method", b.method);
+  bg.set_attr("P_lo", b.P_lo);
+  bg.set_attr("P_hi", b.P_hi);
+  bg.set_attr("note", b.note);
+  bg.write("phi_lo", b.phi_lo.data(), {n});
+  bg.write("phi_hi", b.phi_hi.data(), {n});
+  bg.write("J_lo", b.J_lo.data(), {n});
+  bg.write("J_hi", b.J_hi.data(), {n});
+  bg.write("mu_lo", b.mu_lo.data(), {n});
+  bg.write("mu_hi", b.mu_hi.data(), {n});
+  bg.write("Theta_s_lo", b.theta_lo.data(), {n});
+  bg.write("Theta_s_hi", b.theta_hi.data(), {n});
+}
+
+// closure/data per phi interval, one row per interval
+void write_closure_check(const h5::Group& root, const std::vector<IntervalCheck>& check) {
+  if (check.empty()) return;
+  const auto cg = root.create_group("closure_check");
+  const hsize_t m = check.size();
+  std::vector<double> cols[10];
+  for (const auto& i : check) {
+    const double row[10] = {i.phi_lo, i.phi_hi, static_cast<double>(i.n), i.J, i.mu, i.theta, i.rJ,
+                            i.rmu,    i.rtheta, i.flowing ? 1.0 : 0.0};
+    for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
   }
-  const auto& b = p.bands;
-  if (b.n_ok >= 2 && b.phi_lo.size() == n) {  // 68 % bands, /bands/<quantity>_{lo,hi}
-    const auto bg = root.create_group("bands");
-    bg.set_attr("n_requested", static_cast<std::int64_t>(b.n_requested));
-    bg.set_attr("n_ok", static_cast<std::int64_t>(b.n_ok));
-    bg.set_attr("method", b.method);
-    bg.set_attr("P_lo", b.P_lo);
-    bg.set_attr("P_hi", b.P_hi);
-    bg.set_attr("note", b.note);
-    bg.write("phi_lo", b.phi_lo.data(), {n});
-    bg.write("phi_hi", b.phi_hi.data(), {n});
-    bg.write("J_lo", b.J_lo.data(), {n});
-    bg.write("J_hi", b.J_hi.data(), {n});
-    bg.write("mu_lo", b.mu_lo.data(), {n});
-    bg.write("mu_hi", b.mu_hi.data(), {n});
-    bg.write("Theta_s_lo", b.theta_lo.data(), {n});
-    bg.write("Theta_s_hi", b.theta_hi.data(), {n});
-  }
+  const char* names[10] = {"phi_lo",       "phi_hi",  "n",        "J_data",        "mu_data",
+                           "Theta_s_data", "J_ratio", "mu_ratio", "Theta_s_ratio", "flowing"};
+  for (int k = 0; k < 10; ++k) cg.write(names[k], cols[k].data(), {m});
+}
+
+// /measured: the profile compared with and the RMS errors against it
+void write_measured(const h5::Group& root, const PredictionOutput& p) {
+  const auto m = root.create_group("measured");
+  m.set_attr("source", p.measured_source);
+  m.set_attr("P", p.measured_P);
+  m.set_attr("rms_rel_phi", p.rms_phi);
+  m.set_attr("rms_rel_J", p.rms_J);
+  m.set_attr("rms_rel_mu", p.rms_mu);
+  m.set_attr("rms_rel_Theta_s", p.rms_theta);
+  m.set_attr("rms_abs_phi", p.rms_abs_phi);
+  const hsize_t k = p.m_y.size();
+  m.write("y", p.m_y.data(), {k});
+  m.write("phi", p.m_phi.data(), {k});
+  m.write("J", p.m_J.data(), {k});
+  m.write("mu", p.m_mu.data(), {k});
+  m.write("Theta_s", p.m_theta.data(), {k});
+  m.write("phi_err", p.m_phi_err.data(), {k});
+  m.write("J_err", p.m_J_err.data(), {k});
+  m.write("mu_err", p.m_mu_err.data(), {k});
+  m.write("Theta_s_err", p.m_theta_err.data(), {k});
+}
+
+}  // namespace
+
+void write_prediction_h5(const std::string& filename, const PredictionOutput& p) {
+  h5::File f(filename, h5::File::Mode::create);
+  const auto root = f.root();
+  write_solution(root, p);
+  write_bands(root, p.bands, p.result.y.size());
   if (!p.calibration_weights.empty()) root.set_attr("calibration_weights", p.calibration_weights);
   root.set_attr("xi", p.xi);
   root.set_attr("xi_source", p.xi_source);
-  if (!p.closure_check.empty()) {  // closure/data per phi interval, one row per interval
-    const auto cg = root.create_group("closure_check");
-    const hsize_t m = p.closure_check.size();
-    std::vector<double> cols[10];
-    for (const auto& i : p.closure_check) {
-      const double row[10] = {
-          i.phi_lo, i.phi_hi, static_cast<double>(i.n), i.J, i.mu, i.theta, i.rJ,
-          i.rmu,    i.rtheta, i.flowing ? 1.0 : 0.0};
-      for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
-    }
-    const char* names[10] = {"phi_lo",       "phi_hi",  "n",        "J_data",        "mu_data",
-                             "Theta_s_data", "J_ratio", "mu_ratio", "Theta_s_ratio", "flowing"};
-    for (int k = 0; k < 10; ++k) cg.write(names[k], cols[k].data(), {m});
-  }
+  write_closure_check(root, p.closure_check);
   if (!p.calibrated_laws.empty()) write_laws_group(root, "calibrated_laws", p.calibrated_laws);
   root.set_attr("has_measured", p.has_measured);
-  if (p.has_measured) {
-    const auto m = root.create_group("measured");
-    m.set_attr("source", p.measured_source);
-    m.set_attr("P", p.measured_P);
-    m.set_attr("rms_rel_phi", p.rms_phi);
-    m.set_attr("rms_rel_J", p.rms_J);
-    m.set_attr("rms_rel_mu", p.rms_mu);
-    m.set_attr("rms_rel_Theta_s", p.rms_theta);
-    m.set_attr("rms_abs_phi", p.rms_abs_phi);
-    const hsize_t k = p.m_y.size();
-    m.write("y", p.m_y.data(), {k});
-    m.write("phi", p.m_phi.data(), {k});
-    m.write("J", p.m_J.data(), {k});
-    m.write("mu", p.m_mu.data(), {k});
-    m.write("Theta_s", p.m_theta.data(), {k});
-    m.write("phi_err", p.m_phi_err.data(), {k});
-    m.write("J_err", p.m_J_err.data(), {k});
-    m.write("mu_err", p.m_mu_err.data(), {k});
-    m.write("Theta_s_err", p.m_theta_err.data(), {k});
-  }
+  if (p.has_measured) write_measured(root, p);
 }
 
 namespace {
@@ -115,24 +131,14 @@ bool has_group(const std::string& filename, const std::string& group) {
   h5::File f(filename, h5::File::Mode::read);
   return f.root().exists(group);
 }
-PredictionOutput read_without_laws(const std::string& filename);
-}  // namespace
 
-PredictionOutput read_prediction_h5(const std::string& filename) {
-  PredictionOutput p = read_without_laws(filename);
-  // read_laws_h5 opens the file itself: after the first reader has closed it
-  if (has_group(filename, "calibrated_laws"))
-    p.calibrated_laws = read_laws_h5(filename, "calibrated_laws");
-  return p;
+std::vector<double> dataset(const h5::Group& g, const char* n) {
+  return g.open_dataset(n).read_all<double>();
 }
 
-namespace {
-PredictionOutput read_without_laws(const std::string& filename) {
-  if (kind_of_result(filename) != "prediction")
-    throw InputError(filename + " is not a prediction (densus-analyze predict)");
-  h5::File f(filename, h5::File::Mode::read);
-  const auto root = f.root();
-  PredictionOutput p;
+// The run's attributes and /prediction; what files written before an attribute existed lack
+// is left at its default (or says so).
+void read_solution(const h5::Group& root, PredictionOutput& p) {
   p.closure = root.attr_string("closure");
   p.relations_source = root.attr_string("relations");
   p.weights = root.attr_string("weights");
@@ -146,16 +152,13 @@ PredictionOutput read_without_laws(const std::string& filename) {
   r.net_drag = root.attr_double("net_drag");
   r.iterations = static_cast<std::size_t>(root.attr_int("iterations"));
   const auto g = root.open_group("prediction");
-  auto get = [](const h5::Group& gg, const char* n) {
-    return gg.open_dataset(n).read_all<double>();
-  };
-  r.y = get(g, "y");
-  r.U = get(g, "U");
-  r.phi = get(g, "phi");
-  r.J = get(g, "J");
-  r.mu = get(g, "mu");
-  r.theta = get(g, "Theta_s");
-  r.sign = get(g, "sign");
+  r.y = dataset(g, "y");
+  r.U = dataset(g, "U");
+  r.phi = dataset(g, "phi");
+  r.J = dataset(g, "J");
+  r.mu = dataset(g, "mu");
+  r.theta = dataset(g, "Theta_s");
+  r.sign = dataset(g, "sign");
   if (root.has_attr("start")) p.start = root.attr_string("start");
   if (root.has_attr("drag_length")) {
     p.drag_length = root.attr_double("drag_length");
@@ -177,49 +180,69 @@ PredictionOutput read_without_laws(const std::string& filename) {
       a = b + 1;
     }
   }
-  if (root.exists("bands")) {
-    const auto bg = root.open_group("bands");
-    auto& b = p.bands;
-    b.n_requested = static_cast<std::size_t>(bg.attr_int("n_requested"));
-    b.n_ok = static_cast<std::size_t>(bg.attr_int("n_ok"));
-    if (bg.has_attr("method")) b.method = bg.attr_string("method");
-    b.P_lo = bg.attr_double("P_lo");
-    b.P_hi = bg.attr_double("P_hi");
-    b.note = bg.attr_string("note");
-    b.phi_lo = get(bg, "phi_lo");
-    b.phi_hi = get(bg, "phi_hi");
-    b.J_lo = get(bg, "J_lo");
-    b.J_hi = get(bg, "J_hi");
-    b.mu_lo = get(bg, "mu_lo");
-    b.mu_hi = get(bg, "mu_hi");
-    b.theta_lo = get(bg, "Theta_s_lo");
-    b.theta_hi = get(bg, "Theta_s_hi");
-  }
+}
+
+void read_bands(const h5::Group& root, PredictBands& b) {
+  const auto bg = root.open_group("bands");
+  b.n_requested = static_cast<std::size_t>(bg.attr_int("n_requested"));
+  b.n_ok = static_cast<std::size_t>(bg.attr_int("n_ok"));
+  if (bg.has_attr("method")) b.method = bg.attr_string("method");
+  b.P_lo = bg.attr_double("P_lo");
+  b.P_hi = bg.attr_double("P_hi");
+  b.note = bg.attr_string("note");
+  b.phi_lo = dataset(bg, "phi_lo");
+  b.phi_hi = dataset(bg, "phi_hi");
+  b.J_lo = dataset(bg, "J_lo");
+  b.J_hi = dataset(bg, "J_hi");
+  b.mu_lo = dataset(bg, "mu_lo");
+  b.mu_hi = dataset(bg, "mu_hi");
+  b.theta_lo = dataset(bg, "Theta_s_lo");
+  b.theta_hi = dataset(bg, "Theta_s_hi");
+}
+
+void read_measured(const h5::Group& root, PredictionOutput& p) {
+  const auto m = root.open_group("measured");
+  p.measured_source = m.attr_string("source");
+  p.measured_P = m.attr_double("P");
+  p.rms_phi = m.attr_double("rms_rel_phi");
+  p.rms_J = m.attr_double("rms_rel_J");
+  p.rms_mu = m.attr_double("rms_rel_mu");
+  p.rms_theta = m.attr_double("rms_rel_Theta_s");
+  if (m.has_attr("rms_abs_phi")) p.rms_abs_phi = m.attr_double("rms_abs_phi");
+  p.m_y = dataset(m, "y");
+  p.m_phi = dataset(m, "phi");
+  p.m_J = dataset(m, "J");
+  p.m_mu = dataset(m, "mu");
+  p.m_theta = dataset(m, "Theta_s");
+  p.m_phi_err = dataset(m, "phi_err");
+  p.m_J_err = dataset(m, "J_err");
+  p.m_mu_err = dataset(m, "mu_err");
+  p.m_theta_err = dataset(m, "Theta_s_err");
+}
+
+PredictionOutput read_without_laws(const std::string& filename) {
+  if (kind_of_result(filename) != "prediction")
+    throw InputError(filename + " is not a prediction (densus-analyze predict)");
+  h5::File f(filename, h5::File::Mode::read);
+  const auto root = f.root();
+  PredictionOutput p;
+  read_solution(root, p);
+  if (root.exists("bands")) read_bands(root, p.bands);
   if (root.has_attr("xi")) p.xi = root.attr_double("xi");
   if (root.has_attr("xi_source")) p.xi_source = root.attr_string("xi_source");
   p.has_measured = root.attr_int("has_measured") != 0;
-  if (p.has_measured) {
-    const auto m = root.open_group("measured");
-    p.measured_source = m.attr_string("source");
-    p.measured_P = m.attr_double("P");
-    p.rms_phi = m.attr_double("rms_rel_phi");
-    p.rms_J = m.attr_double("rms_rel_J");
-    p.rms_mu = m.attr_double("rms_rel_mu");
-    p.rms_theta = m.attr_double("rms_rel_Theta_s");
-    if (m.has_attr("rms_abs_phi")) p.rms_abs_phi = m.attr_double("rms_abs_phi");
-    p.m_y = get(m, "y");
-    p.m_phi = get(m, "phi");
-    p.m_J = get(m, "J");
-    p.m_mu = get(m, "mu");
-    p.m_theta = get(m, "Theta_s");
-    p.m_phi_err = get(m, "phi_err");
-    p.m_J_err = get(m, "J_err");
-    p.m_mu_err = get(m, "mu_err");
-    p.m_theta_err = get(m, "Theta_s_err");
-  }
+  if (p.has_measured) read_measured(root, p);
   return p;
 }
 }  // namespace
+
+PredictionOutput read_prediction_h5(const std::string& filename) {
+  PredictionOutput p = read_without_laws(filename);
+  // read_laws_h5 opens the file itself: after the first reader has closed it
+  if (has_group(filename, "calibrated_laws"))
+    p.calibrated_laws = read_laws_h5(filename, "calibrated_laws");
+  return p;
+}
 
 namespace {
 std::string digits(double v, int n) {
