@@ -45,17 +45,21 @@ int nonlocal_continuation(BalanceSystem& sys, std::vector<double>& x, const Pred
 }
 }  // namespace
 
-PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
-  const std::size_t n = in.U.size();
-  require_solvable(in, cl);
-  require(in.ly > 0, "Ly", in.ly, "> 0");
-  require(in.xi >= 0 && in.xi <= in.ly, "--xi (cooperativity length)", in.xi, "0 <= xi <= Ly");
-  double umax = 0;
-  for (double u : in.U) umax = std::max(umax, std::abs(u));
-  if (!(umax > 0)) throw InputError("predict: the imposed flow U is zero everywhere");
-  BalanceSystem sys{&in, &cl, signs_of(in), faces_of(in), n};
+namespace {
 
-  // start: uniform phi; P and c from the amplitude of U against the uniform-phi velocity
+// The solver's counters, and where the last continuation stopped short of lambda = 1
+// (lambda_reached -1: none did), which the refusal reports.
+struct SolveProgress {
+  std::size_t it = 0, restarts = 0, steps = 0;
+  double lambda_reached = -1;
+  std::vector<double> x_reached;
+};
+
+// Start: uniform phi, P and c from the amplitude of U against the uniform-phi velocity; or the
+// warm start (bands, a Lorentzian guess), phi clipped into range. x_uniform: the uniform one.
+std::vector<double> start_of(const BalanceSystem& sys, const PredictInput& in, const Closure& cl,
+                             double umax, std::vector<double>& x_uniform) {
+  const std::size_t n = sys.n;
   std::vector<double> x(n + 2);
   const double z0 = cl.z_of(in.phi_bar);
   for (std::size_t l = 0; l < n; ++l) x[l] = z0;
@@ -63,8 +67,8 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   if (!cl.eval(in.phi_bar, J0, mu0, th0))
     throw InputError("predict: the relations give no J at phi_bar = " + format_number(in.phi_bar));
   uniform_start(sys, J0, umax, x[n], x[n + 1]);
-  const std::vector<double> x_uniform = x;
-  if (!in.phi_start.empty()) {  // warm start (bands, a Lorentzian guess): phi clipped into range
+  x_uniform = x;
+  if (!in.phi_start.empty()) {
     require(in.phi_start.size() == n, "phi_start size", static_cast<double>(in.phi_start.size()),
             "== number of bins");
     for (std::size_t l = 0; l < n; ++l) {
@@ -73,77 +77,68 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
     if (in.P_start > 0) x[n] = std::log(in.P_start);
     if (std::isfinite(in.c_start)) x[n + 1] = in.c_start + 1;
   }
+  return x;
+}
 
-  gsl_quiet();
-  std::size_t it = 0, restarts = 0, steps = 0;
-  // direct solve, then continuation in the stress-gradient term: at lambda = 0 the balance is
-  // local (J* follows dU/dy), which converges from the uniform start; lambda then grows to 1
-  // in adaptive steps, each started from the previous solution
-  double lam_reached = -1;  // where the last continuation stopped (-1: none did)
-  std::vector<double> x_reached;
-  auto attempt = [&](const std::vector<double>& x0) {
+// Direct solve from x0, then continuation in the stress-gradient term: at lambda = 0 the
+// balance is local (J* follows dU/dy), which converges from the uniform start; lambda then
+// grows to 1 in adaptive steps, each started from the previous solution.
+int solve_with_continuation(BalanceSystem& sys, const PredictInput& in,
+                            const std::vector<double>& x0, std::vector<double>& x,
+                            SolveProgress& pr) {
+  x = x0;
+  sys.lambda = 1;
+  int st = solve_stage(sys, x, in, pr.it, pr.restarts);
+  if (st == GSL_SUCCESS) return st;
+  x = x0;
+  double lam = 0, h = 0.1;
+  sys.lambda = 0;
+  // the exact local balance, polished (its phi come from a bisection), else Powell from x0
+  if (!local_balance(sys, in, x)) x = x0;
+  st = solve_stage(sys, x, in, pr.it, pr.restarts);
+  if (st != GSL_SUCCESS) {
     x = x0;
-    sys.lambda = 1;
-    int st = solve_stage(sys, x, in, it, restarts);
-    if (st == GSL_SUCCESS) return st;
-    x = x0;
-    double lam = 0, h = 0.1;
-    sys.lambda = 0;
-    // the exact local balance, polished (its phi come from a bisection), else Powell from x0
-    if (!local_balance(sys, in, x)) x = x0;
-    st = solve_stage(sys, x, in, it, restarts);
-    if (st != GSL_SUCCESS) {
-      x = x0;
-      st = solve_stage(sys, x, in, it, restarts);
-    }
-    while (st == GSL_SUCCESS && lam < 1 && it < in.max_iterations) {
-      const std::vector<double> x_prev = x;
-      sys.lambda = std::min(1.0, lam + h);
-      const int s2 = solve_stage(sys, x, in, it, restarts);
-      ++steps;
-      if (s2 == GSL_SUCCESS) {
-        lam = sys.lambda;
-        h = std::min(0.5, 1.5 * h);
-      } else {
-        x = x_prev;
-        h *= 0.5;
-        if (h < 1e-4) {
-          st = s2;
-          break;
-        }
+    st = solve_stage(sys, x, in, pr.it, pr.restarts);
+  }
+  while (st == GSL_SUCCESS && lam < 1 && pr.it < in.max_iterations) {
+    const std::vector<double> x_prev = x;
+    sys.lambda = std::min(1.0, lam + h);
+    const int s2 = solve_stage(sys, x, in, pr.it, pr.restarts);
+    ++pr.steps;
+    if (s2 == GSL_SUCCESS) {
+      lam = sys.lambda;
+      h = std::min(0.5, 1.5 * h);
+    } else {
+      x = x_prev;
+      h *= 0.5;
+      if (h < 1e-4) {
+        st = s2;
+        break;
       }
     }
-    if (st == GSL_SUCCESS && lam < 1) st = GSL_EMAXITER;
-    if (lam < 1 && steps > 0) {
-      lam_reached = lam;
-      x_reached = x;
-    }
-    sys.lambda = 1;
-    return st;
-  };
-  int status = attempt(x);
-  // a warm start (a neighbouring closure's solution, the Lorentzian guess) can sit where this
-  // closure is singular (phi at the edge of its range): then the default start
-  if (status != GSL_SUCCESS && !in.phi_start.empty() && it < in.max_iterations)
-    status = attempt(x_uniform);
-  if (status == GSL_SUCCESS && in.xi > 0)
-    status = nonlocal_continuation(sys, x, in, it, restarts, steps);
-  const std::vector<double>& xs = x;
-  std::vector<double> R(n + 2);
-  std::vector<double> phi;
-  residuals(sys, xs.data(), R.data(), &phi);
-  double rmax = 0;
-  for (double v : R) rmax = std::max(rmax, std::abs(v));
-  if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10))
-    throw InputError(not_converged_message(sys, {status, it, steps, rmax, lam_reached, x_reached}));
+  }
+  if (st == GSL_SUCCESS && lam < 1) st = GSL_EMAXITER;
+  if (lam < 1 && pr.steps > 0) {
+    pr.lambda_reached = lam;
+    pr.x_reached = x;
+  }
+  sys.lambda = 1;
+  return st;
+}
+
+// The solution on the bins from the solved x, its residuals R and bin phi.
+PredictResult result_of(const BalanceSystem& sys, const PredictInput& in,
+                        const std::vector<double>& xs, const std::vector<double>& R,
+                        const std::vector<double>& phi, double rmax, const SolveProgress& pr) {
+  const std::size_t n = sys.n;
   PredictResult out;
   const double dy = in.ly / static_cast<double>(n);
   out.P = std::exp(xs[n]);
   out.c = xs[n + 1] - 1;
   out.residual = rmax;
-  out.iterations = it;
-  out.restarts = restarts;
-  out.continuation_steps = steps;
+  out.iterations = pr.it;
+  out.restarts = pr.restarts;
+  out.continuation_steps = pr.steps;
   out.sign = sys.sign;
   out.U = in.U;
   out.phi = phi;
@@ -161,6 +156,42 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   }
   out.net_drag = drag;
   return out;
+}
+
+}  // namespace
+
+PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
+  const std::size_t n = in.U.size();
+  require_solvable(in, cl);
+  require(in.ly > 0, "Ly", in.ly, "> 0");
+  require(in.xi >= 0 && in.xi <= in.ly, "--xi (cooperativity length)", in.xi, "0 <= xi <= Ly");
+  double umax = 0;
+  for (double u : in.U) umax = std::max(umax, std::abs(u));
+  if (!(umax > 0)) throw InputError("predict: the imposed flow U is zero everywhere");
+  BalanceSystem sys{&in, &cl, signs_of(in), faces_of(in), n};
+  std::vector<double> x_uniform;
+  std::vector<double> x = start_of(sys, in, cl, umax, x_uniform);
+
+  gsl_quiet();
+  SolveProgress pr;
+  // x0 is x itself here: the resets to x0 inside then keep the state the failed direct solve
+  // left (the behaviour the committed results were computed with), not the start
+  int status = solve_with_continuation(sys, in, x, x, pr);
+  // a warm start (a neighbouring closure's solution, the Lorentzian guess) can sit where this
+  // closure is singular (phi at the edge of its range): then the default start
+  if (status != GSL_SUCCESS && !in.phi_start.empty() && pr.it < in.max_iterations)
+    status = solve_with_continuation(sys, in, x_uniform, x, pr);
+  if (status == GSL_SUCCESS && in.xi > 0)
+    status = nonlocal_continuation(sys, x, in, pr.it, pr.restarts, pr.steps);
+  std::vector<double> R(n + 2);
+  std::vector<double> phi;
+  residuals(sys, x.data(), R.data(), &phi);
+  double rmax = 0;
+  for (double v : R) rmax = std::max(rmax, std::abs(v));
+  if (status != GSL_SUCCESS || !(rmax <= in.tolerance * 10))
+    throw InputError(not_converged_message(
+        sys, {status, pr.it, pr.steps, rmax, pr.lambda_reached, pr.x_reached}));
+  return result_of(sys, in, x, R, phi, rmax, pr);
 }
 
 LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl) {
