@@ -215,163 +215,176 @@ double eval_master(const LawFit& law, double x) {
   throw InputError("unknown master curve " + law.name);
 }
 
+namespace {
+
+double rel_error(double e, double v) { return std::abs(e / v); }
+
+// F1a (spheres): homogeneous and inhomogeneous separately (the latter below phi_J^H)
+void fit_f1a(const std::vector<Point>& pts, double phi_JH, bool weighted,
+             std::vector<LawFit>& out) {
+  for (int h = 1; h >= 0; --h) {
+    XY d;
+    for (const auto& p : pts) {
+      if (p.homogeneous != (h == 1)) continue;
+      if (!h && std::isfinite(phi_JH) && p.phi >= phi_JH) continue;
+      d.x.push_back(p.phi);
+      d.y.push_back(std::log(p.mu / p.J));
+      d.sx.push_back(p.phi_err);
+      d.sy.push_back(std::hypot(rel_error(p.mu_err, p.mu), rel_error(p.J_err, p.J)));
+    }
+    if (d.x.size() < 5) continue;
+    const double xm = xmax_of(d);
+    auto model = [xm](const double* q, double x) {
+      return q[0] - q[1] * std::log(xm + std::exp(q[2]) - x);
+    };
+    std::vector<std::vector<double>> starts;
+    for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)}) {
+      double m = 0;
+      for (std::size_t i = 0; i < d.x.size(); ++i)
+        m += d.y[i] + 2 * std::log(xm + std::exp(th) - d.x[i]);
+      starts.push_back({m / static_cast<double>(d.x.size()), 2.0, th});
+    }
+    LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
+    f.name = h ? "F1a_H" : "F1a_IH";
+    f.formula = "mu/J = eta_0 (phi_J - phi)^-nu";
+    f.names = {"ln_eta_0", "nu", "phi_J"};
+    out.push_back(f);
+  }
+}
+
+LawFit fit_f1b(const std::vector<Point>& pts, const CollapseSpec& spec, bool weighted) {
+  XY d;
+  for (const auto& p : pts) {
+    d.x.push_back(p.phi);
+    d.y.push_back(std::log(p.J) - spec.f1b_s * std::log(p.theta));
+    d.sx.push_back(p.phi_err);
+    d.sy.push_back(
+        std::hypot(rel_error(p.J_err, p.J), spec.f1b_s * rel_error(p.theta_err, p.theta)));
+  }
+  const double xm = xmax_of(d), e = spec.f1b_exponent;
+  auto model = [xm, e](const double* q, double x) {
+    const double dd = std::pow(xm + std::exp(q[2]) - x, e);
+    const double A1 = std::exp(q[1]);
+    return q[0] + std::log(A1 * dd / (1 + A1 * dd));
+  };
+  const double ymax = *std::max_element(d.y.begin(), d.y.end());
+  std::vector<std::vector<double>> starts;
+  for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
+    for (double lA1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 0.5, lA1, th});
+  LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F1b");
+  f.name = "F1b";
+  f.formula = "J/Theta_s^s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)";
+  f.names = {"ln_A0", "ln_A1", "phi_J^IH"};
+  f.fixed_names = {"e", "s"};
+  f.fixed = {e, spec.f1b_s};
+  return f;
+}
+
+// F2: continuous piecewise power law in J
+LawFit fit_f2(const std::vector<Point>& pts, const CollapseSpec& spec, bool weighted) {
+  XY d;
+  for (const auto& p : pts) {
+    d.x.push_back(p.J);
+    d.y.push_back(spec.f2_p * std::log(p.mu) + spec.f2_q * std::log(p.theta));
+    d.sx.push_back(p.J_err);
+    d.sy.push_back(std::hypot(spec.f2_p * rel_error(p.mu_err, p.mu),
+                              spec.f2_q * rel_error(p.theta_err, p.theta)));
+  }
+  const double lhi = std::log(spec.break_hi), llo = std::log(spec.break_lo);
+  // A branch with fewer than kMinBranchPoints points has no slope of its own: it is tied
+  // to its neighbour's (one power law across the break) instead of being left free, where
+  // it would be set by one or two noisy points, or by none, and the closure would take its
+  // roots from an unconstrained extrapolation.
+  std::size_t n_br[3] = {0, 0, 0};
+  for (double J : d.x) ++n_br[std::log(J) > lhi ? 0 : (std::log(J) > llo ? 1 : 2)];
+  const bool tie_hi = n_br[0] < kMinBranchPoints, tie_lo = n_br[2] < kMinBranchPoints;
+  // q: {ln F2(J_hi), alpha_2, [alpha_1], [alpha_3]}
+  auto slopes = [tie_hi, tie_lo](const double* q, double& a1, double& a2, double& a3) {
+    a2 = q[1];
+    std::size_t k = 2;
+    a1 = tie_hi ? a2 : q[k++];
+    a3 = tie_lo ? a2 : q[k];
+  };
+  auto model = [lhi, llo, slopes](const double* q, double x) {
+    double a1, a2, a3;
+    slopes(q, a1, a2, a3);
+    const double l = std::log(x);
+    if (l > lhi) return q[0] + a1 * (l - lhi);
+    if (l > llo) return q[0] + a2 * (l - lhi);
+    return q[0] + a2 * (llo - lhi) + a3 * (l - llo);
+  };
+  double ymid = 0;
+  for (double v : d.y) ymid += v / static_cast<double>(d.y.size());
+  std::vector<double> start = {ymid, 0.8};
+  if (!tie_hi) start.push_back(1.0);
+  if (!tie_lo) start.push_back(0.6);
+  LawFit f = fit_log_model(d, start, weighted, model, 99, 0.0);
+  // back to {ln F2(J_hi), alpha_1, alpha_2, alpha_3}; a tied slope carries its partner's error
+  {
+    const auto v = f.value, e = f.error;
+    std::size_t k = 2;
+    const double a2 = v[1], e2 = e[1];
+    const double a1 = tie_hi ? a2 : v[k], e1 = tie_hi ? e2 : e[k];
+    if (!tie_hi) ++k;
+    const double a3 = tie_lo ? a2 : v[k], e3 = tie_lo ? e2 : e[k];
+    f.value = {v[0], a1, a2, a3};
+    f.error = {e[0], e1, e2, e3};
+    auto note = [&](const char* which, const char* side, std::size_t n) {
+      f.message += std::string("; ") + which + " tied to alpha_2 (" + std::to_string(n) +
+                   " points " + side + ")";
+    };
+    if (tie_hi) note("alpha_1", "above J_hi", n_br[0]);
+    if (tie_lo) note("alpha_3", "below J_lo", n_br[2]);
+  }
+  f.name = "F2";
+  f.formula = "mu^p Theta_s^q = F2(J) (continuous piecewise power law)";
+  f.names = {"ln_F2(J_hi)", "alpha_1", "alpha_2", "alpha_3"};
+  f.fixed_names = {"p", "q", "J_hi", "J_lo"};
+  f.fixed = {spec.f2_p, spec.f2_q, spec.break_hi, spec.break_lo};
+  return f;
+}
+
+LawFit fit_f3(const std::vector<Point>& pts, const CollapseSpec& spec, bool weighted) {
+  XY d;
+  for (const auto& p : pts) {
+    d.x.push_back(p.phi);
+    d.y.push_back(std::log(p.J) - spec.f3_r * std::log(p.mu) - std::log(p.theta));
+    d.sx.push_back(p.phi_err);
+    d.sy.push_back(std::hypot(
+        rel_error(p.J_err, p.J),
+        std::hypot(spec.f3_r * rel_error(p.mu_err, p.mu), rel_error(p.theta_err, p.theta))));
+  }
+  const double xm = xmax_of(d), k = spec.f3_phi_power;
+  auto model = [xm, k](const double* q, double x) {
+    const double dd = (xm + std::exp(q[2]) - x) * (xm + std::exp(q[2]) - x);
+    const double D1 = std::exp(q[1]);
+    return q[0] + k * std::log(x) + std::log(D1 * dd / (1 + D1 * dd));
+  };
+  const double ymax = *std::max_element(d.y.begin(), d.y.end());
+  std::vector<std::vector<double>> starts;
+  for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
+    for (double lD1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 1.0, lD1, th});
+  LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F3");
+  f.name = "F3";
+  f.formula = "J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)";
+  f.names = {"ln_D0", "ln_D1", "phi_J^IH"};
+  f.fixed_names = {"r", "k"};
+  f.fixed = {spec.f3_r, k};
+  return f;
+}
+
+}  // namespace
+
 std::vector<LawFit> fit_master_curves(const std::vector<Point>& pts, const CollapseSpec& spec,
                                       double phi_JH) {
   bool weighted = !pts.empty();
   for (const auto& p : pts)
     if (!(p.J_err > 0 && p.mu_err > 0 && p.theta_err > 0)) weighted = false;
   std::vector<LawFit> out;
-  auto le = [](double e, double v) { return std::abs(e / v); };
-
-  // F1a (spheres): homogeneous and inhomogeneous separately
-  if (spec.system == System::spheres) {
-    for (int h = 1; h >= 0; --h) {
-      XY d;
-      for (const auto& p : pts) {
-        if (p.homogeneous != (h == 1)) continue;
-        if (!h && std::isfinite(phi_JH) && p.phi >= phi_JH) continue;
-        d.x.push_back(p.phi);
-        d.y.push_back(std::log(p.mu / p.J));
-        d.sx.push_back(p.phi_err);
-        d.sy.push_back(std::hypot(le(p.mu_err, p.mu), le(p.J_err, p.J)));
-      }
-      if (d.x.size() < 5) continue;
-      const double xm = xmax_of(d);
-      auto model = [xm](const double* q, double x) {
-        return q[0] - q[1] * std::log(xm + std::exp(q[2]) - x);
-      };
-      std::vector<std::vector<double>> starts;
-      for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)}) {
-        double m = 0;
-        for (std::size_t i = 0; i < d.x.size(); ++i)
-          m += d.y[i] + 2 * std::log(xm + std::exp(th) - d.x[i]);
-        starts.push_back({m / static_cast<double>(d.x.size()), 2.0, th});
-      }
-      LawFit f = fit_log_model(d, starts[0], weighted, model, 2, xm, starts);
-      f.name = h ? "F1a_H" : "F1a_IH";
-      f.formula = "mu/J = eta_0 (phi_J - phi)^-nu";
-      f.names = {"ln_eta_0", "nu", "phi_J"};
-      out.push_back(f);
-    }
-  }
-  // F1b
-  {
-    XY d;
-    for (const auto& p : pts) {
-      d.x.push_back(p.phi);
-      d.y.push_back(std::log(p.J) - spec.f1b_s * std::log(p.theta));
-      d.sx.push_back(p.phi_err);
-      d.sy.push_back(std::hypot(le(p.J_err, p.J), spec.f1b_s * le(p.theta_err, p.theta)));
-    }
-    const double xm = xmax_of(d), e = spec.f1b_exponent;
-    auto model = [xm, e](const double* q, double x) {
-      const double dd = std::pow(xm + std::exp(q[2]) - x, e);
-      const double A1 = std::exp(q[1]);
-      return q[0] + std::log(A1 * dd / (1 + A1 * dd));
-    };
-    const double ymax = *std::max_element(d.y.begin(), d.y.end());
-    std::vector<std::vector<double>> starts;
-    for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
-      for (double lA1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 0.5, lA1, th});
-    LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F1b");
-    f.name = "F1b";
-    f.formula = "J/Theta_s^s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)";
-    f.names = {"ln_A0", "ln_A1", "phi_J^IH"};
-    f.fixed_names = {"e", "s"};
-    f.fixed = {e, spec.f1b_s};
-    out.push_back(f);
-  }
-  // F2: continuous piecewise power law in J
-  {
-    XY d;
-    for (const auto& p : pts) {
-      d.x.push_back(p.J);
-      d.y.push_back(spec.f2_p * std::log(p.mu) + spec.f2_q * std::log(p.theta));
-      d.sx.push_back(p.J_err);
-      d.sy.push_back(
-          std::hypot(spec.f2_p * le(p.mu_err, p.mu), spec.f2_q * le(p.theta_err, p.theta)));
-    }
-    const double lhi = std::log(spec.break_hi), llo = std::log(spec.break_lo);
-    // A branch with fewer than kMinBranchPoints points has no slope of its own: it is tied
-    // to its neighbour's (one power law across the break) instead of being left free, where
-    // it would be set by one or two noisy points, or by none, and the closure would take its
-    // roots from an unconstrained extrapolation.
-    std::size_t n_br[3] = {0, 0, 0};
-    for (double J : d.x) ++n_br[std::log(J) > lhi ? 0 : (std::log(J) > llo ? 1 : 2)];
-    const bool tie_hi = n_br[0] < kMinBranchPoints, tie_lo = n_br[2] < kMinBranchPoints;
-    // q: {ln F2(J_hi), alpha_2, [alpha_1], [alpha_3]}
-    auto slopes = [tie_hi, tie_lo](const double* q, double& a1, double& a2, double& a3) {
-      a2 = q[1];
-      std::size_t k = 2;
-      a1 = tie_hi ? a2 : q[k++];
-      a3 = tie_lo ? a2 : q[k];
-    };
-    auto model = [lhi, llo, slopes](const double* q, double x) {
-      double a1, a2, a3;
-      slopes(q, a1, a2, a3);
-      const double l = std::log(x);
-      if (l > lhi) return q[0] + a1 * (l - lhi);
-      if (l > llo) return q[0] + a2 * (l - lhi);
-      return q[0] + a2 * (llo - lhi) + a3 * (l - llo);
-    };
-    double ymid = 0;
-    for (double v : d.y) ymid += v / static_cast<double>(d.y.size());
-    std::vector<double> start = {ymid, 0.8};
-    if (!tie_hi) start.push_back(1.0);
-    if (!tie_lo) start.push_back(0.6);
-    LawFit f = fit_log_model(d, start, weighted, model, 99, 0.0);
-    // back to {ln F2(J_hi), alpha_1, alpha_2, alpha_3}; a tied slope carries its partner's error
-    {
-      const auto v = f.value, e = f.error;
-      std::size_t k = 2;
-      const double a2 = v[1], e2 = e[1];
-      const double a1 = tie_hi ? a2 : v[k], e1 = tie_hi ? e2 : e[k];
-      if (!tie_hi) ++k;
-      const double a3 = tie_lo ? a2 : v[k], e3 = tie_lo ? e2 : e[k];
-      f.value = {v[0], a1, a2, a3};
-      f.error = {e[0], e1, e2, e3};
-      auto note = [&](const char* which, const char* side, std::size_t n) {
-        f.message += std::string("; ") + which + " tied to alpha_2 (" + std::to_string(n) +
-                     " points " + side + ")";
-      };
-      if (tie_hi) note("alpha_1", "above J_hi", n_br[0]);
-      if (tie_lo) note("alpha_3", "below J_lo", n_br[2]);
-    }
-    f.name = "F2";
-    f.formula = "mu^p Theta_s^q = F2(J) (continuous piecewise power law)";
-    f.names = {"ln_F2(J_hi)", "alpha_1", "alpha_2", "alpha_3"};
-    f.fixed_names = {"p", "q", "J_hi", "J_lo"};
-    f.fixed = {spec.f2_p, spec.f2_q, spec.break_hi, spec.break_lo};
-    out.push_back(f);
-  }
-  // F3
-  {
-    XY d;
-    for (const auto& p : pts) {
-      d.x.push_back(p.phi);
-      d.y.push_back(std::log(p.J) - spec.f3_r * std::log(p.mu) - std::log(p.theta));
-      d.sx.push_back(p.phi_err);
-      d.sy.push_back(std::hypot(
-          le(p.J_err, p.J), std::hypot(spec.f3_r * le(p.mu_err, p.mu), le(p.theta_err, p.theta))));
-    }
-    const double xm = xmax_of(d), k = spec.f3_phi_power;
-    auto model = [xm, k](const double* q, double x) {
-      const double dd = (xm + std::exp(q[2]) - x) * (xm + std::exp(q[2]) - x);
-      const double D1 = std::exp(q[1]);
-      return q[0] + k * std::log(x) + std::log(D1 * dd / (1 + D1 * dd));
-    };
-    const double ymax = *std::max_element(d.y.begin(), d.y.end());
-    std::vector<std::vector<double>> starts;
-    for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
-      for (double lD1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 1.0, lD1, th});
-    LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F3");
-    f.name = "F3";
-    f.formula = "J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)";
-    f.names = {"ln_D0", "ln_D1", "phi_J^IH"};
-    f.fixed_names = {"r", "k"};
-    f.fixed = {spec.f3_r, k};
-    out.push_back(f);
-  }
+  if (spec.system == System::spheres) fit_f1a(pts, phi_JH, weighted, out);
+  out.push_back(fit_f1b(pts, spec, weighted));
+  out.push_back(fit_f2(pts, spec, weighted));
+  out.push_back(fit_f3(pts, spec, weighted));
   return out;
 }
 
