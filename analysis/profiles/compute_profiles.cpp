@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -60,14 +61,11 @@ std::vector<double> migration_amplitude(const RunReader& run, double ly) {
   return out;
 }
 
-ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
-                               ProfileRunInfo& info) {
-  const auto& prm = run.parameters();
-  auto box = run.box();
-  require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
-  if (run.n_snapshots() == 0)
-    throw InputError(run.filename() + ": the file holds no complete snapshot");
+namespace {
 
+// What the run's parameters say about it, and its reader's warnings.
+void describe_run(const RunReader& run, ProfileRunInfo& info) {
+  const auto& prm = run.parameters();
   info = ProfileRunInfo{};
   info.source = run.filename();
   info.flow = prm.flow();
@@ -80,10 +78,9 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   for (const auto& w : run.warnings()) info.notes.push_back(w);
   if (info.flow == "unknown")
     info.notes.push_back("/parameters@flow missing: treated as inhomogeneous");
-  const double eta = prm.number(params::find("eta"));
-  const double a = prm.number(params::find("radius_small"));
+}
 
-  // particle set
+ParticleMode particle_mode(const RunReader& run, const ProfileOptions& opt, ProfileRunInfo& info) {
   ParticleMode mode = opt.particles;
   if (mode == ParticleMode::automatic)
     mode = run.has_bodies() ? ParticleMode::bodies : ParticleMode::spheres;
@@ -94,9 +91,33 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   info.particles = mode == ParticleMode::bodies    ? "bodies"
                    : mode == ParticleMode::members ? "members"
                                                    : "spheres";
+  return mode;
+}
 
-  // steady state
+// No observables: box P and mu from the per-particle stresses of every snapshot, and MSER's
+// start on them.
+void steady_start_from_snapshots(const RunReader& run, ProfileRunInfo& info) {
   const auto& times = run.snapshot_times();
+  std::vector<double> pv, mv;
+  Frame f;
+  for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
+    run.read(k, ParticleSet::spheres, f);
+    double s[9] = {};
+    for (std::size_t i = 0; i < f.size(); ++i)
+      for (std::size_t q = 0; q < 9; ++q) s[q] += f.stress[9 * i + q];
+    const double P = -(s[0] + s[4] + s[8]) / 3;
+    pv.push_back(P);
+    mv.push_back(P != 0 ? s[1] / P : 0.0);
+  }
+  const auto sp = mser_start(times, pv), sm = mser_start(times, mv);
+  info.t_start = std::max(sp.start_time, sm.start_time);
+  info.steady_state_reliable = sp.reliable && sm.reliable;
+  info.t_start_method = "MSER-5 on box P and mu from the snapshots (no /observables)";
+}
+
+// The start of the steady state: the user's, else MSER-5's on the observables.
+void steady_start(const RunReader& run, const ProfileOptions& opt, double ly,
+                  ProfileRunInfo& info) {
   if (opt.t_start) {
     info.t_start = *opt.t_start;
     info.t_start_method = "user";
@@ -109,35 +130,26 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     if (!info.homogeneous) {
       // shear-induced migration is slower than P and mu: the phi profile keeps changing
       // after they have settled, so the start is also MSER's on the migration amplitude
-      const auto m = migration_amplitude(run, box[1]);
-      const auto sg = mser_start(times, m);
+      const auto m = migration_amplitude(run, ly);
+      const auto sg = mser_start(run.snapshot_times(), m);
       if (sg.start_time > info.t_start) info.t_start = sg.start_time;
       info.steady_state_reliable = info.steady_state_reliable && sg.reliable;
       info.t_start_method =
           "MSER-5 on /observables/pressure, /observables/mu and the migration amplitude";
     }
   } else {
-    // no observables: box P and mu from the per-particle stresses of every snapshot
-    std::vector<double> pv, mv;
-    Frame f;
-    for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
-      run.read(k, ParticleSet::spheres, f);
-      double s[9] = {};
-      for (std::size_t i = 0; i < f.size(); ++i)
-        for (std::size_t q = 0; q < 9; ++q) s[q] += f.stress[9 * i + q];
-      const double P = -(s[0] + s[4] + s[8]) / 3;
-      pv.push_back(P);
-      mv.push_back(P != 0 ? s[1] / P : 0.0);
-    }
-    const auto sp = mser_start(times, pv), sm = mser_start(times, mv);
-    info.t_start = std::max(sp.start_time, sm.start_time);
-    info.steady_state_reliable = sp.reliable && sm.reliable;
-    info.t_start_method = "MSER-5 on box P and mu from the snapshots (no /observables)";
+    steady_start_from_snapshots(run, info);
   }
   if (!info.steady_state_reliable)
     info.notes.push_back(
         "steady state not clearly reached: MSER minimum at the edge of its "
         "search range (run longer, or set --t-start)");
+}
+
+// The snapshots averaged: those in [t_start, t_end], every stride-th.
+std::vector<std::size_t> window_frames(const RunReader& run, const ProfileOptions& opt,
+                                       ProfileRunInfo& info) {
+  const auto& times = run.snapshot_times();
   info.t_end = opt.t_end;
   std::vector<std::size_t> frames;
   for (std::size_t k = 0; k < times.size(); ++k)
@@ -150,6 +162,125 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                      fmt_g(times.front()) + ", " + fmt_g(times.back()) + "]");
   info.n_frames = chosen.size();
   if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
+  return chosen;
+}
+
+// The union volume of each rod from one frame: sum of member volumes less the pairwise lens
+// overlaps (exact when no three members overlap, i.e. spacing >= a), and its member count.
+void rod_volumes(const RunReader& run, const Frame& members, const std::array<double, 3>& box,
+                 const std::vector<double>& sphere_volume, std::vector<double>& body_volume,
+                 std::vector<std::size_t>& members_per_body) {
+  const auto& rad = run.radius();
+  const std::size_t ns = rad.size();
+  const std::size_t nbod = run.n_bodies();
+  body_volume.assign(nbod, 0.0);
+  members_per_body.assign(nbod, 0);
+  std::vector<std::vector<std::size_t>> list(nbod);
+  for (std::size_t i = 0; i < ns; ++i)
+    if (run.body()[i] >= 0) list[static_cast<std::size_t>(run.body()[i])].push_back(i);
+  for (std::size_t b = 0; b < nbod; ++b) {
+    members_per_body[b] = list[b].size();
+    for (std::size_t x = 0; x < list[b].size(); ++x) {
+      const std::size_t i = list[b][x];
+      body_volume[b] += sphere_volume[i];
+      for (std::size_t z = x + 1; z < list[b].size(); ++z) {
+        const std::size_t j = list[b][z];
+        double d2 = 0;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double d =
+              min_image(members.position[3 * j + c] - members.position[3 * i + c], box[c]);
+          d2 += d * d;
+        }
+        body_volume[b] -= lens_volume(rad[i], rad[j], std::sqrt(d2));
+      }
+    }
+  }
+}
+
+// The static volumes of the particles: each sphere's, and each rod's union volume.
+struct Volumes {
+  std::vector<double> sphere, body;
+  std::vector<std::size_t> members_per_body;
+};
+
+// One snapshot as the accumulator takes it: member/free-sphere volumes (members carry an
+// equal share of their rod's union volume), the particles binned (bodies or spheres), and a
+// pressure-imposed run's snapshot scaled onto the mean height.
+void frame_data(const RunReader& run, std::size_t k, ParticleMode mode,
+                const std::array<double, 3>& box, const Volumes& v, Frame& members, Frame& bodies,
+                ParticleData& pd) {
+  const auto& rad = run.radius();
+  const std::size_t ns = rad.size();
+  run.read(k, ParticleSet::spheres, members);
+  std::vector<double> vol(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    const auto b = run.body().empty() ? -1 : run.body()[i];
+    vol[i] = b < 0 ? v.sphere[i]
+                   : v.body[static_cast<std::size_t>(b)] /
+                         static_cast<double>(v.members_per_body[static_cast<std::size_t>(b)]);
+  }
+  pd.sphere_y.resize(ns);
+  for (std::size_t i = 0; i < ns; ++i) pd.sphere_y[i] = members.position[3 * i + 1];
+  pd.sphere_r = rad;
+  pd.sphere_volume = vol;
+  const Frame* f = &members;
+  if (mode == ParticleMode::bodies) {
+    run.read(k, ParticleSet::bodies, bodies);
+    f = &bodies;
+    // free spheres (body -1) are not in /particles/bodies by the format: bodies only
+    pd.volume = v.body;
+  } else {
+    pd.volume = vol;
+  }
+  const std::size_t n = f->size();
+  pd.y.resize(n);
+  pd.ux.resize(n);
+  pd.uy.resize(n);
+  pd.uz.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pd.y[i] = f->position[3 * i + 1];
+    pd.ux[i] = f->velocity[3 * i];
+    pd.uy[i] = f->velocity[3 * i + 1];
+    pd.uz[i] = f->velocity[3 * i + 2];
+  }
+  pd.stress = f->stress;
+  if (run.dynamic_box()) {
+    const double scale = box[1] / run.box_height(k);
+    for (auto* x : {&pd.y, &pd.sphere_y, &pd.volume, &pd.sphere_volume, &pd.stress})
+      for (double& y : *x) y *= scale;
+  }
+  if (pd.volume.size() != n)
+    throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
+}
+
+// The drag acts on every sphere (free or member) with its own radius; phi counts the free
+// spheres' volumes and the rods' union volumes.
+double drag_length_of(const RunReader& run, const Volumes& v, double a) {
+  const auto& rad = run.radius();
+  double solid = 0, radii = 0;
+  for (std::size_t i = 0; i < rad.size(); ++i) {
+    radii += rad[i];
+    if (run.body().empty() || run.body()[i] < 0) solid += v.sphere[i];
+  }
+  for (const double x : v.body) solid += x;
+  return drag_length(solid, radii, a);
+}
+
+}  // namespace
+
+ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
+                               ProfileRunInfo& info) {
+  const auto& prm = run.parameters();
+  auto box = run.box();
+  require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
+  if (run.n_snapshots() == 0)
+    throw InputError(run.filename() + ": the file holds no complete snapshot");
+  describe_run(run, info);
+  const double eta = prm.number(params::find("eta"));
+  const double a = prm.number(params::find("radius_small"));
+  const ParticleMode mode = particle_mode(run, opt, info);
+  steady_start(run, opt, box[1], info);
+  const std::vector<std::size_t> chosen = window_frames(run, opt, info);
   // Pressure-imposed runs: the box height changes from snapshot to snapshot. Each snapshot is
   // mapped affinely onto the mean height of the window (y, volumes and stresses scaled by
   // Ly_mean / Ly_k), so that a bin holds the same fraction of the box in every snapshot and
@@ -163,7 +294,6 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     info.phi_bar = std::nan("");  // the start's phi; the result is the box phi below
   }
   SlabGeometry g{box[0], box[1], box[2], bins_for_width(opt.bin_width, box[1])};
-
   if (opt.stress == StressBinning::line)
     info.notes.push_back(
         "--stress line requested, but run files store per-particle stresses "
@@ -171,88 +301,20 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
         "(the library's line_split_stress() takes pair forces when available)");
   info.stress_binning = "centre";
 
-  // static per-particle data
   const auto& rad = run.radius();
-  const std::size_t ns = rad.size();
-  std::vector<double> sphere_volume(ns);
-  for (std::size_t i = 0; i < ns; ++i)
-    sphere_volume[i] = 4.0 / 3.0 * std::numbers::pi * rad[i] * rad[i] * rad[i];
-  std::vector<double> body_volume;
-  std::vector<std::size_t> members_per_body;
+  Volumes v;
+  v.sphere.resize(rad.size());
+  for (std::size_t i = 0; i < rad.size(); ++i)
+    v.sphere[i] = 4.0 / 3.0 * std::numbers::pi * rad[i] * rad[i] * rad[i];
   Frame members, bodies;
   if (mode != ParticleMode::spheres) {
-    // union volume of each rod from the first chosen frame: sum of member volumes less the
-    // pairwise lens overlaps (exact when no three members overlap, i.e. spacing >= a)
     run.read(chosen.front(), ParticleSet::spheres, members);
-    const std::size_t nbod = run.n_bodies();
-    body_volume.assign(nbod, 0.0);
-    members_per_body.assign(nbod, 0);
-    std::vector<std::vector<std::size_t>> list(nbod);
-    for (std::size_t i = 0; i < ns; ++i)
-      if (run.body()[i] >= 0) list[static_cast<std::size_t>(run.body()[i])].push_back(i);
-    for (std::size_t b = 0; b < nbod; ++b) {
-      members_per_body[b] = list[b].size();
-      for (std::size_t x = 0; x < list[b].size(); ++x) {
-        const std::size_t i = list[b][x];
-        body_volume[b] += sphere_volume[i];
-        for (std::size_t z = x + 1; z < list[b].size(); ++z) {
-          const std::size_t j = list[b][z];
-          double d2 = 0;
-          for (std::size_t c = 0; c < 3; ++c) {
-            const double d =
-                min_image(members.position[3 * j + c] - members.position[3 * i + c], box[c]);
-            d2 += d * d;
-          }
-          body_volume[b] -= lens_volume(rad[i], rad[j], std::sqrt(d2));
-        }
-      }
-    }
+    rod_volumes(run, members, box, v.sphere, v.body, v.members_per_body);
   }
-
   ProfileAccumulator acc(g, opt.delta);
   ParticleData pd;
   for (std::size_t k : chosen) {
-    run.read(k, ParticleSet::spheres, members);
-    // member/free-sphere volumes (members carry an equal share of their rod's union volume)
-    std::vector<double> vol(ns);
-    for (std::size_t i = 0; i < ns; ++i) {
-      const auto b = run.body().empty() ? -1 : run.body()[i];
-      vol[i] = b < 0 ? sphere_volume[i]
-                     : body_volume[static_cast<std::size_t>(b)] /
-                           static_cast<double>(members_per_body[static_cast<std::size_t>(b)]);
-    }
-    pd.sphere_y.resize(ns);
-    for (std::size_t i = 0; i < ns; ++i) pd.sphere_y[i] = members.position[3 * i + 1];
-    pd.sphere_r = rad;
-    pd.sphere_volume = vol;
-    const Frame* f = &members;
-    if (mode == ParticleMode::bodies) {
-      run.read(k, ParticleSet::bodies, bodies);
-      f = &bodies;
-      // free spheres (body -1) are not in /particles/bodies by the format: bodies only
-      pd.volume = body_volume;
-    } else {
-      pd.volume = vol;
-    }
-    const std::size_t n = f->size();
-    pd.y.resize(n);
-    pd.ux.resize(n);
-    pd.uy.resize(n);
-    pd.uz.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      pd.y[i] = f->position[3 * i + 1];
-      pd.ux[i] = f->velocity[3 * i];
-      pd.uy[i] = f->velocity[3 * i + 1];
-      pd.uz[i] = f->velocity[3 * i + 2];
-    }
-    pd.stress = f->stress;
-    if (run.dynamic_box()) {
-      const double scale = box[1] / run.box_height(k);
-      for (auto* v : {&pd.y, &pd.sphere_y, &pd.volume, &pd.sphere_volume, &pd.stress})
-        for (double& x : *v) x *= scale;
-    }
-    if (pd.volume.size() != n)
-      throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
+    frame_data(run, k, mode, box, v, members, bodies, pd);
     acc.add(pd);
   }
   if (acc.alone_fraction() > 0.1)
@@ -263,15 +325,7 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   if (info.homogeneous && !std::isfinite(gd))
     throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
   auto result = acc.result(eta, a, opt.pressure, gd);
-  // the drag acts on every sphere (free or member) with its own radius; phi counts the free
-  // spheres' volumes and the rods' union volumes
-  double solid = 0, radii = 0;
-  for (std::size_t i = 0; i < ns; ++i) {
-    radii += rad[i];
-    if (run.body().empty() || run.body()[i] < 0) solid += sphere_volume[i];
-  }
-  for (const double v : body_volume) solid += v;
-  result.drag_length = drag_length(solid, radii, a);
+  result.drag_length = drag_length_of(run, v, a);
   return result;
 }
 
