@@ -48,22 +48,11 @@ hsize_t check_series(const h5::Group& g, const std::string& name, const h5::Dims
   return std::min({ts.value().rows(), ts.time().rows(), ts.step().rows()});
 }
 
-}  // namespace
-
-RunReader::RunReader(const std::string& filename)
-    : filename_(filename), file_(filename, h5::File::Mode::read) {
-  const auto root = file_.root();
-  if (!root.exists("h5md"))
-    throw InputError(where(filename) +
-                     "not an H5MD run file (group /h5md missing); densus-analyze reads files "
-                     "written by the densus engine, see docs/FILE_FORMAT.md");
-  for (const char* g : {"parameters", "particles/all", "particles/all/box"})
-    if (!root.exists(g)) throw InputError(where(filename) + "group /" + g + " missing");
-
-  const auto pg = root.open_group("parameters");
+// The scalar attributes of /parameters: numbers where they read as one, else strings.
+// Vectors (e.g. the list of engines) are skipped, as Group::attr_string expects a scalar.
+RunParameters read_parameters(const h5::Group& pg) {
+  RunParameters params;
   for (const auto& name : pg.attr_names()) {
-    // only scalar attributes are parameters the analysis reads; vectors (e.g. the list of
-    // engines) are skipped, as Group::attr_string expects a scalar
     h5::Handle attr(
         h5::check_id(H5Aopen(pg.id(), name.c_str(), H5P_DEFAULT), "open /parameters@" + name),
         H5Aclose);
@@ -71,17 +60,21 @@ RunReader::RunReader(const std::string& filename)
                      H5Sclose);
     if (H5Sget_simple_extent_npoints(space.id()) != 1) continue;
     try {
-      params_.numbers[name] = pg.attr_double(name);
+      params.numbers[name] = pg.attr_double(name);
     } catch (const h5::Error&) {
       try {
-        params_.strings[name] = pg.attr_string(name);
+        params.strings[name] = pg.attr_string(name);
       } catch (const h5::Error&) {
         // exotic attribute type: not needed by the analysis
       }
     }
   }
+  return params;
+}
 
-  const auto all = root.open_group("particles/all");
+}  // namespace
+
+std::vector<double> RunReader::read_box(const h5::Group& all) {
   const auto box_group = all.open_group("box");
   std::vector<double> edges;
   std::vector<double> edge_rows;  // [T, 3] when the box changes
@@ -89,27 +82,26 @@ RunReader::RunReader(const std::string& filename)
     const auto es = h5::TimeSeries::open(box_group, "edges");
     const auto d = es.value().dims();
     if (d.size() != 2 || d[1] != 3 || es.samples() == 0)
-      throw InputError(where(filename) + "/particles/all/box/edges/value is not [T, 3]");
+      throw InputError(where(filename_) + "/particles/all/box/edges/value is not [T, 3]");
     edge_rows = es.value().read_rows<double>(0, es.samples());
     edges.assign(edge_rows.begin(), edge_rows.begin() + 3);
   } else {
     edges = box_group.open_dataset("edges").read_all<double>();
   }
-  if (edges.size() != 3) throw InputError(where(filename) + "/particles/all/box/edges is not [3]");
+  if (edges.size() != 3) throw InputError(where(filename_) + "/particles/all/box/edges is not [3]");
   for (int k = 0; k < 3; ++k) {
     box_[static_cast<std::size_t>(k)] = edges[static_cast<std::size_t>(k)];
     if (!(edges[static_cast<std::size_t>(k)] > 0))
-      throw InputError(where(filename) + "box edge " + std::to_string(k) + " is not positive");
+      throw InputError(where(filename_) + "box edge " + std::to_string(k) + " is not positive");
   }
-  if (!all.exists("radius"))
-    throw InputError(where(filename) + "dataset /particles/all/radius missing");
-  radius_ = all.open_dataset("radius").read_all<double>();
-  const hsize_t n = radius_.size();
-  if (n == 0) throw InputError(where(filename) + "no particles (/particles/all/radius is empty)");
+  return edge_rows;
+}
 
-  hsize_t rows = check_series(all, "position", {n, 3}, filename);
-  rows = std::min(rows, check_series(all, "velocity", {n, 3}, filename));
-  rows = std::min(rows, check_series(all, "stress", {n, 3, 3}, filename));
+void RunReader::read_series(const h5::Group& all, const std::vector<double>& edge_rows) {
+  const hsize_t n = radius_.size();
+  hsize_t rows = check_series(all, "position", {n, 3}, filename_);
+  rows = std::min(rows, check_series(all, "velocity", {n, 3}, filename_));
+  rows = std::min(rows, check_series(all, "stress", {n, 3, 3}, filename_));
   const auto pos = h5::TimeSeries::open(all, "position");
   if (pos.samples() != rows || h5::TimeSeries::open(all, "stress").samples() != rows)
     warnings_.push_back(
@@ -122,34 +114,57 @@ RunReader::RunReader(const std::string& filename)
     for (hsize_t k = 0; k < rows; ++k) {
       heights_.push_back(edge_rows[3 * k + 1]);
       if (!(heights_.back() > 0))
-        throw InputError(where(filename) + "box height of snapshot " + std::to_string(k) +
+        throw InputError(where(filename_) + "box height of snapshot " + std::to_string(k) +
                          " is not positive");
     }
   }
   times_ = pos.time().read_rows<double>(0, rows);
   steps_ = pos.step().read_rows<std::int64_t>(0, rows);
+}
 
-  if (all.exists("body") && root.exists("particles/bodies")) {
-    body_ = all.open_dataset("body").read_all<std::int32_t>();
-    if (body_.size() != n) throw InputError(where(filename) + "/particles/all/body is not [N]");
-    const auto bodies = root.open_group("particles/bodies");
-    const auto bpos = h5::TimeSeries::open(bodies, "position");
-    const auto bd = bpos.value().dims();
-    if (bd.size() != 3) throw InputError(where(filename) + "/particles/bodies/position malformed");
-    n_bodies_ = bd[1];
-    const hsize_t nb = n_bodies_;
-    hsize_t brows = check_series(bodies, "position", {nb, 3}, filename);
-    brows = std::min(brows, check_series(bodies, "velocity", {nb, 3}, filename));
-    brows = std::min(brows, check_series(bodies, "stress", {nb, 3, 3}, filename));
-    if (brows < times_.size()) {
-      warnings_.push_back("body series shorter than particle series; truncating");
-      times_.resize(brows);
-      steps_.resize(brows);
-    }
-    for (auto b : body_)
-      if (b >= static_cast<std::int32_t>(n_bodies_))
-        throw InputError(where(filename) + "/particles/all/body refers to a missing body");
+void RunReader::read_bodies(const h5::Group& root, const h5::Group& all) {
+  if (!(all.exists("body") && root.exists("particles/bodies"))) return;
+  const hsize_t n = radius_.size();
+  body_ = all.open_dataset("body").read_all<std::int32_t>();
+  if (body_.size() != n) throw InputError(where(filename_) + "/particles/all/body is not [N]");
+  const auto bodies = root.open_group("particles/bodies");
+  const auto bpos = h5::TimeSeries::open(bodies, "position");
+  const auto bd = bpos.value().dims();
+  if (bd.size() != 3) throw InputError(where(filename_) + "/particles/bodies/position malformed");
+  n_bodies_ = bd[1];
+  const hsize_t nb = n_bodies_;
+  hsize_t brows = check_series(bodies, "position", {nb, 3}, filename_);
+  brows = std::min(brows, check_series(bodies, "velocity", {nb, 3}, filename_));
+  brows = std::min(brows, check_series(bodies, "stress", {nb, 3, 3}, filename_));
+  if (brows < times_.size()) {
+    warnings_.push_back("body series shorter than particle series; truncating");
+    times_.resize(brows);
+    steps_.resize(brows);
   }
+  for (auto b : body_)
+    if (b >= static_cast<std::int32_t>(n_bodies_))
+      throw InputError(where(filename_) + "/particles/all/body refers to a missing body");
+}
+
+RunReader::RunReader(const std::string& filename)
+    : filename_(filename), file_(filename, h5::File::Mode::read) {
+  const auto root = file_.root();
+  if (!root.exists("h5md"))
+    throw InputError(where(filename) +
+                     "not an H5MD run file (group /h5md missing); densus-analyze reads files "
+                     "written by the densus engine, see docs/FILE_FORMAT.md");
+  for (const char* g : {"parameters", "particles/all", "particles/all/box"})
+    if (!root.exists(g)) throw InputError(where(filename) + "group /" + g + " missing");
+  params_ = read_parameters(root.open_group("parameters"));
+  const auto all = root.open_group("particles/all");
+  const std::vector<double> edge_rows = read_box(all);
+  if (!all.exists("radius"))
+    throw InputError(where(filename) + "dataset /particles/all/radius missing");
+  radius_ = all.open_dataset("radius").read_all<double>();
+  if (radius_.empty())
+    throw InputError(where(filename) + "no particles (/particles/all/radius is empty)");
+  read_series(all, edge_rows);
+  read_bodies(root, all);
 }
 
 void RunReader::read(std::size_t k, ParticleSet set, Frame& frame) const {

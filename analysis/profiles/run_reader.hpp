@@ -77,6 +77,12 @@ class RunReader {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
+  // the constructor's steps: the box (edge_rows: [T, 3] where it changes), the particle
+  // series and their common length, the rigid bodies
+  std::vector<double> read_box(const h5::Group& all);
+  void read_series(const h5::Group& all, const std::vector<double>& edge_rows);
+  void read_bodies(const h5::Group& root, const h5::Group& all);
+
   std::string filename_;
   h5::File file_;
   RunParameters params_;
