@@ -12,7 +12,8 @@ add_library(densus_analysis STATIC
   laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
   laws/resampling.cpp
   collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
-  predict/balance_system.cpp predict/calibration_weighting.cpp predict/closure.cpp
+  predict/balance_system.cpp predict/calibration_parameters.cpp
+  predict/calibration_weighting.cpp predict/closure.cpp
   predict/closure_calibration.cpp predict/closure_check.cpp predict/closure_options.cpp
   predict/diagnosis.cpp predict/momentum_balance.cpp predict/nonlocal.cpp predict/pipeline.cpp
   predict/pipeline_inputs.cpp predict/predict.cpp predict/predict_bands.cpp

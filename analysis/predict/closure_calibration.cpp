@@ -7,20 +7,13 @@
 #include "core/error.hpp"
 #include "core/levmar.hpp"
 #include "core/text_io.hpp"
+#include "predict/calibration_parameters.hpp"
 
 namespace densus::analysis {
 
+using namespace calibration;
+
 namespace {
-// One calibrated parameter: laws[law].value[index], optionally a jamming point mapped as
-// phi_J = edge + exp(theta) so that it stays above the densest point its relation covers.
-struct Param {
-  std::size_t law = 0, index = 0;
-  bool jam = false;
-  double edge = 0;
-  double prior = 0, prior_sd = 0;  // in the parameter's own units (phi for jamming points)
-  bool moved = false;              // unconstrained jamming point: prior just above the data
-  bool slope_bound = false;        // F2 slope kept above the F1b closure's bound (edge)
-};
 
 constexpr double kFailResidual = 5.0;
 
@@ -41,7 +34,6 @@ void set_coords(const std::vector<CalibrationResult::Coord>& coords, const doubl
     }
 }  // ln units: a point the closure cannot evaluate
 
-constexpr double kMaxLogPriorWidth = 3.0;
 // The calibrated closure's J(phi) must fall with phi from the loosest IH point to the end of its
 // range: a rise there is a state the flow cannot pass (the stagnation bins need J below the
 // minimum). Fitting ln J, ln mu, ln Theta_s of the IH points alone, the calibration did not see
@@ -59,7 +51,6 @@ constexpr double kMaxRise = 5.0;  // a single step's penalty is capped (J -> inf
 constexpr double kRiseBeyondData = 0.03;
 // A rise of ln J between grid neighbours above this calls for the penalised stage.
 constexpr double kRiseToPenalise = 0.1;
-constexpr double kJamAboveEdge = 0.01;
 
 // The rises of ln J between neighbours of a grid from `lo` to the end of the closure's range
 // (0 where it falls or has no answer), each capped at kMaxRise; only where the closure is F1b's
@@ -86,19 +77,6 @@ std::vector<double> lnJ_rises(const Closure& cl, double lo, double hi, bool ok =
   return out;
 }
 
-bool is_log_amplitude(const std::string& law, std::size_t index) {
-  return ((law == "F1b" || law == "F3") && index < 2) || (law == "F1a_IH" && index == 0) ||
-         (law == "F2" && index == 0);
-}
-
-double floor_of(const std::string& law, std::size_t index) {
-  // prior widths never below these: amplitudes are logarithms (0.1: 10 %), slopes and exponents
-  // dimensionless, jamming points in phi
-  if ((law == "F1b" || law == "F3" || law == "F1a_IH") && index == 2) return 0.005;
-  if (law == "F2" && index > 0) return kSlopePriorFloor;
-  if (law == "F1a_IH" && index == 1) return 0.05;
-  return 0.1;
-}
 }  // namespace
 
 double f1b_closure_coefficient(const std::vector<LawFit>& laws) {
@@ -117,130 +95,6 @@ double f1b_closure_slope_min(const std::vector<LawFit>& laws, double max_exponen
 }
 
 namespace {
-
-// The IH points the closure is calibrated on (positive J, mu, Theta_s) and the edges of their
-// phi: the densest of all, the densest below phi_J^H (F1a_IH's), the loosest.
-struct IhEdges {
-  std::vector<const Point*> ih;
-  double all = 0, below = 0, min = 1;
-};
-
-IhEdges ih_edges(const std::vector<Point>& pts, double phi_JH) {
-  IhEdges d;
-  for (const auto& p : pts) {
-    if (p.homogeneous || !(p.J > 0 && p.mu > 0 && p.theta > 0)) continue;
-    d.ih.push_back(&p);
-    d.all = std::max(d.all, p.phi);
-    d.min = std::min(d.min, p.phi);
-    if (!std::isfinite(phi_JH) || p.phi < phi_JH) d.below = std::max(d.below, p.phi);
-  }
-  return d;
-}
-
-// Which relations the closure uses (as Closure: rods and spheres without F1a_IH use F1b), and
-// the F1b closure's lower bound on F2's slopes.
-struct RelationsUsed {
-  bool f1a = false, f1b = false;
-  double slope_min = std::nan("");
-};
-
-RelationsUsed relations_used(const std::vector<LawFit>& laws, System system, ClosureMode mode,
-                             double phi_JH) {
-  bool has_f1a = false;
-  for (const auto& l : laws) has_f1a = has_f1a || l.name == "F1a_IH";
-  const bool auto_f1b = system == System::rods || !has_f1a || !std::isfinite(phi_JH);
-  RelationsUsed u;
-  u.f1a = mode == ClosureMode::f1a || (mode == ClosureMode::automatic && !auto_f1b);
-  u.f1b = mode != ClosureMode::f1a;
-  u.slope_min = u.f1b ? f1b_closure_slope_min(laws) : std::nan("");
-  return u;
-}
-
-// Parameter i of law l (laws[k]) with its bound and its prior from the collapse fit.
-Param param_of(const LawFit& l, std::size_t k, std::size_t i, const RelationsUsed& use,
-               const IhEdges& edges) {
-  Param p{k, i};
-  p.jam = l.name != "F2" && i == 2;
-  if (l.name == "F2" && i > 0 && use.f1b && std::isfinite(use.slope_min)) {
-    const double e = i < l.error.size() ? l.error[i] : std::nan("");
-    const double sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
-    // bounded only where the data allow it (within kMaxSlopeShift prior widths); beyond,
-    // the data say this closure is not invertible: left free, and predict says so
-    if (l.value[i] > use.slope_min - kMaxSlopeShift * sd && l.value[i] < use.slope_min + sd) {
-      p.slope_bound = true;
-      p.edge = use.slope_min;
-    }
-  }
-  if (!p.slope_bound) p.edge = l.name == "F1a_IH" ? edges.below : edges.all;
-  p.prior = l.value[i];
-  const double e = i < l.error.size() ? l.error[i] : std::nan("");
-  p.prior_sd = std::max(std::isfinite(e) ? e : 0.0, floor_of(l.name, i));
-  // an amplitude the collapse leaves free (ln D0 +- 4e4 with ln D0 + ln D1 fixed, when
-  // D1 (phi_J - phi)^2 << 1 on the data) is held within a factor e^3 of its collapse value:
-  // the closure cannot tell it either, and an unbounded direction made the covariance
-  // draws of the bands meaningless
-  if (is_log_amplitude(l.name, i)) p.prior_sd = std::min(p.prior_sd, kMaxLogPriorWidth);
-  // phi_J^IH of F1b or F3 that the collapse cannot place (above close packing, or with an
-  // error larger than its distance from the densest point) carries no information; the
-  // closure then reaches J -> 0 only through Theta_s -> 0, below every measured Theta_s.
-  // The densest IH bins, at the stagnation planes where J -> 0, bound it from
-  // below, and the paper finds it near random close packing: the prior is put just above
-  // them, edge + kJamAboveEdge +- kJamAboveEdge
-  // An error of 0 on a fitted (not user-fixed) jamming point is no constraint either: the
-  // collapse fit ran it onto the densest point (F3 then is flat up to it); taken at face
-  // value it ended the closure's phi range on the densest bin, where the stagnation bins of
-  // the denser held-out runs need a larger phi
-  const bool known = std::isfinite(e) && (e > 0 || jamming_point_fixed(l));
-  if (p.jam && l.name != "F1a_IH" &&
-      (l.value[i] > kPhiCloseMax || !(known && e < l.value[i] - p.edge))) {
-    p.prior = p.edge + kJamAboveEdge;
-    p.prior_sd = kJamAboveEdge;
-    p.moved = true;
-  }
-  return p;
-}
-
-// The parameters of the relations the closure uses, less those that stay where they are.
-std::vector<Param> calibrated_params(const std::vector<LawFit>& laws, const RelationsUsed& use,
-                                     const IhEdges& edges) {
-  std::vector<Param> par;
-  for (std::size_t k = 0; k < laws.size(); ++k) {
-    const auto& l = laws[k];
-    const bool used = l.name == "F2" || l.name == "F3" || (l.name == "F1b" && use.f1b) ||
-                      (l.name == "F1a_IH" && use.f1a);
-    if (!used) continue;
-    for (std::size_t i = 0; i < l.value.size(); ++i) {
-      // F2: a slope the collapse tied to alpha_2 (too few points on its branch) stays tied
-      if (l.name == "F2" && (i == 1 || i == 3) && l.value[i] == l.value[2]) continue;
-      // a jamming point the user fixed (collapse or predict --phi-JIH) stays where it was put
-      if (l.name != "F2" && i == 2 && jamming_point_fixed(l)) continue;
-      par.push_back(param_of(l, k, i, use, edges));
-    }
-  }
-  return par;
-}
-
-// F3's phi_J^IH is kept at or above F1b's. At F1b's jamming point J/Theta_s -> 0 and the flow
-// stops; were F3 to vanish first, mu^r = F1b/F3 would diverge at finite J, before the flow
-// stops, and the closure's phi range would end there (F3's jamming point is its upper
-// end): mu rose near the end of the range, and the stagnation bins of the denser runs stopped
-// there. With F3's above F1b's, mu -> 0 where J -> 0, as the shear
-// stress does at a stagnation plane; the paper has one phi_J^IH for both (the limit).
-struct JamOrder {
-  std::size_t f1b = 0, f3 = 0;
-  bool ordered = false;
-};
-
-JamOrder jam_order(const std::vector<Param>& par, const std::vector<LawFit>& laws) {
-  JamOrder o{par.size(), par.size()};
-  for (std::size_t k = 0; k < par.size(); ++k)
-    if (par[k].jam && laws[par[k].law].name == "F1b")
-      o.f1b = k;
-    else if (par[k].jam && laws[par[k].law].name == "F3")
-      o.f3 = k;
-  o.ordered = o.f1b < o.f3 && o.f3 < par.size();
-  return o;
-}
 
 // What the fit's residuals need: the closure at the coordinates q, the points with their
 // weights, the priors and (second stage) the rises of J.
@@ -294,17 +148,6 @@ struct CalibrationFit {
     return m;
   }
 };
-
-// The start of the fit: the priors, in the fit's coordinates.
-std::vector<double> start_of(const std::vector<Param>& par, const JamOrder& jo) {
-  std::vector<double> start;
-  for (const auto& p : par)
-    start.push_back(p.jam || p.slope_bound
-                        ? std::log(std::max(p.prior - p.edge, p.slope_bound ? 0.01 : 1e-3))
-                        : p.prior);
-  if (jo.ordered) start[jo.f3] = std::log(std::max(par[jo.f3].prior - par[jo.f1b].prior, 1e-3));
-  return start;
-}
 
 // Two stages: the fit to the points alone, then, only where its J rises, the fit with the
 // rises penalised, started from the first. Penalised from the start, the fit could end in a
