@@ -134,7 +134,8 @@ void sinusoidal_flow(PredictionRun& r) {
   const double k2 = 2 * std::numbers::pi / r.ly;
   for (std::size_t l = 0; l < r.nb; ++l) {
     r.in.U.push_back(r.kappa * std::sin(k2 * bin_centre(r, l)));
-    // k2 * (l + 1) * Ly / nb in this order, as before (bin_face rounds differently)
+    // the phase evaluated left to right, k2 (l + 1) Ly / nb: bin_face's grouping, (l + 1) Ly /
+    // nb first, can differ in the last bit
     r.in.U_face.push_back(
         r.kappa * std::sin(k2 * (static_cast<double>(l) + 1) * r.ly / static_cast<double>(r.nb)));
     const double c = std::cos(k2 * bin_centre(r, l)) * r.kappa;

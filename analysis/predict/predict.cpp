@@ -175,7 +175,8 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
   gsl_quiet();
   SolveProgress pr;
   // x0 is x itself here: the resets to x0 inside then keep the state the failed direct solve
-  // left (the behaviour the committed results were computed with), not the start
+  // left, not the start; the continuation has always started from there, and the results
+  // depend on it
   int status = solve_with_continuation(sys, in, x, x, pr);
   // a warm start (a neighbouring closure's solution, the Lorentzian guess) can sit where this
   // closure is singular (phi at the edge of its range): then the default start
