@@ -9,27 +9,12 @@
 #include "core/error.hpp"
 #include "predict/nonlocal.hpp"
 #include "predict/predict.hpp"
+#include "test_relations.hpp"
 
 using namespace densus::analysis;
 
 namespace {
-LawFit law(const std::string& name, std::vector<double> v, std::vector<std::string> fn,
-           std::vector<double> fixed) {
-  LawFit l;
-  l.name = name;
-  l.value = std::move(v);
-  l.error.assign(l.value.size(), 0.0);
-  l.fixed_names = std::move(fn);
-  l.fixed = std::move(fixed);
-  return l;
-}
-// spheres' master curves with the paper's magnitudes (as test_predict.cpp)
-std::vector<LawFit> relations_for_test() {
-  return {law("F1a_IH", {std::log(0.05), 2.0, 0.645}, {}, {}),
-          law("F1b", {std::log(0.5), std::log(100.0), 0.64}, {"e", "s"}, {2.0, 1.0}),
-          law("F2", {-2.63, 0.55, 0.5, 0.45}, {"p", "q", "J_hi", "J_lo"}, {1.4, 0.6, 1e-2, 5e-4}),
-          law("F3", {std::log(5.0), std::log(100.0), 0.64}, {"r", "k"}, {1.1, 3.0})};
-}
+using test::relations_for_test;
 // (1 - xi^2 D2) f on the periodic bins
 std::vector<double> helmholtz(const std::vector<double>& f, double dy, double xi) {
   const std::size_t n = f.size();
