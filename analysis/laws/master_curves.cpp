@@ -104,6 +104,16 @@ LawFit fit_log_model(const XY& d, std::vector<double> start, bool weighted,
   return out;
 }
 
+// Starts of the jamming-point models (F1b, F3): amplitude just above the largest data value
+// (by `offset` in ln), the second amplitude over decades, the gap to phi_J^IH from 0.003 to 0.08.
+std::vector<std::vector<double>> jam_model_starts(const XY& d, double offset) {
+  const double ymax = *std::max_element(d.y.begin(), d.y.end());
+  std::vector<std::vector<double>> starts;
+  for (double gap : {std::log(0.003), std::log(0.02), std::log(0.08)})
+    for (double ln_amp : {0.0, 5.0, 10.0}) starts.push_back({ymax + offset, ln_amp, gap});
+  return starts;
+}
+
 // fit_log_model with the jamming parameter (index 2, phi_J = xmax + exp(theta)) free, or fixed
 // at phi_fixed (> xmax) when phi_fixed is finite: then it is dropped from the fit and reported
 // with zero error and a note.
@@ -267,11 +277,7 @@ LawFit fit_f1b(const std::vector<Point>& pts, const CollapseSpec& spec, bool wei
     const double A1 = std::exp(q[1]);
     return q[0] + std::log(A1 * dd / (1 + A1 * dd));
   };
-  const double ymax = *std::max_element(d.y.begin(), d.y.end());
-  std::vector<std::vector<double>> starts;
-  for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
-    for (double lA1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 0.5, lA1, th});
-  LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F1b");
+  LawFit f = fit_jam_model(d, jam_model_starts(d, 0.5), weighted, model, xm, spec.phi_JIH, "F1b");
   f.name = "F1b";
   f.formula = "J/Theta_s^s = A0 - A0/(1 + A1 (phi_J^IH - phi)^e)";
   f.names = {"ln_A0", "ln_A1", "phi_J^IH"};
@@ -360,11 +366,7 @@ LawFit fit_f3(const std::vector<Point>& pts, const CollapseSpec& spec, bool weig
     const double D1 = std::exp(q[1]);
     return q[0] + k * std::log(x) + std::log(D1 * dd / (1 + D1 * dd));
   };
-  const double ymax = *std::max_element(d.y.begin(), d.y.end());
-  std::vector<std::vector<double>> starts;
-  for (double th : {std::log(0.003), std::log(0.02), std::log(0.08)})
-    for (double lD1 : {0.0, 5.0, 10.0}) starts.push_back({ymax + 1.0, lD1, th});
-  LawFit f = fit_jam_model(d, starts, weighted, model, xm, spec.phi_JIH, "F3");
+  LawFit f = fit_jam_model(d, jam_model_starts(d, 1.0), weighted, model, xm, spec.phi_JIH, "F3");
   f.name = "F3";
   f.formula = "J/(mu^r Theta_s) = D0 phi^k - D0 phi^k/(1 + D1 (phi_J^IH - phi)^2)";
   f.names = {"ln_D0", "ln_D1", "phi_J^IH"};
