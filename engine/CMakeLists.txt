@@ -22,6 +22,7 @@ add_library(densus_engine STATIC
   bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
   io/checkpoint.cpp
+  io/checkpoint_writer.cpp
   core/sanity_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
 )

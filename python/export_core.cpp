@@ -183,7 +183,8 @@ void export_core(py::module_& m) {
                     "Particles + box + flow, and a step of fixed structure: `forces` (force "
                     "engines, in order), the integrator's pre-observe part (squeeze solve), the "
                     "`operations` whose trigger fires (writers, checks: add_operation), the "
-                    "integrator's advance, `updaters` (PressureControl).")
+                    "integrator's advance, `updaters` (PressureControl), then the `after_step` "
+                    "operations whose trigger fires (checkpoints, progress: add_after_step).")
       .def(py::init<Box, std::shared_ptr<Flow>, double, double>(), py::arg("box"), py::arg("flow"),
            py::arg("eta") = 1.0, py::arg("rho") = 1.0)
       .def_property_readonly(
@@ -218,11 +219,24 @@ void export_core(py::module_& m) {
           },
           "(engine, trigger) of each operation, in order.")
       .def("add_operation", &Scene::add_operation, py::arg("engine"),
-           py::arg("trigger") = std::make_shared<PeriodicTrigger>(),
+           py::arg("trigger") = std::make_shared<PeriodicTrigger>(), py::keep_alive<1, 2>(),
            "Adds an observer (H5MDWriter, SanityCheck) run when `trigger` fires (default: every "
            "step), after the step's forces are complete and before the state advances.")
+      .def_property_readonly(
+          "after_step",
+          [](const Scene& s) {
+            std::vector<std::pair<std::shared_ptr<Engine>, std::shared_ptr<Trigger>>> out;
+            for (const auto& o : s.after_step) out.emplace_back(o.engine, o.trigger);
+            return out;
+          },
+          "(engine, trigger) of each after-step operation, in order.")
+      .def("add_after_step", &Scene::add_after_step, py::arg("engine"),
+           py::arg("trigger") = std::make_shared<PeriodicTrigger>(), py::keep_alive<1, 2>(),
+           "Adds an operation run when the step is complete (CheckpointWriter, a progress "
+           "display); `trigger` tests the number of steps done (Scene.step after the step).")
       .def("remove_operation", &Scene::remove_operation, py::arg("engine"),
-           "Removes the operations of `engine`; False if it had none.")
+           "Removes the operations of `engine` (observers and after-step); False if it had "
+           "none.")
       .def_property_readonly("engines", &Scene::engines,
                              "Every engine in the order of a step (read only).")
       .def_property("dt", &Scene::dt, &Scene::set_dt)

@@ -15,6 +15,31 @@
 namespace py = pybind11;
 using namespace densus;
 
+namespace {
+// Lets Python classes be engines. The scene runs with the GIL released (Scene.run), so the
+// calls into Python take it; the scene goes to Python by reference (a copy would be another
+// scene).
+class PyEngine : public Engine {
+ public:
+  explicit PyEngine(Stage stage) : stage_(stage) {}
+  // The Python class's name.
+  std::string name() const override {
+    py::gil_scoped_acquire gil;
+    return py::str(py::type::of(py::cast(this)).attr("__name__"));
+  }
+  Stage stage() const override { return stage_; }
+  void apply(Scene& scene) override {
+    py::gil_scoped_acquire gil;
+    const py::function f = py::get_override(this, "apply");
+    if (!f) throw InputError("a Python engine must define apply(self, scene)");
+    f(py::cast(&scene, py::return_value_policy::reference));
+  }
+
+ private:
+  Stage stage_;
+};
+}  // namespace
+
 void export_engines(py::module_& m) {
   py::enum_<Stage>(m, "Stage",
                    "What part of a step an engine is, in order: force, force_split (the "
@@ -26,10 +51,18 @@ void export_engines(py::module_& m) {
       .value("force_split", Stage::force_split)
       .value("observe", Stage::observe)
       .value("integrate", Stage::integrate)
-      .value("box", Stage::box);
-  py::class_<Engine, std::shared_ptr<Engine>>(m, "Engine", "One operation of a step.")
+      .value("box", Stage::box)
+      .value("after_step", Stage::after_step);
+  py::class_<Engine, PyEngine, std::shared_ptr<Engine>>(
+      m, "Engine",
+      "One operation of a step. Subclass it in Python (define apply(self, scene); call "
+      "Engine.__init__(self, stage)) for an operation in Python: a progress display, a "
+      "monitor; its name is its class's. The scene takes the GIL to call it, so Python "
+      "operations belong on sparse triggers.")
+      .def(py::init<Stage>(), py::arg("stage") = Stage::after_step)
       .def_property_readonly("name", &Engine::name)
-      .def_property_readonly("stage", &Engine::stage);
+      .def_property_readonly("stage", &Engine::stage)
+      .def("apply", &Engine::apply, py::arg("scene"));
 
   py::class_<LubricationParams>(m, "Lubrication",
                                 "Regularised lubrication (SPEC §3.2): squeeze 6 pi eta "

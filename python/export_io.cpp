@@ -9,6 +9,7 @@
 #include "core/scene.hpp"
 #include "forces/pair_forces.hpp"
 #include "io/checkpoint.hpp"
+#include "io/checkpoint_writer.hpp"
 #include "io/h5md_writer.hpp"
 #include "setup/compression.hpp"
 #include "setup/packing.hpp"
@@ -90,6 +91,14 @@ void export_io(py::module_& m) {
       .def_property_readonly("scans", &SanityCheck::scans,
                              "full scans of the pair list so far (the rest skipped by a bound)");
 
+  py::class_<CheckpointWriter, Engine, std::shared_ptr<CheckpointWriter>>(
+      m, "CheckpointWriter",
+      "Writes the scene's checkpoint (save_checkpoint) when its trigger fires; add it with "
+      "Scene.add_after_step, so that it sees complete steps.")
+      .def(py::init<std::string>(), py::arg("filename"))
+      .def_property_readonly("filename", &CheckpointWriter::filename)
+      .def_property_readonly("last_step", &CheckpointWriter::last_step,
+                             "Scene.step of its last checkpoint (-1: none yet).");
   m.def(
       "save_checkpoint",
       [](const Scene& scene, const std::string& filename) { save_checkpoint(scene, filename); },

@@ -58,7 +58,7 @@ def main(argv=None):
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
                    compress=a.compress)
-    except (ValueError, scenes.core.BlowUpError, OSError) as e:
+    except (ValueError, scenes.core.BlowUpError, OSError, KeyboardInterrupt) as e:
         return cli.report_run_errors("shear.py", a.out, e)
     cli.summarize(a.out)
     return 0

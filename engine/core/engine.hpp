@@ -17,9 +17,10 @@ class Scene;
 // torque arrays), the integrator's sub-steps that need every force of the step first
 // (LubricationSplitting), observers that read the step's forces before they are integrated
 // (SanityCheck, H5MDWriter), the integration (VelocityVerlet, then RigidBodyIntegrator), and
-// changes of the box that follow the step's stress (PressureControl). A description only:
-// the scene's structure, not the stage, decides the order.
-enum class Stage { force, force_split, observe, integrate, box };
+// changes of the box that follow the step's stress (PressureControl), and what needs the step
+// complete (CheckpointWriter, the progress display). A description only: the scene's
+// structure, not the stage, decides the order.
+enum class Stage { force, force_split, observe, integrate, box, after_step };
 
 class Engine {
  public:
@@ -34,6 +35,9 @@ class Engine {
   virtual double imposed_stress() const { return 0.0; }
   // Engines that apply forces add their stability limits.
   virtual void add_time_step_limits(const Scene&, TimeStepLimits&) const {}
+  // A pair engine: it fills the scene's per-pair state (neighbour list, springs, squeeze
+  // impulses), which is one per scene, so a scene takes one such engine.
+  virtual bool holds_pair_state() const { return false; }
   // The engine is about to run on `scene` (Scene::attach_engines): an engine that keeps its
   // state in the scene (PairForces: the per-pair state) makes it its own here.
   virtual void attach(Scene& /*scene*/) {}

@@ -42,10 +42,18 @@ void Scene::add_operation(std::shared_ptr<Engine> engine, std::shared_ptr<Trigge
   operations.push_back(Operation{std::move(engine), std::move(trigger)});
 }
 
+void Scene::add_after_step(std::shared_ptr<Engine> engine, std::shared_ptr<Trigger> trigger) {
+  if (!engine) throw InputError("add_after_step: the engine must be given");
+  if (!trigger) throw InputError("add_after_step: the trigger must be given");
+  after_step.push_back(Operation{std::move(engine), std::move(trigger)});
+}
+
 bool Scene::remove_operation(const std::shared_ptr<Engine>& engine) {
   const auto old = operations.size();
+  const auto old_after = after_step.size();
   std::erase_if(operations, [&](const Operation& o) { return o.engine == engine; });
-  return operations.size() != old;
+  std::erase_if(after_step, [&](const Operation& o) { return o.engine == engine; });
+  return operations.size() != old || after_step.size() != old_after;
 }
 
 std::vector<std::shared_ptr<Engine>> Scene::engines() const {
@@ -56,6 +64,7 @@ std::vector<std::shared_ptr<Engine>> Scene::engines() const {
   if (integrator_)
     for (auto& e : integrator_->advance_steps(*this)) all.push_back(std::move(e));
   all.insert(all.end(), updaters.begin(), updaters.end());
+  for (const auto& o : after_step) all.push_back(o.engine);
   return all;
 }
 
@@ -78,6 +87,7 @@ void Scene::run(Index steps) {
   require(steps > 0, "steps", static_cast<double>(steps), ">= 1");
   if (dt_ <= 0) throw InputError("dt is not set: call choose_time_step() or set dt > 0");
   if (particles.size() == 0) throw InputError("the scene has no particles");
+  check_one_pair_engine();
   for (Index s = 0; s < steps; ++s) step_once();
 }
 
@@ -114,6 +124,20 @@ void Scene::reorder(const std::vector<Index>& order) {
   for (const auto& e : engines()) e->reorder_particles(new_index);
 }
 
+void Scene::check_one_pair_engine() const {
+  std::string names;
+  int count = 0;
+  for (const auto& e : engines())
+    if (e->holds_pair_state()) {
+      names += (count++ ? ", " : "") + e->name();
+    }
+  if (count > 1)
+    throw InputError("the scene has " + std::to_string(count) + " pair engines (" + names +
+                     "): the per-pair state (neighbour list, contact springs, squeeze "
+                     "impulses) is the scene's and one pair engine fills it; put every pair law "
+                     "into one engine (PairLawEngine<Laws...>, docs/pair_laws.md)");
+}
+
 void Scene::attach_engines() {
   if (integrator_) integrator_->attach(*this);
   for (const auto& e : engines()) e->attach(*this);
@@ -136,6 +160,10 @@ void Scene::step_once() {
   steps.insert(steps.end(), updaters.begin(), updaters.end());
   want_stress_ = std::any_of(steps.begin(), steps.end(),
                              [&](const auto& e) { return e && e->wants_particle_stress(*this); });
+  // After-step operations follow in the same timing slots; their triggers are tested once the
+  // clock has advanced.
+  const std::size_t n_within = steps.size();
+  steps.resize(n_within + after_step.size());
   {
     // Cleared by the threads that write them next (the engines' loops split the particles
     // the same way), so that each thread's share of the force arrays stays in its own cache.
@@ -157,15 +185,21 @@ void Scene::step_once() {
   if (engine_seconds_.size() != steps.size()) engine_seconds_.assign(steps.size(), 0.0);
   using clock = std::chrono::steady_clock;
   auto t0 = clock::now();
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    if (!steps[k]) continue;
-    steps[k]->apply(*this);
+  auto run_timed = [&](std::size_t k, Engine& e) {
+    e.apply(*this);
     const auto t1 = clock::now();
     engine_seconds_[k] += std::chrono::duration<double>(t1 - t0).count();
     t0 = t1;
-  }
+  };
+  for (std::size_t k = 0; k < n_within; ++k)
+    if (steps[k]) run_timed(k, *steps[k]);
   ++step_;
   time_ += dt_;
+  if (after_step.empty()) return;
+  // A copy: an operation may remove itself (or others) from the scene.
+  const std::vector<Operation> after = after_step;
+  for (std::size_t k = 0; k < after.size(); ++k)
+    if ((*after[k].trigger)(step_)) run_timed(n_within + k, *after[k].engine);
 }
 
 Observables Scene::observables() const {

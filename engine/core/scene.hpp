@@ -1,7 +1,8 @@
 // The scene: particles + box + flow, and the operations of a step in a fixed structure (as
 // HOOMD-blue's Simulation: forces, one integrator, operations on triggers, updaters):
 //   force engines -> integrator's pre-observe part -> triggered operations (observers)
-//   -> integrator's advance -> updaters (the box).
+//   -> integrator's advance -> updaters (the box) -> after-step operations (checkpoints,
+//   progress), which see the step complete.
 #pragma once
 
 #include <memory>
@@ -64,16 +65,22 @@ class Scene {
   // Run after the integrator's advance: changes of the box that follow the step's stress
   // (PressureControl). A scene with updaters has a box that changes.
   std::vector<std::shared_ptr<Engine>> updaters;
+  // Run when the step is complete (clock advanced): checkpoints, progress. Their trigger
+  // tests the number of steps done, step() after the step, so that a checkpoint taken at
+  // step() = s is the state a resumed run starts step s from.
+  std::vector<Operation> after_step;
   // The integrator (none: the state is not advanced, forces are only evaluated). Setting it
   // attaches it (Integrator::attach).
   void set_integrator(std::shared_ptr<Integrator> integrator);
   const std::shared_ptr<Integrator>& integrator() const { return integrator_; }
   void add_operation(std::shared_ptr<Engine> engine,
                      std::shared_ptr<Trigger> trigger = std::make_shared<PeriodicTrigger>());
-  // Removes the operations of `engine`; false if it had none.
+  void add_after_step(std::shared_ptr<Engine> engine,
+                      std::shared_ptr<Trigger> trigger = std::make_shared<PeriodicTrigger>());
+  // Removes the operations of `engine` (observers and after-step); false if it had none.
   bool remove_operation(const std::shared_ptr<Engine>& engine);
   // Every engine in the order of a step (forces, pre-observe sub-steps, operations, advance
-  // sub-steps, updaters), whatever the triggers.
+  // sub-steps, updaters, after-step operations), whatever the triggers.
   std::vector<std::shared_ptr<Engine>> engines() const;
 
   // The per-pair state (neighbour list, contact springs, squeeze impulses; core/pair_state.hpp)
@@ -141,6 +148,8 @@ class Scene {
 
  private:
   void step_once();
+  // Throws unless at most one engine holds the per-pair state (Engine::holds_pair_state).
+  void check_one_pair_engine() const;
   // On the heap so that engines can hold on to it; copies of the scene get their own.
   struct OwnedPairState {
     std::shared_ptr<PairState> p = std::make_shared<PairState>();

@@ -1,4 +1,4 @@
-// The fused pair loop (issue 7 point 5): the pair laws of an engine's registry (PairForces,
+// The fused pair loop: the pair laws of an engine's registry (PairForces,
 // PairLawEngine) computed on a compact list of the pairs that can interact, in a loop without
 // branches that the compiler vectorises. The loop itself is in forces/pair_batch_loop.hpp; it
 // takes each law's kernel through the law's traits (forces/pair_law.hpp: with_lane, or the

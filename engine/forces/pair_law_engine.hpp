@@ -46,6 +46,7 @@ class PairLawEngine : public Engine, public SqueezeSource {
     batch_.set_applicable(PairBatch::can_apply(laws...));
   }
   std::string name() const override { return "PairLawEngine"; }
+  bool holds_pair_state() const override { return true; }
 
   // Makes the scene's per-pair state its own and follows its SqueezeSplit.
   void attach(Scene& scene) override;

@@ -3,7 +3,8 @@
 Units (SPEC.md §1): small radius a = 1, viscosity eta = 1, density rho = 1.
 
 A scene is particles + box + flow and a step of fixed structure (as HOOMD-blue's): force
-engines, one integrator, operations on triggers (writers, checks), updaters::
+engines, one integrator, operations on triggers (writers, checks), updaters, after-step
+operations on triggers (checkpoints, progress)::
 
     import densus
     pack = densus.random_packing(phi=0.55, n=1000, seed=1)

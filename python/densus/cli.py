@@ -194,7 +194,8 @@ def summarize(path, stream=sys.stdout):
 
 def report_run_errors(prog, out, error):
     """Exit status of a scene script whose run raised `error`: prints one line and returns 2
-    for bad input and blow-ups; for I/O errors (disk full, read-only folder, damaged
+    for bad input and blow-ups, 130 for an interrupt (Ctrl-C: the shell's status for SIGINT);
+    for I/O errors (disk full, read-only folder, damaged
     checkpoint) prints the cause and exits at once, since HDF5's own exit handler would retry
     flushing the file whose write failed and can crash (everything worth keeping is closed)."""
     if isinstance(error, OSError):
@@ -202,5 +203,8 @@ def report_run_errors(prog, out, error):
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(2)
+    if isinstance(error, KeyboardInterrupt):
+        print(f"{prog}: {error}", file=sys.stderr)
+        return 130
     print(f"{prog}: error: {error}", file=sys.stderr)
     return 2

@@ -3,6 +3,8 @@ homogeneous shear), contact number."""
 import sys
 import time
 
+from . import _densus as core
+
 
 class Progress:
     """Prints one status line per update (rewritten in place on a terminal)."""
@@ -46,6 +48,21 @@ class Progress:
         self.update(scene, force=True)
         if self.tty:
             self.stream.write("\n")
+
+
+class ProgressOperation(core.Engine):
+    """The progress display as an after-step operation of the scene (Scene.add_after_step):
+    it shows `progress` (a Progress; None: nothing shown) when its trigger fires. Being Python,
+    it is also where Ctrl-C reaches a run: the interrupt is raised from it, between two
+    complete steps."""
+
+    def __init__(self, progress=None):
+        core.Engine.__init__(self, core.Stage.after_step)
+        self.progress = progress
+
+    def apply(self, scene):
+        if self.progress is not None:
+            self.progress.update(scene)
 
 
 def _fmt(seconds):

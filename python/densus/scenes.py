@@ -9,7 +9,7 @@ import sys
 
 from . import _densus as core
 from . import parameters as table
-from .progress import Progress
+from .progress import Progress, ProgressOperation
 
 
 def _check(name, value, ok, allowed):
@@ -305,9 +305,10 @@ def dense_packing(phi, mu_p, rods, n=None, box=None, aspect=(1.0, 1.0, 1.0), see
     return core.rod_packing_of(scene)
 
 
-# Steps per call into the engine at most: the progress line and Ctrl-C are handled between
-# calls (a call costs ~10 us, a step of N = 40 ~50 us).
-_PROGRESS_CHUNK = 200
+# Steps between two calls of the progress operation: the progress line (itself throttled to
+# one line per few seconds) and Ctrl-C are handled there (a call costs ~10 us, a step of
+# N = 40 ~50 us).
+_PROGRESS_EVERY = 200
 
 
 def _every(what, every, total_steps):
@@ -378,11 +379,19 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                              check_overlaps=True)
     scene.add_operation(check, core.Periodic(1))
     scene.add_operation(writer, writer.trigger)
+    # Checkpoints and the progress line see complete steps. Checkpoints at multiples of
+    # checkpoint_every steps done and after the last step (steps 0..total_steps are all
+    # evaluated, so the file ends with the state at the full strain).
+    checkpoint = core.CheckpointWriter(ckpt)
+    scene.add_after_step(checkpoint, core.Or([core.Periodic(checkpoint_every),
+                                              core.On(total_steps + 1)]))
+    progress = Progress(total_steps, first_step=scene.step)
+    shown = ProgressOperation(None if quiet else progress)
+    scene.add_after_step(shown, core.Periodic(_PROGRESS_EVERY))
 
     def leave():  # the run's operations leave with it (the writer with its closed file)
-        scene.remove_operation(check)
-        scene.remove_operation(writer)
-    progress = Progress(total_steps, first_step=scene.step)
+        for op in (check, writer, checkpoint, shown):
+            scene.remove_operation(op)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
         print(f"warning: Stokes number {st:.3g} > 0.01: not in the rate-independent regime "
@@ -396,23 +405,21 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
               file=sys.stderr)
         print("output: " + output_plan(total_steps, snapshot_every, observable_every,
                                        checkpoint_every), file=sys.stderr)
-    # Steps 0..total_steps are all evaluated (and written where due), so the file ends with
-    # the state at the full strain.
     try:
-        while scene.step <= total_steps:
-            # Up to the next snapshot, checkpoint or the end, and never so far that the
-            # progress line stalls when the intervals are long.
-            chunk = min(snapshot_every - scene.step % snapshot_every,
-                        checkpoint_every - scene.step % checkpoint_every,
-                        total_steps + 1 - scene.step, _PROGRESS_CHUNK)
-            scene.run(chunk)
-            if scene.step % checkpoint_every == 0 or scene.step > total_steps:
-                core.save_checkpoint(scene, ckpt)
-            if not quiet:
-                progress.update(scene)
+        if scene.step <= total_steps:
+            scene.run(total_steps + 1 - scene.step)
     except BaseException as e:
         leave()
         writer.close(complete=False)  # still "running": never mistaken for a result
+        if isinstance(e, KeyboardInterrupt):
+            # Raised by the progress operation, between two complete steps.
+            last = (f"its last checkpoint is at step {checkpoint.last_step}"
+                    if checkpoint.last_step >= 0 else
+                    "its checkpoint is that of the run it resumed" if os.path.exists(ckpt) else
+                    "it has no checkpoint yet")
+            raise KeyboardInterrupt(
+                f"interrupted at step {scene.step} of {total_steps}: {out} is kept, marked "
+                f"running; {last}: the same command with --resume continues it") from None
         if not isinstance(e, core.BlowUpError):
             raise
         # The bad state, for a look at it; the last checkpoint (good) is left alone.

@@ -180,3 +180,34 @@ def test_output_interval_longer_than_the_run(tmp_path, option):
         np.testing.assert_allclose(f["particles/all/position/value"][-1], ref_x, rtol=0,
                                    atol=1e-10)
     assert os.path.exists(out + ".checkpoint.h5")
+
+
+def test_ctrl_c_stops_between_steps_and_resumes(tmp_path):
+    # Ctrl-C reaches a run through its progress operation (the engine runs with the GIL
+    # released): it stops within a progress interval, keeps the file marked running, exits
+    # with 130, and --resume then gives the uninterrupted run's file.
+    common = ["--n", "150", "--phi", "0.52", "--strain", "0.6", "--snapshot-every", "1000",
+              "--checkpoint-every", "2000", "--quiet"]
+    ref = str(tmp_path / "ref.h5")
+    run_script(*common, "--out", ref)
+    cut = str(tmp_path / "cut.h5")
+    proc = subprocess.Popen([sys.executable, SCRIPT, *common, "--out", cut],
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not os.path.exists(cut + ".checkpoint.h5") and time.time() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    t0 = time.time()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert time.time() - t0 < 10, "the interrupt waited for the run"
+    assert "interrupted at step" in err and "--resume" in err, err
+    with h5py.File(cut, "r") as f:
+        assert f.attrs["run_status"] == "running"
+    run_script(*common, "--out", cut, "--resume")
+    with h5py.File(ref, "r") as a, h5py.File(cut, "r") as b:
+        assert b.attrs["run_status"] == "complete"
+        for name in ["particles/all/position", "particles/all/velocity", "observables/mu"]:
+            np.testing.assert_array_equal(a[name + "/step"][...], b[name + "/step"][...])
+            np.testing.assert_allclose(a[name + "/value"][...], b[name + "/value"][...],
+                                       rtol=1e-9, atol=1e-9)
