@@ -124,6 +124,9 @@ struct H5MDWriter::Impl {
       for (const auto& [k, v] : params.items())
         std::visit([&, &key = k](const auto& x) { pg.set_attr(key, x); }, v);
       pg.set_attr("flow", scene.flow().name());
+      // A tabulated flow is its samples: without them the file would not say what U(y) was.
+      if (const auto* tab = dynamic_cast<const TabulatedFlow*>(&scene.flow()))
+        pg.write("flow_samples", tab->samples().data(), {tab->samples().size()});
       pg.set_attr("dt", scene.dt());
       pg.set_attr("eta", scene.eta());
       pg.set_attr("rho", scene.rho());

@@ -19,7 +19,8 @@ operations on triggers (checkpoints, progress)::
     scene.run(1000)
     print(scene.observables().mu)
 
-`densus.scenes` builds the standard scenes; `densus.progress` shows progress of long runs.
+`densus.scenes` builds the standard scenes; `densus.progress` shows progress of long runs;
+`densus.restart.scene_from_run(file)` rebuilds a run's scene at its checkpoint.
 """
 from ._densus import *  # noqa: F401,F403
 from ._densus import __version__  # noqa: F401
