@@ -4,7 +4,8 @@
 //
 // Also: the gather/scatter between YADE's Python objects and numpy arrays, done here through
 // the Python C API because a Python-level loop costs more per body (bench/yade/), and the
-// hooks that let the densus H5MD writer be fed from a state computed elsewhere.
+// hooks that let the densus H5MD writer be fed from a state computed elsewhere. The implicit
+// squeeze of a YADE step is in export_yade.cpp.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -21,6 +22,8 @@
 
 namespace py = pybind11;
 using namespace densus;
+
+void export_yade(py::module_& kernels);  // export_yade.cpp: the implicit squeeze of a YADE step
 
 namespace {
 
@@ -438,4 +441,5 @@ void export_kernels(py::module_& parent) {
         return a;
       },
       py::arg("scene"), "Periodic image counters of the spheres, (N, 3).");
+  export_yade(m);
 }

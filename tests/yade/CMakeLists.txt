@@ -11,7 +11,8 @@ if(NOT YADE_EXECUTABLE)
   message(WARNING "yade not found: the yade-pkg tests under yade are left out (apt-get install yade)")
   return()
 endif()
-foreach(t lubrication_pair drag_relaxation sheared_boundary round_trip)
+foreach(t lubrication_pair drag_relaxation sheared_boundary round_trip implicit_squeeze
+    implicit_clump)
   add_test(NAME yade_${t}
     COMMAND ${YADE_EXECUTABLE} -n -j1 -x ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -112,10 +112,25 @@ class Lubrication:
     ambient_strain: the variant v_n -> v_n - h n.E.n (SPEC §3.2, LAMMPS lubricate/poly's
     form), E the strain rate of the imposed flow at the pair's mid-point; the flow is given as
     for StokesDrag (flow='shear' from the cell's velGrad, 'sinusoidal' with kappa, ...).
+    squeeze: 'explicit' (the squeeze force of the current velocities, which needs a time step
+    below the lubrication limit) or 'implicit' (densus' backward-Euler squeeze,
+    LubricationSplitting with `tolerance` and `max_sweeps`, solved by the YADE engine for the
+    velocities of the step's update: periodic YADE scenes, see implicit.py).
     """
 
     def __init__(self, eta=1.0, h_c=1e-3, h_out=0.5, log_term=True, ambient_strain=False,
-                 flow="shear", kappa=None, samples=None, skin=0.3):
+                 flow="shear", kappa=None, samples=None, skin=0.3, squeeze="explicit",
+                 tolerance=1e-3, max_sweeps=100):
+        if squeeze not in ("explicit", "implicit"):
+            raise ValueError(f"Lubrication: squeeze = {squeeze!r} is invalid: must be "
+                             "'explicit' or 'implicit'")
+        if not (0 < tolerance < 1):
+            raise ValueError(f"Lubrication: tolerance = {tolerance} is invalid: must be in (0, 1)")
+        if not (2 <= int(max_sweeps) <= 10000):
+            raise ValueError(f"Lubrication: max_sweeps = {max_sweeps} is invalid: must be in "
+                             "[2, 10000]")
+        self.squeeze, self.tolerance, self.max_sweeps = squeeze, float(tolerance), int(max_sweeps)
+        self.flow = flow if isinstance(flow, str) else type(flow).__name__
         if ambient_strain and not kernels.HAS_AMBIENT_STRAIN:
             raise ValueError("Lubrication(ambient_strain=True) is not available in this densus "
                              "build (densus.kernels.HAS_AMBIENT_STRAIN is False)")

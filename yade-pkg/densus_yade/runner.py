@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from .forces import Lubrication
+from .implicit import ImplicitSqueeze
 from .yade_io import YadeSpheres, cell_of, omega
 
 _registry = {}
@@ -32,6 +33,13 @@ class DensusForces:
                 raise ValueError(f"densus_yade.engine: {f!r} is not a densus_yade force")
         self.forces = list(forces)
         self.O = O or omega()
+        implicit = [f for f in self.forces
+                    if isinstance(f, Lubrication) and f.squeeze == "implicit"]
+        if len(implicit) > 1:
+            raise ValueError("densus_yade.engine: at most one Lubrication(squeeze='implicit')")
+        # The implicit squeeze comes last: it needs every other force of the step.
+        self.explicit = [f for f in self.forces if not any(f is g for g in implicit)]
+        self.implicit = ImplicitSqueeze(implicit[0], self.O) if implicit else None
         self.spheres = YadeSpheres(self.O, gather)
         self.label = label
         self.stress_every = 0  # > 0: per-sphere lubrication stress on steps iter % k == 0
@@ -47,7 +55,7 @@ class DensusForces:
         F = np.zeros_like(s.x)
         T = np.zeros_like(s.x)
         want_stress = self.stress_every > 0 and self.O.iter % self.stress_every == 0
-        for f in self.forces:
+        for f in self.explicit:
             if isinstance(f, Lubrication):
                 r = f.compute(s, cell, stress=want_stress)
             else:
@@ -55,6 +63,11 @@ class DensusForces:
             F += r["force"]
             T += r["torque"]
             self.last[type(f).__name__] = r
+        if self.implicit is not None:
+            r = self.implicit.compute(s, cell, F, T, stress=want_stress)
+            F += r["force"]
+            T += r["torque"]
+            self.last["Lubrication"] = r
         t2 = time.process_time()
         self.spheres.scatter(F, T)
         t3 = time.process_time()
