@@ -6,7 +6,8 @@
 // of the lubrication), the splitting finds the impulses for the velocities that the other
 // forces give at the end of the step and adds them as forces. What comes back is the densus
 // part of the step's force, so that the host's kick v += dt F / m with it added is the native
-// implicit update. Also the readers of YADE's Python objects this needs (through the C API).
+// implicit update. Also the readers of YADE's Python objects this needs (through the C API),
+// and the loading of rigid-body states for the H5MD writer (YADE clumps in the run file).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -57,13 +58,17 @@ class HostSqueeze {
       throw InputError("HostSqueeze: the mirror scene's integrator must be SplitIntegrator(split)");
   }
 
-  // Masses as the host integrates them: 1/m of every sphere, mass and body-frame principal
-  // moments of every body.
-  void set_masses(const CArray& inv_mass, const CArray& body_mass, const CArray& body_inertia) {
+  // The rigid bodies as the host integrates them: 1/m of every sphere; mass, principal
+  // moments and orientation frame of every body as the host's (its body frame need not be
+  // densus' rod frame); member_offset: each member's offset from its body's centre in that
+  // frame (rows of free spheres ignored).
+  void set_masses(const CArray& inv_mass, const CArray& body_mass, const CArray& body_inertia,
+                  const CArray& member_offset) {
     Particles& p = scene_->particles;
     RigidBodies& B = scene_->bodies;
     const auto n = static_cast<py::ssize_t>(p.size()), nb = static_cast<py::ssize_t>(B.size());
     const double* im = values(inv_mass, n, "inv_mass");
+    const double* off = rows(member_offset, n, 3, "member_offset");
     for (py::ssize_t i = 0; i < n; ++i) {
       require(std::isfinite(im[i]) && im[i] > 0, "inv_mass", im[i], "finite and > 0");
       p.inv_mass[static_cast<std::size_t>(i)] = im[i];
@@ -75,17 +80,20 @@ class HostSqueeze {
       for (int d = 0; d < 3; ++d)
         require(std::isfinite(bi[3 * b + d]) && bi[3 * b + d] > 0, "body_inertia", bi[3 * b + d],
                 "finite and > 0");
-      B.mass[static_cast<std::size_t>(b)] = bm[b];
-      B.inertia[static_cast<std::size_t>(b)] = vec(bi + 3 * b);
+      const auto k = static_cast<std::size_t>(b);
+      B.mass[k] = bm[b];
+      B.inertia[k] = vec(bi + 3 * b);
+      for (Index m = 0; m < B.count[k]; ++m)
+        B.offset[static_cast<std::size_t>(B.first_offset[k] + m)] = vec(off + 3 * (B.first[k] + m));
     }
   }
 
   // One host step. x, v: unwrapped positions and lab-frame velocities of the spheres (rod
   // members: ignored, they follow their body); f_other, t_other: every other force and torque
   // of the step on each sphere (the host's kick beyond F/m included as a force); body_*: rods'
-  // centres, velocities, angular momenta (lab frame) and orientations (w, x, y, z, body e_x =
-  // rod axis). The shear frame: U = 0 at y = Ly/2 inside (the host's frame shifted by
-  // le_velocity/2). Returns the densus force and torque of the step on each sphere, the
+  // centres, velocities, angular momenta (lab frame) and orientations (w, x, y, z, of the
+  // body frame of set_masses). The shear frame: U = 0 at y = Ly/2 inside (the host's frame shifted
+  // by le_velocity/2). Returns the densus force and torque of the step on each sphere, the
   // lubrication virial and the passes; with stress, the squeeze part of S_i.
   py::dict step(Index step, double time, double dt, double le_offset, double le_velocity,
                 const CArray& x, const CArray& v, const CArray& f_other, const CArray& t_other,
@@ -247,9 +255,38 @@ py::array_t<double> gather_by_id(const py::object& get,
   return A;
 }
 
+// Rigid bodies of a state computed elsewhere, for the densus H5MD writer (after load_state):
+// wrapped centres and their image counters, orientations (w, x, y, z; body e_x = rod axis),
+// full-step velocities and angular velocities (L is set to I_lab W, so the writer reports W).
+void load_bodies(Scene& s, const CArray& x,
+                 const py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>& image,
+                 const CArray& q, const CArray& v, const CArray& w) {
+  RigidBodies& B = s.bodies;
+  const auto nb = static_cast<py::ssize_t>(B.size());
+  const double *px = rows(x, nb, 3, "body x"), *pq = rows(q, nb, 4, "body orientation");
+  const double *pv = rows(v, nb, 3, "body velocity"), *pw = rows(w, nb, 3, "body angular velocity");
+  if (image.ndim() != 2 || image.shape(0) != nb || image.shape(1) != 3)
+    throw InputError("body image must have shape (" + std::to_string(nb) + ", 3)");
+  const std::int32_t* im = image.data();
+  for (py::ssize_t b = 0; b < nb; ++b) {
+    const auto k = static_cast<std::size_t>(b);
+    B.x[k] = vec(px + 3 * b);
+    B.image[k] = Vec3i(im[3 * b], im[3 * b + 1], im[3 * b + 2]);
+    B.q[k] = Quat(pq[4 * b], pq[4 * b + 1], pq[4 * b + 2], pq[4 * b + 3]).normalized();
+    B.v[k] = vec(pv + 3 * b);
+    B.w[k] = vec(pw + 3 * b);
+    B.L[k] = B.inertia_lab(b) * B.w[k];
+  }
+}
+
 }  // namespace
 
 void export_yade(py::module_& kernels) {
+  kernels.def("load_bodies", &load_bodies, py::arg("scene"), py::arg("x"), py::arg("image"),
+              py::arg("orientation"), py::arg("velocity"), py::arg("angular_velocity"),
+              "Puts rigid-body states computed elsewhere (wrapped centres, image counters, "
+              "orientations w, x, y, z, full-step velocities) into a densus Scene for its "
+              "H5MDWriter (after load_state).");
   py::class_<HostSqueeze>(
       kernels, "HostSqueeze",
       "The implicit squeeze (LubricationSplitting) of a step taken by another code, on a "
@@ -258,7 +295,7 @@ void export_yade(py::module_& kernels) {
                     std::shared_ptr<LubricationSplitting>>(),
            py::arg("scene"), py::arg("pairs"), py::arg("split"))
       .def("set_masses", &HostSqueeze::set_masses, py::arg("inv_mass"), py::arg("body_mass"),
-           py::arg("body_inertia"))
+           py::arg("body_inertia"), py::arg("member_offset"))
       .def("step", &HostSqueeze::step, py::arg("step"), py::arg("time"), py::arg("dt"),
            py::arg("le_offset"), py::arg("le_velocity"), py::arg("x"), py::arg("v"),
            py::arg("f_other"), py::arg("t_other"), py::arg("body_x"), py::arg("body_v"),

@@ -11,7 +11,8 @@ NewtonIntegrator will produce from them, so the update it makes beyond F/m is in
 (NewtonIntegrator.prevVelGrad: the velocity gradient of its last step). Clumps (rods): the
 mirror holds them as densus rigid bodies with YADE's mass and inertia, centre, velocity,
 orientation and angular momentum (State.angMom, which YADE's aspherical integrator updates
-by dt T), so a member's impulse moves its whole clump as in the native solve.
+by dt T) and YADE's member offsets, so a member's impulse moves its whole clump as in the
+native solve.
 """
 import numpy as np
 
@@ -93,27 +94,30 @@ class ImplicitSqueeze:
             raise ValueError(f"{self.where}: O.bodies[{blocked[0]}].state.blockedDOFs = "
                              f"{O.bodies[blocked[0]].state.blockedDOFs!r} is invalid: must be '' "
                              "(the squeeze solve moves every degree of freedom)")
-        # Constant map from the YADE clump frame to densus' rod frame: q_densus = q_yade r.
-        qy0 = np.array(mp.q_yade0, float).reshape(-1, 4)
-        qd0 = np.array(mp.q_densus0, float).reshape(-1, 4)
-        conj = qy0 * np.array([1, -1, -1, -1])
-        self.r = _qmul_rows(conj, qd0)
+        # The mirror's bodies are YADE's rigid bodies exactly: YADE's body frame (its
+        # orientation), principal moments, and members' offsets from the clump's centre in
+        # that frame (YADE's centre and principal axes come from its grid integration and
+        # may sit slightly off the rod's geometric ones).
         mass = np.array([O.bodies[int(i)].state.mass for i in self.ids])
-        bm = np.array([s.mass for s in self.clump_states])
-        bi = np.zeros((len(self.clump_states), 3))
+        bm = np.array([st.mass for st in self.clump_states])
+        bi = np.array([[st.inertia[d] for d in range(3)] for st in self.clump_states])
         if self.clump_states and not self.newton.exactAsphericalRot:
             raise ValueError(f"{self.where}: NewtonIntegrator.exactAsphericalRot = False is "
                              "invalid with clumps: must be True (the rods' update by angular "
                              "momentum)")
-        for k, s in enumerate(self.clump_states):
-            R = _rotation(self.r[k])
-            bi[k] = np.diag(R.T @ np.diag([s.inertia[d] for d in range(3)]) @ R)
+        x = spheres.x[self.perm]
+        offset = np.zeros_like(x)
+        for k, st in enumerate(self.clump_states):
+            o = st.ori
+            Q = _rotation([o[3], o[0], o[1], o[2]])
+            m = self.body == k
+            offset[m] = (x[m] - np.array([st.pos[d] for d in range(3)])) @ Q
         self.mass = mass
         self.member_mass = np.where(self.free, mass, 0.0)
         if len(bm):
             n_s = np.bincount(self.body[~self.free], minlength=len(bm))
             self.member_mass[~self.free] = (bm / n_s)[self.body[~self.free]]
-        self.host.set_masses(np.where(self.free, 1.0 / mass, 1.0), bm, bi)
+        self.host.set_masses(np.where(self.free, 1.0 / mass, 1.0), bm, bi, offset)
         self.first = np.asarray(scene.bodies.first, dtype=np.int64)
         self._n_bodies = len(O.bodies)
 
@@ -150,7 +154,7 @@ class ImplicitSqueeze:
             bx = kernels.gather_attribute(st, "pos")
             bv = kernels.gather_attribute(st, "vel")
             bl = kernels.gather_attribute(st, "angMom")
-            bq = _qmul_rows(kernels.gather_attribute(st, "ori"), self.r)
+            bq = kernels.gather_attribute(st, "ori")
             members = ~free
             F[members] += (self._kicks(bx, bv, dt)[self.body[members]]
                            * (self.member_mass[members, None] / dt))

@@ -5,7 +5,9 @@ on output steps, so densus-analyze reads the file unchanged.
 What goes in, per output step (the PyRunner runs after the densus engine, before Newton):
 - positions wrapped into the box (Lees-Edwards, as densus), image counters;
 - full-step velocities v + F dt / (2 m) (YADE's state.vel is a half-step value, as densus'),
-  in densus' frame (U = 0 at y = Ly/2 for shear); clump members keep their rigid-body velocity;
+  in densus' frame (U = 0 at y = Ly/2 for shear); clumps are written as densus rods
+  (/particles/bodies: wrapped centres, image counters, orientations with the rod axis as body
+  e_x, full-step V and W) and their members move rigidly with them (V + W x arm, spin W);
 - stresses: contact part from YADE's interactions (F = normalForce + shearForce, the force on
   id2; branch r_12 = pos2 - pos1 + hSize . cellDist), lubrication part from the densus
   engine's pair sums; per-sphere S_i = -(1/2) sum_j r_ij (x) F_ij on snapshot steps.
@@ -15,6 +17,8 @@ import math
 import numpy as np
 
 from ._densus import densus, kernels
+from .bridge import _maps, to_densus
+from .implicit import _qmul_rows, _rotation
 from .yade_io import cell_of, omega
 
 _outputs = {}
@@ -46,6 +50,86 @@ def _interaction_sums(O, index_of, n, per_sphere, H):
     return W, count, S
 
 
+class Clumps:
+    """YADE clumps as the densus rods of the run file (/particles/bodies): a mirror scene
+    with the rods (bridge.to_densus), loaded with the clumps' full-step states on output
+    steps. Falsy when the scene has no clumps."""
+
+    def __init__(self, O, spheres, flow, eta):
+        self.O = O
+        self.ids = [b.id for b in O.bodies if b is not None and b.isClump]
+        if not self.ids:
+            return
+        self.scene = to_densus(O, flow=flow, eta=eta, contact=densus.HookeanContact(),
+                               drag=False)
+        mp = _maps.pop(id(self.scene))[1]
+        row = {int(b): k for k, b in enumerate(spheres.ids)}
+        self.perm = np.array([row[int(i)] for i in mp.sphere_ids], dtype=np.int64)
+        self.states = [O.bodies[c].state for c in self.ids]
+        self.members = [[row[int(m)] for m in O.bodies[c].shape.members.keys()]
+                        for c in self.ids]
+        conj = np.array(mp.q_yade0, float).reshape(-1, 4) * np.array([1, -1, -1, -1])
+        self.r = _qmul_rows(conj, np.array(mp.q_densus0, float).reshape(-1, 4))
+        self.ids_arr = np.asarray(self.ids, dtype=np.int64)
+
+    def __bool__(self):
+        return bool(self.ids)
+
+    def _full_step(self):
+        """Clump centres, orientations (YADE frame), full-step V and W: the half-step values
+        plus half a kick of the step's loads (members' forces summed as NewtonIntegrator does)."""
+        O, st = self.O, self.states
+        X = kernels.gather_attribute(st, "pos")
+        V = kernels.gather_attribute(st, "vel")
+        Lm = kernels.gather_attribute(st, "angMom")
+        q = kernels.gather_attribute(st, "ori")
+        F = kernels.gather_by_id(O.forces.f, self.ids_arr)
+        T = kernels.gather_by_id(O.forces.t, self.ids_arr)
+        for k, mem in enumerate(self.members):
+            ids = np.asarray([self._sid[m] for m in mem], dtype=np.int64)
+            fm = kernels.gather_by_id(O.forces.f, ids)
+            tm = kernels.gather_by_id(O.forces.t, ids)
+            F[k] += fm.sum(axis=0)
+            T[k] += tm.sum(axis=0) + np.cross(self._x[mem] - X[k], fm).sum(axis=0)
+        half = 0.5 * O.dt
+        W = np.zeros_like(V)
+        for k, s in enumerate(st):
+            R = _rotation(q[k])
+            I = np.array([s.inertia[d] for d in range(3)])
+            W[k] = R @ ((R.T @ (Lm[k] + half * T[k])) / I)
+            V[k] += F[k] * (half / s.mass)
+        return X, q, V, W
+
+    def member_velocities(self, snapshot, v, w, cell):
+        """Full-step member velocities V + W x (x_m - X) and spins W, in the rows of v (which
+        carry the densus frame shift of each member already)."""
+        self._x, self._sid = snapshot.x, snapshot.ids
+        X, q, V, W = self._full_step()
+        self._state = (X, q, V, W)
+        v, w = v.copy(), w.copy()
+        for k, mem in enumerate(self.members):
+            u = V[k] + np.cross(W[k], snapshot.x[mem] - X[k])
+            v[mem] += u - snapshot.v[mem]
+            w[mem] = W[k]
+        return v, w
+
+    def load(self, cell):
+        X, q, V, W = self._state
+        lx, ly, lz = cell.edges
+        x, v = X.copy(), V.copy()
+        image = np.zeros((len(x), 3), dtype=np.int32)
+        ky = np.floor(x[:, 1] / ly)
+        x[:, 1] -= ky * ly
+        x[:, 0] -= ky * cell.le_offset
+        v[:, 0] -= ky * cell.le_velocity + 0.5 * cell.le_velocity
+        image[:, 1] = ky
+        for d, L in ((0, lx), (2, lz)):
+            k = np.floor(x[:, d] / L)
+            x[:, d] -= k * L
+            image[:, d] = k
+        kernels.load_bodies(self.scene, x, image, _qmul_rows(q, self.r), v, W)
+
+
 class H5MDOutput:
     """Writes the YADE scene every `observable_every` (rheology) and `snapshot_every`
     (particles) steps. `forces` is the DensusForces object of the densus engine
@@ -70,12 +154,16 @@ class H5MDOutput:
                 c = self.O.bodies[int(g)]
                 self.mass[k] = c.state.mass / len(c.shape.members)
         lx, ly, lz = cell.edges
-        rho = float(np.median(self.mass / (4 / 3 * math.pi * sp.radius ** 3)))
-        self.scene = densus.Scene(densus.Box(lx, ly, lz), flow, eta, rho)
-        for a, m in zip(sp.radius, self.mass):
-            self.scene.particles.add([0.5 * lx, 0.5 * ly, 0.5 * lz], float(a),
-                                     float(m / (4 / 3 * math.pi * a ** 3)),
-                                     radii.index(round(a, 12)))
+        self.clumps = Clumps(self.O, sp, flow, eta)
+        if self.clumps:
+            self.scene = self.clumps.scene  # rods: members in densus' order (to_densus)
+        else:
+            rho = float(np.median(self.mass / (4 / 3 * math.pi * sp.radius ** 3)))
+            self.scene = densus.Scene(densus.Box(lx, ly, lz), flow, eta, rho)
+            for a, m in zip(sp.radius, self.mass):
+                self.scene.particles.add([0.5 * lx, 0.5 * ly, 0.5 * lz], float(a),
+                                         float(m / (4 / 3 * math.pi * a ** 3)),
+                                         radii.index(round(a, 12)))
         self.scene.dt = self.O.dt
         # The mirror scene never steps; its force list only names the physics in the file
         # (/parameters@engines; the writer needs a non-empty list).
@@ -116,8 +204,15 @@ class H5MDOutput:
         lub = self.forces.last.get("Lubrication")
         Wl = lub["virial"] if lub is not None else np.zeros((3, 3))
         Sl = lub.get("stress") if (lub is not None and snap) else None
-        kernels.load_state(self.scene, x, v, s.w, image, Sc, Sl, Wc, Wl, contacts, it, O.time,
+        w = s.w
+        if self.clumps:
+            v, w = self.clumps.member_velocities(s, v, w, cell)
+            x, v, w, image = (a[self.clumps.perm] for a in (x, v, w, image))
+            Sc, Sl = (None if a is None else a[self.clumps.perm] for a in (Sc, Sl))
+        kernels.load_state(self.scene, x, v, w, image, Sc, Sl, Wc, Wl, contacts, it, O.time,
                            cell.le_offset)
+        if self.clumps:
+            self.clumps.load(cell)
         kernels.apply(self.writer, self.scene)
 
     def runner(self, label="densus_output"):

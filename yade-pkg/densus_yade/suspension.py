@@ -1,7 +1,8 @@
 """The paper's suspension (Bhowmik & Ness 2025; SPEC §1-3) built as a YADE scene: YADE does the
 contacts (Hookean normal spring + Coulomb-capped tangential spring,
 Law2_ScGeom_FrictPhys_CundallStrack) and the integration (NewtonIntegrator, damping 0); the
-densus engine adds the Stokes drag and the regularised lubrication.
+densus engine adds the Stokes drag and the regularised lubrication, its squeeze implicit
+(densus' LubricationSplitting, at native densus' contact-limited step) or explicit.
 
 How the contact physics is set: Ip2_FrictMat_FrictMat_FrictPhys gives
 k_n = 2 E1 r1 E2 r2 / (E1 r1 + E2 r2) and k_t = the same with E * poisson. One FrictMat per
@@ -16,6 +17,7 @@ import numpy as np
 from ._densus import densus
 from .runner import engine, engine_of
 from .forces import Lubrication, StokesDrag
+from .bridge import _maps, to_densus
 from .yade_io import omega
 
 # densus' contact stiffness (k_n = k_t), so that the YADE scene is the densus one.
@@ -86,15 +88,37 @@ def yade_engines(O, densus_runner, extra=()):
             + [NewtonIntegrator(damping=0, label="newton")])
 
 
+# Time step of the explicit squeeze when none is given: below its lubrication limit at the
+# plateau gap for the paper's model.
+EXPLICIT_DT = 2e-4
+
+
+def native_time_step(O, squeeze="implicit", log_term=False, eta=1.0):
+    """The time step native densus picks (Scene.choose_time_step) for the scene in O with
+    the squeeze integrated `squeeze`ly (implicit: contact-limited): (dt, limiting term)."""
+    scene = to_densus(O, lubrication=densus.Lubrication(eta=eta, log_term=log_term), eta=eta)
+    _maps.pop(id(scene), None)
+    pairs = scene.forces[0]
+    split = densus.LubricationSplitting(pairs) if squeeze == "implicit" else None
+    scene.integrator = densus.SplitIntegrator(split)
+    limits = scene.choose_time_step()
+    return scene.dt, limits.limiting
+
+
 def build(phi=0.55, n=500, mu_p=0.2, shear_rate=0.01, kappa=None, box=None, aspect=(1, 1, 1),
-          seed=1, log_term=False, k_n=K_N, k_t=K_T, eta=1.0, rho=1.0, dt=2e-4,
-          rods=False, aspect_ratio=2.0, n_rods=None, hydro=True, gather="c", O=None):
+          seed=1, log_term=False, k_n=K_N, k_t=K_T, eta=1.0, rho=1.0, dt=None,
+          rods=False, aspect_ratio=2.0, n_rods=None, hydro=True, gather="c", squeeze="implicit",
+          O=None):
     """Builds the scene in O: periodic cell, spheres (or rods), materials, engines.
 
     shear_rate: homogeneous simple shear through O.cell.velGrad[0,1] (Lees-Edwards-like
     sheared cell); kappa: sinusoidal U_x = kappa sin(2 pi y/Ly) in a fixed cell instead.
+    squeeze: 'implicit' (densus' backward-Euler squeeze; dt=None: the native densus step,
+    contact-limited) or 'explicit' (dt=None: EXPLICIT_DT).
     Returns (runner, flow): the densus PyRunner (None if hydro=False) and the densus flow.
     """
+    if squeeze not in ("implicit", "explicit"):
+        raise ValueError(f"squeeze = {squeeze!r} is invalid: must be implicit or explicit")
     from yade.minieigenHP import Matrix3
     O = O or omega()
     O.reset()
@@ -121,9 +145,11 @@ def build(phi=0.55, n=500, mu_p=0.2, shear_rate=0.01, kappa=None, box=None, aspe
         flow = densus.SimpleShear(shear_rate, ly)
         drag = StokesDrag("shear", eta=eta)
         O.cell.velGrad = Matrix3(0, shear_rate, 0, 0, 0, 0, 0, 0, 0)
-    runner = engine(drag, Lubrication(eta=eta, log_term=log_term), gather=gather,
-                    O=O) if hydro else None
+    runner = engine(drag, Lubrication(eta=eta, log_term=log_term, squeeze=squeeze),
+                    gather=gather, O=O) if hydro else None
     O.engines = yade_engines(O, runner)
+    if dt is None:
+        dt = native_time_step(O, squeeze, log_term, eta)[0] if squeeze == "implicit" else EXPLICIT_DT
     O.dt = dt
     return runner, flow
 

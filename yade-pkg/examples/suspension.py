@@ -8,10 +8,13 @@
 #   yade -n -j1 -x yade-pkg/examples/suspension.py flow=sinusoidal kappa=0.06 box=10,40,10 \
 #        phi=0.55 strain=2 out=runs/yade_kol.h5
 #   ... rods=1 aspect_ratio=2 mu_p=0 n=300   (rods as YADE clumps, SPEC §3.4)
+#   ... squeeze=explicit                      (explicit squeeze, dt 2e-4)
 #
 # Options (key=value): flow (shear|sinusoidal), phi (0, 0.635], n, box=Lx,Ly,Lz,
 # aspect=ax,ay,az, mu_p >= 0, shear_rate > 0, kappa > 0, strain > 0, seed, log_term (0|1),
-# dt > 0, out, snapshot_every, observable_every, rods (0|1), aspect_ratio, gather (c|python).
+# dt > 0 (default: native densus' step for squeeze=implicit, 2e-4 for explicit), out,
+# snapshot_every, observable_every, rods (0|1), aspect_ratio, gather (c|python),
+# squeeze (implicit|explicit: the lubrication's squeeze term, SPEC §4).
 import math
 import os
 import sys
@@ -23,9 +26,9 @@ sys.path.insert(0, os.path.join(os.environ.get("DENSUS_BUILD", os.path.join(HERE
                                                                                "build")), "python"))
 
 DEFAULTS = dict(flow="shear", phi=0.55, n=500, box=None, aspect="1,1,1", mu_p=0.2,
-                shear_rate=0.01, kappa=0.06, strain=1.5, seed=1, log_term=0, dt=2e-4,
+                shear_rate=0.01, kappa=0.06, strain=1.5, seed=1, log_term=0, dt=None,
                 out="yade_suspension.h5", snapshot_every=0, observable_every=0, rods=0,
-                aspect_ratio=2.0, gather="c")
+                aspect_ratio=2.0, gather="c", squeeze="implicit")
 
 
 def fail(msg):
@@ -47,10 +50,12 @@ def parse(argv):
         o = dict(flow=str(opt["flow"]), phi=float(opt["phi"]), n=int(opt["n"]),
                  mu_p=float(opt["mu_p"]), shear_rate=float(opt["shear_rate"]),
                  kappa=float(opt["kappa"]), strain=float(opt["strain"]), seed=int(opt["seed"]),
-                 log_term=bool(int(opt["log_term"])), dt=float(opt["dt"]), out=str(opt["out"]),
+                 log_term=bool(int(opt["log_term"])),
+                 dt=None if opt["dt"] in (None, "") else float(opt["dt"]), out=str(opt["out"]),
                  snapshot_every=int(opt["snapshot_every"]),
                  observable_every=int(opt["observable_every"]), rods=bool(int(opt["rods"])),
                  aspect_ratio=float(opt["aspect_ratio"]), gather=str(opt["gather"]),
+                 squeeze=str(opt["squeeze"]),
                  aspect=[float(c) for c in str(opt["aspect"]).split(",")],
                  box=None if opt["box"] in (None, "") else [float(c) for c in
                                                             str(opt["box"]).split(",")])
@@ -60,7 +65,9 @@ def parse(argv):
               ("phi", 0 < o["phi"] <= 0.635, "in (0, 0.635]"),
               ("n", o["n"] >= 2, ">= 2"), ("mu_p", o["mu_p"] >= 0, ">= 0"),
               ("shear_rate", o["shear_rate"] > 0, "> 0"), ("kappa", o["kappa"] > 0, "> 0"),
-              ("strain", o["strain"] > 0, "> 0"), ("dt", o["dt"] > 0, "> 0"),
+              ("strain", o["strain"] > 0, "> 0"),
+              ("dt", o["dt"] is None or o["dt"] > 0, "> 0"),
+              ("squeeze", o["squeeze"] in ("implicit", "explicit"), "implicit or explicit"),
               ("snapshot_every", o["snapshot_every"] >= 0, ">= 0 (0: automatic)"),
               ("observable_every", o["observable_every"] >= 0, ">= 0 (0: automatic)"),
               ("gather", o["gather"] in ("c", "python"), "c or python"),
@@ -90,7 +97,8 @@ def main():
             phi=o["phi"], n=o["n"], mu_p=o["mu_p"],
             shear_rate=o["shear_rate"], kappa=o["kappa"] if o["flow"] == "sinusoidal" else None,
             box=o["box"], aspect=o["aspect"], seed=o["seed"], log_term=o["log_term"], dt=o["dt"],
-            rods=o["rods"], aspect_ratio=o["aspect_ratio"], gather=o["gather"], O=O)
+            rods=o["rods"], aspect_ratio=o["aspect_ratio"], gather=o["gather"],
+            squeeze=o["squeeze"], O=O)
     except ValueError as e:  # densus' InputError names the parameter and its range
         fail(str(e))
     rate = flow.max_shear_rate
@@ -103,12 +111,14 @@ def main():
                   k_n=suspension.K_N, k_t=suspension.K_T, h_c=1e-3, h_out=0.5,
                   log_term=o["log_term"],
                   Lx=edges[0, 0], Ly=edges[1, 1], Lz=edges[2, 2], radius_small=1.0,
-                  radius_large=1.0 if o["rods"] else dy.densus.SIZE_RATIO, dt_limiting="user",
+                  radius_large=1.0 if o["rods"] else dy.densus.SIZE_RATIO,
+                  dt_limiting="user" if o["dt"] is not None else (
+                      "native densus step" if o["squeeze"] == "implicit" else "explicit default"),
                   max_shear_rate=rate, seed=o["seed"],
                   shear_rate=o["shear_rate"] if o["flow"] == "shear" else 0.0,
                   kappa=o["kappa"] if o["flow"] == "sinusoidal" else 0.0,
                   total_strain=o["strain"], total_steps=steps, command=" ".join(sys.argv),
-                  integrator="yade NewtonIntegrator(damping=0)",
+                  integrator=f"yade NewtonIntegrator(damping=0), {o['squeeze']} squeeze",
                   contact="yade Law2_ScGeom_FrictPhys_CundallStrack",
                   hydrodynamics="densus_yade engine (densus kernels)")
     if o["rods"]:
