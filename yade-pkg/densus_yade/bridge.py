@@ -176,8 +176,14 @@ def to_densus(O=None, flow=None, eta=1.0, lubrication=None, contact=None, drag=T
             o = b.state.ori  # YADE Quaternion: (axis, angle) constructor; w, x, y, z fields
             mp.q_yade0.append([o[3], o[0], o[1], o[2]])
             mp.q_densus0.append(q)
-            # densus places members along +e_x in order: match them to the sorted YADE ids.
-            mx = scene.particles.x[first:first + shape.n_s]
+            # densus places members along +e_x in order: match them to the sorted YADE ids,
+            # by their minimum-image offsets from the centre (members are wrapped one by one).
+            mx = scene.particles.x[first:first + shape.n_s] - scene.bodies.x[-1]
+            ky = np.round(mx[:, 1] / ly)
+            mx[:, 1] -= ky * ly
+            mx[:, 0] -= ky * cell.le_offset
+            mx[:, 0] -= lx * np.round(mx[:, 0] / lx)
+            mx[:, 2] -= lz * np.round(mx[:, 2] / lz)
             order = np.argsort(mx @ np.asarray(scene.bodies.axis[-1]))
             mp.sphere_ids.extend(ids[k] for k in np.argsort(order))
             xs.append(None)

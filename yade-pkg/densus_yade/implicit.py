@@ -99,8 +99,9 @@ class ImplicitSqueeze:
         # that frame (YADE's centre and principal axes come from its grid integration and
         # may sit slightly off the rod's geometric ones).
         mass = np.array([O.bodies[int(i)].state.mass for i in self.ids])
-        bm = np.array([st.mass for st in self.clump_states])
-        bi = np.array([[st.inertia[d] for d in range(3)] for st in self.clump_states])
+        bm = np.array([st.mass for st in self.clump_states], float)
+        bi = np.array([[st.inertia[d] for d in range(3)] for st in self.clump_states],
+                      float).reshape(-1, 3)
         if self.clump_states and not self.newton.exactAsphericalRot:
             raise ValueError(f"{self.where}: NewtonIntegrator.exactAsphericalRot = False is "
                              "invalid with clumps: must be True (the rods' update by angular "

@@ -116,7 +116,10 @@ class Clumps:
     def load(self, cell):
         X, q, V, W = self._state
         lx, ly, lz = cell.edges
-        x, v = X.copy(), V.copy()
+        # The rod's centre is the members' mean (YADE's clump centre comes from its grid
+        # integration, a little off), so that members sit at centre + Q d_m in the file.
+        c = np.array([self._x[mem].mean(axis=0) for mem in self.members])
+        x, v = c, V + np.cross(W, c - X)
         image = np.zeros((len(x), 3), dtype=np.int32)
         ky = np.floor(x[:, 1] / ly)
         x[:, 1] -= ky * ly
