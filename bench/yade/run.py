@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""Cost per step of the three ways to run the paper's suspension at N = 1000 (phi 0.55,
-mu_p 0.2, shear rate 0.01, log term off, one thread), side by side:
+"""Cost per step and per unit strain of the ways to run the paper's suspension at N = 1000
+(phi 0.55, mu_p 0.2, shear rate 0.01, log term off, one thread), side by side:
 
-  YADE alone (its contact law only), YADE + densus engines (C-API gather, and Python-loop
-  gather), native densus (scene.run).
+  YADE alone (its contact law only; and with YADE's own Law2_ScGeom_ImplicitLubricationPhys
+  and LinearDragEngine at the implicit step, the YADE-native anchor), YADE + densus engines
+  (explicit squeeze at dt 2e-4 with the C-API and the Python-loop gather; implicit squeeze at
+  native densus' step), native densus explicit and implicit (scene.run).
 
     /usr/bin/python3 bench/yade/run.py [--n 1000] [--steps 2000]
 
-Prints microseconds per particle-step and, for the densus engine, the gather / compute /
-scatter parts. Timings only: not a test."""
+Prints the time step, microseconds per particle-step, CPU seconds per unit strain and, for
+the densus engine, the gather / compute / scatter parts. Timings only: not a test."""
 import argparse
 import json
 import os
@@ -32,7 +34,7 @@ def yade(mode, n, steps):
     raise RuntimeError(f"yade {mode} failed:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
 
 
-def native(n, steps):
+def native(n, steps, implicit):
     sys.path.insert(0, os.path.join(BUILD, "python"))
     import densus
     densus.set_num_threads(1)
@@ -42,13 +44,18 @@ def native(n, steps):
         scene.particles.add(x, a, 1.0, s)
     pairs = densus.PairForces(densus.Lubrication(log_term=False), densus.HookeanContact(mu_p=0.2))
     scene.forces = [pairs, densus.StokesDrag()]
-    scene.integrator = densus.SplitIntegrator()
-    scene.dt = 2e-4
+    scene.integrator = densus.SplitIntegrator(densus.LubricationSplitting(pairs)
+                                              if implicit else None)
+    if implicit:
+        scene.choose_time_step()
+    else:
+        scene.dt = 2e-4
     scene.run(200)
     t0 = time.process_time()
     scene.run(steps)
     el = time.process_time() - t0
-    return dict(mode="densus native", n=n, steps=steps, us_per_particle_step=el / steps / n * 1e6)
+    return dict(mode="native_implicit" if implicit else "native", n=n, steps=steps,
+                us_per_particle_step=el / steps / n * 1e6, dt=scene.dt)
 
 
 def main():
@@ -58,17 +65,26 @@ def main():
     a = ap.parse_args()
     if a.n < 10 or a.steps < 10:
         ap.error("--n and --steps must be >= 10")
-    rows = [yade("yade", a.n, a.steps), yade("densus", a.n, a.steps),
-            yade("densus_python", a.n, max(10, a.steps // 2)), native(a.n, a.steps)]
-    print(f"{'path':<34}{'us/particle-step':>18}{'gather':>9}{'compute':>9}{'scatter':>9}")
+    rows = [yade("yade", a.n, a.steps), yade("yade_lub", a.n, a.steps),
+            yade("densus", a.n, a.steps), yade("densus_python", a.n, max(10, a.steps // 2)),
+            yade("densus_implicit", a.n, a.steps), native(a.n, a.steps, False),
+            native(a.n, a.steps, True)]
+    print(f"{'path':<44}{'dt':>9}{'us/particle-step':>18}{'s/strain':>10}{'gather':>9}"
+          f"{'compute':>9}{'scatter':>9}")
     names = {"yade": "YADE alone (contact law only)",
-             "densus": "YADE + densus (C-API gather)",
-             "densus_python": "YADE + densus (Python loop)",
-             "densus native": "densus native"}
+             "yade_lub": "YADE alone (ImplicitLubricationPhys, drag)",
+             "densus": "YADE + densus explicit (C-API gather)",
+             "densus_python": "YADE + densus explicit (Python loop)",
+             "densus_implicit": "YADE + densus implicit",
+             "native": "densus native explicit",
+             "native_implicit": "densus native implicit"}
     for r in rows:
         parts = "".join(f"{r.get(k + '_us_per_particle_step', float('nan')):>9.2f}"
                         for k in ("gather", "compute", "scatter"))
-        print(f"{names[r['mode']]:<34}{r['us_per_particle_step']:>18.2f}{parts}")
+        # Seconds of CPU per unit strain at shear rate 0.01: (us per particle-step) N / (rate dt).
+        r["s_per_strain"] = r["us_per_particle_step"] * 1e-6 * r["n"] / (0.01 * r["dt"])
+        print(f"{names[r['mode']]:<44}{r['dt']:>9.2e}{r['us_per_particle_step']:>18.2f}"
+              f"{r['s_per_strain']:>10.1f}{parts}")
     print(json.dumps(rows))
 
 

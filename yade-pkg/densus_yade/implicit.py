@@ -86,6 +86,7 @@ class ImplicitSqueeze:
         self.perm = np.array([row[int(i)] for i in self.ids], dtype=np.int64)
         self.body = np.asarray(scene.particles.body, dtype=np.int64)
         self.free = self.body < 0
+        self.member_ids = self.ids[~self.free]
         self.clump_ids = np.asarray(mp.clump_ids, dtype=np.int64)
         self.clump_states = [O.bodies[int(c)].state for c in self.clump_ids]
         blocked = [int(i) for i in list(self.ids[self.free]) + list(self.clump_ids)
@@ -146,7 +147,11 @@ class ImplicitSqueeze:
         perm, free = self.perm, self.free
         x, v = spheres.x[perm], spheres.v[perm]
         F = kernels.gather_by_id(O.forces.f, self.ids) + f_own[perm]
-        T = kernels.gather_by_id(O.forces.t, self.ids) + t_own[perm]
+        # Torques move only rods in the solve (a free sphere's spin does not enter the normal
+        # velocity): YADE's torques are read for clump members alone.
+        T = t_own[perm]
+        if self.member_ids.size:
+            T[~free] += kernels.gather_by_id(O.forces.t, self.member_ids)
         kick = self._kicks(x, v, dt)
         F[free] += kick[free] * (self.mass[free, None] / dt)
         nb = len(self.clump_ids)

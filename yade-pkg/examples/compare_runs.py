@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """Compares the rheology of H5MD runs (densus layout): YADE + densus engines against native
 densus. Means of mu, J, P and the contact number over strain >= --from, with errors from
-block averaging (--blocks blocks), optionally up to strain --to, and the difference in units of the combined error.
+block averaging (--blocks blocks), optionally up to strain --to, and the difference in units
+of the combined error. A side may be several runs (independent seeds), comma-separated: their
+means are averaged and the errors combined (sqrt(sum err^2) / k).
 
     /usr/bin/python3 yade-pkg/examples/compare_runs.py runs/yade.h5 runs/native.h5 --from 0.5
+    /usr/bin/python3 yade-pkg/examples/compare_runs.py y1.h5,y2.h5 n1.h5,n2.h5 --from 0.5
 """
 import argparse
 import sys
@@ -28,9 +31,21 @@ def stats(path, start, blocks, stop=float("inf")):
     return out
 
 
+def pooled(paths, start, blocks, stop):
+    """stats() of each run of a comma-separated list, averaged over the runs."""
+    runs = [stats(p, start, blocks, stop) for p in paths.split(",")]
+    out = {"strain": (min(r["strain"][0] for r in runs), max(r["strain"][1] for r in runs))}
+    for name in ("mu", "viscous_number", "pressure", "contact_number"):
+        m = np.mean([r[name][0] for r in runs])
+        e = np.sqrt(np.sum([r[name][1] ** 2 for r in runs])) / len(runs)
+        out[name] = (m, e)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", nargs=2, help="two H5MD run files (e.g. YADE and native densus)")
+    ap.add_argument("runs", nargs=2, help="two H5MD run files (e.g. YADE and native densus), "
+                    "each possibly a comma-separated list of runs to pool")
     ap.add_argument("--from", dest="start", type=float, default=0.5,
                     help="first strain of the steady state (default 0.5)")
     ap.add_argument("--to", dest="stop", type=float, default=float("inf"),
@@ -40,7 +55,7 @@ def main():
     if a.blocks < 2:
         ap.error("--blocks must be >= 2")
     try:
-        s = [stats(p, a.start, a.blocks, a.stop) for p in a.runs]
+        s = [pooled(p, a.start, a.blocks, a.stop) for p in a.runs]
     except (OSError, ValueError, KeyError) as e:
         print(f"compare_runs.py: error: {e}", file=sys.stderr)
         sys.exit(2)
