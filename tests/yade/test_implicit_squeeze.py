@@ -142,8 +142,9 @@ def check_sheared(O, dt):
         pairs, J = eng.implicit.host.last_pairs()
         if len(J) != 1:
             raise AssertionError(f"expected one squeeze pair, got {len(J)}")
-        # J = zeta dt (u_j - u_i).n_ij is symmetric in i, j. The pair is one body over the other in the unwrapped YADE frame (same image), so
-        # the relative velocity is the plain difference.
+        # J = zeta dt (u_j - u_i).n_ij is symmetric in i, j. The pair is one body over the
+        # other in the unwrapped YADE frame (same image), so the relative velocity is the
+        # plain difference.
         vn = np.dot(v[1] - v[0], nn)
         ref.close(f"sheared step {step}: J = zeta dt vn_end", J[0],
                   zeta(hgap) * dt * vn, 1e-11)

@@ -149,7 +149,8 @@ def build(phi=0.55, n=500, mu_p=0.2, shear_rate=0.01, kappa=None, box=None, aspe
                     gather=gather, O=O) if hydro else None
     O.engines = yade_engines(O, runner)
     if dt is None:
-        dt = native_time_step(O, squeeze, log_term, eta)[0] if squeeze == "implicit" else EXPLICIT_DT
+        dt = (native_time_step(O, squeeze, log_term, eta)[0] if squeeze == "implicit"
+              else EXPLICIT_DT)
     O.dt = dt
     return runner, flow
 
