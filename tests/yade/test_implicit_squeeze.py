@@ -6,6 +6,7 @@
 #  2. The same in a sheared cell across the sheared boundary: the impulse is what backward
 #     Euler gives for the velocities NewtonIntegrator produced (its affine kick at step 0 and
 #     its prevVelGrad . v term included).
+#  3. A damped or missing NewtonIntegrator and an aperiodic scene are refused, naming them.
 import math
 import os
 import sys
@@ -150,6 +151,29 @@ def check_sheared(O, dt):
                   zeta(hgap) * dt * vn, 1e-11)
 
 
+def check_errors(O):
+    """What the solve assumes of the scene, refused with the YADE object named."""
+    import numpy as np
+    from yade.wrapper import ForceResetter, NewtonIntegrator
+    xi = np.array([5.0, 5.0, 5.0])
+    xj = xi + np.array([AI + AJ + 0.1, 0.0, 0.0])
+    cases = [(lambda: NewtonIntegrator(damping=0.2), True, "NewtonIntegrator.damping = 0.2"),
+             (None, True, "has 0 NewtonIntegrator"),
+             (lambda: NewtonIntegrator(damping=0), False, "O.periodic is False")]
+    for newton, periodic, want in cases:
+        _, eng = yade_pair(O, xi, xj, np.zeros(3), np.zeros(3), False, 0.01)
+        O.periodic = periodic
+        O.engines = [ForceResetter()] + ([newton()] if newton else [])
+        try:
+            eng.step()  # the engine's Python side directly (a PyRunner would print the error)
+        except ValueError as e:
+            print(f"refused: {e}")
+            if want not in str(e) or "squeeze='implicit'" not in str(e):
+                raise AssertionError(f"error does not say {want!r}: {e}") from e
+        else:
+            raise AssertionError(f"not refused: {want}")
+
+
 def main():
     from yade.wrapper import Omega
     O = Omega()
@@ -157,6 +181,7 @@ def main():
     check_backward_euler_pair(O, dt)
     check_native(O, dt)
     check_sheared(O, dt)
+    check_errors(O)
     print("implicit squeeze: YADE step == native implicit step; backward Euler holds")
 
 

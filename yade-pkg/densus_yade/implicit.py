@@ -67,6 +67,9 @@ class ImplicitSqueeze:
 
     def _build(self, spheres):
         O, lp = self.O, self.lub.params
+        if not O.periodic:
+            raise ValueError(f"{self.where}: O.periodic is False is invalid: the mirror scene "
+                             "of the solve is a densus periodic box (set O.periodic = True)")
         if lp["ambient_strain"] and self.lub.flow != "shear":
             raise ValueError(f"{self.where}: ambient_strain=True needs flow='shear' here (the "
                              "mirror scene's flow is the cell's simple shear)")
