@@ -1,5 +1,7 @@
 """densus forces as an engine of a YADE scene: a PyRunner(iterPeriod=1) that gathers the
 sphere states once, evaluates every densus force on them and adds the sum through O.forces.
+A Lubrication(squeeze='implicit') is evaluated last, by implicit.ImplicitSqueeze: its squeeze
+impulses need every other force of the step (YADE's O.forces and the engine's own).
 
 Place it after InteractionLoop (which resets nothing: ForceResetter does) and before
 NewtonIntegrator::
