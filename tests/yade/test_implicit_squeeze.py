@@ -1,5 +1,5 @@
 # yade -n -x: the implicit squeeze in a YADE scene (Lubrication(squeeze='implicit')).
-#  1. A lubricated pair at a step 20x the explicit limit: YADE's steps equal the native
+#  1. A lubricated pair at a step beyond the explicit limit: YADE's steps equal the native
 #     densus implicit steps (SplitIntegrator + LubricationSplitting) to rounding, with and
 #     without a Stokes drag among the other forces; and an isolated pair with nothing else
 #     obeys backward Euler exactly: vn -> vn / (1 + zeta dt (1/m_i + 1/m_j)).
@@ -177,7 +177,7 @@ def check_errors(O):
 def main():
     from yade.wrapper import Omega
     O = Omega()
-    dt = 0.05  # zeta dt / m_eff ~ 50 at h = 0.02: explicit integration would blow up
+    dt = 0.05  # zeta dt (1/m_i + 1/m_j) = 5 at h = 0.02: explicit integration is unstable
     check_backward_euler_pair(O, dt)
     check_native(O, dt)
     check_sheared(O, dt)
