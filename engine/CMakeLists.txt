@@ -5,6 +5,7 @@ add_library(densus_engine STATIC
   core/neighbour_list.cpp
   core/scene.cpp
   core/spatial_order.cpp
+  core/walls.cpp
   forces/pair_forces.cpp
   forces/pair_batch.cpp
   forces/range_split.cpp

@@ -4,7 +4,7 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is buil
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_densus MODULE NO_EXTRAS export_module.cpp export_core.cpp export_engines.cpp
-  export_io.cpp export_bodies.cpp export_kernels.cpp export_parameters.cpp)
+  export_io.cpp export_bodies.cpp export_kernels.cpp export_parameters.cpp export_walls.cpp)
 target_link_libraries(_densus PRIVATE densus_engine)
 # Put the compiled module next to the pure-Python package so that PYTHONPATH=<build>/python
 # gives `import densus`.
@@ -12,6 +12,7 @@ set_target_properties(_densus PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY
 configure_file(densus/__init__.py ${CMAKE_BINARY_DIR}/python/densus/__init__.py COPYONLY)
 configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py COPYONLY)
 configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)
+configure_file(densus/wall_scenes.py ${CMAKE_BINARY_DIR}/python/densus/wall_scenes.py COPYONLY)
 configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
 configure_file(densus/resume_check.py ${CMAKE_BINARY_DIR}/python/densus/resume_check.py COPYONLY)
 configure_file(densus/parameters.py ${CMAKE_BINARY_DIR}/python/densus/parameters.py COPYONLY)

@@ -14,6 +14,7 @@ void export_io(py::module_& m);
 void export_bodies(py::module_& m);
 void export_kernels(py::module_& m);
 void export_parameters(py::module_& m);
+void export_walls(py::module_& m);
 
 PYBIND11_MODULE(_densus, m) {
   m.doc() = "densus: DEM of dense non-Brownian suspensions (C++ engine). Units: a = eta = rho = 1.";
@@ -35,4 +36,5 @@ PYBIND11_MODULE(_densus, m) {
   export_bodies(m);
   export_kernels(m);
   export_parameters(m);
+  export_walls(m);
 }

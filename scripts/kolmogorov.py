@@ -8,6 +8,12 @@ Example:
 `--strain` counts max shear rate x time (max rate = 2 pi kappa / Ly). `--profile FILE` drives
 with a tabulated periodic U_x(y) instead (one value per line at y_k = k Ly / n). Output and
 --resume as for scripts/shear.py.
+
+Walls (docs/walls.md): `--walls couette --wall-speed V` (plane Couette between rough walls at
+-V and +V) or `--walls channel --u-max U` (walls at rest, drag toward the plane Poiseuille
+profile), with `--gap H` (Ly = H + 2 --wall-thickness) or the gap from --box LY; `--strain`
+then counts the wall shear rate x time (2 V / H, 4 U / H):
+    scripts/kolmogorov.py --walls channel --u-max 0.1 --phi 0.5 --box 12 30 12 --strain 2 --out runs/channel.h5
 """
 import argparse
 import os
@@ -46,6 +52,9 @@ def main(argv=None):
     ap.add_argument("--profile", default=None, help="file of U_x samples (tabulated flow)")
     ap.add_argument("--box", type=float, nargs=3, default=(12.0, 40.0, 12.0), metavar=("LX", "LY", "LZ"))
     table.add_option(ap, "total_strain", default=5.0)
+    walls = ap.add_argument_group("walls (docs/walls.md)")
+    for name in ("walls", "gap", "wall_thickness", "wall_speed", "u_max"):
+        table.add_option(walls, name)
     a = ap.parse_args(argv)
     try:
         cli.apply_common_arguments(a)
@@ -53,11 +62,22 @@ def main(argv=None):
         profile = None
         if a.profile:
             profile = read_profile(a.profile)
-        scene, pairs, params = scenes.kolmogorov_scene(
-            phi=a.phi, mu_p=a.mu_p, kappa=a.kappa, box=a.box, seed=a.seed,
-            log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
-            ambient_strain=a.ambient_strain, sort_every=a.sort_every, profile=profile, rods=a.rods,
-            aspect_ratio=a.aspect_ratio)
+        if a.walls != "none":
+            if profile is not None:
+                raise ValueError("--profile is for the periodic flow: --walls drives with its "
+                                 "own profile (couette or channel)")
+            scene, pairs, params = scenes.wall_scene(
+                a.walls, phi=a.phi, mu_p=a.mu_p, box=a.box, gap=a.gap,
+                wall_thickness=a.wall_thickness, wall_speed=a.wall_speed, u_max=a.u_max,
+                seed=a.seed, log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
+                ambient_strain=a.ambient_strain, sort_every=a.sort_every, rods=a.rods,
+                aspect_ratio=a.aspect_ratio)
+        else:
+            scene, pairs, params = scenes.kolmogorov_scene(
+                phi=a.phi, mu_p=a.mu_p, kappa=a.kappa, box=a.box, seed=a.seed,
+                log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
+                ambient_strain=a.ambient_strain, sort_every=a.sort_every, profile=profile,
+                rods=a.rods, aspect_ratio=a.aspect_ratio)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
                    compress=a.compress)

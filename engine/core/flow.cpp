@@ -70,4 +70,48 @@ double TabulatedFlow::dux_dy(double y) const {
   return gsl_spline_eval_deriv(static_cast<gsl_spline*>(spline_), wrap(y), nullptr);
 }
 
+WallBoundedFlow::WallBoundedFlow(double y_bottom, double y_top)
+    : y_bottom_(y_bottom), y_top_(y_top) {
+  require_finite("wall plane y_bottom", y_bottom);
+  require_finite("wall plane y_top", y_top);
+  require(y_top > y_bottom, "wall gap y_top - y_bottom", y_top - y_bottom, "> 0");
+}
+
+double WallBoundedFlow::reduced(double y, bool& inside) const {
+  const double s = (y - y_bottom_) / gap();
+  inside = s > 0 && s < 1;
+  return std::clamp(s, 0.0, 1.0);
+}
+
+CouetteFlow::CouetteFlow(double wall_speed, double y_bottom, double y_top)
+    : WallBoundedFlow(y_bottom, y_top), v_(wall_speed) {
+  require_finite("wall_speed", wall_speed);
+}
+double CouetteFlow::ux(double y) const {
+  bool inside;
+  return v_ * (2 * reduced(y, inside) - 1);
+}
+double CouetteFlow::dux_dy(double y) const {
+  bool inside;
+  reduced(y, inside);
+  return inside ? 2 * v_ / gap() : 0.0;
+}
+double CouetteFlow::max_shear_rate() const { return 2 * std::abs(v_) / gap(); }
+
+ChannelFlow::ChannelFlow(double u_max, double y_bottom, double y_top)
+    : WallBoundedFlow(y_bottom, y_top), u_max_(u_max) {
+  require_finite("u_max", u_max);
+}
+double ChannelFlow::ux(double y) const {
+  bool inside;
+  const double s = reduced(y, inside);
+  return 4 * u_max_ * s * (1 - s);
+}
+double ChannelFlow::dux_dy(double y) const {
+  bool inside;
+  const double s = reduced(y, inside);
+  return inside ? 4 * u_max_ * (1 - 2 * s) / gap() : 0.0;
+}
+double ChannelFlow::max_shear_rate() const { return 4 * std::abs(u_max_) / gap(); }
+
 }  // namespace densus

@@ -84,4 +84,57 @@ class TabulatedFlow final : public Flow {
   void* spline_ = nullptr;  // gsl_spline*, kept out of the header
 };
 
+// A flow between two walls, bounded by the planes y_bottom < y_top (docs/walls.md): the
+// bottom wall fills y < y_bottom, the top wall y > y_top, in a box periodic in y whose wall
+// layer separates the gap from its periodic image. Outside the gap U is the velocity of the
+// nearer wall (the wall particles' prescribed velocity, so that their slip is zero).
+class WallBoundedFlow : public Flow {
+ public:
+  WallBoundedFlow(double y_bottom, double y_top);
+  double y_bottom() const { return y_bottom_; }
+  double y_top() const { return y_top_; }
+  double gap() const { return y_top_ - y_bottom_; }
+  // x-velocity of the bottom (wall 1) or top (wall 2) wall.
+  virtual double wall_velocity(int wall) const = 0;
+
+ protected:
+  // (y - y_bottom) / gap, clamped to [0, 1]; inside: whether y is in the gap.
+  double reduced(double y, bool& inside) const;
+
+ private:
+  double y_bottom_, y_top_;
+};
+
+// Plane Couette flow: walls at -V (bottom) and +V (top), U_x linear between them,
+// U_x = V (2 s - 1) with s = (y - y_bottom) / gap; shear rate 2 V / gap.
+class CouetteFlow final : public WallBoundedFlow {
+ public:
+  CouetteFlow(double wall_speed, double y_bottom, double y_top);
+  std::string name() const override { return "couette"; }
+  double ux(double y) const override;
+  double dux_dy(double y) const override;
+  double max_shear_rate() const override;
+  double wall_velocity(int wall) const override { return wall == 1 ? -v_ : v_; }
+  double wall_speed() const { return v_; }
+
+ private:
+  double v_;
+};
+
+// Pressure-driven (plane Poiseuille) channel flow: walls at rest, U_x = 4 U_max s (1 - s);
+// the drag toward it plays the role of the pressure gradient. Wall shear rate 4 U_max / gap.
+class ChannelFlow final : public WallBoundedFlow {
+ public:
+  ChannelFlow(double u_max, double y_bottom, double y_top);
+  std::string name() const override { return "channel"; }
+  double ux(double y) const override;
+  double dux_dy(double y) const override;
+  double max_shear_rate() const override;
+  double wall_velocity(int) const override { return 0.0; }
+  double u_max() const { return u_max_; }
+
+ private:
+  double u_max_;
+};
+
 }  // namespace densus

@@ -101,6 +101,9 @@ void NeighbourList::build(const Particles& p, const Box& box) {
       cand.clear();
       // Members of one rigid body never interact: leave their pairs out of the list.
       const std::int32_t body_i = p.body.empty() ? -1 : p.body[static_cast<std::size_t>(i)];
+      // Wall particles never interact with each other: within one wall they do not move
+      // relative to each other, and the two walls meet only across the periodic boundary.
+      const bool wall_i = !p.wall.empty() && p.wall[static_cast<std::size_t>(i)] != 0;
       // Each visited cell is seen through one periodic image, whose shift is added to its
       // particles' positions: no minimum image per candidate (three divisions and roundings,
       // most of a build's time), and only the pairs in range are sorted. Since the box is at
@@ -124,7 +127,8 @@ void NeighbourList::build(const Particles& p, const Box& box) {
             const int cell = g.index(cx, cy, cz);
             for (std::int32_t s = g.start[cell]; s < g.start[cell + 1]; ++s) {
               const std::int32_t j = g.items[static_cast<std::size_t>(s)];
-              if (j <= i || (body_i >= 0 && p.body[static_cast<std::size_t>(j)] == body_i))
+              if (j <= i || (body_i >= 0 && p.body[static_cast<std::size_t>(j)] == body_i) ||
+                  (wall_i && p.wall[static_cast<std::size_t>(j)] != 0))
                 continue;
               const Vec3& xj = p.x[static_cast<std::size_t>(j)];
               const double dx = xj.x() + sx - xi.x(), ddy = xj.y() + sy - xi.y(),

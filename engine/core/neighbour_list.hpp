@@ -1,6 +1,7 @@
 // Cell list + Verlet (half) neighbour list with a skin, O(N) per build, Lees-Edwards aware.
 //
 // A pair (i < j) is listed when |r_ij| < a_i + a_j + gap_rel * min(a_i, a_j) + skin. The list
+// Members of one rigid body and two wall particles are never paired. The list
 // also carries one Vec3 of per-pair state (the tangential contact spring), which survives
 // rebuilds: after a rebuild every pair that is still listed keeps its state.
 #pragma once

@@ -25,6 +25,7 @@ Index Particles::add(const Vec3& position, double a, double rho, int species_id)
   inv_inertia.push_back(1.0 / moment);
   species.push_back(species_id);
   body.push_back(-1);
+  wall.push_back(0);
   id.push_back(size() - 1);
   stress_contact.push_back(Mat3::Zero());
   stress_lubrication.push_back(Mat3::Zero());
@@ -38,6 +39,7 @@ void Particles::reserve(Index n) {
   for (auto* vec : {&radius, &mass, &inertia, &inv_mass, &inv_inertia}) vec->reserve(un);
   species.reserve(un);
   body.reserve(un);
+  wall.reserve(un);
   id.reserve(un);
   stress_contact.reserve(un);
   stress_lubrication.reserve(un);
@@ -75,11 +77,33 @@ void Particles::permute(const std::vector<Index>& order) {
   gather(species, order, ss);
   std::vector<std::int32_t> sb;
   gather(body, order, sb);
+  gather(wall, order, sb);
   std::vector<Mat3> sm;
   gather(stress_contact, order, sm);
   gather(stress_lubrication, order, sm);
   std::vector<Index> sx;
   gather(id, order, sx);
+}
+
+void Particles::make_wall(Index i, int wall_id, const Vec3& velocity) {
+  if (i < 0 || i >= size())
+    throw InputError("wall particle index " + std::to_string(i) + " is out of range 0.." +
+                     std::to_string(size() - 1));
+  require(wall_id == 1 || wall_id == 2, "wall id", wall_id, "1 (bottom) or 2 (top)");
+  if (body[i] >= 0)
+    throw InputError("particle " + std::to_string(id[i]) +
+                     " is a member of a rigid body and cannot be a wall particle");
+  for (int d = 0; d < 3; ++d) require_finite("wall velocity", velocity[d]);
+  require(velocity.y() == 0, "wall velocity u_y", velocity.y(),
+          "0 (walls slide in their own plane, x and z)");
+  if (wall[i] == 0) ++wall_count_;
+  wall[i] = wall_id;
+  v[i] = velocity;
+  w[i].setZero();
+  // Infinite mass and inertia: no force or torque changes the prescribed motion, and the
+  // squeeze solve (backward Euler over the pair) sees the exact limit of a heavy partner.
+  inv_mass[i] = 0;
+  inv_inertia[i] = 0;
 }
 
 bool Particles::in_id_order() const {

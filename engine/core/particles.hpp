@@ -20,6 +20,11 @@ struct Particles {
   // of a body are ordinary spheres to the pair loop and the drag; the rigid-body integrator
   // moves them and the neighbour list never pairs two members of the same body.
   std::vector<std::int32_t> body;
+  // Wall a sphere belongs to: 0 = a free (suspension) sphere, 1 = the bottom wall, 2 = the
+  // top wall (docs/walls.md). A wall particle moves rigidly at its prescribed velocity v (its
+  // inverse mass and inertia are zero, so the integrators never change v or w), gets no
+  // drag, and is never paired with another wall particle.
+  std::vector<std::int32_t> wall;
   // Per-particle stress S_i = -(1/2) sum_j r_ij (x) F_ij (force x length), split into the
   // contact and lubrication parts; filled only on steps where an engine asks for it.
   std::vector<Mat3> stress_contact, stress_lubrication;
@@ -33,6 +38,11 @@ struct Particles {
   // Adds a sphere of radius a and density rho at rest; returns its index.
   Index add(const Vec3& position, double a, double rho, int species_id = 0);
   void reserve(Index n);
+  // Makes particle i a member of wall `wall_id` (1 bottom, 2 top) moving at `velocity`.
+  void make_wall(Index i, int wall_id, const Vec3& velocity);
+  // Number of wall particles (the scene has walls when > 0).
+  Index wall_count() const { return wall_count_; }
+  bool has_walls() const { return wall_count_ > 0; }
   // Reorders every per-particle array: the particle at new index k is the one that was at
   // order[k] (order: a permutation of 0..N-1).
   void permute(const std::vector<Index>& order);
@@ -40,6 +50,9 @@ struct Particles {
   bool in_id_order() const;
   // where[id] = current index of the particle with that id.
   std::vector<Index> index_of_id() const;
+
+ private:
+  Index wall_count_ = 0;
 };
 
 }  // namespace densus

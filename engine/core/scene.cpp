@@ -187,6 +187,14 @@ Observables Scene::observables() const {
   o.strain = rate * time_;
   o.phi = solid_volume() / V;
   o.box_height = box.edges().y();
+  if (particles.has_walls()) {
+    for (Index i = 0; i < n; ++i) {
+      if (particles.wall[i] == 1) o.wall_force_bottom += particles.f[i];
+      if (particles.wall[i] == 2) o.wall_force_top += particles.f[i];
+    }
+    o.drag_force = sums.drag_force;
+    o.wall_area = box.edges().x() * box.edges().z();
+  }
   return o;
 }
 
@@ -201,6 +209,10 @@ double Scene::solid_volume() const {
 
 void Scene::set_box_height(double ly, bool move_particles) {
   require(std::isfinite(ly) && ly > 0, "box height Ly", ly, "finite and > 0");
+  if (particles.has_walls())
+    throw InputError(
+        "the box height of a scene with walls is fixed (the walls bound the "
+        "gap): pressure control needs simple shear without walls");
   const double old = box.edges().y();
   const double s = ly / old;
   flow_->set_height(ly);  // throws, before anything has moved, if the flow cannot follow

@@ -24,6 +24,8 @@ struct PairSums {
   Mat3 virial_contact = Mat3::Zero();
   Mat3 virial_lubrication = Mat3::Zero();
   Index contacts = 0;
+  // Total Stokes drag on the suspension (scenes with walls only: StokesDrag fills it).
+  Vec3 drag_force = Vec3::Zero();
   void clear() { *this = PairSums{}; }
 };
 
@@ -38,6 +40,12 @@ struct Observables {
   double strain = 0;          // gammadot_max * t
   double phi = 0;             // solid volume fraction (rods: union volume of their members)
   double box_height = 0;      // Ly (changes under pressure control)
+  // Scenes with walls (docs/walls.md): the force on each wall (the sum of the step's forces
+  // on its particles: contacts, lubrication, squeeze impulses / dt; walls get no drag), the
+  // total drag on the suspension, and the wall area Lx Lz. Zero without walls.
+  Vec3 wall_force_bottom = Vec3::Zero(), wall_force_top = Vec3::Zero();
+  Vec3 drag_force = Vec3::Zero();
+  double wall_area = 0;
 };
 
 // An operation of the scene (an observer: writer, check) and when it runs.

@@ -67,6 +67,7 @@ Checkpoint capture(const Scene& scene, bool with_pairs) {
   c.radius = p.radius;
   c.species = p.species;
   c.id = p.id;
+  if (p.has_walls()) c.wall.assign(p.wall.begin(), p.wall.end());
   const RigidBodies& B = scene.bodies;
   c.body_x = B.x;
   c.body_v = B.v;
@@ -126,6 +127,10 @@ void save_checkpoint(const Checkpoint& c, const std::string& filename) {
     g.write("species", sp.data(), {n});
     std::vector<std::int64_t> ids(c.id.begin(), c.id.end());
     g.write("particle_id", ids.data(), {n});
+    if (!c.wall.empty()) {
+      std::vector<std::int32_t> wall(c.wall.begin(), c.wall.end());
+      g.write("wall", wall.data(), {n});
+    }
     const auto np = static_cast<hsize_t>(c.pair_i.size());
     std::vector<std::int64_t> ij;
     for (std::size_t k = 0; k < c.pair_i.size(); ++k)
@@ -197,6 +202,10 @@ Checkpoint load_checkpoint(const std::string& filename) {
     c.id.resize(c.x.size());
     for (std::size_t i = 0; i < c.id.size(); ++i) c.id[i] = static_cast<Index>(i);
   }
+  if (g.exists("wall")) {
+    const auto wall = g.open_dataset("wall").read_all<std::int32_t>();
+    c.wall.assign(wall.begin(), wall.end());
+  }
   const auto ij = g.open_dataset("contact_pairs").read_all<std::int64_t>();
   for (std::size_t k = 0; k + 1 < ij.size(); k += 2) {
     c.pair_i.push_back(ij[k]);
@@ -229,7 +238,8 @@ Checkpoint load_checkpoint(const std::string& filename) {
   }
   if (c.v.size() != c.x.size() || c.w.size() != c.x.size() || c.radius.size() != c.x.size() ||
       c.pair_xi.size() != c.pair_i.size() || c.pair_impulse.size() != c.pair_i.size() ||
-      c.pair_impulse_before.size() != c.pair_i.size() || c.id.size() != c.x.size())
+      c.pair_impulse_before.size() != c.pair_i.size() || c.id.size() != c.x.size() ||
+      (!c.wall.empty() && c.wall.size() != c.x.size()))
     throw h5::Error("checkpoint " + filename + " is inconsistent (truncated?)");
   return c;
 }
@@ -259,6 +269,10 @@ void restore(const Checkpoint& c, Scene& scene, bool with_pairs) {
     if (p.radius[i] != c.radius[i])
       throw InputError("checkpoint radius of particle " + std::to_string(i) +
                        " differs from the scene's: not the same scene");
+  for (std::size_t i = 0; i < c.x.size(); ++i)
+    if (p.wall[i] != (c.wall.empty() ? 0 : c.wall[i]))
+      throw InputError("checkpoint wall membership of particle " + std::to_string(p.id[i]) +
+                       " differs from the scene's: not the same walls");
   RigidBodies& B = scene.bodies;
   if (static_cast<std::size_t>(B.size()) != c.body_x.size())
     throw InputError("checkpoint has " + std::to_string(c.body_x.size()) +

@@ -29,6 +29,9 @@ struct Checkpoint {
   // order, which a restore reproduces so that the run continues exactly. Checkpoints
   // written before sorting existed have none (id order).
   std::vector<Index> id;
+  // Particles::wall of each stored particle (empty: no walls); a restore checks that the
+  // scene has the same walls (their velocities are in v).
+  std::vector<int> wall;
   std::vector<Index> pair_i, pair_j;  // pairs with a non-zero spring or impulse
   std::vector<Vec3> pair_xi;
   std::vector<double> pair_impulse;         // squeeze impulse of the last step (warm start)

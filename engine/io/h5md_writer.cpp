@@ -47,6 +47,10 @@ struct H5MDWriter::Impl {
   // volume_fraction and box_height.
   bool dynamic_box = false;
   std::optional<h5::TimeSeries> edges, b_edges, obs_phi, obs_height;
+  // Walls (docs/walls.md): /particles/all/wall, and the observables gain the stress on each
+  // wall (force / wall area) and the total drag on the suspension.
+  bool has_walls = false;
+  std::optional<h5::TimeSeries> obs_wall_bottom, obs_wall_top, obs_drag;
   // Filled in the constructor body (TimeSeries has no empty state).
   std::optional<h5::TimeSeries> le_offset, position, image, velocity, angular_velocity, stress,
       stress_contact;
@@ -149,6 +153,11 @@ struct H5MDWriter::Impl {
         body.push_back(p.body[index(k)]);
       }
       all.write("species", sp.data(), {n});
+      if (p.has_walls()) {
+        std::vector<std::int32_t> wall;
+        for (std::size_t k = 0; k < p.wall.size(); ++k) wall.push_back(p.wall[index(k)]);
+        all.write("wall", wall.data(), {n});
+      }
       if (scene.bodies.size() > 0) {
         all.write("body", body.data(), {n});
         const RigidBodies& B = scene.bodies;
@@ -175,6 +184,7 @@ struct H5MDWriter::Impl {
       root.create_group("observables");
     }
     has_bodies = scene.bodies.size() > 0;
+    has_walls = scene.particles.has_walls();
     if (has_bodies) {
       const auto bg = root.open_group("particles/bodies");
       const auto nb = static_cast<hsize_t>(scene.bodies.size());
@@ -200,6 +210,11 @@ struct H5MDWriter::Impl {
       obs_phi = series(og, "volume_fraction", {}, create);
       obs_height = series(og, "box_height", {}, create);
     }
+    if (has_walls) {
+      obs_wall_bottom = series(og, "wall_stress_bottom", {3}, create);
+      obs_wall_top = series(og, "wall_stress_top", {3}, create);
+      obs_drag = series(og, "drag_force", {3}, create);
+    }
     position = particle_series(all, "position", {n, 3}, create);
     image = particle_series(all, "image", {n, 3}, create, true);
     velocity = particle_series(all, "velocity", {n, 3}, create);
@@ -210,7 +225,8 @@ struct H5MDWriter::Impl {
       // Drop what was written after the checkpoint we resume from.
       const std::int64_t keep_upto = scene.step() - 1;
       for (auto& ts : obs) ts.truncate_after(keep_upto);
-      for (auto* ts : {&edges, &b_edges, &obs_phi, &obs_height})
+      for (auto* ts :
+           {&edges, &b_edges, &obs_phi, &obs_height, &obs_wall_bottom, &obs_wall_top, &obs_drag})
         if (*ts) (*ts)->truncate_after(keep_upto);
       for (auto* ts :
            {&le_offset, &position, &image, &velocity, &angular_velocity, &stress, &stress_contact})
@@ -220,7 +236,7 @@ struct H5MDWriter::Impl {
              {&b_position, &b_image, &b_orientation, &b_velocity, &b_angular_velocity, &b_stress})
           (*ts)->truncate_after(keep_upto);
       for (auto& ts : obs) drop_earlier_last_step(ts, observable_every);
-      for (auto* ts : {&obs_phi, &obs_height})
+      for (auto* ts : {&obs_phi, &obs_height, &obs_wall_bottom, &obs_wall_top, &obs_drag})
         if (*ts) drop_earlier_last_step(**ts, observable_every);
       for (auto* ts : {&edges, &b_edges})
         if (*ts) drop_earlier_last_step(**ts, snapshot_every);
@@ -311,6 +327,12 @@ void H5MDWriter::apply(Scene& scene) {
     if (m.dynamic_box) {
       m.obs_phi->append(step, time, &o.phi);
       m.obs_height->append(step, time, &o.box_height);
+    }
+    if (m.has_walls) {
+      const Vec3 bottom = o.wall_force_bottom / o.wall_area, top = o.wall_force_top / o.wall_area;
+      m.obs_wall_bottom->append(step, time, bottom.data());
+      m.obs_wall_top->append(step, time, top.data());
+      m.obs_drag->append(step, time, o.drag_force.data());
     }
     wrote = true;
   }

@@ -187,6 +187,16 @@ def summarize(path, stream=sys.stdout):
             v = obs[name + "/value"][half]
             print(f"  {name:18s} mean {np.mean(v): .5g}  (second half of the run, {len(v)} samples)",
                   file=stream)
+        if "wall_stress_bottom" in obs:  # walls: the stress each wall takes (force / Lx Lz)
+            par = f["parameters"].attrs
+            area = float(par["Lx"]) * float(par["Lz"])
+            for wall in ("bottom", "top"):
+                t = obs[f"wall_stress_{wall}/value"][half]
+                print(f"  wall {wall:6s} shear stress {np.mean(t[:, 0]): .5g}  normal stress "
+                      f"{np.mean(t[:, 1]): .5g}  (force / Lx Lz on the wall)", file=stream)
+            d = obs["drag_force/value"][half][:, 0]
+            print(f"  drag on the suspension / Lx Lz {np.mean(d) / area: .5g}  (steady: the sum "
+                  "of the walls' shear stresses)", file=stream)
         if flow != "simple_shear":
             print(f"  inhomogeneous flow: profiles of phi, stress, mu and J across y with\n"
                   f"    build/analysis/densus-analyze profiles {path} -o PROFILES.h5", file=stream)

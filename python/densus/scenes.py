@@ -78,7 +78,7 @@ H_C, H_OUT, SKIN = (table.default(k) for k in ("h_c", "h_out", "skin"))
 
 def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
                 integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
-                sort_every=DEFAULT_SORT_EVERY):
+                sort_every=DEFAULT_SORT_EVERY, add_first=None):
     """Scene of the packing's spheres in `flow`, starting with the streaming velocity.
 
     integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
@@ -90,6 +90,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     table.check("sort_every", sort_every)
     scene = core.Scene(packing.box, flow)
     scene.sort_every = sort_every
+    if add_first is not None:
+        add_first(scene)  # particles before the packing's (the wall layer of rods in a gap)
     rods = isinstance(packing, core.RodPacking)
     if rods:
         # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
@@ -428,3 +430,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     from .xdmf import write_xdmf
     write_xdmf(out)  # ParaView / VisIt sidecar: <out minus .h5>.xdmf
     return writer
+
+
+# Wall-bounded scenes (plane Couette, channel): python/densus/wall_scenes.py.
+from .wall_scenes import channel_scene, couette_scene, wall_scene  # noqa: E402,F401

@@ -1,0 +1,139 @@
+"""Wall-bounded flows (docs/walls.md): the scenes, their run files, the momentum balance of a
+steady channel run against the measured wall stresses, a bitwise resume with moving walls,
+and rods between walls."""
+import math
+import os
+import signal
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from densus import scenes
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+SCRIPT = os.path.join(ROOT, "scripts", "kolmogorov.py")
+BOX = [10.0, 20.0, 10.0]
+
+
+def test_couette_scene_freezes_the_layer_and_moves_the_walls():
+    scene, _, par = scenes.couette_scene(phi=0.5, mu_p=0.2, box=BOX, wall_speed=0.1, seed=3)
+    p = scene.particles
+    y = p.x[:, 1]
+    wall = p.wall
+    assert par["walls"] == "couette" and par["flow"] == "couette"
+    assert par["y_bottom"] == pytest.approx(4.2) and par["y_top"] == pytest.approx(20.0 - 4.2)
+    assert np.all((wall == 1) == (y < par["y_bottom"]))
+    assert np.all((wall == 2) == (y > par["y_top"]))
+    assert par["n_wall_bottom"] == np.sum(wall == 1) > 20
+    assert par["n_wall_top"] == np.sum(wall == 2) > 20
+    np.testing.assert_array_equal(p.v[wall == 1, 0], -0.1)
+    np.testing.assert_array_equal(p.v[wall == 2, 0], 0.1)
+    assert scene.flow.max_shear_rate == pytest.approx(0.2 / (20.0 - 8.4))
+    assert 0.4 < par["phi_gap"] < 0.6
+    x0 = p.x[np.argsort(p.id)].copy()
+    scene.run(50)  # (the scene sorts its particles: compare in id order)
+    order = np.argsort(p.id)
+    wall = p.wall[order]
+    moved = p.x[order] - x0
+    moved[:, 0] -= BOX[0] * np.round(moved[:, 0] / BOX[0])
+    for w, v in ((1, -0.1), (2, 0.1)):
+        np.testing.assert_allclose(moved[wall == w, 0], v * scene.time, rtol=1e-9)
+        np.testing.assert_array_equal(moved[wall == w, 1:], 0.0)
+    with pytest.raises(ValueError, match="wall_thickness"):
+        scenes.couette_scene(phi=0.5, mu_p=0.2, box=BOX, wall_thickness=1.0)
+    with pytest.raises(ValueError, match="box Ly"):
+        scenes.channel_scene(phi=0.5, mu_p=0.2, box=[10, 5, 10])
+
+
+def test_channel_momentum_balance_closes_against_the_wall_stresses():
+    # Drag toward the Poiseuille profile plays the pressure gradient; in a steady state the
+    # walls take all of it: <sum of drag> = A (tau_bottom + tau_top), both walls alike.
+    scene, _, par = scenes.channel_scene(phi=0.45, mu_p=0.2, box=BOX, u_max=0.05, seed=2)
+    scene.run(3000)  # a few drag relaxation times (m / 6 pi eta a ~ 0.2-0.5) and more
+    p = scene.particles
+
+    def momentum():  # of the suspension (the scene sorts its particles: masks afresh)
+        free = p.wall == 0
+        return (p.mass[free, None] * p.v[free]).sum(axis=0)
+    P0 = momentum()
+    drag, walls, bottom, top = [], [], [], []
+    steps = 6000
+    for _ in range(steps):
+        scene.run(1)
+        o = scene.observables()
+        drag.append(o.drag_force[0])
+        bottom.append(o.wall_force_bottom[0])
+        top.append(o.wall_force_top[0])
+        walls.append(o.wall_force_bottom[0] + o.wall_force_top[0])
+    P1 = momentum()
+    drag, walls = np.array(drag), np.array(walls)
+    # Exactly, step by step: dP = dt sum (drag - force on the walls).
+    np.testing.assert_allclose(P1[0] - P0[0], scene.dt * np.sum(drag - walls),
+                               rtol=1e-9, atol=1e-10 * scene.dt * np.abs(drag).sum())
+    # Steady: the averages agree within their error (blocks of 500 steps).
+    blocks = (drag - walls).reshape(12, -1).mean(axis=1)
+    err = blocks.std(ddof=1) / math.sqrt(len(blocks))
+    assert drag.mean() > 0
+    assert abs(drag.mean() - walls.mean()) < max(4 * err, 0.02 * drag.mean()), \
+        (drag.mean(), walls.mean(), err)
+    # Both walls hold the suspension back. (How the load splits between them is not fixed in a
+    # run this short: a dense plug may slide on one wall for many strain units.)
+    assert np.mean(bottom) > 0 and np.mean(top) > 0
+
+
+def run_script(*args, env=None, check=True):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True,
+                          check=check, env=dict(os.environ, **(env or {})))
+
+
+def test_couette_run_file_and_bitwise_resume(tmp_path):
+    common = ["--walls", "couette", "--wall-speed", "0.1", "--phi", "0.5", "--box", "10", "20",
+              "10", "--snapshot-every", "100", "--observable-every", "10", "--quiet",
+              "--sort-every", "70", "--strain", "0.1", "--checkpoint-every", "200"]
+    ref = str(tmp_path / "ref.h5")
+    run_script(*common, "--out", ref)
+    # Killed while writing its second checkpoint (the first, at step 200, stays whole), then
+    # resumed from the first: the file must be the uninterrupted one, bit for bit.
+    cut = str(tmp_path / "cut.h5")
+    r = run_script(*common, "--out", cut, env={"DENSUS_KILL_AT": "checkpoint:2"}, check=False)
+    assert r.returncode == -signal.SIGKILL, r.stderr
+    run_script(*common, "--out", cut, "--resume")
+    with h5py.File(ref, "r") as a, h5py.File(cut, "r") as b:
+        par = a["parameters"].attrs
+        assert par["walls"] == "couette" and par["flow"] == "couette"
+        wall = a["particles/all/wall"][...]
+        assert set(np.unique(wall)) == {0, 1, 2}
+        for name in ["wall_stress_bottom", "wall_stress_top", "drag_force"]:
+            assert a[f"observables/{name}/value"].shape[1:] == (3,)
+        compared = 0
+        for group in ("particles/all", "observables"):
+            for name, item in a[group].items():
+                if isinstance(item, h5py.Group) and "value" in item:
+                    np.testing.assert_array_equal(item["step"][...], b[group][name]["step"][...])
+                    np.testing.assert_array_equal(item["value"][...], b[group][name]["value"][...],
+                                                  err_msg=name)
+                    compared += 1
+        assert compared > 15
+        np.testing.assert_array_equal(wall, b["particles/all/wall"][...])
+        # The top wall's particles move at +V in the file's (full-step) velocities.
+        v = a["particles/all/velocity/value"][-1]
+        np.testing.assert_array_equal(v[wall == 2, 0], 0.1)
+        np.testing.assert_array_equal(v[wall == 1, 0], -0.1)
+
+
+def test_rods_between_walls():
+    scene, _, par = scenes.channel_scene(phi=0.3, mu_p=0.0, box=[12.0, 24.0, 12.0], u_max=0.05,
+                                         rods=True, aspect_ratio=2.0, seed=1)
+    p = scene.particles
+    assert len(scene.bodies) > 10 and par["rods"]
+    members = p.body >= 0
+    assert np.all(p.wall[members] == 0)
+    y = p.x[members, 1]
+    assert np.all((y > par["y_bottom"]) & (y < par["y_top"]))
+    check = scenes.core.SanityCheck(check_overlaps=True, max_overlap=0.1)
+    scene.add_operation(check, scenes.core.Periodic(1))
+    scene.run(300)  # no blow-up, no overlaps past 0.1 a'
+    assert np.all(scene.particles.wall[scene.particles.body >= 0] == 0)
