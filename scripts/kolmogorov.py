@@ -59,6 +59,9 @@ def main(argv=None):
     try:
         cli.apply_common_arguments(a)
         cli.check_run_size(a, box=a.box)
+        if a.walls != "none" and a.gap is not None:  # the gap sets the box height
+            cli.check_run_size(a, box=[a.box[0], a.gap + 2 * a.wall_thickness, a.box[2]],
+                               label=f"--gap {a.gap:g}")
         profile = None
         if a.profile:
             profile = read_profile(a.profile)

@@ -73,10 +73,10 @@ def memory_available():
     return None
 
 
-def check_run_size(a, box=None, stream=sys.stderr):
+def check_run_size(a, box=None, stream=sys.stderr, label=None):
     """Refuses, naming the option, a run whose particles cannot fit in this machine's memory,
     and announces the memory and packing time of a large one before the packer starts (it
-    prints nothing while it works)."""
+    prints nothing while it works). label: the option the message names (default: the box)."""
     import math
     if a.rods and not (math.isfinite(a.aspect_ratio) and 1 <= a.aspect_ratio <= 1000 and
                        abs(2 * a.aspect_ratio - round(2 * a.aspect_ratio)) < 1e-9):
@@ -86,7 +86,7 @@ def check_run_size(a, box=None, stream=sys.stderr):
         n = a.n * ((int(round(2 * a.aspect_ratio)) - 1) if a.rods else 1)
     elif box is not None and all(math.isfinite(e) and e > 0 for e in box) and \
             math.isfinite(a.phi) and 0 < a.phi <= 1:
-        option = "--box " + " ".join(f"{e:g}" for e in box)
+        option = label or "--box " + " ".join(f"{e:g}" for e in box)
         volume = box[0] * box[1] * box[2]
         n = a.phi * volume / (_SPHERE_VOLUME if a.rods else _MEAN_SPHERE_VOLUME)
     else:

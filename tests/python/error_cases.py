@@ -53,6 +53,32 @@ CASES = [
      "kolmogorov.py: error: --profile missing.txt: cannot read it (No such file or directory)"),
     ("profile_not_numbers", "kolmogorov.py", ["--profile", "words.txt", "--box", "8", "16", "8"],
      "kolmogorov.py: error: --profile words.txt, line 2: 'fast' is not a number"),
+    ("walls_unknown", "kolmogorov.py", ["--walls", "pipe"],
+     "kolmogorov.py: error: argument --walls: invalid choice: 'pipe' (choose from 'none', "
+     "'couette', 'channel')"),
+    ("wall_speed_negative", "kolmogorov.py",
+     ["--walls", "couette", "--wall-speed", "-1", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: wall_speed = -1.0 is invalid: must be a finite number > 0"),
+    ("wall_speed_too_fast", "kolmogorov.py",
+     ["--walls", "couette", "--wall-speed", "20", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: wall_speed = 20.0 is invalid: must be such that the largest shear "
+     "rate 5.26 <= 1 (Stokes number rho gammadot a^2 / eta <= 1: the model is for St << 1, "
+     "SPEC §1)"),
+    ("u_max_nan", "kolmogorov.py", ["--walls", "channel", "--u-max", "nan", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: u_max = nan is invalid: must be a finite number > 0"),
+    ("wall_thickness_too_thin", "kolmogorov.py",
+     ["--walls", "channel", "--wall-thickness", "1", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: wall_thickness = 1.0 is invalid: must be a finite number >= 2.8 "
+     "(two large radii)"),
+    ("walls_box_too_low", "kolmogorov.py", ["--walls", "couette", "--box", "8", "6", "8"],
+     "kolmogorov.py: error: box Ly = 6.0 is invalid: must be > 2 wall_thickness = 8.4 (the gap "
+     "is Ly - 2 wall_thickness)"),
+    ("gap_negative", "kolmogorov.py", ["--walls", "couette", "--gap", "-3", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: gap = -3.0 is invalid: must be a finite number > 0"),
+    ("walls_with_profile", "kolmogorov.py",
+     ["--walls", "couette", "--profile", "profile.txt", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: --profile is for the periodic flow: --walls drives with its own "
+     "profile (couette or channel)"),
     # ---- output path and --resume ----
     ("out_is_directory", "shear.py", ["--n", "50", "--out", "adir"],
      "shear.py: error: --out adir is a directory: give a file name, e.g. adir/run.h5"),
@@ -136,6 +162,12 @@ SWEEP_OPTIONS = [
     ("kolmogorov.py", "--kappa", 1, _FLOATS, _KOL_BASE, ["kappa"]),
     ("kolmogorov.py", "--box", 3, _FLOATS, _KOL_BASE, ["--box", "box"]),
     ("kolmogorov.py", "--strain", 1, _FLOATS, _KOL_BASE, ["strain"]),
+    ("kolmogorov.py", "--gap", 1, _FLOATS, _KOL_BASE + ["--walls", "couette"], ["gap", "--gap"]),
+    ("kolmogorov.py", "--wall-thickness", 1, _FLOATS, _KOL_BASE + ["--walls", "couette"],
+     ["wall_thickness"]),
+    ("kolmogorov.py", "--wall-speed", 1, _FLOATS, _KOL_BASE + ["--walls", "couette"],
+     ["wall_speed"]),
+    ("kolmogorov.py", "--u-max", 1, _FLOATS, _KOL_BASE + ["--walls", "channel"], ["u_max"]),
     ("densus-analyze", "--bin-width", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"],
      ["bin_width"]),
     ("densus-analyze", "--delta", 1, _FLOATS, ["profiles", "good.h5", "-o", "p.h5"], ["delta"]),
@@ -236,6 +268,8 @@ def make_fixtures(folder):
     os.makedirs(os.path.join(folder, "adir"), exist_ok=True)
     with open(os.path.join(folder, "words.txt"), "w") as f:
         f.write("0.1\nfast\n")
+    with open(os.path.join(folder, "profile.txt"), "w") as f:
+        f.write("0.0\n0.01\n0.0\n-0.01\n")
     rc, _, err = run_shear(GOOD_RUN + ["--out", "good.h5"], folder)
     assert rc == 0, err
     # Another state point (phi 0.45): profiles refuses to average it with good.h5.
