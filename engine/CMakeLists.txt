@@ -6,6 +6,7 @@ add_library(densus_engine STATIC
   core/scene.cpp
   core/spatial_order.cpp
   core/walls.cpp
+  core/tabulated_wall_flow.cpp
   forces/pair_forces.cpp
   forces/pair_batch.cpp
   forces/range_split.cpp

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "core/scene.hpp"
+#include "core/tabulated_wall_flow.hpp"
 #include "core/walls.hpp"
 #include "setup/rod_packing.hpp"
 
@@ -33,6 +34,13 @@ void export_walls(py::module_& m) {
       .def(py::init<double, double, double>(), py::arg("u_max"), py::arg("y_bottom"),
            py::arg("y_top"))
       .def_property_readonly("u_max", &ChannelFlow::u_max);
+  py::class_<TabulatedWallFlow, WallBoundedFlow, std::shared_ptr<TabulatedWallFlow>>(
+      m, "TabulatedWallFlow",
+      "U_x across the gap from n >= 3 samples at y_k = y_bottom + k gap / (n - 1) (the ends: "
+      "the walls' velocities), natural cubic spline.")
+      .def(py::init<std::vector<double>, double, double>(), py::arg("ux_samples"),
+           py::arg("y_bottom"), py::arg("y_top"))
+      .def_property_readonly("samples", &TabulatedWallFlow::samples);
 
   auto particles = py::reinterpret_borrow<py::class_<Particles>>(m.attr("Particles"));
   particles

@@ -10,8 +10,9 @@ with a tabulated periodic U_x(y) instead (one value per line at y_k = k Ly / n).
 --resume as for scripts/shear.py.
 
 Walls (docs/walls.md): `--walls couette --wall-speed V` (plane Couette between rough walls at
--V and +V) or `--walls channel --u-max U` (walls at rest, drag toward the plane Poiseuille
-profile), with `--gap H` (Ly = H + 2 --wall-thickness) or the gap from --box LY; `--strain`
+-V and +V), `--walls channel --u-max U` (walls at rest, drag toward the plane Poiseuille
+profile) or `--walls tabulated --profile FILE` (U_x at n equally spaced points from the bottom
+wall to the top wall, both included: the ends are the walls' velocities), with `--gap H` (Ly = H + 2 --wall-thickness) or the gap from --box LY; `--strain`
 then counts the wall shear rate x time (2 V / H, 4 U / H):
     scripts/kolmogorov.py --walls channel --u-max 0.1 --phi 0.5 --box 12 30 12 --strain 2 --out runs/channel.h5
 """
@@ -66,12 +67,13 @@ def main(argv=None):
         if a.profile:
             profile = read_profile(a.profile)
         if a.walls != "none":
-            if profile is not None:
-                raise ValueError("--profile is for the periodic flow: --walls drives with its "
-                                 "own profile (couette or channel)")
+            if (profile is not None) != (a.walls == "tabulated"):
+                raise ValueError("--profile goes with --walls tabulated (U_x across the gap) "
+                                 "or without --walls (periodic), not with --walls " + a.walls)
             scene, pairs, params = scenes.wall_scene(
                 a.walls, phi=a.phi, mu_p=a.mu_p, box=a.box, gap=a.gap,
                 wall_thickness=a.wall_thickness, wall_speed=a.wall_speed, u_max=a.u_max,
+                profile=profile,
                 seed=a.seed, log_term=not a.no_log_term, dt=a.dt, integrator=a.integrator,
                 ambient_strain=a.ambient_strain, sort_every=a.sort_every, rods=a.rods,
                 aspect_ratio=a.aspect_ratio)

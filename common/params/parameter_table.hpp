@@ -58,10 +58,10 @@ inline constexpr Parameter table[] = {
      .type = Type::text,
      .option = "scene script",
      .absent_text = "unknown",
-     .allowed = "one of simple_shear, sinusoidal, tabulated, couette, channel",
-     .choices = "simple_shear sinusoidal tabulated couette channel",
+     .allowed = "one of simple_shear, sinusoidal, tabulated, couette, channel, tabulated_walls",
+     .choices = "simple_shear sinusoidal tabulated couette channel tabulated_walls",
      .help = "imposed flow: simple_shear (shear.py), sinusoidal or tabulated (kolmogorov.py), "
-             "couette or channel (kolmogorov.py --walls)"},
+             "couette, channel or tabulated_walls (kolmogorov.py --walls)"},
     {.name = "phi_target",
      .option = "--phi",
      .scripts = "common",
@@ -97,10 +97,11 @@ inline constexpr Parameter table[] = {
      .scripts = "kolmogorov",
      .default_text = "none",
      .absent_text = "none",
-     .allowed = "one of none, couette, channel",
-     .choices = "none couette channel",
-     .help = "rough walls of frozen particles (docs/walls.md): couette (walls at -+V) or "
-             "channel (walls at rest, Poiseuille drag); none (default): periodic flow"},
+     .allowed = "one of none, couette, channel, tabulated",
+     .choices = "none couette channel tabulated",
+     .help = "rough walls of frozen particles (docs/walls.md): couette (walls at -+V), "
+             "channel (walls at rest, Poiseuille drag) or tabulated (U_x across the gap from "
+             "--profile); none (default): periodic flow"},
     {.name = "gap",
      .option = "--gap",
      .scripts = "kolmogorov",

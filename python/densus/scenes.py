@@ -46,11 +46,14 @@ def _number(name, value):
            "a number")
 
 
-FLOWS = table.choices("flow")
+# The periodic flows; the wall-bounded ones (couette, channel, tabulated_walls) are built by
+# wall_scene (wall_scenes.py), which needs the wall planes.
+FLOWS = tuple(f for f in table.choices("flow") if f in ("simple_shear", "sinusoidal", "tabulated"))
 
 
 def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
-    """Flow by name: simple_shear (shear_rate), sinusoidal (kappa) or tabulated (profile)."""
+    """Periodic flow by name: simple_shear (shear_rate), sinusoidal (kappa) or tabulated
+    (profile)."""
     if name == "simple_shear":
         return core.SimpleShear(shear_rate, ly)
     if name == "sinusoidal":

@@ -16,7 +16,7 @@ from . import parameters as table
 from .scenes import (DEFAULT_INTEGRATOR, DEFAULT_SORT_EVERY, H_C, H_OUT, K_N, K_T, SKIN,
                      _check, _max_rate, _number, _suspension)
 
-WALL_FLOWS = ("couette", "channel")
+WALL_FLOWS = ("couette", "channel", "tabulated")
 DEFAULT_WALL_THICKNESS = table.default("wall_thickness")
 # Volume fraction of the sphere layer of a rod scene's walls: dense enough that no rod member
 # passes through a frozen layer two large radii thick (random close packing is ~0.64).
@@ -63,13 +63,14 @@ def _add_layer(layer, wall_thickness, ly):
 
 
 def wall_scene(walls, phi, mu_p, box, gap=None, wall_thickness=DEFAULT_WALL_THICKNESS,
-               wall_speed=None, u_max=None, seed=1, log_term=True, k_n=K_N, k_t=K_T, h_c=H_C,
+               wall_speed=None, u_max=None, profile=None, seed=1, log_term=True, k_n=K_N, k_t=K_T, h_c=H_C,
                h_out=H_OUT, skin=SKIN, dt=None, rods=False, aspect_ratio=2.0,
                integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
                sort_every=DEFAULT_SORT_EVERY):
     """Spheres (or rods) between two rough walls: walls = "couette" (walls at -wall_speed and
-    +wall_speed, linear streaming flow) or "channel" (walls at rest, drag toward the plane
-    Poiseuille profile of centre-line speed u_max). box = [Lx, Ly, Lz]; gap (optional) sets
+    +wall_speed, linear streaming flow), "channel" (walls at rest, drag toward the plane
+    Poiseuille profile of centre-line speed u_max) or "tabulated" (drag toward `profile`: U_x
+    samples at y_k = y_bottom + k gap / (n - 1), the ends being the walls' velocities). box = [Lx, Ly, Lz]; gap (optional) sets
     Ly = gap + 2 wall_thickness. Returns (scene, pairs, parameters) as shear_scene does."""
     _check("walls", walls, walls in WALL_FLOWS, "one of " + ", ".join(WALL_FLOWS))
     _number("phi", phi)
@@ -79,12 +80,19 @@ def wall_scene(walls, phi, mu_p, box, gap=None, wall_thickness=DEFAULT_WALL_THIC
         wall_speed = table.default("wall_speed") if wall_speed is None else wall_speed
         table.check("wall_speed", wall_speed)
         flow = core.CouetteFlow(wall_speed, y_bottom, y_top)
-    else:
+    elif walls == "channel":
         u_max = table.default("u_max") if u_max is None else u_max
         table.check("u_max", u_max)
         flow = core.ChannelFlow(u_max, y_bottom, y_top)
-    _max_rate("wall_speed" if walls == "couette" else "u_max",
-              wall_speed if walls == "couette" else u_max, flow.max_shear_rate)
+    else:
+        _check("profile", profile, profile is not None, "given for walls = 'tabulated' (U_x "
+               "samples across the gap)")
+        flow = core.TabulatedWallFlow(list(profile), y_bottom, y_top)
+    names = {"couette": ("wall_speed", wall_speed), "channel": ("u_max", u_max),
+             "tabulated": ("profile", "table")}
+    _max_rate(*names[walls], flow.max_shear_rate)
+    if walls != "tabulated" and profile is not None:
+        raise ValueError(f"profile is for walls = 'tabulated', not {walls!r}")
     add_first = None
     if rods:
         packing, layer = _rod_packings(phi, lx, ly, lz, gap, wall_thickness, seed, aspect_ratio)

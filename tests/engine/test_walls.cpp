@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "core/tabulated_wall_flow.hpp"
 #include "core/walls.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
@@ -85,6 +86,34 @@ TEST(WallFlows, CouetteAndChannelProfiles) {
   EXPECT_DOUBLE_EQ(p.ux(15), 0.0);
   EXPECT_THROW(CouetteFlow(0.1, 5, 5), InputError);
   EXPECT_THROW(ChannelFlow(NAN, 1, 5), InputError);
+}
+
+// A natural cubic spline reproduces a linear profile exactly and the Poiseuille parabola to
+// the interpolation error of its end conditions; the ends are the walls' velocities.
+TEST(WallFlows, TabulatedProfileBetweenWalls) {
+  std::vector<double> linear, parabola;
+  const std::size_t n = 41;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = static_cast<double>(k) / static_cast<double>(n - 1);
+    linear.push_back(0.3 * (2 * s - 1));
+    parabola.push_back(4 * 0.2 * s * (1 - s));
+  }
+  const TabulatedWallFlow lin(linear, 2, 12), par(parabola, 2, 12);
+  const CouetteFlow c(0.3, 2, 12);
+  const ChannelFlow p(0.2, 2, 12);
+  for (const double y : {0.5, 2.0, 2.1, 3.7, 7.0, 11.99, 12.0, 13.0}) {
+    EXPECT_NEAR(lin.ux(y), c.ux(y), 1e-14) << y;
+    EXPECT_NEAR(lin.dux_dy(y), c.dux_dy(y), 1e-12) << y;
+    // (the natural end condition U'' = 0 against the parabola's U'' = -8 U_max / gap^2 costs
+    // ~U'' h^2 / 3 next to the walls, h = gap / 40)
+    EXPECT_NEAR(par.ux(y), p.ux(y), 1e-4) << y;
+  }
+  EXPECT_NEAR(par.dux_dy(7.0), 0.0, 1e-6);
+  EXPECT_NEAR(par.max_shear_rate(), p.max_shear_rate(), 0.02 * p.max_shear_rate());
+  EXPECT_DOUBLE_EQ(lin.wall_velocity(1), -0.3);
+  EXPECT_DOUBLE_EQ(lin.wall_velocity(2), 0.3);
+  EXPECT_THROW(TabulatedWallFlow({0.0, 1.0}, 2, 12), InputError);
+  EXPECT_THROW(TabulatedWallFlow({0.0, NAN, 1.0}, 2, 12), InputError);
 }
 
 TEST(Walls, FreezeMarksTheLayerAndRefusesOtherFlows) {

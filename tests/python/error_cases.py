@@ -55,7 +55,11 @@ CASES = [
      "kolmogorov.py: error: --profile words.txt, line 2: 'fast' is not a number"),
     ("walls_unknown", "kolmogorov.py", ["--walls", "pipe"],
      "kolmogorov.py: error: argument --walls: invalid choice: 'pipe' (choose from 'none', "
-     "'couette', 'channel')"),
+     "'couette', 'channel', 'tabulated')"),
+    ("walls_tabulated_without_profile", "kolmogorov.py",
+     ["--walls", "tabulated", "--box", "8", "16", "8"],
+     "kolmogorov.py: error: --profile goes with --walls tabulated (U_x across the gap) or "
+     "without --walls (periodic), not with --walls tabulated"),
     ("wall_speed_negative", "kolmogorov.py",
      ["--walls", "couette", "--wall-speed", "-1", "--box", "8", "16", "8"],
      "kolmogorov.py: error: wall_speed = -1.0 is invalid: must be a finite number > 0"),
@@ -77,8 +81,8 @@ CASES = [
      "kolmogorov.py: error: gap = -3.0 is invalid: must be a finite number > 0"),
     ("walls_with_profile", "kolmogorov.py",
      ["--walls", "couette", "--profile", "profile.txt", "--box", "8", "16", "8"],
-     "kolmogorov.py: error: --profile is for the periodic flow: --walls drives with its own "
-     "profile (couette or channel)"),
+     "kolmogorov.py: error: --profile goes with --walls tabulated (U_x across the gap) or "
+     "without --walls (periodic), not with --walls couette"),
     # ---- output path and --resume ----
     ("out_is_directory", "shear.py", ["--n", "50", "--out", "adir"],
      "shear.py: error: --out adir is a directory: give a file name, e.g. adir/run.h5"),

@@ -137,3 +137,19 @@ def test_rods_between_walls():
     scene.add_operation(check, scenes.core.Periodic(1))
     scene.run(300)  # no blow-up, no overlaps past 0.1 a'
     assert np.all(scene.particles.wall[scene.particles.body >= 0] == 0)
+
+
+def test_tabulated_profile_between_walls():
+    # Walls at the profile's ends (here -0.05 and +0.1); U_x follows the table across the gap.
+    samples = list(np.linspace(-0.05, 0.1, 7))
+    scene, _, par = scenes.wall_scene("tabulated", phi=0.5, mu_p=0.2, box=BOX, profile=samples)
+    assert par["flow"] == "tabulated_walls" and par["walls"] == "tabulated"
+    p = scene.particles
+    np.testing.assert_array_equal(p.v[p.wall == 1, 0], -0.05)
+    np.testing.assert_array_equal(p.v[p.wall == 2, 0], 0.1)
+    y = 0.5 * (par["y_bottom"] + par["y_top"])
+    assert scene.flow.ux(y) == pytest.approx(0.025, abs=1e-12)
+    with pytest.raises(ValueError, match="profile"):
+        scenes.wall_scene("tabulated", phi=0.5, mu_p=0.2, box=BOX)
+    with pytest.raises(ValueError, match="profile is for walls = 'tabulated'"):
+        scenes.channel_scene(phi=0.5, mu_p=0.2, box=BOX, profile=samples)
