@@ -8,7 +8,7 @@ every finished run by densus.scenes.run; run it by hand for a live run (it lists
 snapshots complete at that moment) or a file of an older densus.
 
 Grids: "particles" (every sphere: points with radius, species, velocity, angular_velocity,
-stress, stress_contact; rod members included), "bodies" for rod runs (centres with
+stress, stress_contact, and wall in runs with walls; rod members included), "bodies" for rod runs (centres with
 orientation quaternion w, x, y, z and velocity), each a temporal collection whose frames
 carry the same name, and "box" (the periodic cell at its rest shape, as its 12 edges).
 """
@@ -131,7 +131,8 @@ def write_xdmf(run, out=None):
         parts = ['<?xml version="1.0" ?>', '<Xdmf Version="2.0">', '<Domain>',
                  _box(f["particles/all/box/edges"])]
         for gname, constant in (("particles/all", (("radius", "Scalar"), ("species", "Scalar"),
-                                                   ("mass", "Scalar"), ("body", "Scalar"))),
+                                                   ("mass", "Scalar"), ("body", "Scalar"),
+                                                   ("wall", "Scalar"))),
                                 ("particles/bodies", (("mass", "Scalar"),))):
             if gname not in f:
                 continue

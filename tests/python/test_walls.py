@@ -122,6 +122,8 @@ def test_couette_run_file_and_bitwise_resume(tmp_path):
         v = a["particles/all/velocity/value"][-1]
         np.testing.assert_array_equal(v[wall == 2, 0], 0.1)
         np.testing.assert_array_equal(v[wall == 1, 0], -0.1)
+    with open(ref[:-3] + ".xdmf") as f:  # ParaView colours the walls by this attribute
+        assert 'Attribute Name="wall"' in f.read()
 
 
 def test_rods_between_walls():
