@@ -203,6 +203,44 @@ struct Volumes {
   std::vector<std::size_t> members_per_body;
 };
 
+// Runs with walls: the wall particles leave the frame (the profiles are the suspension's);
+// per_particle: the binned particles are the spheres (not the rods' centres), so they go too.
+void drop_wall_particles(const std::vector<std::int32_t>& wall, bool per_particle,
+                         ParticleData& pd) {
+  auto keep = [&](std::vector<double>& v, std::size_t width) {
+    std::size_t to = 0;
+    for (std::size_t i = 0; i < wall.size(); ++i) {
+      if (wall[i] != 0) continue;
+      for (std::size_t c = 0; c < width; ++c) v[width * to + c] = v[width * i + c];
+      ++to;
+    }
+    v.resize(width * to);
+  };
+  for (auto* v : {&pd.sphere_y, &pd.sphere_r, &pd.sphere_volume}) keep(*v, 1);
+  if (!per_particle) return;
+  for (auto* v : {&pd.y, &pd.ux, &pd.uy, &pd.uz, &pd.volume}) keep(*v, 1);
+  keep(pd.stress, 9);
+}
+
+// Per bin of a run with walls: 2 = reaches outside the gap, 1 = within one large diameter
+// (2 x the largest radius) of a wall plane, 0 = the gap's interior (profiles.hpp).
+std::vector<int> wall_regions(const RunReader& run, const ProfileResult& r) {
+  const auto& prm = run.parameters();
+  const double yb = prm.number(params::find("y_bottom")), yt = prm.number(params::find("y_top"));
+  double amax = 0;
+  for (const double a : run.radius()) amax = std::max(amax, a);
+  const double w = r.geometry.ly / static_cast<double>(r.geometry.nbins);
+  std::vector<int> region(r.y.size(), 0);
+  for (std::size_t b = 0; b < r.y.size(); ++b) {
+    const double lo = r.y[b] - 0.5 * w, hi = r.y[b] + 0.5 * w;
+    if (lo < yb - 1e-9 || hi > yt + 1e-9)
+      region[b] = 2;
+    else if (lo < yb + 2 * amax || hi > yt - 2 * amax)
+      region[b] = 1;
+  }
+  return region;
+}
+
 // One snapshot as the accumulator takes it: member/free-sphere volumes (members carry an
 // equal share of their rod's union volume), the particles binned (bodies or spheres), and a
 // pressure-imposed run's snapshot scaled onto the mean height.
@@ -251,6 +289,7 @@ void frame_data(const RunReader& run, std::size_t k, ParticleMode mode,
   }
   if (pd.volume.size() != n)
     throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
+  if (run.has_walls()) drop_wall_particles(run.wall(), mode != ParticleMode::bodies, pd);
 }
 
 // The drag acts on every sphere (free or member) with its own radius; phi counts the free
@@ -259,6 +298,7 @@ double drag_length_of(const RunReader& run, const Volumes& v, double a) {
   const auto& rad = run.radius();
   double solid = 0, radii = 0;
   for (std::size_t i = 0; i < rad.size(); ++i) {
+    if (run.has_walls() && run.wall()[i] != 0) continue;  // no drag on wall particles
     radii += rad[i];
     if (run.body().empty() || run.body()[i] < 0) solid += v.sphere[i];
   }
@@ -326,6 +366,13 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
   auto result = acc.result(eta, a, opt.pressure, gd);
   result.drag_length = drag_length_of(run, v, a);
+  if (run.has_walls()) {
+    result.wall_region = wall_regions(run, result);
+    info.notes.push_back(
+        "walls: wall particles excluded; /profiles/wall_region marks the bins in a wall layer "
+        "(2) and within one large diameter of a wall plane (1); whole-box values are over the "
+        "box volume, wall layers included");
+  }
   return result;
 }
 

@@ -74,6 +74,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   const auto g = root.create_group("profiles");
   const hsize_t nb = r.geometry.nbins;
   g.write("y", r.y.data(), {nb});
+  if (!r.wall_region.empty()) g.write("wall_region", r.wall_region.data(), {nb});
   for (const auto& c : kColumns) {
     g.write(c.name, (r.*c.col).value.data(), {nb});
     g.write(std::string(c.name) + "_err", (r.*c.col).error.data(), {nb});

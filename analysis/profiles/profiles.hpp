@@ -78,6 +78,11 @@ struct ProfileResult {
   // momentum-balance length from the particles' radii and volumes (drag_length.hpp); NaN when
   // unknown (a profile file written before it was recorded)
   double drag_length = std::numeric_limits<double>::quiet_NaN();
+  // Runs with walls (docs/walls.md), per bin: 2 = the bin reaches into a wall layer (outside
+  // the gap), 1 = it lies within one large diameter of a wall plane (the layers the wall's
+  // structure orders; their stress lacks the wall particles' share of the wall pairs),
+  // 0 = the gap's interior. Empty without walls.
+  std::vector<int> wall_region;
 };
 
 class ProfileAccumulator {

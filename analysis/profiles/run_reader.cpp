@@ -161,6 +161,11 @@ RunReader::RunReader(const std::string& filename)
   if (!all.exists("radius"))
     throw InputError(where(filename) + "dataset /particles/all/radius missing");
   radius_ = all.open_dataset("radius").read_all<double>();
+  if (all.exists("wall")) {
+    wall_ = all.open_dataset("wall").read_all<std::int32_t>();
+    if (wall_.size() != radius_.size())
+      throw InputError(where(filename_) + "/particles/all/wall is not [N]");
+  }
   if (radius_.empty())
     throw InputError(where(filename) + "no particles (/particles/all/radius is empty)");
   read_series(all, edge_rows);

@@ -65,6 +65,10 @@ class RunReader {
   // Rods: body index per member sphere (-1 free sphere); empty when the file has no bodies.
   const std::vector<std::int32_t>& body() const { return body_; }
   bool has_bodies() const { return n_bodies_ > 0; }
+  // Runs with walls (docs/walls.md): 0 suspension, 1 bottom wall, 2 top wall particle; empty
+  // without walls.
+  const std::vector<std::int32_t>& wall() const { return wall_; }
+  bool has_walls() const { return !wall_.empty(); }
   std::size_t n_bodies() const { return n_bodies_; }
   // Number of complete snapshots (position, velocity and stress all present).
   std::size_t n_snapshots() const { return times_.size(); }
@@ -90,6 +94,7 @@ class RunReader {
   std::vector<double> heights_;
   std::vector<double> radius_;
   std::vector<std::int32_t> body_;
+  std::vector<std::int32_t> wall_;
   std::size_t n_bodies_ = 0;
   std::vector<double> times_;
   std::vector<std::int64_t> steps_;

@@ -15,6 +15,8 @@ from densus import scenes
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 SCRIPT = os.path.join(ROOT, "scripts", "kolmogorov.py")
+BUILD = os.environ.get("DENSUS_BUILD", os.path.join(ROOT, "build"))
+ANALYZE = os.path.join(BUILD, "analysis", "densus-analyze")
 BOX = [10.0, 20.0, 10.0]
 
 
@@ -124,6 +126,25 @@ def test_couette_run_file_and_bitwise_resume(tmp_path):
         np.testing.assert_array_equal(v[wall == 1, 0], -0.1)
     with open(ref[:-3] + ".xdmf") as f:  # ParaView colours the walls by this attribute
         assert 'Attribute Name="wall"' in f.read()
+    # Profiles of the suspension: the wall particles are left out, the bins marked.
+    prof = str(tmp_path / "prof.h5")
+    subprocess.run([ANALYZE, "profiles", ref, "-o", prof, "--t-start", "0"], check=True,
+                   capture_output=True, text=True)
+    with h5py.File(ref, "r") as a, h5py.File(prof, "r") as f:
+        yb, yt = a["parameters"].attrs["y_bottom"], a["parameters"].attrs["y_top"]
+        g = f["profiles"]
+        y, region, n, phi = (g[k][...] for k in ("y", "wall_region", "n", "phi"))
+        w = y[1] - y[0]
+        inside = (y + w / 2 <= yb) | (y - w / 2 >= yt)  # bins wholly in a wall layer
+        assert inside.sum() >= 4
+        np.testing.assert_array_equal(n[inside], 0.0)  # no wall particle is binned
+        np.testing.assert_array_equal(region[inside], 2)
+        near = (y - w / 2 >= yb) & (y + w / 2 <= yt) & \
+            ((y - w / 2 < yb + 2.8) | (y + w / 2 > yt - 2.8))
+        np.testing.assert_array_equal(region[near], 1)
+        assert np.all(region[(y - w / 2 >= yb + 2.8) & (y + w / 2 <= yt - 2.8)] == 0)
+        assert np.all(phi[region == 0] > 0.2)
+        assert any("wall particles excluded" in str(x) for x in f.attrs["notes"])
 
 
 def test_rods_between_walls():
