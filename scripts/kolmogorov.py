@@ -12,8 +12,9 @@ with a tabulated periodic U_x(y) instead (one value per line at y_k = k Ly / n).
 Walls (docs/walls.md): `--walls couette --wall-speed V` (plane Couette between rough walls at
 -V and +V), `--walls channel --u-max U` (walls at rest, drag toward the plane Poiseuille
 profile) or `--walls tabulated --profile FILE` (U_x at n equally spaced points from the bottom
-wall to the top wall, both included: the ends are the walls' velocities), with `--gap H` (Ly = H + 2 --wall-thickness) or the gap from --box LY; `--strain`
-then counts the wall shear rate x time (2 V / H, 4 U / H):
+wall to the top wall, both included: the ends are the walls' velocities), with `--gap H`
+(Ly = H + 2 --wall-thickness) or the gap from --box LY; `--strain` then counts the wall
+shear rate x time (2 V / H, 4 U / H):
     scripts/kolmogorov.py --walls channel --u-max 0.1 --phi 0.5 --box 12 30 12 --strain 2 --out runs/channel.h5
 """
 import argparse

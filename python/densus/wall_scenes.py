@@ -63,15 +63,15 @@ def _add_layer(layer, wall_thickness, ly):
 
 
 def wall_scene(walls, phi, mu_p, box, gap=None, wall_thickness=DEFAULT_WALL_THICKNESS,
-               wall_speed=None, u_max=None, profile=None, seed=1, log_term=True, k_n=K_N, k_t=K_T, h_c=H_C,
-               h_out=H_OUT, skin=SKIN, dt=None, rods=False, aspect_ratio=2.0,
+               wall_speed=None, u_max=None, profile=None, seed=1, log_term=True, k_n=K_N,
+               k_t=K_T, h_c=H_C, h_out=H_OUT, skin=SKIN, dt=None, rods=False, aspect_ratio=2.0,
                integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
                sort_every=DEFAULT_SORT_EVERY):
     """Spheres (or rods) between two rough walls: walls = "couette" (walls at -wall_speed and
     +wall_speed, linear streaming flow), "channel" (walls at rest, drag toward the plane
     Poiseuille profile of centre-line speed u_max) or "tabulated" (drag toward `profile`: U_x
-    samples at y_k = y_bottom + k gap / (n - 1), the ends being the walls' velocities). box = [Lx, Ly, Lz]; gap (optional) sets
-    Ly = gap + 2 wall_thickness. Returns (scene, pairs, parameters) as shear_scene does."""
+    samples at y_k = y_bottom + k gap / (n - 1), the ends being the walls' velocities).
+    box = [Lx, Ly, Lz]; gap (optional) sets Ly = gap + 2 wall_thickness. Returns (scene, pairs, parameters) as shear_scene does."""
     _check("walls", walls, walls in WALL_FLOWS, "one of " + ", ".join(WALL_FLOWS))
     _number("phi", phi)
     lx, ly, lz, gap = _wall_box(box, gap, wall_thickness)
