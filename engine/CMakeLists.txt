@@ -5,6 +5,8 @@ add_library(densus_engine STATIC
   core/neighbour_list.cpp
   core/scene.cpp
   core/spatial_order.cpp
+  core/walls.cpp
+  core/tabulated_wall_flow.cpp
   forces/pair_forces.cpp
   forces/pair_batch.cpp
   forces/range_split.cpp
