@@ -17,6 +17,7 @@ add_library(densus_analysis STATIC
   predict/closure_calibration.cpp predict/closure_check.cpp predict/closure_options.cpp
   predict/diagnosis.cpp predict/momentum_balance.cpp predict/nonlocal.cpp predict/pipeline.cpp
   predict/pipeline_inputs.cpp predict/predict.cpp predict/predict_bands.cpp
+  predict/wall_gap.cpp
   output/collapse_results.cpp output/figure_collapse.cpp output/figure_laws.cpp
   output/figure_parts.cpp output/figure_prediction.cpp output/figure_profiles.cpp
   output/fit_results.cpp output/plot_gnuplot.cpp output/prediction_results.cpp output/report.cpp)

@@ -37,10 +37,15 @@ std::vector<double> faces_of(const PredictInput& in) {
   const std::size_t n = in.U.size();
   if (!in.U_face.empty()) {
     if (in.U_face.size() != n) throw InputError("predict: U_face and U of different lengths");
-    return in.U_face;
+    if (!in.walls.on) return in.U_face;
+    std::vector<double> f = in.U_face;
+    f[n - 1] = in.walls.v_top;
+    return f;
   }
   std::vector<double> f(n);
   for (std::size_t l = 0; l < n; ++l) f[l] = 0.5 * (in.U[l] + in.U[(l + 1) % n]);
+  // with walls the last face is the top wall: its equation is u = V_top there
+  if (in.walls.on) f[n - 1] = in.walls.v_top;
   return f;
 }
 
@@ -67,7 +72,14 @@ bool residuals(const BalanceSystem& s, const double* x, double* R, std::vector<d
     mean_phi += phi[l] / static_cast<double>(n);
   }
   R[n] = 10 * (mean_phi - in.phi_bar);
-  R[n + 1] = cum * dy / in.a / static_cast<double>(n);  // u periodic: sum of J* dy = 0
+  if (in.walls.on) {
+    // the last face is the top wall (U_face[n-1] = V_top): no slip there, no balance across it;
+    // c is u' at the bottom wall
+    R[n - 1] = s.U_face[n - 1] * in.eta / (in.a * P) - c - (dy / in.a) * cum;
+    R[n + 1] = in.walls.v_bottom * in.eta / (in.a * P) - c;
+  } else {
+    R[n + 1] = cum * dy / in.a / static_cast<double>(n);  // u periodic: sum of J* dy = 0
+  }
   if (phi_out) *phi_out = phi;
   return ok;
 }
@@ -93,7 +105,10 @@ std::vector<double> signs_of(const PredictInput& in) {
   }
   std::vector<double> s(n);
   for (std::size_t l = 0; l < n; ++l) {
-    const double d = in.U[(l + 1) % n] - in.U[(l + n - 1) % n];
+    // with walls one-sided at the ends (no neighbour across a wall)
+    const std::size_t up = in.walls.on ? std::min(l + 1, n - 1) : (l + 1) % n;
+    const std::size_t dn = in.walls.on ? (l == 0 ? 0 : l - 1) : (l + n - 1) % n;
+    const double d = in.U[up] - in.U[dn];
     s[l] = d > 0 ? 1.0 : (d < 0 ? -1.0 : 0.0);
   }
   return s;
@@ -140,6 +155,7 @@ std::vector<double> forward_U(const std::vector<double>& phi, const std::vector<
     const double dmu = (ms[u] - ms[l]) / dy;
     U[l] = (in.a * P / in.eta) * (c + (dy / in.a) * cum - 2 * in.drag_length / (9 * phif) * dmu);
   }
+  if (in.walls.on) U[n - 1] = (in.a * P / in.eta) * (c + (dy / in.a) * cum);  // u at y1
   return U;
 }
 
@@ -203,7 +219,9 @@ bool local_balance(const BalanceSystem& sys, const PredictInput& in, std::vector
   std::vector<double> du(n);
   double dmin = std::numeric_limits<double>::infinity(), dmax = 0;
   for (std::size_t l = 0; l < n; ++l) {
-    du[l] = sys.sign[l] * (sys.U_face[l] - sys.U_face[(l + n - 1) % n]);
+    // with walls the face below bin 0 is the bottom wall, where u = V_bottom
+    const double below = in.walls.on && l == 0 ? in.walls.v_bottom : sys.U_face[(l + n - 1) % n];
+    du[l] = sys.sign[l] * (sys.U_face[l] - below);
     if (!(du[l] > 0)) return false;
     dmin = std::min(dmin, du[l]);
     dmax = std::max(dmax, du[l]);
@@ -238,7 +256,8 @@ bool local_balance(const BalanceSystem& sys, const PredictInput& in, std::vector
   mean_at(lP);
   for (std::size_t l = 0; l < n; ++l) x[l] = cl.z_of(phi[l]);
   x[n] = lP;
-  x[n + 1] = sys.U_face[n - 1] * in.eta / (in.a * std::exp(lP)) + 1;
+  x[n + 1] =
+      (in.walls.on ? in.walls.v_bottom : sys.U_face[n - 1]) * in.eta / (in.a * std::exp(lP)) + 1;
   return true;
 }
 

@@ -13,6 +13,7 @@
 #include "predict/balance_system.hpp"
 #include "predict/diagnosis.hpp"
 #include "predict/nonlocal.hpp"
+#include "predict/wall_gap.hpp"
 
 namespace densus::analysis {
 
@@ -142,9 +143,15 @@ PredictResult result_of(const BalanceSystem& sys, const PredictInput& in,
   out.sign = sys.sign;
   out.U = in.U;
   out.phi = phi;
-  for (std::size_t l = 0; l < n; ++l) out.y.push_back((static_cast<double>(l) + 0.5) * dy);
+  out.y = bin_centres(in, n);
   std::vector<double> ph;
   bin_states(sys, xs.data(), ph, out.J, out.mu, out.theta);
+  if (in.walls.on) {
+    // no telescoping across walls: the check is the drag against the wall stresses
+    add_wall_outputs(sys, in, out);
+    out.net_drag = (out.drag_per_area - out.wall_stress_bottom - out.wall_stress_top) / out.P;
+    return out;
+  }
   // net drag (dimensionless) = sum_faces phi_f (U'_f - u'_f) = -(2 l_d/9) sum dmu*/dy, which
   // telescopes to zero on the periodic grid: a consistency check
   double drag = 0;
@@ -160,8 +167,12 @@ PredictResult result_of(const BalanceSystem& sys, const PredictInput& in,
 
 }  // namespace
 
-PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
+PredictResult predict_profiles(const PredictInput& given, const Closure& cl) {
+  const PredictInput in = solver_input(given);
   const std::size_t n = in.U.size();
+  if (in.walls.on)
+    require(in.xi == 0, "--xi (cooperativity length)", in.xi,
+            "0 with walls (the nonlocal kernel is periodic)");
   require_solvable(in, cl);
   require(in.ly > 0, "Ly", in.ly, "> 0");
   require(in.xi >= 0 && in.xi <= in.ly, "--xi (cooperativity length)", in.xi, "0 <= xi <= Ly");
@@ -197,6 +208,10 @@ PredictResult predict_profiles(const PredictInput& in, const Closure& cl) {
 
 LorentzianResult lorentzian_fit(const PredictInput& in, const Closure& cl) {
   const std::size_t n = in.U.size();
+  if (in.walls.on)
+    throw InputError(
+        "predict --start lorentzian: the bumps are periodic; not for a wall-bounded "
+        "gap (use --start uniform)");
   require_solvable(in, cl);
   BalanceSystem sys{&in, &cl, signs_of(in), faces_of(in), n};
   const double dy = in.ly / static_cast<double>(n);
