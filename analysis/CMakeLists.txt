@@ -17,10 +17,11 @@ add_library(densus_analysis STATIC
   predict/closure_calibration.cpp predict/closure_check.cpp predict/closure_options.cpp
   predict/diagnosis.cpp predict/momentum_balance.cpp predict/nonlocal.cpp predict/pipeline.cpp
   predict/pipeline_inputs.cpp predict/predict.cpp predict/predict_bands.cpp
-  predict/wall_gap.cpp
+  predict/pipeline_walls.cpp predict/wall_gap.cpp
   output/collapse_results.cpp output/figure_collapse.cpp output/figure_laws.cpp
   output/figure_parts.cpp output/figure_prediction.cpp output/figure_profiles.cpp
-  output/fit_results.cpp output/plot_gnuplot.cpp output/prediction_results.cpp output/report.cpp)
+  output/fit_results.cpp output/plot_gnuplot.cpp output/prediction_results.cpp
+  output/prediction_walls.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(densus_analysis PUBLIC densus_h5 densus_params Eigen3::Eigen GSL::gsl

@@ -168,6 +168,28 @@ void setup_predict(CLI::App& app) {
   sub->add_option("--xi-fit", opt.xi_fit,
                   "fit xi on these inhomogeneous profiles (the training runs) instead of --xi")
       ->excludes("--xi");
+  sub->add_option("--walls", opt.walls,
+                  "wall-bounded gap: the wall planes Y0 Y1 (default: from the run file of "
+                  "--measured when it is wall-bounded, its y_bottom, y_top)")
+      ->expected(2);
+  sub->add_option("--wall-velocity", opt.wall_velocity,
+                  "the walls' velocities VB VT along x (default: the run's, -+wall_speed for "
+                  "couette, 0 0 for channel)")
+      ->expected(2);
+  sub->add_option("--wall-flow", opt.wall_flow,
+                  "imposed flow between the walls: couette (U linear between VB and VT) or "
+                  "channel (U = 4 u_max s (1 - s)); default: the run's; --table for any U(y)")
+      ->check(CLI::IsMember({"couette", "channel"}));
+  sub->add_option("--u-max", opt.u_max, "channel: centre-line speed of U (default: the run's)");
+  sub->add_option("--no-slip-offset", opt.no_slip_offset,
+                  "walls: no slip (u = the wall's velocity) this far into the gap from each wall "
+                  "plane, e.g. a wall particle's radius for the wall layer's surface (default 0: "
+                  "at the wall planes)")
+      ->check(number_in(0, 1e6, false, false, "0 <= offset <= 1e6 (units of a)"));
+  sub->add_option("--near-wall-width", opt.near_wall_width,
+                  "walls: bins whose centres lie within this of a wall plane are left out of the "
+                  "second set of RMS errors (default 2.8: one large diameter)")
+      ->check(number_in(0, 1e6, false, false, "0 <= width <= 1e6 (units of a)"));
   sub->add_flag("--allow-unconstrained", args->allow_unconstrained,
                 "predict even when master-curve parameters are not constrained by the data");
   densus::cli::add_output_option(sub, args->output, "output prefix (default: prediction)");

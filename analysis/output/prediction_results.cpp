@@ -10,6 +10,7 @@
 #include "core/text_io.hpp"
 #include "h5/h5.hpp"
 #include "output/fit_results.hpp"
+#include "output/prediction_walls.hpp"
 
 namespace densus::analysis {
 
@@ -124,6 +125,7 @@ void write_prediction_h5(const std::string& filename, const PredictionOutput& p)
   if (!p.calibrated_laws.empty()) write_laws_group(root, "calibrated_laws", p.calibrated_laws);
   root.set_attr("has_measured", p.has_measured);
   if (p.has_measured) write_measured(root, p);
+  write_walls_h5(root, p);
 }
 
 namespace {
@@ -232,6 +234,7 @@ PredictionOutput read_without_laws(const std::string& filename) {
   if (root.has_attr("xi_source")) p.xi_source = root.attr_string("xi_source");
   p.has_measured = root.attr_int("has_measured") != 0;
   if (p.has_measured) read_measured(root, p);
+  read_walls_h5(root, p);
   return p;
 }
 }  // namespace
@@ -334,6 +337,7 @@ std::string prediction_text(const PredictionOutput& p) {
         << inside(b.theta_lo, b.theta_hi, p.m_theta, p.m_theta_err) << "; P "
         << (p.measured_P >= b.P_lo && p.measured_P <= b.P_hi ? "inside" : "outside") << "\n";
   }
+  s << walls_text(p);
   return s.str();
 }
 
@@ -341,15 +345,18 @@ std::string write_prediction_files(const std::string& prefix, const PredictionOu
   write_prediction_h5(prefix + ".h5", p);
   const auto& r = p.result;
   const auto& bd = p.bands;
-  if (bd.n_ok >= 2)
-    write_csv(prefix + ".csv",
-              {"y", "U", "phi", "J", "mu", "Theta_s", "phi_lo", "phi_hi", "J_lo", "J_hi", "mu_lo",
-               "mu_hi", "Theta_s_lo", "Theta_s_hi"},
-              {r.y, r.U, r.phi, r.J, r.mu, r.theta, bd.phi_lo, bd.phi_hi, bd.J_lo, bd.J_hi,
-               bd.mu_lo, bd.mu_hi, bd.theta_lo, bd.theta_hi});
-  else
-    write_csv(prefix + ".csv", {"y", "U", "phi", "J", "mu", "Theta_s"},
-              {r.y, r.U, r.phi, r.J, r.mu, r.theta});
+  std::vector<std::string> names = {"y", "U", "phi", "J", "mu", "Theta_s"};
+  std::vector<std::vector<double>> cols = {r.y, r.U, r.phi, r.J, r.mu, r.theta};
+  if (bd.n_ok >= 2) {
+    for (const char* c :
+         {"phi_lo", "phi_hi", "J_lo", "J_hi", "mu_lo", "mu_hi", "Theta_s_lo", "Theta_s_hi"})
+      names.push_back(c);
+    for (const auto* v : {&bd.phi_lo, &bd.phi_hi, &bd.J_lo, &bd.J_hi, &bd.mu_lo, &bd.mu_hi,
+                          &bd.theta_lo, &bd.theta_hi})
+      cols.push_back(*v);
+  }
+  add_wall_columns(p, names, cols);
+  write_csv(prefix + ".csv", names, cols);
   write_interval_check_csv(prefix + "_closure_check.csv", p.closure_check);
   const auto text = prediction_text(p) + interval_check_text(p.closure_check);
   write_text(prefix + ".txt", text);

@@ -254,7 +254,12 @@ PredictionOutput run_prediction(const PredictRelations& rel, const PredictOption
   Attempt at = solve(rel, o, r);
   record_solution(rel, at, r);
   add_bands(rel, o, r, at);
-  if (!o.measured.empty()) compare_with_measured(o, r);
+  if (!o.measured.empty()) {
+    if (r.out.walls.on)
+      compare_with_measured_walls(o, r);
+    else
+      compare_with_measured(o, r);
+  }
   r.out.closure_check = at.check;
   if (at.calibrated) r.out.calibration_weights = o.calibration_weights;
   if (at.calibrated) r.out.calibrated_laws = at.cal.laws;  // parameters with their errors

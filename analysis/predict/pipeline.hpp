@@ -30,6 +30,14 @@ struct PredictOptions {
   std::string calibration_weights = calibration_weighting_name(kDefaultCalibrationWeighting);
   double xi = 0;                    // cooperativity length of the nonlocal Theta_s (0: local)
   std::vector<std::string> xi_fit;  // training IH profiles: xi fitted on them instead
+  // wall-bounded gap (pipeline_walls.cpp): the wall planes and velocities (empty: from the
+  // measured run's /parameters when it has walls, else periodic), the flow kind (couette,
+  // channel; --table for a tabulated U), the channel's centre-line speed, where no slip holds
+  // (this far into the gap from each wall plane) and the near-wall band left out of the
+  // second set of RMS errors
+  std::vector<double> walls, wall_velocity;
+  std::string wall_flow;
+  double u_max = std::nan(""), no_slip_offset = 0, near_wall_width = 2.8;
 };
 
 // The master curves of the chosen weights and what the closure needs of the collapse.

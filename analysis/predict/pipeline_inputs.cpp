@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -59,6 +60,16 @@ void read_measured(const PredictOptions& o, PredictionRun& r) {
                      " is a homogeneous run; predict needs an "
                      "inhomogeneous profile");
   if (!std::isfinite(r.ly)) r.ly = r.meas.geometry.ly;
+  if (wall_geometry(o, &minfo, r)) {
+    // the bins across the gap as wide as the measured ones (the comparison interpolates)
+    const double gap = r.out.walls.y_top - r.out.walls.y_bottom - 2 * o.no_slip_offset;
+    if (r.nb == 0)
+      r.nb = static_cast<std::size_t>(std::max(1.0, std::round(gap / r.meas.geometry.width())));
+    if (!std::isfinite(r.phi_bar)) r.phi_bar = r.meas.box.phi;
+    r.in.eta = r.meas.eta;
+    r.in.a = r.meas.a;
+    return;
+  }
   if (r.nb == 0) r.nb = r.meas.geometry.nbins;
   if (r.meas.geometry.nbins % r.nb != 0)
     throw InputError("--nbins " + std::to_string(r.nb) + " does not divide the " +
@@ -156,7 +167,10 @@ PredictionRun prepare_inputs(const PredictRelations& rel, const PredictOptions& 
   r.kappa = o.kappa;
   r.phi_bar = o.phi_bar;
   r.nb = o.nbins;
-  if (!o.measured.empty()) read_measured(o, r);
+  if (!o.measured.empty())
+    read_measured(o, r);
+  else
+    wall_geometry(o, nullptr, r);
   choose_drag_length(rel, o, r);
   if (r.nb == 0) r.nb = 100;
   if (!std::isfinite(r.phi_bar))
@@ -164,7 +178,9 @@ PredictionRun prepare_inputs(const PredictRelations& rel, const PredictOptions& 
   require(r.nb >= 4 && r.nb <= 100000, "--nbins", static_cast<double>(r.nb),
           "4 <= nbins <= 100000");
   r.in.phi_bar = r.phi_bar;
-  if (!o.table.empty())
+  if (r.out.walls.on)
+    wall_flow(o, r);
+  else if (!o.table.empty())
     tabulated_flow(o, r);
   else
     sinusoidal_flow(r);

@@ -22,6 +22,16 @@ struct PredictionRun {
   bool quiet = false;
 };
 
+// Step 1 with walls (pipeline_walls.cpp): the gap's geometry from the options, else from the
+// run file of --measured when its /parameters has walls; true when wall-bounded. Fills
+// r.out.walls' geometry, r.ly (box) and, from the run, r.phi_bar (its phi_gap) if unset.
+bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, PredictionRun& r);
+// The bins across the gap and U, the walls' velocities and U at the no-slip planes into r.in.
+void wall_flow(const PredictOptions& o, PredictionRun& r);
+// Step 4 with walls: the measured profile interpolated at the predicted bins, the RMS errors
+// over all bins and without the near-wall ones.
+void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r);
+
 // Step 1: what the balance is solved for (bins, phi_bar, l_d, U) and what it is compared with.
 PredictionRun prepare_inputs(const PredictRelations& rel, const PredictOptions& o, bool quiet);
 

@@ -92,19 +92,37 @@ double quantile(std::vector<double> v, double q) {
 }
 // The profiles of the replicas or draws that solved, bin by bin, and the 16/84 % quantiles.
 struct BandSamples {
-  explicit BandSamples(std::size_t bins) : phi(bins), J(bins), mu(bins), th(bins) {}
-  std::vector<std::vector<double>> phi, J, mu, th;
-  std::vector<double> P;
+  explicit BandSamples(std::size_t bins) : phi(bins), J(bins), mu(bins), th(bins), u(bins) {}
+  std::vector<std::vector<double>> phi, J, mu, th, u;
+  std::vector<double> P, tau_bottom, tau_top;  // the wall stresses: walls only
   void add(const PredictResult& r) {
     for (std::size_t l = 0; l < phi.size(); ++l) {
       phi[l].push_back(r.phi[l]);
       J[l].push_back(r.J[l]);
       mu[l].push_back(r.mu[l]);
       th[l].push_back(r.theta[l]);
+      if (!r.u.empty()) u[l].push_back(r.u[l]);
     }
     P.push_back(r.P);
+    if (!r.u.empty()) {
+      tau_bottom.push_back(r.wall_stress_bottom);
+      tau_top.push_back(r.wall_stress_top);
+    }
   }
 };
+
+// The walls' quantities (u, the wall stresses) where the samples have them.
+void summarise_walls(PredictBands& b, const BandSamples& s) {
+  if (s.tau_bottom.size() < 2) return;
+  for (const auto& ul : s.u) {
+    b.u_lo.push_back(quantile(ul, 0.16));
+    b.u_hi.push_back(quantile(ul, 0.84));
+  }
+  b.tau_bottom_lo = quantile(s.tau_bottom, 0.16);
+  b.tau_bottom_hi = quantile(s.tau_bottom, 0.84);
+  b.tau_top_lo = quantile(s.tau_top, 0.16);
+  b.tau_top_hi = quantile(s.tau_top, 0.84);
+}
 
 void summarise(PredictBands& b, const BandSamples& s, std::size_t fit_fail, std::size_t solve_fail,
                const std::string& last) {
@@ -126,6 +144,7 @@ void summarise(PredictBands& b, const BandSamples& s, std::size_t fit_fail, std:
   }
   b.P_lo = quantile(s.P, 0.16);
   b.P_hi = quantile(s.P, 0.84);
+  summarise_walls(b, s);
 }
 }  // namespace
 

@@ -13,6 +13,7 @@
 // kPressureFactor of the measured P when one is given.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,10 @@ struct PredictBands {
   std::size_t n_requested = 0, n_ok = 0;
   std::vector<double> phi_lo, phi_hi, J_lo, J_hi, mu_lo, mu_hi, theta_lo, theta_hi;
   double P_lo = 0, P_hi = 0;
+  // walls only (empty, NaN without): the particle velocity and the wall stresses
+  std::vector<double> u_lo, u_hi;
+  double tau_bottom_lo = std::nan(""), tau_bottom_hi = std::nan("");
+  double tau_top_lo = std::nan(""), tau_top_hi = std::nan("");
   std::string note;  // why replicas failed, if any did
   std::string method = "bootstrap replicas of the relations";
   bool with_scatter = false;  // the closure's scatter included (prediction_bands_cov)

@@ -12,6 +12,18 @@
 
 namespace densus::analysis {
 
+struct WallReport {
+  bool on = false;
+  std::string flow, source;  // couette, channel or tabulated; where the geometry came from
+  double y_bottom = 0, y_top = 0, no_slip_offset = 0, near_wall_width = 0;
+  double v_bottom = 0, v_top = 0, u_max = std::nan("");
+  std::vector<double> m_u, m_u_err;  // measured u_x at the predicted bins
+  std::vector<double> near_wall;     // 1 for a bin within near_wall_width of a wall plane, else 0
+  double rms_phi = std::nan(""), rms_J = rms_phi, rms_mu = rms_phi, rms_theta = rms_phi;
+  double rms_abs_phi = rms_phi, rms_abs_u = rms_phi, rms_abs_u_all = rms_phi;
+  std::size_t n_core = 0;  // bins away from the walls
+};
+
 struct PredictionOutput {
   PredictResult result;
   std::string closure, relations_source, weights, flow;
@@ -44,6 +56,10 @@ struct PredictionOutput {
   // and where xi came from (--xi, or the fit on the training runs with its error)
   double xi = 0;
   std::string xi_source;
+  // wall-bounded gap (off: periodic): the walls and where their velocities hold, the
+  // measured particle velocity, the bins within near_wall_width of a wall plane, and the RMS
+  // errors without them (the ones above are over all bins)
+  WallReport walls;
 };
 
 }  // namespace densus::analysis

@@ -1,0 +1,235 @@
+// The wall-bounded steps of the prediction (pipeline_steps.hpp): where the walls are and how
+// fast they move, the imposed flow across the gap, and the comparison with the measured
+// profile with the near-wall bins kept apart.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/text_io.hpp"
+#include "h5/h5.hpp"
+#include "predict/pipeline_steps.hpp"
+
+namespace densus::analysis {
+
+namespace {
+
+// Flows of a wall-bounded run as its /parameters@flow names them.
+bool wall_bounded_flow(const std::string& flow) {
+  return flow == "couette" || flow == "channel" || flow == "tabulated_walls";
+}
+
+double number_attr(const h5::Group& g, const char* name, const std::string& file) {
+  if (!g.has_attr(name))
+    throw InputError(file + ": /parameters@" + name +
+                     " missing (a wall-bounded run records it); give --walls Y0 Y1 "
+                     "--wall-velocity VB VT and --wall-flow");
+  return g.attr_double(name);
+}
+
+// The geometry the run records: wall planes, flow kind, wall speeds, phi of the gap.
+void from_run_file(const std::string& run, WallReport& w, PredictionRun& r) {
+  if (!std::filesystem::exists(run))
+    throw InputError("the measured profile is of a wall-bounded run whose run file " + run +
+                     " cannot be read: give --walls Y0 Y1 --wall-velocity VB VT and --wall-flow");
+  h5::File f(run, h5::File::Mode::read);
+  const auto g = f.root().open_group("parameters");
+  w.source = run + " /parameters";
+  w.flow = g.has_attr("walls") ? g.attr_string("walls") : "";
+  w.y_bottom = number_attr(g, "y_bottom", run);
+  w.y_top = number_attr(g, "y_top", run);
+  if (w.flow == "couette") {
+    const double V = number_attr(g, "wall_speed", run);
+    w.v_bottom = -V;
+    w.v_top = V;
+  } else if (w.flow == "channel") {
+    w.u_max = number_attr(g, "u_max", run);
+  }
+  if (!std::isfinite(r.phi_bar) && g.has_attr("phi_gap")) r.phi_bar = g.attr_double("phi_gap");
+}
+
+// Linear interpolation of v(x) at t, x ascending; the end values outside.
+double interp(const std::vector<double>& x, const std::vector<double>& v, double t) {
+  if (x.empty()) return std::nan("");
+  if (t <= x.front()) return v.front();
+  if (t >= x.back()) return v.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin());
+  const double s = (t - x[hi - 1]) / (x[hi] - x[hi - 1]);
+  return v[hi - 1] + s * (v[hi] - v[hi - 1]);
+}
+
+std::vector<double> at_bins(const std::vector<double>& my, const std::vector<double>& v,
+                            const std::vector<double>& y) {
+  std::vector<double> out;
+  for (double t : y) out.push_back(interp(my, v, t));
+  return out;
+}
+
+// U(y) of the flow kind, s the position across the wall planes.
+double imposed_U(const PredictOptions& o, const WallReport& w, const std::vector<double>& ty,
+                 const std::vector<double>& tu, double y) {
+  const double s = (y - w.y_bottom) / (w.y_top - w.y_bottom);
+  if (!o.table.empty()) return interp(ty, tu, y);
+  if (w.flow == "channel") return 4 * w.u_max * s * (1 - s);
+  return w.v_bottom + (w.v_top - w.v_bottom) * s;
+}
+
+void read_table(const std::string& file, std::vector<double>& ty, std::vector<double>& tu) {
+  const auto t = read_csv(file);
+  const int cy = t.column("y"), cu = t.column("U");
+  if (cy < 0 || cu < 0) throw InputError(file + ": needs columns y and U");
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    ty.push_back(t.number(k, cy));
+    tu.push_back(t.number(k, cu));
+    if (k > 0 && !(ty[k] > ty[k - 1])) throw InputError(file + ": y must increase strictly");
+  }
+  if (ty.size() < 2) throw InputError(file + ": needs at least 2 rows");
+}
+
+double rms_abs(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) {
+      s += (a[i] - b[i]) * (a[i] - b[i]);
+      ++n;
+    }
+  return n ? std::sqrt(s / static_cast<double>(n)) : std::nan("");
+}
+
+// v with the near-wall bins set to NaN (left out by the RMS errors).
+std::vector<double> core_of(const std::vector<double>& v, const std::vector<double>& near) {
+  std::vector<double> out = v;
+  for (std::size_t l = 0; l < out.size() && l < near.size(); ++l)
+    if (near[l] != 0) out[l] = std::nan("");
+  return out;
+}
+
+}  // namespace
+
+bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, PredictionRun& r) {
+  WallReport& w = r.out.walls;
+  if (!o.walls.empty()) {
+    w.y_bottom = o.walls.at(0);
+    w.y_top = o.walls.at(1);
+    w.source = "--walls";
+    w.flow = !o.table.empty() ? "tabulated" : o.wall_flow;
+    if (w.flow.empty())
+      throw InputError("--walls needs --wall-flow couette|channel (or --table U.csv)");
+  } else if (measured && wall_bounded_flow(measured->flow)) {
+    from_run_file(measured->source, w, r);
+    if (!o.table.empty() || measured->flow == "tabulated_walls") w.flow = "tabulated";
+  } else {
+    return false;
+  }
+  w.on = true;
+  if (!o.wall_flow.empty() && o.table.empty()) w.flow = o.wall_flow;
+  if (std::isfinite(o.u_max)) w.u_max = o.u_max;
+  if (!o.wall_velocity.empty()) {
+    w.v_bottom = o.wall_velocity.at(0);
+    w.v_top = o.wall_velocity.at(1);
+  } else if (w.flow == "couette" && w.source == "--walls") {
+    throw InputError("--walls with --wall-flow couette needs --wall-velocity VB VT");
+  }
+  if (w.flow == "tabulated" && o.table.empty())
+    throw InputError("a tabulated flow between walls needs --table U.csv (columns y, U)");
+  if (w.flow == "channel") {
+    require(std::isfinite(w.u_max) && w.u_max != 0, "--u-max (channel centre-line speed)", w.u_max,
+            "finite and non-zero");
+    if (o.wall_velocity.empty()) w.v_bottom = w.v_top = 0;
+  }
+  if (!std::isfinite(r.ly)) throw InputError("--walls needs --Ly (the box height) or --measured");
+  require(o.no_slip_offset >= 0, "--no-slip-offset", o.no_slip_offset,
+          ">= 0 (distance into the gap from each wall plane)");
+  require(o.near_wall_width >= 0, "--near-wall-width", o.near_wall_width, ">= 0");
+  w.no_slip_offset = o.no_slip_offset;
+  w.near_wall_width = o.near_wall_width;
+  return true;
+}
+
+void wall_flow(const PredictOptions& o, PredictionRun& r) {
+  const WallReport& w = r.out.walls;
+  const double y0 = w.y_bottom + w.no_slip_offset, y1 = w.y_top - w.no_slip_offset;
+  require(y1 > y0, "--no-slip-offset", w.no_slip_offset,
+          "< half the gap between the wall planes, " + format_number(w.y_bottom) + " and " +
+              format_number(w.y_top));
+  std::vector<double> ty, tu;
+  if (!o.table.empty()) read_table(o.table, ty, tu);
+  const double dy = (y1 - y0) / static_cast<double>(r.nb);
+  for (std::size_t l = 0; l < r.nb; ++l) {
+    const double yc = y0 + (static_cast<double>(l) + 0.5) * dy;
+    r.in.U.push_back(imposed_U(o, w, ty, tu, yc));
+    // the last face is the top wall: the solver puts V_top there
+    r.in.U_face.push_back(
+        l + 1 < r.nb ? imposed_U(o, w, ty, tu, y0 + (static_cast<double>(l) + 1) * dy) : w.v_top);
+    if (w.flow == "couette") r.in.sign.push_back(w.v_top > w.v_bottom ? 1.0 : -1.0);
+    if (w.flow == "channel") {
+      const double s = (yc - w.y_bottom) / (w.y_top - w.y_bottom);
+      r.in.sign.push_back((s < 0.5 ? 1.0 : (s > 0.5 ? -1.0 : 0.0)) * (w.u_max > 0 ? 1 : -1));
+    }
+  }
+  r.in.walls = {
+      true, y0, y1, w.v_bottom, w.v_top, imposed_U(o, w, ty, tu, y0), imposed_U(o, w, ty, tu, y1)};
+  r.out.flow = w.flow;
+}
+
+void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
+  auto& out = r.out;
+  auto& w = out.walls;
+  const auto& meas = r.meas;
+  const auto& y = out.result.y;
+  out.has_measured = true;
+  out.measured_source = o.measured;
+  out.notes.push_back("compared with the measured profile interpolated linearly at the " +
+                      std::to_string(y.size()) + " bins across the gap");
+  const Column& phi = o.phi == "overlap" ? meas.phi_overlap : meas.phi;
+  std::vector<double> mu_abs = meas.mu.value;
+  for (double& m : mu_abs) m = std::abs(m);
+  out.m_y = y;
+  out.m_phi = at_bins(meas.y, phi.value, y);
+  out.m_phi_err = at_bins(meas.y, phi.error, y);
+  out.m_J = at_bins(meas.y, meas.J.value, y);
+  out.m_J_err = at_bins(meas.y, meas.J.error, y);
+  out.m_mu = at_bins(meas.y, mu_abs, y);
+  out.m_mu_err = at_bins(meas.y, meas.mu.error, y);
+  out.m_theta = at_bins(meas.y, meas.theta.value, y);
+  out.m_theta_err = at_bins(meas.y, meas.theta.error, y);
+  w.m_u = at_bins(meas.y, meas.ux.value, y);
+  w.m_u_err = at_bins(meas.y, meas.ux.error, y);
+  w.near_wall.clear();
+  w.n_core = 0;
+  for (double t : y) {
+    const bool near = t - w.y_bottom < w.near_wall_width || w.y_top - t < w.near_wall_width;
+    w.near_wall.push_back(near ? 1.0 : 0.0);
+    if (!near) ++w.n_core;
+  }
+  const auto& p = out.result;
+  out.rms_phi = rms_relative_error(p.phi, out.m_phi);
+  out.rms_abs_phi = rms_abs(p.phi, out.m_phi);
+  out.rms_J = rms_relative_error(p.J, out.m_J);
+  out.rms_mu = rms_relative_error(p.mu, out.m_mu);
+  out.rms_theta = rms_relative_error(p.theta, out.m_theta);
+  w.rms_abs_u_all = rms_abs(p.u, w.m_u);
+  const auto& nw = w.near_wall;
+  w.rms_phi = rms_relative_error(core_of(p.phi, nw), out.m_phi);
+  w.rms_abs_phi = rms_abs(core_of(p.phi, nw), out.m_phi);
+  w.rms_J = rms_relative_error(core_of(p.J, nw), out.m_J);
+  w.rms_mu = rms_relative_error(core_of(p.mu, nw), out.m_mu);
+  w.rms_theta = rms_relative_error(core_of(p.theta, nw), out.m_theta);
+  w.rms_abs_u = rms_abs(core_of(p.u, nw), w.m_u);
+  // the whole-box P holds the wall pairs and the wall layers' volume: the gap's local P
+  // away from the walls instead
+  double sP = 0;
+  std::size_t nP = 0;
+  for (std::size_t k = 0; k < meas.y.size() && k < meas.P_local.value.size(); ++k) {
+    const double t = meas.y[k], v = meas.P_local.value[k];
+    if (t - w.y_bottom >= w.near_wall_width && w.y_top - t >= w.near_wall_width &&
+        std::isfinite(v)) {
+      sP += v;
+      ++nP;
+    }
+  }
+  out.measured_P = nP ? sP / static_cast<double>(nP) : meas.box.P;
+}
+
+}  // namespace densus::analysis
