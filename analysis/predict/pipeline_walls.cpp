@@ -139,6 +139,8 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
     if (o.wall_velocity.empty()) w.v_bottom = w.v_top = 0;
   }
   if (!std::isfinite(r.ly)) throw InputError("--walls needs --Ly (the box height) or --measured");
+  require(w.y_top > w.y_bottom, "--walls Y1 (top wall plane)", w.y_top,
+          "> Y0 = " + format_number(w.y_bottom) + " (the bottom wall plane)");
   require(o.no_slip_offset >= 0, "--no-slip-offset", o.no_slip_offset,
           ">= 0 (distance into the gap from each wall plane)");
   require(o.near_wall_width >= 0, "--near-wall-width", o.near_wall_width, ">= 0");
