@@ -8,6 +8,40 @@ namespace densus::analysis {
 
 using namespace figure_parts;
 
+namespace {
+// A wall-bounded prediction: the velocity panel, and in every panel the wall planes and the
+// edges of the near-wall layers (dashed guides), the errors without those layers ("away") in
+// the titles after those over all bins.
+void add_walls(Figure& f, const PredictionOutput& pr, bool bands) {
+  const auto& w = pr.walls;
+  const auto& r = pr.result;
+  Panel u;
+  u.title = "(e) u_x";
+  if (pr.has_measured) u.title += " (RMS error " + fmt(w.rms_abs_u_all, 2) + ")";
+  u.xlabel = "y / a";
+  u.ylabel = "u_x";
+  if (pr.has_measured)
+    u.series.push_back(series("simulation", pr.m_y, w.m_u, SeriesStyle::measured, 0, w.m_u_err));
+  u.series.push_back(series("prediction", r.y, r.u, SeriesStyle::prediction));
+  u.series.push_back(series("U (imposed)", r.y, r.U, SeriesStyle::line, 1));
+  if (bands && pr.bands.u_lo.size() == r.y.size()) {
+    u.series.push_back(series("68 % band", r.y, pr.bands.u_lo, SeriesStyle::band));
+    u.series.push_back(series("", r.y, pr.bands.u_hi, SeriesStyle::band));
+  }
+  f.panels.push_back(u);
+  // guides: the wall planes and the inner edges of the near-wall layers (errors "away" from
+  // the walls leave those layers out)
+  const double away[4] = {w.y_bottom, w.y_bottom + w.near_wall_width, w.y_top - w.near_wall_width,
+                          w.y_top};
+  for (auto& p : f.panels) p.vlines.assign(away, away + 4);
+  if (!pr.has_measured) return;
+  const std::string core[4] = {fmt(w.rms_abs_phi, 3), fmt(w.rms_J, 2), fmt(w.rms_mu, 2),
+                               fmt(w.rms_theta, 2)};
+  for (int k = 0; k < 4; ++k) f.panels[static_cast<std::size_t>(k)].title += "; away " + core[k];
+  f.panels.back().title += "; away " + fmt(w.rms_abs_u, 2);
+}
+}  // namespace
+
 Figure figure_prediction(const PredictionOutput& pr) {
   Figure f;
   f.columns = 2;
@@ -54,6 +88,7 @@ Figure figure_prediction(const PredictionOutput& pr) {
       panel("(c) μ", "|μ|", r.mu, pr.m_mu, pr.m_mu_err, false, rel(pr.rms_mu), bd.mu_lo, bd.mu_hi));
   f.panels.push_back(panel("(d) Θ_s", "Θ_s", r.theta, pr.m_theta, pr.m_theta_err, true,
                            rel(pr.rms_theta), bd.theta_lo, bd.theta_hi));
+  if (pr.walls.on) add_walls(f, pr, bands);
   return f;
 }
 

@@ -1,5 +1,6 @@
 #include "output/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -103,6 +104,30 @@ void collapse_section(std::ostringstream& s, const ReportInputs& in, const std::
   s << figure(figure_collapse(c, true), dir, "collapse_optimum");
 }
 
+// The wall-bounded predictions: their errors without the near-wall bins beside those over
+// all bins, and the predicted wall stresses.
+void walls_table(std::ostringstream& s, const std::vector<PredictionOutput>& ps) {
+  if (std::none_of(ps.begin(), ps.end(), [](const auto& p) { return p.walls.on; })) return;
+  s << "Wall-bounded runs: the same errors over all bins and without the bins within the "
+       "near-wall width of a wall plane (all / away from the walls), and the predicted shear "
+       "stresses on the walls.\n\n"
+       "| run | flow | near-wall width | bins away | phi (abs.) | J | mu | Theta_s | "
+       "tau bottom | tau top |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& p : ps) {
+    if (!p.walls.on) continue;
+    const auto& w = p.walls;
+    auto pair = [&](double all, double core) {
+      return p.has_measured ? num(all) + " / " + num(core) : std::string();
+    };
+    s << "| " << (p.has_measured ? p.measured_source : std::string("(none)")) << " | " << p.flow
+      << " | " << num(w.near_wall_width) << " | " << w.n_core << " of " << p.result.y.size()
+      << " | " << pair(p.rms_abs_phi, w.rms_abs_phi) << " | " << pair(p.rms_J, w.rms_J) << " | "
+      << pair(p.rms_mu, w.rms_mu) << " | " << pair(p.rms_theta, w.rms_theta) << " | "
+      << num(p.result.wall_stress_bottom) << " | " << num(p.result.wall_stress_top) << " |\n";
+  }
+  s << "\n";
+}
+
 // Section 4: the predictions' errors in one table, then each one's text and figure.
 void predictions_section(std::ostringstream& s, const ReportInputs& in, const std::string& dir) {
   s << "## 4. Predictions from the imposed flow\n\n"
@@ -123,6 +148,7 @@ void predictions_section(std::ostringstream& s, const ReportInputs& in, const st
       s << " | | | |\n";
   }
   s << "\n";
+  walls_table(s, ps);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     s << "```\n" << prediction_text(ps[i]) << "```\n\n";
     s << figure(figure_prediction(ps[i]), dir,

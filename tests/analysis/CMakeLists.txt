@@ -104,6 +104,15 @@ cli_result_test(predict_bad_phi "phi_bar = 0.7 is out of range" predict --relati
   ${CLI_DIR}/collapse.h5 --kappa 0.05 --Ly 100 --phi-bar 0.7)
 cli_result_test(predict_wrong_file "is not a collapse result" predict --relations
   ${CLI_DIR}/fit.h5 --kappa 0.05 --Ly 100 --phi-bar 0.58)
+# wall-bounded gaps: plane Couette solves to the uniform state (max |residual| at rounding);
+# a gap outside the box is refused naming the option
+cli_result_test(predict_couette_walls "prediction: couette flow.*wall shear stresses" predict
+  --relations ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05
+  0.05 --Ly 40 --phi-bar 0.58 --nbins 32 --closure f1a --calibration-weights bins --bands 0
+  -o ${CLI_DIR}/prediction_couette)
+cli_result_test(predict_walls_outside_box "--walls Y1 \\(top of the gap\\) = 50 is out of range"
+  predict --relations ${CLI_DIR}/collapse.h5 --walls 4 50 --wall-flow couette --wall-velocity
+  -0.05 0.05 --Ly 40 --phi-bar 0.58)
 cli_result_test(plot_collapse "wrote .*collapse_fig.svg" plot collapse ${CLI_DIR}/collapse.h5
   -o ${CLI_DIR}/collapse_fig)
 cli_result_test(report "wrote .*report.md" report --fit ${CLI_DIR}/fit.h5 --collapse

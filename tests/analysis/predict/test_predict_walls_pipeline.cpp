@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "h5/h5.hpp"
+#include "output/figures.hpp"
 #include "output/prediction_results.hpp"
 #include "predict/pipeline.hpp"
 #include "profiles/profile_io.hpp"
@@ -146,6 +147,11 @@ TEST(PredictWallsPipeline, GeometryFromTheRunAndRmsWithoutTheNearWallBins) {
   EXPECT_DOUBLE_EQ(back.result.wall_stress_top, r.wall_stress_top);
   EXPECT_EQ(back.result.u, r.u);
   EXPECT_EQ(back.walls.near_wall, w.near_wall);
+  // the figure: a velocity panel, guides at the walls and the near-wall layers' edges
+  const auto fig = figure_prediction(back);
+  ASSERT_EQ(fig.panels.size(), 5u);
+  EXPECT_EQ(fig.panels[0].vlines, (std::vector<double>{kYb, kYb + 2.8, kYt - 2.8, kYt}));
+  EXPECT_NE(fig.panels[4].title.find("u_x"), std::string::npos);
 }
 
 TEST(PredictWallsPipeline, ExplicitWallsOverrideAndBadGapsAreRefused) {
