@@ -9,6 +9,7 @@
 #include "core/text_io.hpp"
 #include "h5/h5.hpp"
 #include "predict/pipeline_steps.hpp"
+#include "predict/wall_gap.hpp"
 
 namespace densus::analysis {
 
@@ -172,6 +173,8 @@ void wall_flow(const PredictOptions& o, PredictionRun& r) {
   }
   r.in.walls = {
       true, y0, y1, w.v_bottom, w.v_top, imposed_U(o, w, ty, tu, y0), imposed_U(o, w, ty, tu, y1)};
+  r.in.ly = r.ly;
+  check_wall_gap(r.in);  // before the closure is built: a bad gap is refused at once
   r.out.flow = w.flow;
 }
 

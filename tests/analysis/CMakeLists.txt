@@ -110,7 +110,7 @@ cli_result_test(predict_couette_walls "prediction: couette flow.*wall shear stre
   --relations ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05
   0.05 --Ly 40 --phi-bar 0.58 --nbins 32 --closure f1a --calibration-weights bins --bands 0
   -o ${CLI_DIR}/prediction_couette)
-cli_result_test(predict_walls_outside_box "--walls Y1 \\(top of the gap\\) = 50 is out of range"
+cli_result_test(predict_walls_outside_box "--walls Y1 .top of the gap. = 50 is out of range"
   predict --relations ${CLI_DIR}/collapse.h5 --walls 4 50 --wall-flow couette --wall-velocity
   -0.05 0.05 --Ly 40 --phi-bar 0.58)
 cli_result_test(plot_collapse "wrote .*collapse_fig.svg" plot collapse ${CLI_DIR}/collapse.h5
