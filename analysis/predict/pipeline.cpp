@@ -172,7 +172,9 @@ void solve_balance(const PredictOptions& o, const PredictionRun& r, const Closur
 void refuse_unphysical(const PredictRelations& rel, const PredictOptions& o, const PredictionRun& r,
                        const Closure& cl, const Attempt& at) {
   const auto viol = physical_violations(at.result, data_range(rel.points), cl.phi_max(),
-                                        o.measured.empty() ? std::nan("") : r.meas.box.P);
+                                        o.measured.empty() ? std::nan("")
+                                        : r.out.walls.on   ? gap_pressure(r.meas, r.out.walls)
+                                                           : r.meas.box.P);
   if (!viol.empty())
     throw InputError("predict: the solution of the momentum balance is not physical:" +
                      indented_lines(viol) + "\n  (closure " + o.closure + ", " + o.weights +

@@ -28,6 +28,10 @@ struct PredictionRun {
 bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, PredictionRun& r);
 // The bins across the gap and U, the walls' velocities and U at the no-slip planes into r.in.
 void wall_flow(const PredictOptions& o, PredictionRun& r);
+// The measured P of a wall-bounded run: the mean local P of the bins farther than the
+// near-wall width from the wall planes (the whole-box P holds the wall pairs and the wall
+// layers' volume); the whole-box P where no bin is.
+double gap_pressure(const ProfileResult& meas, const WallReport& w);
 // Step 4 with walls: the measured profile interpolated at the predicted bins, the RMS errors
 // over all bins and without the near-wall ones.
 void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r);

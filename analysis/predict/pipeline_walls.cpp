@@ -108,6 +108,20 @@ std::vector<double> core_of(const std::vector<double>& v, const std::vector<doub
 
 }  // namespace
 
+double gap_pressure(const ProfileResult& meas, const WallReport& w) {
+  double sP = 0;
+  std::size_t nP = 0;
+  for (std::size_t k = 0; k < meas.y.size() && k < meas.P_local.value.size(); ++k) {
+    const double t = meas.y[k], v = meas.P_local.value[k];
+    if (t - w.y_bottom >= w.near_wall_width && w.y_top - t >= w.near_wall_width &&
+        std::isfinite(v)) {
+      sP += v;
+      ++nP;
+    }
+  }
+  return nP ? sP / static_cast<double>(nP) : meas.box.P;
+}
+
 bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, PredictionRun& r) {
   WallReport& w = r.out.walls;
   if (!o.walls.empty()) {
@@ -222,19 +236,7 @@ void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
   w.rms_mu = rms_relative_error(core_of(p.mu, nw), out.m_mu);
   w.rms_theta = rms_relative_error(core_of(p.theta, nw), out.m_theta);
   w.rms_abs_u = rms_abs(core_of(p.u, nw), w.m_u);
-  // the whole-box P holds the wall pairs and the wall layers' volume: the gap's local P
-  // away from the walls instead
-  double sP = 0;
-  std::size_t nP = 0;
-  for (std::size_t k = 0; k < meas.y.size() && k < meas.P_local.value.size(); ++k) {
-    const double t = meas.y[k], v = meas.P_local.value[k];
-    if (t - w.y_bottom >= w.near_wall_width && w.y_top - t >= w.near_wall_width &&
-        std::isfinite(v)) {
-      sP += v;
-      ++nP;
-    }
-  }
-  out.measured_P = nP ? sP / static_cast<double>(nP) : meas.box.P;
+  out.measured_P = gap_pressure(meas, w);
 }
 
 }  // namespace densus::analysis
