@@ -50,6 +50,10 @@ void write_walls_h5(const h5::Group& root, const PredictionOutput& p) {
   g.set_attr("rms_rel_Theta_s_core", w.rms_theta);
   g.set_attr("rms_abs_u_core", w.rms_abs_u);
   g.set_attr("rms_abs_u", w.rms_abs_u_all);
+  g.set_attr("measured_wall_stress_bottom", w.measured_tau_bottom);
+  g.set_attr("measured_wall_stress_top", w.measured_tau_top);
+  g.set_attr("measured_t_start", w.t_start);
+  g.set_attr("measured_t_end", w.t_end);
   g.write("near_wall", w.near_wall.data(), {n});
   g.write("measured_u", w.m_u.data(), {n});
   g.write("measured_u_err", w.m_u_err.data(), {n});
@@ -92,6 +96,10 @@ void read_walls_h5(const h5::Group& root, PredictionOutput& p) {
   w.rms_theta = g.attr_double("rms_rel_Theta_s_core");
   w.rms_abs_u = g.attr_double("rms_abs_u_core");
   w.rms_abs_u_all = g.attr_double("rms_abs_u");
+  w.measured_tau_bottom = g.attr_double("measured_wall_stress_bottom");
+  w.measured_tau_top = g.attr_double("measured_wall_stress_top");
+  w.t_start = g.attr_double("measured_t_start");
+  w.t_end = g.attr_double("measured_t_end");
   w.near_wall = dataset(g, "near_wall");
   w.m_u = dataset(g, "measured_u");
   w.m_u_err = dataset(g, "measured_u_err");
@@ -114,6 +122,11 @@ std::string walls_text(const PredictionOutput& p) {
       << format_number(b.tau_bottom_hi) << "], [" << format_number(b.tau_top_lo) << ", "
       << format_number(b.tau_top_hi) << "])";
   s << "; drag per wall area " << format_number(r.drag_per_area) << "\n";
+  if (std::isfinite(w.measured_tau_bottom) || std::isfinite(w.measured_tau_top))
+    s << "  measured wall shear stresses (the run's wall_stress_*, mean over t in ["
+      << format_number(w.t_start) << ", " << format_number(w.t_end) << "]): bottom "
+      << format_number(w.measured_tau_bottom) << ", top " << format_number(w.measured_tau_top)
+      << "\n";
   if (p.has_measured)
     s << "  away from the walls (" << w.n_core << " of " << r.y.size() << " bins farther than "
       << format_number(w.near_wall_width) << " from a wall plane): RMS absolute error phi "

@@ -110,12 +110,15 @@ void walls_table(std::ostringstream& s, const std::vector<PredictionOutput>& ps)
   if (std::none_of(ps.begin(), ps.end(), [](const auto& p) { return p.walls.on; })) return;
   s << "Wall-bounded runs: the same errors over all bins and without the bins within the "
        "near-wall width of a wall plane (all / away from the walls), and the predicted shear "
-       "stresses on the walls.\n\n"
+       "stresses on the walls (the run's measured ones in brackets).\n\n"
        "| run | flow | near-wall width | bins away | phi (abs.) | J | mu | Theta_s | "
        "tau bottom | tau top |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : ps) {
     if (!p.walls.on) continue;
     const auto& w = p.walls;
+    auto tau = [](double pred, double meas) {
+      return num(pred) + (std::isfinite(meas) ? " (" + num(meas) + ")" : std::string());
+    };
     auto pair = [&](double all, double core) {
       return p.has_measured ? num(all) + " / " + num(core) : std::string();
     };
@@ -123,7 +126,8 @@ void walls_table(std::ostringstream& s, const std::vector<PredictionOutput>& ps)
       << " | " << num(w.near_wall_width) << " | " << w.n_core << " of " << p.result.y.size()
       << " | " << pair(p.rms_abs_phi, w.rms_abs_phi) << " | " << pair(p.rms_J, w.rms_J) << " | "
       << pair(p.rms_mu, w.rms_mu) << " | " << pair(p.rms_theta, w.rms_theta) << " | "
-      << num(p.result.wall_stress_bottom) << " | " << num(p.result.wall_stress_top) << " |\n";
+      << tau(p.result.wall_stress_bottom, w.measured_tau_bottom) << " | "
+      << tau(p.result.wall_stress_top, w.measured_tau_top) << " |\n";
   }
   s << "\n";
 }

@@ -49,6 +49,29 @@ void from_run_file(const std::string& run, WallReport& w, PredictionRun& r) {
   if (!std::isfinite(r.phi_bar) && g.has_attr("phi_gap")) r.phi_bar = g.attr_double("phi_gap");
 }
 
+// The mean of /observables/<name>[0] (the x component) over the samples with t0 <= t <= t1;
+// NaN where the run file lacks the series or no sample lies in the window.
+double mean_wall_stress(const std::string& run, const std::string& name, double t0, double t1) {
+  if (run.empty() || !std::filesystem::exists(run)) return std::nan("");
+  h5::File f(run, h5::File::Mode::read);
+  const auto root = f.root();
+  if (!root.exists("observables") || !root.open_group("observables").exists(name))
+    return std::nan("");
+  const auto ts = h5::TimeSeries::open(root.open_group("observables"), name);
+  const hsize_t n = ts.samples();
+  const auto t = ts.time().read_rows<double>(0, n);
+  const auto v = ts.value().read_rows<double>(0, n);
+  const std::size_t width = n ? v.size() / n : 0;
+  double s = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < t.size() && width > 0; ++i)
+    if (t[i] >= t0 && t[i] <= t1) {
+      s += v[i * width];
+      ++k;
+    }
+  return k ? s / static_cast<double>(k) : std::nan("");
+}
+
 // Linear interpolation of v(x) at t, x ascending; the end values outside.
 double interp(const std::vector<double>& x, const std::vector<double>& v, double t) {
   if (x.empty()) return std::nan("");
@@ -133,6 +156,9 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
       throw InputError("--walls needs --wall-flow couette|channel (or --table U.csv)");
   } else if (measured && wall_bounded_flow(measured->flow)) {
     from_run_file(measured->source, w, r);
+    w.run_file = measured->source;
+    w.t_start = measured->t_start;
+    w.t_end = measured->t_end;
     if (!o.table.empty() || measured->flow == "tabulated_walls") w.flow = "tabulated";
   } else {
     return false;
@@ -237,6 +263,8 @@ void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
   w.rms_theta = rms_relative_error(core_of(p.theta, nw), out.m_theta);
   w.rms_abs_u = rms_abs(core_of(p.u, nw), w.m_u);
   out.measured_P = gap_pressure(meas, w);
+  w.measured_tau_bottom = mean_wall_stress(w.run_file, "wall_stress_bottom", w.t_start, w.t_end);
+  w.measured_tau_top = mean_wall_stress(w.run_file, "wall_stress_top", w.t_start, w.t_end);
 }
 
 }  // namespace densus::analysis

@@ -22,6 +22,11 @@ struct WallReport {
   double rms_phi = std::nan(""), rms_J = rms_phi, rms_mu = rms_phi, rms_theta = rms_phi;
   double rms_abs_phi = rms_phi, rms_abs_u = rms_phi, rms_abs_u_all = rms_phi;
   std::size_t n_core = 0;  // bins away from the walls
+  // the run's own wall shear stresses (observables/wall_stress_*[0]) averaged over the
+  // measured profile's window [t_start, t_end]; NaN where the run file has none
+  std::string run_file;
+  double t_start = std::nan(""), t_end = std::nan("");
+  double measured_tau_bottom = std::nan(""), measured_tau_top = std::nan("");
 };
 
 struct PredictionOutput {

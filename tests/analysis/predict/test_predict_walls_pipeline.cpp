@@ -37,6 +37,15 @@ std::string write_run_file() {
   p.set_attr("wall_speed", kV);
   p.set_attr("phi_gap", kPhi);
   p.set_attr("Ly", kLy);
+  // the walls' shear stresses at t = 0..4: the profile's window [1, 3] averages 2..4 and -1..-3
+  const auto obs = file.root().create_group("observables");
+  const auto tb = densus::h5::TimeSeries::create<double>(obs, "wall_stress_bottom", {3});
+  const auto tt = densus::h5::TimeSeries::create<double>(obs, "wall_stress_top", {3});
+  for (int k = 0; k <= 4; ++k) {
+    const double vb[3] = {1.0 + k, 0, 0}, vt[3] = {-1.0 * k, 0, 0};
+    tb.append(k, k, vb);
+    tt.append(k, k, vt);
+  }
   return f;
 }
 
@@ -74,6 +83,8 @@ std::string write_profile(const std::string& run) {
   ProfileRunInfo info;
   info.source = run;
   info.flow = "couette";
+  info.t_start = 1;
+  info.t_end = 3;
   const std::string f = temp("prof.h5");
   write_profiles_h5(f, r, info);
   return f;
@@ -136,6 +147,8 @@ TEST(PredictWallsPipeline, GeometryFromTheRunAndRmsWithoutTheNearWallBins) {
   EXPECT_LT(w.rms_abs_u, 1e-9);
   EXPECT_GT(out.rms_abs_phi, 0.01);
   EXPECT_NEAR(r.wall_stress_bottom, -r.wall_stress_top, 1e-12);
+  EXPECT_DOUBLE_EQ(w.measured_tau_bottom, 3.0);
+  EXPECT_DOUBLE_EQ(w.measured_tau_top, -2.0);
   // the result files keep the walls: read back, and said in the text
   const std::string text = write_prediction_files(temp("pred"), out);
   EXPECT_NE(text.find("away from the walls (26 of 32 bins"), std::string::npos) << text;
