@@ -11,7 +11,6 @@
 #include "predict/pipeline_steps.hpp"
 #include "predict/predict.hpp"
 #include "predict/predict_bands.hpp"
-#include "profiles/profile_io.hpp"
 
 namespace densus::analysis {
 
@@ -276,13 +275,10 @@ PredictionOutput run_prediction(const PredictRelations& rel, const PredictOption
 std::string coarser_bins_note(const PredictRelations& rel, const PredictOptions& o,
                               const std::string& why) {
   if (o.nbins != 0 || why.find("did not converge") == std::string::npos) return "";
-  std::size_t nb = 100;
-  if (!o.measured.empty()) {
-    ProfileResult m;
-    ProfileRunInfo info;
-    read_profiles_h5(o.measured, m, info);
-    nb = m.geometry.nbins;
-  }
+  // the default bins: the measured profile's (across the gap with walls), else 100
+  const PredictionRun r0 = prepare_inputs(rel, o, true);
+  const std::size_t nb = r0.nb;
+  const bool walls = r0.out.walls.on;
   if (nb % 2 != 0 || nb / 2 < 8) return "";
   PredictOptions c = o;
   c.nbins = nb / 2;
@@ -292,7 +288,9 @@ std::string coarser_bins_note(const PredictRelations& rel, const PredictOptions&
     const double P = solve(rel, c, r).result.P;
     return "\n  on bins twice as wide the balance has a solution (P = " + format_number(P) +
            "): --nbins " + std::to_string(nb / 2) +
-           (o.measured.empty() ? "" : ", compared with the measured profile averaged in pairs");
+           (o.measured.empty() ? ""
+            : walls            ? ", compared with the measured profile interpolated at them"
+                               : ", compared with the measured profile averaged in pairs");
   } catch (const InputError&) {
     return "\n  (on bins twice as wide it has none either)";
   }
