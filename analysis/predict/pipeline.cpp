@@ -156,7 +156,8 @@ void solve_balance(const PredictOptions& o, const PredictionRun& r, const Closur
     at.result = predict_profiles(r.in, cl);
   } catch (const InputError& e) {
     const std::string first = e.what();
-    if (first.find("did not converge") == std::string::npos) throw;
+    // the Lorentzian bumps are periodic: no fall-back between walls
+    if (first.find("did not converge") == std::string::npos || r.in.walls.on) throw;
     try {
       at.result = solve_from_lorentzian(r.in, cl, at);
     } catch (const InputError&) {
