@@ -8,7 +8,7 @@ add_library(densus_analysis STATIC
   profiles/accumulator.cpp profiles/compute_profiles.cpp profiles/drag_length.cpp
   profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
   profiles/profile_average.cpp profiles/profile_io.cpp profiles/run_reader.cpp
-  profiles/slab_overlap.cpp profiles/velocity_fluctuation.cpp
+  profiles/profile_sums.cpp profiles/velocity_fluctuation.cpp
   laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
   laws/resampling.cpp
   collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
@@ -22,7 +22,7 @@ add_library(densus_analysis STATIC
   output/fit_results.cpp output/plot_gnuplot.cpp output/prediction_results.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(densus_analysis PUBLIC densus_h5 densus_params Eigen3::Eigen GSL::gsl
+target_link_libraries(densus_analysis PUBLIC densus_h5 densus_params densus_profile Eigen3::Eigen GSL::gsl
   PRIVATE densus_warnings ZLIB::ZLIB)
 
 add_executable(densus-analyze

@@ -21,6 +21,8 @@ add_library(densus_engine STATIC
   core/rigid_bodies.cpp
   bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
+  io/full_step_state.cpp
+  io/profile_sampler.cpp
   io/checkpoint.cpp
   core/sanity_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
@@ -44,7 +46,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     COMPILE_OPTIONS "--param=inline-unit-growth=100")
 endif()
 find_package(GSL REQUIRED)
-target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 densus_params GSL::gsl
+target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 densus_params densus_profile GSL::gsl
   PRIVATE densus_warnings)
 # The pair loop is the hot path: let the compiler use the host's vector units only when asked
 # (portable binaries by default).

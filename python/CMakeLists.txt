@@ -14,5 +14,6 @@ configure_file(densus/progress.py ${CMAKE_BINARY_DIR}/python/densus/progress.py 
 configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPYONLY)
 configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
 configure_file(densus/resume_check.py ${CMAKE_BINARY_DIR}/python/densus/resume_check.py COPYONLY)
+configure_file(densus/output.py ${CMAKE_BINARY_DIR}/python/densus/output.py COPYONLY)
 configure_file(densus/parameters.py ${CMAKE_BINARY_DIR}/python/densus/parameters.py COPYONLY)
 configure_file(densus/xdmf.py ${CMAKE_BINARY_DIR}/python/densus/xdmf.py COPYONLY)

@@ -10,6 +10,7 @@
 #include "forces/pair_forces.hpp"
 #include "io/checkpoint.hpp"
 #include "io/h5md_writer.hpp"
+#include "io/profile_sampler.hpp"
 #include "setup/compression.hpp"
 #include "setup/packing.hpp"
 
@@ -44,14 +45,24 @@ void export_io(py::module_& m) {
       "scene's current step. compress=True: lossless shuffle + deflate of the per-particle "
       "series. live=True (densus.scenes.run): SWMR mode, h5py.File(name, 'r', swmr=True) "
       "reads it while the run goes on; close() it at the end. last_step: also sample at this "
-      "step (the run's last), whatever the intervals.")
+      "step (the run's last), whatever the intervals. precision='float32': the per-particle "
+      "series in single precision. profile_every > 0: lays out /observables/profile_sums "
+      "(bins of profile_bin_width, du window profile_delta) for a ProfileSampler(writer).")
       .def(py::init([](const Scene& scene, const std::string& filename, Index snapshot_every,
                        Index observable_every, const py::dict& parameters, bool resume,
-                       bool compress, bool live, Index last_step) {
+                       bool compress, bool live, Index last_step, const std::string& precision,
+                       Index profile_every, double profile_bin_width, double profile_delta) {
              H5MDWriter::Options opt;
              opt.compress = compress;
              opt.live = live;
              opt.last_step = last_step;
+             if (precision != "float32" && precision != "float64")
+               throw InputError("precision = '" + precision +
+                                "' is invalid: must be float32 or float64");
+             opt.single_precision = precision == "float32";
+             require(profile_every >= 0, "profile_every", static_cast<double>(profile_every),
+                     ">= 0 steps (0: no in-run sums)");
+             opt.profile = {profile_every, profile_bin_width, profile_delta};
              return std::make_shared<H5MDWriter>(
                  scene, filename, snapshot_every, observable_every, to_parameters(parameters),
                  resume ? H5MDWriter::Mode::resume : H5MDWriter::Mode::create, opt);
@@ -59,16 +70,30 @@ void export_io(py::module_& m) {
            py::arg("scene"), py::arg("filename"), py::arg("snapshot_every"),
            py::arg("observable_every"), py::arg("parameters") = py::dict(),
            py::arg("resume") = false, py::arg("compress") = false, py::arg("live") = false,
-           py::arg("last_step") = -1)
+           py::arg("last_step") = -1, py::arg("precision") = "float64",
+           py::arg("profile_every") = 0, py::arg("profile_bin_width") = 1.0,
+           py::arg("profile_delta") = 0.1)
       .def_property_readonly("filename", &H5MDWriter::filename)
       .def_property_readonly("trigger", &H5MDWriter::trigger,
                              "The steps it writes at (either interval, and last_step).")
       .def_property_readonly("live_readable", &H5MDWriter::live_readable,
                              "True when the file is written in SWMR mode (readable while running)")
+      .def_property_readonly("profile_nbins", &H5MDWriter::profile_nbins,
+                             "slabs of the in-run sums (0: none)")
       .def("flush", &H5MDWriter::flush)
       .def("close", &H5MDWriter::close, py::arg("complete") = true,
            "Closes the run file (marked complete unless complete=False, after a failure); "
            "the writer cannot write afterwards.");
+
+  py::class_<ProfileSampler, Engine, std::shared_ptr<ProfileSampler>>(
+      m, "ProfileSampler",
+      "In-run coarse-graining: at each sample, the per-bin sums of the y-profiles from the "
+      "engine's state (the analysis' own per-frame code), appended by `writer` (made with "
+      "profile_every > 0) to /observables/profile_sums. An operation of the scene: "
+      "scene.add_operation(sampler, sampler.trigger).")
+      .def(py::init<std::shared_ptr<H5MDWriter>>(), py::arg("writer"))
+      .def_property_readonly("trigger", &ProfileSampler::trigger,
+                             "Every profile_every steps, and the writer's last_step.");
 
   py::register_exception<BlowUp>(m, "BlowUpError", PyExc_RuntimeError);
   py::class_<SanityCheck, Engine, std::shared_ptr<SanityCheck>>(

@@ -60,7 +60,7 @@ def main(argv=None):
             aspect_ratio=a.aspect_ratio)
         scenes.run(scene, pairs, params, a.out, a.strain, cli.default_snapshot_every(a, scene),
                    a.observable_every, a.checkpoint_every, resume=a.resume, quiet=a.quiet,
-                   compress=a.compress)
+                   **cli.output_arguments(a))
     except (ValueError, scenes.core.BlowUpError, OSError) as e:
         return cli.report_run_errors("kolmogorov.py", a.out, e)
     cli.summarize(a.out)

@@ -26,6 +26,8 @@ namespace {
 struct ProfilesArgs {
   std::vector<std::string> inputs;
   std::string output, csv, pressure = "uniform", stress = "centre", particles = "auto";
+  std::string source = "auto";
+  const CLI::Option* delta_option = nullptr;  // given on the command line?
   double bin_width = 1.0, delta = 0.1, t_start = std::nan(""), t_end = INFINITY;
   std::size_t stride = 1;
   // LAMMPS dumps (docs/ANALYSIS.md, "LAMMPS runs"): the flow comes from these options or the log
@@ -45,6 +47,7 @@ densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
   ProfileOptions opt;
   opt.bin_width = a.bin_width;
   opt.delta = a.delta;
+  opt.delta_given = a.delta_option && a.delta_option->count() > 0;
   if (std::isfinite(a.t_start)) opt.t_start = a.t_start;
   opt.t_end = a.t_end;
   opt.stride = a.stride;
@@ -54,6 +57,9 @@ densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
                   : a.particles == "bodies"  ? ParticleMode::bodies
                   : a.particles == "members" ? ParticleMode::members
                                              : ParticleMode::automatic;
+  opt.source = a.source == "sums"        ? ProfileSource::sums
+               : a.source == "snapshots" ? ProfileSource::snapshots
+                                         : ProfileSource::automatic;
   return opt;
 }
 
@@ -193,9 +199,10 @@ void setup_profiles(CLI::App& app) {
   densus::cli::add_output_option(sub, args->output, "output HDF5 (default: <run>.profiles.h5)");
   sub->add_option("--csv", args->csv, "also write the profiles as CSV to this file");
   sub->add_option("--bin-width", args->bin_width, "bin width in a (0 < w <= Ly; default 1)");
-  sub->add_option("--delta", args->delta,
-                  "half-width of the window for the local mean velocity in du (0 < Delta < "
-                  "Ly/2; default 0.1)");
+  args->delta_option = sub->add_option(
+      "--delta", args->delta,
+      "half-width of the window for the local mean velocity in du (0 < Delta < Ly/2; default "
+      "0.1, or the in-run sums' own)");
   sub->add_option("--t-start", args->t_start,
                   "first time used (default: steady state by MSER-5 on P and mu)")
       ->check(densus::cli::number_in(0, 1e300, false, false, "a time >= 0"));
@@ -213,6 +220,10 @@ void setup_profiles(CLI::App& app) {
                   "auto, spheres, bodies (rods by centre of mass) or members (rods by member "
                   "sphere)")
       ->check(CLI::IsMember({"auto", "spheres", "bodies", "members"}));
+  sub->add_option("--source", args->source,
+                  "what is averaged: sums (the run's in-run profile sums), snapshots, or auto "
+                  "(the sums when the run file has them)")
+      ->check(CLI::IsMember({"auto", "sums", "snapshots"}));
   // LAMMPS runs: a `dump custom` (plain or .gz) is recognised by its content
   sub->add_flag("--lammps", args->lammps_input,
                 "read the inputs as LAMMPS dump custom files (default: recognised by content)");

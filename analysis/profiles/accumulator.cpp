@@ -1,22 +1,21 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
-#include <numbers>
 #include <string>
 
 #include "core/error.hpp"
 #include "core/text_io.hpp"
 #include "profiles/profiles.hpp"
-#include "profiles/slab_overlap.hpp"
-#include "profiles/velocity_fluctuation.hpp"
 
 namespace densus::analysis {
 
 namespace {
-// layout of one bin's sample vector
-constexpr std::size_t kN = 0, kPhi = 1, kPhiOv = 2, kUx = 3, kDu = 4, kSig = 5, kBinDim = 14;
-// layout of the box sample vector
-constexpr std::size_t bPhi = 0, bDu = 1, bSig = 2, bDim = 11;
+// the layouts of profile::frame_sums()
+using profile::kBinColumns, profile::kN, profile::kPhi, profile::kPhiOv, profile::kUx, profile::kDu,
+    profile::kSig;
+constexpr std::size_t kBinDim = kBinColumns;
+constexpr std::size_t bPhi = profile::kBoxPhi, bDu = profile::kBoxDu, bSig = profile::kBoxSig,
+                      bDim = profile::kBoxColumns;
 constexpr std::size_t kDiag[3] = {0, 4, 8};
 
 }  // namespace
@@ -28,7 +27,7 @@ std::size_t bins_for_width(double bin_width, double ly) {
 }
 
 ProfileAccumulator::ProfileAccumulator(const SlabGeometry& g, double delta)
-    : g_(g), delta_(delta), box_(bDim), row_(kBinDim) {
+    : g_(g), delta_(delta), box_(bDim) {
   require(g.nbins >= 1, "nbins", static_cast<double>(g.nbins), ">= 1");
   require(std::isfinite(delta) && delta > 0 && 2 * delta < g.ly, "delta", delta,
           "0 < delta < Ly/2");
@@ -40,45 +39,21 @@ void ProfileAccumulator::add(const ParticleData& p, const std::vector<PairForce>
   if (p.ux.size() != n || p.uy.size() != n || p.uz.size() != n || p.volume.size() != n ||
       p.stress.size() != 9 * n)
     throw InputError("ProfileAccumulator::add: per-particle arrays of different lengths");
-  const double w = g_.width(), vb = g_.bin_volume(), vbox = g_.lx * g_.ly * g_.lz;
-  std::size_t alone = 0;
-  const auto du = velocity_fluctuation(p.y, p.uy, p.uz, g_.ly, delta_, &alone);
-  alone_ += alone;
-  records_ += n;
-  std::vector<double> acc(nb * kBinDim, 0.0);
-  std::vector<double> boxrow(bDim, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    auto b = static_cast<std::size_t>(std::floor(wrap_periodic(p.y[i], g_.ly) / w));
-    b = std::min(b, nb - 1);
-    double* r = &acc[b * kBinDim];
-    r[kN] += 1;
-    r[kPhi] += p.volume[i] / vb;
-    r[kUx] += p.ux[i];
-    r[kDu] += du[i];
-    for (std::size_t q = 0; q < 9; ++q) {
-      r[kSig + q] += p.stress[9 * i + q] / vb;
-      boxrow[bSig + q] += p.stress[9 * i + q] / vbox;
-    }
-    boxrow[bPhi] += p.volume[i] / vbox;
-    boxrow[bDu] += du[i] / static_cast<double>(n);
-  }
-  std::vector<double> ov(nb, 0.0);
-  for (std::size_t s = 0; s < p.sphere_y.size(); ++s) {
-    const double r = p.sphere_r[s];
-    const double vs = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    add_sphere_to_bins(wrap_periodic(p.sphere_y[s], g_.ly), r, g_.ly, nb, p.sphere_volume[s] / vs,
-                       ov);
-  }
+  profile::frame_sums(p, g_, delta_, sums_);
   if (pairs) {
     const auto ls = line_split_stress(*pairs, g_);
     for (std::size_t b = 0; b < nb; ++b)
-      for (std::size_t q = 0; q < 9; ++q) acc[b * kBinDim + kSig + q] = ls[b * 9 + q];
+      for (std::size_t q = 0; q < 9; ++q) sums_.bins[b * kBinDim + kSig + q] = ls[b * 9 + q];
   }
-  for (std::size_t b = 0; b < nb; ++b) {
-    acc[b * kBinDim + kPhiOv] = ov[b] / vb;
-    bins_[b].push(&acc[b * kBinDim]);
-  }
-  box_.push(boxrow.data());
+  add_sums(sums_.bins.data(), sums_.box.data(), sums_.alone, n);
+}
+
+void ProfileAccumulator::add_sums(const double* bins, const double* box, std::size_t alone,
+                                  std::size_t records) {
+  alone_ += alone;
+  records_ += records;
+  for (std::size_t b = 0; b < g_.nbins; ++b) bins_[b].push(bins + b * kBinDim);
+  box_.push(box);
 }
 
 namespace {

@@ -8,62 +8,38 @@
 #include "core/error.hpp"
 #include "core/steady_state.hpp"
 #include "profiles/drag_length.hpp"
+#include "profiles/profile_steps.hpp"
+#include "profiles/profile_sums.hpp"
 #include "profiles/profiles.hpp"
 #include "profiles/slab_overlap.hpp"
 
 namespace densus::analysis {
 
-namespace {
+namespace profile_steps {
 
-// Lens volume of two spheres (radii r1, r2, centre distance d); 0 when apart.
-double lens_volume(double r1, double r2, double d) {
-  if (d >= r1 + r2) return 0.0;
-  const double rmin = std::min(r1, r2);
-  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * std::numbers::pi * rmin * rmin * rmin;
-  const double s = r1 + r2 - d;
-  return std::numbers::pi * s * s * (d * d + 2 * d * (r1 + r2) - 3 * (r1 - r2) * (r1 - r2)) /
-         (12 * d);
-}
-
-double min_image(double d, double l) { return d - l * std::round(d / l); }
-
-// A number as %g prints it (std::to_string gives 30 digits for 1e30 and 0.000000 for 1e-7).
 std::string fmt_g(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
 
-}  // namespace
+}  // namespace profile_steps
+
+using namespace profile_steps;
 
 std::vector<double> migration_amplitude(const RunReader& run, double ly) {
-  const std::size_t ns = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(ly / 4)));
-  const auto& rad = run.radius();
-  std::vector<double> out(run.n_snapshots()), c(ns);
+  std::vector<double> out(run.n_snapshots()), y(run.n_particles());
   Frame f;
   for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
     run.read(k, ParticleSet::spheres, f);
-    std::fill(c.begin(), c.end(), 0.0);
-    double total = 0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      auto s = static_cast<std::size_t>(
-          std::floor(wrap_periodic(f.position[3 * i + 1], ly) / ly * static_cast<double>(ns)));
-      s = std::min(s, ns - 1);
-      const double v = rad[i] * rad[i] * rad[i];
-      c[s] += v;
-      total += v;
-    }
-    const double mean = total / static_cast<double>(ns);
-    double ss = 0;
-    for (double x : c) ss += (x - mean) * (x - mean);
-    out[k] = mean > 0 ? std::sqrt(ss / static_cast<double>(ns)) / mean : 0.0;
+    for (std::size_t i = 0; i < f.size(); ++i) y[i] = f.position[3 * i + 1];
+    out[k] = profile::migration_amplitude(y, run.radius(), ly);
   }
   return out;
 }
 
-namespace {
+namespace profile_steps {
 
-// What the run's parameters say about it, and its reader's warnings.
 void describe_run(const RunReader& run, ProfileRunInfo& info) {
   const auto& prm = run.parameters();
   info = ProfileRunInfo{};
@@ -94,29 +70,7 @@ ParticleMode particle_mode(const RunReader& run, const ProfileOptions& opt, Prof
   return mode;
 }
 
-// No observables: box P and mu from the per-particle stresses of every snapshot, and MSER's
-// start on them.
-void steady_start_from_snapshots(const RunReader& run, ProfileRunInfo& info) {
-  const auto& times = run.snapshot_times();
-  std::vector<double> pv, mv;
-  Frame f;
-  for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
-    run.read(k, ParticleSet::spheres, f);
-    double s[9] = {};
-    for (std::size_t i = 0; i < f.size(); ++i)
-      for (std::size_t q = 0; q < 9; ++q) s[q] += f.stress[9 * i + q];
-    const double P = -(s[0] + s[4] + s[8]) / 3;
-    pv.push_back(P);
-    mv.push_back(P != 0 ? s[1] / P : 0.0);
-  }
-  const auto sp = mser_start(times, pv), sm = mser_start(times, mv);
-  info.t_start = std::max(sp.start_time, sm.start_time);
-  info.steady_state_reliable = sp.reliable && sm.reliable;
-  info.t_start_method = "MSER-5 on box P and mu from the snapshots (no /observables)";
-}
-
-// The start of the steady state: the user's, else MSER-5's on the observables.
-void steady_start(const RunReader& run, const ProfileOptions& opt, double ly,
+void steady_start(const RunReader& run, const ProfileOptions& opt, const StartInputs& in,
                   ProfileRunInfo& info) {
   if (opt.t_start) {
     info.t_start = *opt.t_start;
@@ -130,15 +84,21 @@ void steady_start(const RunReader& run, const ProfileOptions& opt, double ly,
     if (!info.homogeneous) {
       // shear-induced migration is slower than P and mu: the phi profile keeps changing
       // after they have settled, so the start is also MSER's on the migration amplitude
-      const auto m = migration_amplitude(run, ly);
-      const auto sg = mser_start(run.snapshot_times(), m);
+      const auto m = in.migration();
+      const auto sg = mser_start(m.time, m.value);
       if (sg.start_time > info.t_start) info.t_start = sg.start_time;
       info.steady_state_reliable = info.steady_state_reliable && sg.reliable;
       info.t_start_method =
           "MSER-5 on /observables/pressure, /observables/mu and the migration amplitude";
     }
   } else {
-    steady_start_from_snapshots(run, info);
+    // no observables: box P and mu of the frames, and MSER's start on them
+    std::vector<double> t, pv, mv;
+    in.box_pressure_mu(t, pv, mv);
+    const auto sp = mser_start(t, pv), sm = mser_start(t, mv);
+    info.t_start = std::max(sp.start_time, sm.start_time);
+    info.steady_state_reliable = sp.reliable && sm.reliable;
+    info.t_start_method = "MSER-5 on box P and mu from " + in.frames + " (no /observables)";
   }
   if (!info.steady_state_reliable)
     info.notes.push_back(
@@ -146,10 +106,8 @@ void steady_start(const RunReader& run, const ProfileOptions& opt, double ly,
         "search range (run longer, or set --t-start)");
 }
 
-// The snapshots averaged: those in [t_start, t_end], every stride-th.
-std::vector<std::size_t> window_frames(const RunReader& run, const ProfileOptions& opt,
-                                       ProfileRunInfo& info) {
-  const auto& times = run.snapshot_times();
+std::vector<std::size_t> window_frames(const std::vector<double>& times, const ProfileOptions& opt,
+                                       const std::string& noun, ProfileRunInfo& info) {
   info.t_end = opt.t_end;
   std::vector<std::size_t> frames;
   for (std::size_t k = 0; k < times.size(); ++k)
@@ -158,43 +116,37 @@ std::vector<std::size_t> window_frames(const RunReader& run, const ProfileOption
   for (std::size_t k = 0; k < frames.size(); k += opt.stride) chosen.push_back(frames[k]);
   if (chosen.empty())
     throw InputError("--t-start/--t-end: the time window [" + fmt_g(info.t_start) + ", " +
-                     fmt_g(opt.t_end) + "] holds no snapshot; the file covers [" +
+                     fmt_g(opt.t_end) + "] holds no " + noun + "; the file covers [" +
                      fmt_g(times.front()) + ", " + fmt_g(times.back()) + "]");
   info.n_frames = chosen.size();
   if (std::isfinite(opt.t_end) == false) info.t_end = times[chosen.back()];
   return chosen;
 }
 
-// The union volume of each rod from one frame: sum of member volumes less the pairwise lens
-// overlaps (exact when no three members overlap, i.e. spacing >= a), and its member count.
+ProfileResult finish(const ProfileAccumulator& acc, const RunReader& run, ProfileRunInfo& info,
+                     const ProfileOptions& opt) {
+  const auto& prm = run.parameters();
+  const double eta = prm.number(params::find("eta"));
+  const double a = prm.number(params::find("radius_small"));
+  if (acc.alone_fraction() > 0.1)
+    info.notes.push_back(std::to_string(static_cast<int>(100 * acc.alone_fraction())) +
+                         "% of the particles had no neighbour within +-delta in y, so their du is "
+                         "0: raise --delta or use a larger box");
+  const double gd = info.homogeneous ? info.shear_rate : std::nan("");
+  if (info.homogeneous && !std::isfinite(gd))
+    throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
+  return acc.result(eta, a, opt.pressure, gd);
+}
+
+}  // namespace profile_steps
+
+namespace {
+
+// The union volume of each rod from one frame (profile::rod_union_volumes).
 void rod_volumes(const RunReader& run, const Frame& members, const std::array<double, 3>& box,
-                 const std::vector<double>& sphere_volume, std::vector<double>& body_volume,
-                 std::vector<std::size_t>& members_per_body) {
-  const auto& rad = run.radius();
-  const std::size_t ns = rad.size();
-  const std::size_t nbod = run.n_bodies();
-  body_volume.assign(nbod, 0.0);
-  members_per_body.assign(nbod, 0);
-  std::vector<std::vector<std::size_t>> list(nbod);
-  for (std::size_t i = 0; i < ns; ++i)
-    if (run.body()[i] >= 0) list[static_cast<std::size_t>(run.body()[i])].push_back(i);
-  for (std::size_t b = 0; b < nbod; ++b) {
-    members_per_body[b] = list[b].size();
-    for (std::size_t x = 0; x < list[b].size(); ++x) {
-      const std::size_t i = list[b][x];
-      body_volume[b] += sphere_volume[i];
-      for (std::size_t z = x + 1; z < list[b].size(); ++z) {
-        const std::size_t j = list[b][z];
-        double d2 = 0;
-        for (std::size_t c = 0; c < 3; ++c) {
-          const double d =
-              min_image(members.position[3 * j + c] - members.position[3 * i + c], box[c]);
-          d2 += d * d;
-        }
-        body_volume[b] -= lens_volume(rad[i], rad[j], std::sqrt(d2));
-      }
-    }
-  }
+                 std::vector<double>& body_volume, std::vector<std::size_t>& members_per_body) {
+  body_volume = profile::rod_union_volumes(members.position, run.radius(), run.body(),
+                                           run.n_bodies(), box, members_per_body);
 }
 
 // The static volumes of the particles: each sphere's, and each rod's union volume.
@@ -253,34 +205,48 @@ void frame_data(const RunReader& run, std::size_t k, ParticleMode mode,
     throw InputError(run.filename() + ": body volumes do not match /particles/bodies");
 }
 
-// The drag acts on every sphere (free or member) with its own radius; phi counts the free
-// spheres' volumes and the rods' union volumes.
-double drag_length_of(const RunReader& run, const Volumes& v, double a) {
+}  // namespace
+
+double profile_steps::drag_length_of(const RunReader& run, const std::vector<double>& body_volume,
+                                     double a) {
   const auto& rad = run.radius();
   double solid = 0, radii = 0;
   for (std::size_t i = 0; i < rad.size(); ++i) {
     radii += rad[i];
-    if (run.body().empty() || run.body()[i] < 0) solid += v.sphere[i];
+    if (run.body().empty() || run.body()[i] < 0)
+      solid += 4.0 / 3.0 * std::numbers::pi * rad[i] * rad[i] * rad[i];
   }
-  for (const double x : v.body) solid += x;
+  for (const double x : body_volume) solid += x;
   return drag_length(solid, radii, a);
 }
 
-}  // namespace
+namespace {
 
-ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
-                               ProfileRunInfo& info) {
-  const auto& prm = run.parameters();
+// The profiles from the snapshots.
+ProfileResult from_snapshots(const RunReader& run, const ProfileOptions& opt, ParticleMode mode,
+                             ProfileRunInfo& info) {
   auto box = run.box();
-  require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
   if (run.n_snapshots() == 0)
     throw InputError(run.filename() + ": the file holds no complete snapshot");
-  describe_run(run, info);
-  const double eta = prm.number(params::find("eta"));
-  const double a = prm.number(params::find("radius_small"));
-  const ParticleMode mode = particle_mode(run, opt, info);
-  steady_start(run, opt, box[1], info);
-  const std::vector<std::size_t> chosen = window_frames(run, opt, info);
+  StartInputs in;
+  in.migration = [&] { return Series{run.snapshot_times(), migration_amplitude(run, box[1])}; };
+  in.box_pressure_mu = [&](std::vector<double>& t, std::vector<double>& pv,
+                           std::vector<double>& mv) {
+    t = run.snapshot_times();
+    Frame f;
+    for (std::size_t k = 0; k < run.n_snapshots(); ++k) {
+      run.read(k, ParticleSet::spheres, f);
+      double s[9] = {};
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t q = 0; q < 9; ++q) s[q] += f.stress[9 * i + q];
+      const double P = -(s[0] + s[4] + s[8]) / 3;
+      pv.push_back(P);
+      mv.push_back(P != 0 ? s[1] / P : 0.0);
+    }
+  };
+  steady_start(run, opt, in, info);
+  const std::vector<std::size_t> chosen =
+      window_frames(run.snapshot_times(), opt, "snapshot", info);
   // Pressure-imposed runs: the box height changes from snapshot to snapshot. Each snapshot is
   // mapped affinely onto the mean height of the window (y, volumes and stresses scaled by
   // Ly_mean / Ly_k), so that a bin holds the same fraction of the box in every snapshot and
@@ -294,13 +260,6 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     info.phi_bar = std::nan("");  // the start's phi; the result is the box phi below
   }
   SlabGeometry g{box[0], box[1], box[2], bins_for_width(opt.bin_width, box[1])};
-  if (opt.stress == StressBinning::line)
-    info.notes.push_back(
-        "--stress line requested, but run files store per-particle stresses "
-        "S_i only, not pair forces: fell back to binning S_i by particle centre "
-        "(the library's line_split_stress() takes pair forces when available)");
-  info.stress_binning = "centre";
-
   const auto& rad = run.radius();
   Volumes v;
   v.sphere.resize(rad.size());
@@ -309,7 +268,7 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
   Frame members, bodies;
   if (mode != ParticleMode::spheres) {
     run.read(chosen.front(), ParticleSet::spheres, members);
-    rod_volumes(run, members, box, v.sphere, v.body, v.members_per_body);
+    rod_volumes(run, members, box, v.body, v.members_per_body);
   }
   ProfileAccumulator acc(g, opt.delta);
   ParticleData pd;
@@ -317,16 +276,37 @@ ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
     frame_data(run, k, mode, box, v, members, bodies, pd);
     acc.add(pd);
   }
-  if (acc.alone_fraction() > 0.1)
-    info.notes.push_back(std::to_string(static_cast<int>(100 * acc.alone_fraction())) +
-                         "% of the particles had no neighbour within +-delta in y, so their du is "
-                         "0: raise --delta or use a larger box");
-  const double gd = info.homogeneous ? info.shear_rate : std::nan("");
-  if (info.homogeneous && !std::isfinite(gd))
-    throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
-  auto result = acc.result(eta, a, opt.pressure, gd);
-  result.drag_length = drag_length_of(run, v, a);
+  auto result = finish(acc, run, info, opt);
+  const double a = run.parameters().number(params::find("radius_small"));
+  result.drag_length = drag_length_of(run, v.body, a);
   return result;
+}
+
+}  // namespace
+
+ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
+                               ProfileRunInfo& info) {
+  require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
+  const bool sums = opt.source == ProfileSource::sums ||
+                    (opt.source == ProfileSource::automatic && run.has_profile_sums());
+  if (opt.source == ProfileSource::sums && !run.has_profile_sums())
+    throw InputError("--source sums: " + run.filename() +
+                     " has no /observables/profile_sums (the run was made without "
+                     "--profile-every); use --source snapshots");
+  describe_run(run, info);
+  const ParticleMode mode = particle_mode(run, opt, info);
+  if (opt.stress == StressBinning::line)
+    info.notes.push_back(
+        "--stress line requested, but run files store per-particle stresses "
+        "S_i only, not pair forces: fell back to binning S_i by particle centre "
+        "(the library's line_split_stress() takes pair forces when available)");
+  info.stress_binning = "centre";
+  if (sums) {
+    info.data = "in-run sums";
+    return profiles_from_sums(run, opt, mode, info);
+  }
+  info.data = "snapshots";
+  return from_snapshots(run, opt, mode, info);
 }
 
 }  // namespace densus::analysis

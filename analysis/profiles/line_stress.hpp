@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "profile/slab_bins.hpp"
+
 namespace densus::analysis {
 
 struct PairForce {
@@ -20,12 +22,7 @@ struct PairForce {
   std::array<double, 3> force{};  // force on j from i
 };
 
-struct SlabGeometry {
-  double lx = 1, ly = 1, lz = 1;
-  std::size_t nbins = 1;
-  double width() const { return ly / static_cast<double>(nbins); }
-  double bin_volume() const { return lx * lz * width(); }
-};
+using profile::SlabGeometry;  // nbins slabs across y (common/profile/slab_bins.hpp)
 
 // Line-split stress per bin, flattened [nbins][3][3], already divided by V_b.
 std::vector<double> line_split_stress(const std::vector<PairForce>& pairs, const SlabGeometry& g);

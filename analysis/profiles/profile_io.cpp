@@ -49,6 +49,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   root.set_attr("steady_state_reliable", info.steady_state_reliable);
   root.set_attr("n_frames", static_cast<std::int64_t>(info.n_frames));
   root.set_attr("n_snapshots_in_file", static_cast<std::int64_t>(info.n_snapshots_in_file));
+  root.set_attr("frames_from", info.data);
   root.set_attr("bin_width", r.geometry.width());
   root.set_attr("nbins", static_cast<std::int64_t>(r.geometry.nbins));
   root.set_attr("delta", r.delta);
@@ -151,6 +152,7 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   info.t_start = root.attr_double("t_start");
   info.t_end = root.attr_double("t_end");
   info.t_start_method = root.attr_string("t_start_method");
+  if (root.has_attr("frames_from")) info.data = root.attr_string("frames_from");
   info.n_frames = static_cast<std::size_t>(root.attr_int("n_frames"));
   info.shear_rate = root.attr_double("shear_rate");
   info.kappa = root.attr_double("kappa");

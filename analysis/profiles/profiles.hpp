@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/block_average.hpp"
+#include "profile/frame_sums.hpp"
 #include "profiles/line_stress.hpp"
 #include "profiles/run_reader.hpp"
 
@@ -31,27 +32,25 @@ namespace densus::analysis {
 enum class PressureMode { uniform, local };
 enum class StressBinning { centre, line };
 enum class ParticleMode { automatic, spheres, bodies, members };
+// What the profiles are formed from: the in-run sums (/observables/profile_sums) when the file
+// has them, else the snapshots (automatic); or either one.
+enum class ProfileSource { automatic, snapshots, sums };
 
 struct ProfileOptions {
   double bin_width = 1.0;         // requested; the actual width is Ly / round(Ly / bin_width)
   double delta = 0.1;             // du window half-width
+  bool delta_given = true;        // false: in-run sums use the delta they were made with
   std::optional<double> t_start;  // default: MSER-5 on P and mu
   double t_end = std::numeric_limits<double>::infinity();
   std::size_t stride = 1;
   PressureMode pressure = PressureMode::uniform;
   StressBinning stress = StressBinning::centre;
   ParticleMode particles = ParticleMode::automatic;
+  ProfileSource source = ProfileSource::automatic;
 };
 
-// The per-particle input of one frame.
-struct ParticleData {
-  std::vector<double> y, ux, uy, uz;
-  std::vector<double> stress;  // [n][9], S_i (force x length)
-  std::vector<double> volume;  // solid volume carried by each particle
-  // spheres used for the exact overlap estimate: centre y, radius, weight = volume carried
-  // by that sphere (members of a rod carry their share of the union volume)
-  std::vector<double> sphere_y, sphere_r, sphere_volume;
-};
+// The per-particle input of one frame (common/profile/frame_sums.hpp).
+using profile::ParticleData;
 
 struct Column {
   std::vector<double> value, error;
@@ -86,6 +85,9 @@ class ProfileAccumulator {
   // Adds one frame. With `pairs`, the bin stress is the line split of those pair forces
   // (the per-particle stresses are then used for the whole-box value only).
   void add(const ParticleData& p, const std::vector<PairForce>* pairs = nullptr);
+  // Adds one frame's sums as profile::frame_sums() forms them (bins: [nbins][kBinColumns],
+  // box: [kBoxColumns]); `alone` of `records` particles had no du neighbour.
+  void add_sums(const double* bins, const double* box, std::size_t alone, std::size_t records);
   std::size_t frames() const { return box_.count(); }
   // Fraction of particle records whose du window held no other particle (du = 0 there).
   double alone_fraction() const {
@@ -99,12 +101,13 @@ class ProfileAccumulator {
   double delta_;
   std::vector<BlockingAccumulator> bins_;
   BlockingAccumulator box_;
-  std::vector<double> row_;
+  profile::FrameSums sums_;
   std::size_t alone_ = 0, records_ = 0;
 };
 
 struct ProfileRunInfo {  // bookkeeping written next to the profiles
   std::string source, flow, particles, stress_binning, t_start_method;
+  std::string data = "snapshots";  // what was averaged: "snapshots" or "in-run sums"
   bool homogeneous = false, steady_state_reliable = true;
   double t_start = 0, t_end = 0, shear_rate = 0, kappa = 0, phi_bar = 0, mu_p = 0;
   std::size_t n_frames = 0, n_snapshots_in_file = 0;
@@ -120,9 +123,10 @@ struct ProfileRunInfo {  // bookkeeping written next to the profiles
 // induced migration builds the phi profile, and settles later than box P and mu do.
 std::vector<double> migration_amplitude(const RunReader& run, double ly);
 
-// Reads `run`, finds the steady state, streams the chosen snapshots through the accumulator.
-// The start (unless given) is the latest of the MSER-5 starts of /observables/pressure,
-// /observables/mu and, for inhomogeneous runs, migration_amplitude().
+// Reads `run`, finds the steady state, streams the chosen snapshots (or, by opt.source, the
+// in-run sums of the chosen samples: profile_sums.hpp) through the accumulator. The start
+// (unless given) is the latest of the MSER-5 starts of /observables/pressure,
+// /observables/mu and, for inhomogeneous runs, the migration amplitude.
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info);
 

@@ -186,6 +186,8 @@ bool RunReader::has_observable(const std::string& name) const {
   return file_.root().exists("observables/" + name + "/value");
 }
 
+bool RunReader::has_profile_sums() const { return file_.root().exists("observables/profile_sums"); }
+
 Series RunReader::observable(const std::string& name) const {
   if (!has_observable(name))
     throw InputError(where(filename_) + "time series /observables/" + name + " missing");

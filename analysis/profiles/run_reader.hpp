@@ -73,6 +73,9 @@ class RunReader {
   void read(std::size_t k, ParticleSet set, Frame& frame) const;
   bool has_observable(const std::string& name) const;
   Series observable(const std::string& name) const;  // scalar series; throws if absent
+  // In-run sums of the profiles (/observables/profile_sums, profiles/profile_sums.hpp).
+  bool has_profile_sums() const;
+  const h5::File& file() const { return file_; }
   // Notes about the file (e.g. unequal series lengths after a crash); empty when clean.
   const std::vector<std::string>& warnings() const { return warnings_; }
 

@@ -11,6 +11,7 @@
 #include "core/engine.hpp"
 #include "core/trigger.hpp"
 #include "core/types.hpp"
+#include "io/profile_sums_layout.hpp"
 #include "io/run_parameters.hpp"
 
 namespace densus {
@@ -25,6 +26,13 @@ struct H5MDWriterOptions {
   // the intervals, so that the file ends with the final state whatever intervals were chosen
   // and the run length never depends on them; -1: none.
   Index last_step = -1;
+  // float32 per-particle series (positions, velocities, stresses: half the bytes; about 7
+  // significant digits); the box, the time series of /observables and the in-run sums stay
+  // float64.
+  bool single_precision = false;
+  // In-run sums of the profiles (io/profile_sampler.hpp): the writer lays out
+  // /observables/profile_sums when every > 0; a ProfileSampler fills it.
+  ProfileSumsOptions profile;
 };
 
 class H5MDWriter final : public Engine {
@@ -51,6 +59,11 @@ class H5MDWriter final : public Engine {
   // apply() afterwards is an error.
   void close(bool complete = true);
   bool live_readable() const;  // SWMR writing (false for a file of the earliest format)
+  const Options& options() const;
+  // The in-run sums' number of slabs (fixed at the start); 0 without in-run sums.
+  std::size_t profile_nbins() const;
+  // Appends one sample to /observables/profile_sums and flushes (ProfileSampler::apply).
+  void append_profile_sums(Index step, double time, const ProfileSample& sample);
 
  private:
   struct Impl;

@@ -18,6 +18,10 @@ def add_common_arguments(ap, out_default):
     # first and the last step only (the last step is always written).
     for name in ("snapshot_every", "observable_every", "checkpoint_every"):
         table.add_option(ap, name)
+    # What is written besides snapshots and observables (densus.output): the in-run profile
+    # sums, and the precision of the per-particle series.
+    for name in ("profile_every", "profile_bin_width", "profile_delta", "precision"):
+        table.add_option(ap, name)
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
     table.add_option(ap, "sort_every")
     ap.add_argument("--out", default=out_default)
@@ -31,7 +35,7 @@ def add_common_arguments(ap, out_default):
 # checked where the scene uses them (densus.scenes, the engine), so that the Python API gets
 # the same checks.
 _CHECKED_OPTIONS = ("seed", "sort_every", "snapshot_every", "observable_every",
-                    "checkpoint_every")
+                    "checkpoint_every", "profile_every", "profile_bin_width", "profile_delta")
 
 
 def apply_common_arguments(a):
@@ -151,6 +155,13 @@ def io_error_message(out, error):
     if os.path.exists(out + ".checkpoint.h5"):
         text += f"; the last checkpoint {out}.checkpoint.h5 is intact: free space and rerun with --resume"
     return text
+
+
+def output_arguments(a):
+    """The keyword arguments of densus.scenes.run for the output options."""
+    return dict(compress=a.compress, profile_every=a.profile_every,
+                profile_bin_width=a.profile_bin_width, profile_delta=a.profile_delta,
+                precision=a.precision)
 
 
 def default_snapshot_every(a, scene):

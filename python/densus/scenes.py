@@ -8,6 +8,7 @@ import os
 import sys
 
 from . import _densus as core
+from . import output as run_output
 from . import parameters as table
 from .progress import Progress
 
@@ -327,10 +328,14 @@ def output_plan(total_steps, snapshot_every, observable_every, checkpoint_every)
 
 
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
-        checkpoint_every=None, resume=False, quiet=False, compress=False):
+        checkpoint_every=None, resume=False, quiet=False, compress=False, profile_every=None,
+        profile_bin_width=1.0, profile_delta=0.1, precision="float64"):
     """Runs to total `strain` (max shear rate x time), writing `out` as H5MD (closed at the
-    end; compress: lossless deflate of the per-particle series). `pairs` is not used (the
-    scene holds the per-pair state); it stays in the signature for the scripts that pass it."""
+    end; compress: lossless deflate of the per-particle series; precision: float32 or float64
+    per-particle series). In-run profile sums every `profile_every` steps (densus.output;
+    None: 0.01 strain, 0: none) in bins of profile_bin_width with the du window
+    profile_delta. `pairs` is not used (the scene holds the per-pair state); it stays in the
+    signature for the scripts that pass it."""
     _finite_positive("strain", strain)
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
@@ -352,8 +357,11 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     # Checkpoints: every ten snapshots, and at least one per 0.1 strain.
     checkpoint_every = checkpoint_every or min(snapshot_every * 10,
                                                max(1, int(round(0.1 / (rate * scene.dt)))))
+    profile_every = run_output.profile_interval(profile_every, rate, scene.dt)
+    outputs = run_output.recorded(profile_every, profile_bin_width, profile_delta, precision)
     parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,
-                      checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv))
+                      checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv),
+                      **outputs)
     ckpt = out + ".checkpoint.h5"
     if resume and not os.path.exists(ckpt):
         # Killed before its first checkpoint: nothing to continue, so start over (a job
@@ -368,7 +376,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
         restore_newest(scene, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
                              resume=resume, compress=compress, live=True,
-                             last_step=total_steps)
+                             last_step=total_steps, **run_output.writer_options(outputs))
     # The blow-up check sees this step's forces before anything is written; both run as the
     # scene's operations, after the step's forces (squeeze impulses included) and before the
     # state advances.
@@ -378,10 +386,13 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                              check_overlaps=True)
     scene.add_operation(check, core.Periodic(1))
     scene.add_operation(writer, writer.trigger)
+    sampler = run_output.add_sampler(scene, writer)
 
     def leave():  # the run's operations leave with it (the writer with its closed file)
         scene.remove_operation(check)
         scene.remove_operation(writer)
+        if sampler is not None:
+            scene.remove_operation(sampler)
     progress = Progress(total_steps, first_step=scene.step)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
@@ -395,7 +406,8 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
               f"lubrication {lim.lubrication:.3g}, drag {lim.drag:.3g}), {total_steps} steps",
               file=sys.stderr)
         print("output: " + output_plan(total_steps, snapshot_every, observable_every,
-                                       checkpoint_every), file=sys.stderr)
+                                       checkpoint_every) + "; " +
+              run_output.plan(profile_every, writer, precision, total_steps), file=sys.stderr)
     # Steps 0..total_steps are all evaluated (and written where due), so the file ends with
     # the state at the full strain.
     try:

@@ -91,6 +91,9 @@ def test_shear_script_rods_layout_and_resume(tmp_path):
                 assert np.allclose(u[3 * k], V[k] + np.cross(W[k], a0), atol=1e-10)
         final = f["particles/bodies/position/value"][-1]
         full_steps = f["particles/bodies/position/step"][...]
+        sums = {k: (f[f"observables/profile_sums/{k}/step"][...],
+                    f[f"observables/profile_sums/{k}/value"][...])
+                for k in ("spheres/bins", "bodies/bins", "bodies/box")}
     # Interrupted at half the strain, then resumed: same end state.
     part = str(tmp_path / "part.h5")
     run_script(*common, "--strain", "0.01", "--out", part)
@@ -101,3 +104,8 @@ def test_shear_script_rods_layout_and_resume(tmp_path):
         # every 20 steps and the last: the shorter first run's own last step is not kept
         np.testing.assert_array_equal(steps, full_steps)
         assert np.all(np.diff(steps[:-1]) == 20) and steps[-1] % 20 != 0
+        # the in-run profile sums of both sets continue as the uninterrupted run's
+        for k, (s_full, v_full) in sums.items():
+            np.testing.assert_array_equal(f[f"observables/profile_sums/{k}/step"][...], s_full)
+            np.testing.assert_allclose(f[f"observables/profile_sums/{k}/value"][...], v_full,
+                                       rtol=1e-9, atol=1e-9, err_msg=k)

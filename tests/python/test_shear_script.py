@@ -76,7 +76,11 @@ def test_resume_after_kill_matches_uninterrupted(tmp_path):
     assert proc.returncode == -signal.SIGKILL, "the run finished before it could be killed"
     run_script(*common, "--out", cut, "--resume")
     with h5py.File(ref, "r") as a, h5py.File(cut, "r") as b:
-        for name in ["particles/all/position", "particles/all/velocity", "observables/mu"]:
+        # the in-run profile sums too (on by default): the resumed file keeps them exactly
+        for name in ["particles/all/position", "particles/all/velocity", "observables/mu",
+                     "observables/profile_sums/spheres/bins",
+                     "observables/profile_sums/spheres/box",
+                     "observables/profile_sums/migration_amplitude"]:
             np.testing.assert_array_equal(a[name + "/step"][...], b[name + "/step"][...])
             np.testing.assert_allclose(a[name + "/value"][...], b[name + "/value"][...],
                                        rtol=1e-9, atol=1e-9)

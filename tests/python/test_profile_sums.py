@@ -1,0 +1,137 @@
+"""In-run profile sums (/observables/profile_sums, engine/io/profile_sampler.hpp): a run that
+writes snapshots and in-run sums at the same samples gives the same profiles and errors from
+either (densus-analyze profiles --source), for the automatic (MSER) start and a window chosen
+afterwards, for spheres and rods; the in-run phi conserves the solid volume; options that
+contradict the sums are refused."""
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+KOLMOGOROV = os.path.join(ROOT, "scripts", "kolmogorov.py")
+BUILD = os.environ.get("DENSUS_BUILD", os.path.join(ROOT, "build"))
+ANALYZE = os.path.join(BUILD, "analysis", "densus-analyze")
+# Sinusoidal flow in a box just large enough for the neighbour list; snapshots and sums at the
+# same steps (and the last one).
+COMMON = ["--box", "8", "16", "8", "--kappa", "0.02", "--snapshot-every", "40",
+          "--profile-every", "40", "--observable-every", "10", "--quiet", "--threads", "1"]
+
+
+def run_kolmogorov(out, *args):
+    subprocess.run([sys.executable, KOLMOGOROV, *COMMON, *args, "--out", out], check=True,
+                   capture_output=True, text=True)
+
+
+def analyze(*args, check=True):
+    return subprocess.run([ANALYZE, "profiles", *args], capture_output=True, text=True,
+                          check=check)
+
+
+def assert_same_profiles(a, b):
+    """Every dataset and attribute of two profile files equal to rounding (errors: to the
+    rounding of a variance, sqrt(eps) of the value), but for what was averaged."""
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        assert fa.attrs["frames_from"] == "snapshots" and fb.attrs["frames_from"] == "in-run sums"
+        for k, va in fa.attrs.items():
+            if k == "frames_from":
+                continue
+            vb = fb.attrs[k]
+            if isinstance(va, (float, np.floating)):
+                assert va == pytest.approx(vb, rel=1e-12, nan_ok=True), k
+            else:
+                assert np.array_equal(va, vb), k
+        names, names_b = [], []
+        fa.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+        fb.visititems(lambda n, o: names_b.append(n) if isinstance(o, h5py.Dataset) else None)
+        assert names == names_b
+        for n in names:
+            x, y = fa[n][...], fb[n][...]
+            assert x.shape == y.shape, n
+            if x.dtype.kind != "f":
+                assert np.array_equal(x, y), n
+                continue
+            assert np.array_equal(np.isfinite(x), np.isfinite(y)), n
+            ok = np.isfinite(x)
+            atol = 1e-12 * np.abs(x[ok]).max() if ok.any() else 0.0
+            if n.endswith("_err") and n[:-4] in fa:
+                # the error of a quantity that is constant over the frames is the rounding
+                # of its variance: ~sqrt(eps) of the value
+                v = fa[n[:-4]][...]
+                atol = max(atol, 1e-7 * np.abs(v[np.isfinite(v)]).max())
+            np.testing.assert_allclose(x[ok], y[ok], rtol=1e-10, atol=atol, err_msg=n)
+
+
+def compare_paths(tmp_path, run, *options):
+    files = []
+    for source in ("snapshots", "sums"):
+        out = str(tmp_path / f"{source}.profiles.h5")
+        analyze(run, "-o", out, "--source", source, *options)
+        files.append(out)
+    assert_same_profiles(*files)
+    return files
+
+
+@pytest.fixture(scope="module")
+def sphere_run(tmp_path_factory):
+    out = str(tmp_path_factory.mktemp("sums") / "spheres.h5")
+    run_kolmogorov(out, "--phi", "0.5", "--strain", "0.4")
+    return out
+
+
+def test_same_profiles_from_sums_and_snapshots(sphere_run, tmp_path):
+    with h5py.File(sphere_run, "r") as f:
+        g = f["observables/profile_sums"]
+        assert g.attrs["nbins"] == 16 and g.attrs["delta"] == 0.1 and g.attrs["every"] == 40
+        np.testing.assert_array_equal(g["spheres/bins/step"][...],
+                                      f["particles/all/position/step"][...])
+    # MSER's start (on P, mu and the migration amplitude of the samples)
+    snap, _ = compare_paths(tmp_path, sphere_run, "--delta", "0.1")
+    with h5py.File(snap, "r") as f:
+        assert "migration amplitude" in f.attrs["t_start_method"]
+    # a window chosen afterwards, and bins of two stored bins each, local pressure
+    compare_paths(tmp_path, sphere_run, "--t-start", "5", "--bin-width", "2", "--pressure", "local")
+
+
+def test_in_run_phi_conserves_the_solid_volume(sphere_run):
+    with h5py.File(sphere_run, "r") as f:
+        g = f["observables/profile_sums"]
+        bins = g["spheres/bins/value"][...]
+        box = g["spheres/box/value"][...]
+        r = f["particles/all/radius"][...]
+        L = f["particles/all/box/edges"][...]
+    phi = (4 / 3 * np.pi * r ** 3).sum() / L.prod()
+    # by centre and by exact overlap, the mean over the bins is the box phi in every sample
+    np.testing.assert_allclose(bins[:, :, 1].mean(axis=1), phi, rtol=1e-12)
+    np.testing.assert_allclose(bins[:, :, 2].mean(axis=1), phi, rtol=1e-12)
+    np.testing.assert_allclose(box[:, 0], phi, rtol=1e-12)
+    assert np.all(bins[:, :, 0].sum(axis=1) == len(r))
+
+
+def test_rods_bodies_and_members(tmp_path):
+    run = str(tmp_path / "rods.h5")
+    run_kolmogorov(run, "--rods", "--phi", "0.4", "--strain", "0.2")
+    with h5py.File(run, "r") as f:
+        assert list(f["observables/profile_sums"].attrs["particle_sets"]) == ["spheres", "bodies"]
+    for mode in ("bodies", "members"):
+        compare_paths(tmp_path, run, "--particles", mode, "--t-start", "2")
+
+
+def test_options_that_contradict_the_sums_are_refused(sphere_run, tmp_path):
+    out = str(tmp_path / "p.h5")
+    r = analyze(sphere_run, "-o", out, "--delta", "0.3", check=False)
+    assert r.returncode != 0 and "--delta 0.3 contradicts the in-run sums" in r.stderr
+    assert "delta 0.1" in r.stderr
+    r = analyze(sphere_run, "-o", out, "--bin-width", "3", check=False)
+    assert r.returncode != 0 and "the in-run sums have 16 bins" in r.stderr
+    # the snapshots can still be binned any way
+    analyze(sphere_run, "-o", out, "--bin-width", "3", "--source", "snapshots")
+    plain = str(tmp_path / "plain.h5")
+    run_kolmogorov(plain, "--phi", "0.5", "--strain", "0.05", "--profile-every", "0")
+    with h5py.File(plain, "r") as f:
+        assert "profile_sums" not in f["observables"]
+    r = analyze(plain, "-o", out, "--source", "sums", check=False)
+    assert r.returncode != 0 and "has no /observables/profile_sums" in r.stderr
