@@ -222,7 +222,8 @@ void setup_profiles(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "spheres", "bodies", "members"}));
   sub->add_option("--source", args->source,
                   "what is averaged: sums (the run's in-run profile sums), snapshots, or auto "
-                  "(the sums when the run file has them)")
+                  "(the sums when they hold more samples than the snapshots and the box is "
+                  "fixed)")
       ->check(CLI::IsMember({"auto", "sums", "snapshots"}));
   // LAMMPS runs: a `dump custom` (plain or .gz) is recognised by its content
   sub->add_flag("--lammps", args->lammps_input,

@@ -287,8 +287,12 @@ ProfileResult from_snapshots(const RunReader& run, const ProfileOptions& opt, Pa
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info) {
   require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
+  // automatic: the sums where they hold more samples than the snapshots (at the same samples
+  // both give the same profiles), not for a box whose height changes, where the snapshots
+  // are mapped onto the window's mean height and the sums were binned in each sample's own
   const bool sums = opt.source == ProfileSource::sums ||
-                    (opt.source == ProfileSource::automatic && run.has_profile_sums());
+                    (opt.source == ProfileSource::automatic && run.has_profile_sums() &&
+                     !run.dynamic_box() && ProfileSums(run).samples() > run.n_snapshots());
   if (opt.source == ProfileSource::sums && !run.has_profile_sums())
     throw InputError("--source sums: " + run.filename() +
                      " has no /observables/profile_sums (the run was made without "

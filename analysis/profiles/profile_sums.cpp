@@ -109,6 +109,8 @@ ProfileResult profiles_from_sums(const RunReader& run, const ProfileOptions& opt
                                  ProfileRunInfo& info) {
   using namespace profile_steps;
   const ProfileSums sums(run);
+  require(std::isfinite(opt.delta) && opt.delta > 0 && 2 * opt.delta < sums.box()[1], "delta",
+          opt.delta, "0 < delta < Ly/2");
   if (opt.delta_given && std::abs(opt.delta - sums.delta()) > 1e-12 * sums.delta())
     throw InputError("--delta " + fmt_g(opt.delta) +
                      " contradicts the in-run sums, whose du "

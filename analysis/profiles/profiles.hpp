@@ -32,8 +32,9 @@ namespace densus::analysis {
 enum class PressureMode { uniform, local };
 enum class StressBinning { centre, line };
 enum class ParticleMode { automatic, spheres, bodies, members };
-// What the profiles are formed from: the in-run sums (/observables/profile_sums) when the file
-// has them, else the snapshots (automatic); or either one.
+// What the profiles are formed from: automatic takes the in-run sums
+// (/observables/profile_sums) when they hold more samples than the snapshots and the box is
+// fixed, else the snapshots; or either one.
 enum class ProfileSource { automatic, snapshots, sums };
 
 struct ProfileOptions {

@@ -120,15 +120,24 @@ def test_rods_bodies_and_members(tmp_path):
         compare_paths(tmp_path, run, "--particles", mode, "--t-start", "2")
 
 
-def test_options_that_contradict_the_sums_are_refused(sphere_run, tmp_path):
+def test_sparse_snapshots_and_refused_options(tmp_path):
+    # snapshots at the first and last step only: the profiles come from the sums
+    run = str(tmp_path / "sparse.h5")
+    run_kolmogorov(run, "--phi", "0.5", "--strain", "0.2", "--snapshot-every", "1000000")
     out = str(tmp_path / "p.h5")
-    r = analyze(sphere_run, "-o", out, "--delta", "0.3", check=False)
+    analyze(run, "-o", out, "--delta", "0.1")
+    with h5py.File(out, "r") as f:
+        assert f.attrs["frames_from"] == "in-run sums" and f.attrs["n_snapshots_in_file"] == 2
+        assert f.attrs["n_frames"] > 2
+    r = analyze(run, "-o", out, "--delta", "0.3", check=False)
     assert r.returncode != 0 and "--delta 0.3 contradicts the in-run sums" in r.stderr
     assert "delta 0.1" in r.stderr
-    r = analyze(sphere_run, "-o", out, "--bin-width", "3", check=False)
+    r = analyze(run, "-o", out, "--delta", "-1", check=False)  # the range first
+    assert r.returncode != 0 and "delta = -1 is out of range" in r.stderr
+    r = analyze(run, "-o", out, "--bin-width", "3", check=False)
     assert r.returncode != 0 and "the in-run sums have 16 bins" in r.stderr
     # the snapshots can still be binned any way
-    analyze(sphere_run, "-o", out, "--bin-width", "3", "--source", "snapshots")
+    analyze(run, "-o", out, "--bin-width", "3", "--source", "snapshots")
     plain = str(tmp_path / "plain.h5")
     run_kolmogorov(plain, "--phi", "0.5", "--strain", "0.05", "--profile-every", "0")
     with h5py.File(plain, "r") as f:
