@@ -287,9 +287,14 @@ void H5MDWriter::Impl::lay_out_profile_sums(const Scene& scene, const h5::Group&
   if (scene.bodies.size() > 0) sets.emplace_back("bodies");
   g.set_attr("particle_sets", sets);
   const auto nbh = static_cast<hsize_t>(profile_nbins);
+  // a few samples per chunk: a chunk is allocated whole, and 256 rows of 40 bins are 1.1 MB,
+  // more than a short run's sums
+  h5::Storage bin_storage;
+  bin_storage.max_frames = 8;
   for (const auto& set : sets) {
     auto sg = g.create_group(set);
-    sums.push_back(h5::TimeSeries::create<double>(sg, "bins", {nbh, profile::kBinColumns}));
+    sums.push_back(
+        h5::TimeSeries::create<double>(sg, "bins", {nbh, profile::kBinColumns}, bin_storage));
     sums.push_back(h5::TimeSeries::create<double>(sg, "box", {profile::kBoxColumns}));
     sums.push_back(h5::TimeSeries::create<double>(sg, "alone", {}));
   }

@@ -144,3 +144,24 @@ def test_sparse_snapshots_and_refused_options(tmp_path):
         assert "profile_sums" not in f["observables"]
     r = analyze(plain, "-o", out, "--source", "sums", check=False)
     assert r.returncode != 0 and "has no /observables/profile_sums" in r.stderr
+
+
+def test_float32_compressed_snapshots(tmp_path):
+    run = str(tmp_path / "f32.h5")
+    run_kolmogorov(run, "--phi", "0.5", "--strain", "0.2", "--precision", "float32",
+                   "--compress")
+    with h5py.File(run, "r") as f:
+        assert f["parameters"].attrs["precision"] == "float32"
+        for name in ("position", "velocity", "angular_velocity", "stress", "stress_contact"):
+            v = f[f"particles/all/{name}/value"]
+            assert v.dtype == np.float32 and v.compression == "gzip", name
+        assert f["particles/all/image/value"].dtype == np.int32
+        assert f["observables/profile_sums/spheres/bins/value"].dtype == np.float64
+    # the snapshots' profiles (float32 input) against the sums' (float64 state): ~7 digits
+    a, b = (str(tmp_path / f"{s}.h5") for s in ("snapshots", "sums"))
+    analyze(run, "-o", a, "--source", "snapshots", "--t-start", "2")
+    analyze(run, "-o", b, "--source", "sums", "--t-start", "2")
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        for q in ("n", "phi", "phi_overlap", "ux", "P_local", "mu"):
+            x, y = fa["profiles/" + q][...], fb["profiles/" + q][...]
+            np.testing.assert_allclose(x, y, rtol=1e-4, atol=1e-5 * np.nanmax(np.abs(x)), err_msg=q)

@@ -21,7 +21,8 @@ rule profiles:
         runtime=30,
     shell:
         "{ANALYZE} profiles {input} -o {output.h5} --csv {output.csv} "
-        "--bin-width {ANALYSIS[bin_width]} --delta {params.delta} > {log} 2>&1"
+        "--bin-width {ANALYSIS[bin_width]} --delta {params.delta} --source {PROFILE_SOURCE} "
+        "> {log} 2>&1"
 
 
 rule average:

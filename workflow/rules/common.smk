@@ -160,8 +160,46 @@ def _runs():
             material += " --no-log-term"
         if ENGINE.get("integrator"):
             material += f" --integrator {ENGINE['integrator']}"
-        r["args"] = f"{material} {r['args']} --strain {r['strain']} --threads {ENGINE['threads_per_run']}"
+        r["args"] = (f"{material} {r['args']} --strain {r['strain']} --threads "
+                     f"{ENGINE['threads_per_run']}{output_args(r)}")
     return seeded
+
+
+# What a run writes (densus.output, docs/FILE_FORMAT.md), unless the config's `output` says
+# otherwise: in-run profile sums, which the profiles are formed from, snapshots only every
+# few strain units (configurations to look at, and the end state), float32 and compressed.
+# Intervals in strain units, turned into steps with the run's largest shear rate and the
+# integrator's dt estimate (an interval is then off by the ratio of the engine's dt to it).
+OUTPUT = dict(dict(profile_strain=0.05, snapshot_strain=2.0, observable_strain=0.02,
+                   precision="float32", compress=True), **config.get("output", {}))
+
+
+def output_args(r):
+    """The scene-script options of OUTPUT for run r (the in-run sums with the analysis' bins
+    and du window, which the profiles rule must then use)."""
+    dt = ENGINE.get("dt_estimate", {}).get(ENGINE.get("integrator") or "explicit", 2.0e-4)
+
+    def steps(strain):
+        return max(1, int(round(strain / (r["rate"] * dt))))
+
+    words = [f"--precision {OUTPUT['precision']}"]
+    for name in ("snapshot", "observable"):
+        if OUTPUT.get(f"{name}_strain"):
+            words.append(f"--{name}-every {steps(OUTPUT[name + '_strain'])}")
+    if OUTPUT.get("profile_strain"):
+        delta = config["systems"][r["system"]].get("delta", ANALYSIS["delta"])
+        words.append(f"--profile-every {steps(OUTPUT['profile_strain'])} --profile-bin-width "
+                     f"{ANALYSIS['bin_width']} --profile-delta {delta}")
+    else:
+        words.append("--profile-every 0")
+    if OUTPUT.get("compress"):
+        words.append("--compress")
+    return " " + " ".join(words)
+
+
+# The profiles rule's source: the in-run sums when the runs write them (also for
+# pressure-imposed runs, whose sparse snapshots the automatic choice would take).
+PROFILE_SOURCE = "sums" if OUTPUT.get("profile_strain") else "snapshots"
 
 
 RUNS = _runs()

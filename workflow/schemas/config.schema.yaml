@@ -26,6 +26,16 @@ properties:
         default: {explicit: 2.0e-4, implicit: 4.89e-3, shardlow: 1.22e-3}
       seconds_per_particle_step: {type: number, exclusiveMinimum: 0, default: 3.0e-7}
     required: [threads_per_run]
+  output:
+    type: object
+    description: "what a run writes (densus.output); intervals in strain units; snapshot or observable 0 or null: the scripts' default; profile_strain 0 or null: no in-run sums (profiles from the snapshots)"
+    properties:
+      profile_strain: {type: ["number", "null"], minimum: 0, default: 0.05}
+      snapshot_strain: {type: ["number", "null"], minimum: 0, default: 2.0}
+      observable_strain: {type: ["number", "null"], minimum: 0, default: 0.02}
+      precision: {enum: [float32, float64], default: float32}
+      compress: {type: boolean, default: true}
+    additionalProperties: false
   analysis:
     type: object
     properties:
