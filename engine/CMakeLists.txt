@@ -23,6 +23,7 @@ add_library(densus_engine STATIC
   io/h5md_writer.cpp
   io/full_step_state.cpp
   io/profile_sampler.cpp
+  io/profile_sums_series.cpp
   io/checkpoint.cpp
   core/sanity_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp

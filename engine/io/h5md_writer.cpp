@@ -9,6 +9,7 @@
 #include "h5/h5.hpp"
 #include "io/full_step_state.hpp"
 #include "io/kill_point.hpp"
+#include "io/profile_sums_series.hpp"
 
 namespace densus {
 
@@ -31,12 +32,8 @@ struct H5MDWriter::Impl {
   }
   h5::Storage particle_storage;
   Index snapshot_every, observable_every, last_step;
-  // In-run sums (/observables/profile_sums): per set (spheres, bodies) the bins, box and
-  // alone series, then the migration amplitude and box height of each sample.
-  std::size_t profile_nbins = 0;
-  std::vector<h5::TimeSeries> sums;
-  void lay_out_profile_sums(const Scene& scene, const h5::Group& og);
-  void open_profile_sums(const h5::Group& og);
+  // In-run sums (/observables/profile_sums); none without them.
+  std::optional<ProfileSumsSeries> sums;
   bool snapshot_due(Index step) const { return step % snapshot_every == 0 || step == last_step; }
   bool observables_due(Index step) const {
     return step % observable_every == 0 || step == last_step;
@@ -218,15 +215,23 @@ struct H5MDWriter::Impl {
     angular_velocity = particle_series(all, "angular_velocity", {n, 3}, create);
     stress = particle_series(all, "stress", {n, 3, 3}, create);
     stress_contact = particle_series(all, "stress_contact", {n, 3, 3}, create);
-    if (create && options.profile.every > 0) lay_out_profile_sums(scene, og);
-    if (!create) open_profile_sums(og);
+    if (create && options.profile.every > 0)
+      sums = ProfileSumsSeries::create(scene, options.profile, og);
+    if (!create) {
+      sums = ProfileSumsSeries::open(og);
+      if (!sums && options.profile.every > 0)
+        throw InputError(fn +
+                         ": resume with in-run profile sums (profile_every > 0), but the run "
+                         "file has none: resume with the options the run was started with");
+    }
     if (!create) {
       // Drop what was written after the checkpoint we resume from.
       const std::int64_t keep_upto = scene.step() - 1;
       for (auto& ts : obs) ts.truncate_after(keep_upto);
-      for (auto& ts : sums) ts.truncate_after(keep_upto);
-      if (options.profile.every > 0)
-        for (auto& ts : sums) drop_earlier_last_step(ts, options.profile.every);
+      if (sums)
+        for (auto& ts : sums->series()) ts.truncate_after(keep_upto);
+      if (sums && options.profile.every > 0)
+        for (auto& ts : sums->series()) drop_earlier_last_step(ts, options.profile.every);
       for (auto* ts : {&edges, &b_edges, &obs_phi, &obs_height})
         if (*ts) (*ts)->truncate_after(keep_upto);
       for (auto* ts :
@@ -259,68 +264,6 @@ struct H5MDWriter::Impl {
   }
 };
 
-namespace {
-const char* const kSumsGroup = "profile_sums";
-const char* const kSetSeries[] = {"bins", "box", "alone"};
-}  // namespace
-
-void H5MDWriter::Impl::lay_out_profile_sums(const Scene& scene, const h5::Group& og) {
-  const ProfileSumsOptions& o = options.profile;
-  const Vec3& e = scene.box.edges();
-  profile_nbins = profile_bins(o.bin_width, e[1]);
-  require(std::isfinite(o.delta) && o.delta > 0 && 2 * o.delta < e[1], "profile_delta", o.delta,
-          "in (0, Ly/2) with Ly = " + std::to_string(e[1]));
-  auto g = og.create_group(kSumsGroup);
-  g.set_attr("every", static_cast<std::int64_t>(o.every));
-  g.set_attr("nbins", static_cast<std::int64_t>(profile_nbins));
-  g.set_attr("bin_width_requested", o.bin_width);
-  g.set_attr("bin_width", e[1] / static_cast<double>(profile_nbins));
-  g.set_attr("delta", o.delta);
-  g.set_attr("box", std::vector<double>{e[0], e[1], e[2]});
-  g.set_attr("stress_binning", "centre");
-  g.set_attr("block", std::int64_t{1});  // one row per sample
-  g.set_attr("bin_columns", std::vector<std::string>(profile::kBinColumnNames.begin(),
-                                                     profile::kBinColumnNames.end()));
-  g.set_attr("box_columns", std::vector<std::string>(profile::kBoxColumnNames.begin(),
-                                                     profile::kBoxColumnNames.end()));
-  std::vector<std::string> sets{"spheres"};
-  if (scene.bodies.size() > 0) sets.emplace_back("bodies");
-  g.set_attr("particle_sets", sets);
-  const auto nbh = static_cast<hsize_t>(profile_nbins);
-  // a few samples per chunk: a chunk is allocated whole, and 256 rows of 40 bins are 1.1 MB,
-  // more than a short run's sums
-  h5::Storage bin_storage;
-  bin_storage.max_frames = 8;
-  for (const auto& set : sets) {
-    auto sg = g.create_group(set);
-    sums.push_back(
-        h5::TimeSeries::create<double>(sg, "bins", {nbh, profile::kBinColumns}, bin_storage));
-    sums.push_back(h5::TimeSeries::create<double>(sg, "box", {profile::kBoxColumns}));
-    sums.push_back(h5::TimeSeries::create<double>(sg, "alone", {}));
-  }
-  sums.push_back(h5::TimeSeries::create<double>(g, "migration_amplitude", {}));
-  sums.push_back(h5::TimeSeries::create<double>(g, "box_height", {}));
-}
-
-void H5MDWriter::Impl::open_profile_sums(const h5::Group& og) {
-  if (!og.exists(kSumsGroup)) {
-    if (options.profile.every > 0)
-      throw InputError(filename +
-                       ": resume with in-run profile sums (profile_every > 0), but the run "
-                       "file has none: resume with the options the run was started with");
-    return;
-  }
-  const auto g = og.open_group(kSumsGroup);
-  profile_nbins = static_cast<std::size_t>(g.attr_int("nbins"));
-  for (const char* set : {"spheres", "bodies"}) {
-    if (!g.exists(set)) continue;
-    const auto sg = g.open_group(set);
-    for (const char* name : kSetSeries) sums.push_back(h5::TimeSeries::open(sg, name));
-  }
-  sums.push_back(h5::TimeSeries::open(g, "migration_amplitude"));
-  sums.push_back(h5::TimeSeries::open(g, "box_height"));
-}
-
 H5MDWriter::H5MDWriter(const Scene& scene, const std::string& filename, Index snapshot_every,
                        Index observable_every, const RunParameters& parameters, Mode mode,
                        const Options& options) {
@@ -337,27 +280,13 @@ const std::string& H5MDWriter::filename() const { return impl_->filename; }
 void H5MDWriter::flush() { impl_->file().flush(); }
 bool H5MDWriter::live_readable() const { return impl_->file().swmr(); }
 const H5MDWriter::Options& H5MDWriter::options() const { return impl_->options; }
-std::size_t H5MDWriter::profile_nbins() const { return impl_->profile_nbins; }
+std::size_t H5MDWriter::profile_nbins() const { return impl_->sums ? impl_->sums->nbins() : 0; }
 
 void H5MDWriter::append_profile_sums(Index step, double time, const ProfileSample& sample) {
   Impl& m = *impl_;
   m.file();  // throws if closed
-  if (m.sums.empty()) throw InputError("H5MDWriter: the run file has no in-run profile sums");
-  std::size_t k = 0;
-  const bool bodies = m.sums.size() == 8;
-  for (const profile::FrameSums* f : {&sample.spheres, &sample.bodies}) {
-    if (f == &sample.bodies && !bodies) break;
-    if (f->bins.size() != m.profile_nbins * profile::kBinColumns)
-      throw InputError("H5MDWriter: profile sums of " + std::to_string(f->bins.size()) +
-                       " values, the file's layout has " +
-                       std::to_string(m.profile_nbins * profile::kBinColumns));
-    const double alone = static_cast<double>(f->alone);
-    m.sums[k++].append(step, time, f->bins.data());
-    m.sums[k++].append(step, time, f->box.data());
-    m.sums[k++].append(step, time, &alone);
-  }
-  m.sums[k++].append(step, time, &sample.migration_amplitude);
-  m.sums[k].append(step, time, &sample.box_height);
+  if (!m.sums) throw InputError("H5MDWriter: the run file has no in-run profile sums");
+  m.sums->append(step, time, sample);
   m.file().flush();
 }
 
@@ -365,7 +294,7 @@ void H5MDWriter::close(bool complete) {
   Impl& m = *impl_;
   if (!m.file_) return;
   m.obs.clear();
-  m.sums.clear();
+  m.sums.reset();
   for (auto* ts : {&m.le_offset, &m.position, &m.image, &m.velocity, &m.angular_velocity, &m.stress,
                    &m.stress_contact, &m.b_position, &m.b_image, &m.b_orientation, &m.b_velocity,
                    &m.b_angular_velocity, &m.b_stress})

@@ -50,12 +50,6 @@ void push_tensor(const Mat3& s, std::vector<double>& out) {
   out.insert(out.end(), s.data(), s.data() + 9);
 }
 
-void clear(profile::ParticleData& d) {
-  for (auto* v : {&d.y, &d.ux, &d.uy, &d.uz, &d.stress, &d.volume, &d.sphere_y, &d.sphere_r,
-                  &d.sphere_volume})
-    v->clear();
-}
-
 // Each rod's union volume from its members' body-frame offsets (no periodic images, which
 // the Lees-Edwards boundary would shift) and its member count.
 void rod_volumes(const Scene& scene, std::vector<double>& volume,
@@ -100,35 +94,25 @@ void ProfileSampler::sample(const Scene& scene, const ProfileSumsOptions& option
   auto at = [&](std::size_t k) { return where.empty() ? k : static_cast<std::size_t>(where[k]); };
   const Vec3& e = scene.box.edges();
   const profile::SlabGeometry g{e[0], e[1], e[2], nbins};
-  std::vector<double> pos(3 * n), rad(n);
-  std::vector<std::int32_t> body(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = at(k);
-    for (int d = 0; d < 3; ++d) pos[3 * k + static_cast<std::size_t>(d)] = p.x[i][d];
-    rad[k] = p.radius[i];
-    body[k] = p.body[i];
-  }
   if (body_volume_.size() != nb) rod_volumes(scene, body_volume_, members_);
   const std::vector<double>& body_volume = body_volume_;
   profile::ParticleData sp;
-  clear(sp);
   std::vector<Mat3> stress(n);
   for (std::size_t i = 0; i < n; ++i) stress[i] = p.stress_contact[i] + p.stress_lubrication[i];
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = at(k);
-    const auto b = body[k];
-    const double vol = b < 0 ? 4.0 / 3.0 * std::numbers::pi * rad[k] * rad[k] * rad[k]
-                             : body_volume[static_cast<std::size_t>(b)] /
-                                   static_cast<double>(members_[static_cast<std::size_t>(b)]);
-    push_particle(sp, pos[3 * k + 1], fs.v[i], stress[i], vol);
+    const double r = p.radius[i];
+    const auto b = static_cast<std::size_t>(p.body[i]);
+    const double vol = p.body[i] < 0 ? 4.0 / 3.0 * std::numbers::pi * r * r * r
+                                     : body_volume[b] / static_cast<double>(members_[b]);
+    push_particle(sp, p.x[i][1], fs.v[i], stress[i], vol);
+    sp.sphere_r.push_back(r);
   }
   sp.sphere_y = sp.y;
-  sp.sphere_r = rad;
   sp.sphere_volume = sp.volume;
   profile::frame_sums(sp, g, options.delta, out.spheres);
   if (nb) {
     profile::ParticleData bp;
-    clear(bp);
     for (std::size_t b = 0; b < nb; ++b) {
       Mat3 s = Mat3::Zero();
       for (Index k = 0; k < B.count[b]; ++k) s += stress[static_cast<std::size_t>(B.first[b] + k)];
@@ -139,7 +123,7 @@ void ProfileSampler::sample(const Scene& scene, const ProfileSumsOptions& option
     bp.sphere_volume = sp.sphere_volume;
     profile::frame_sums(bp, g, options.delta, out.bodies);
   }
-  out.migration_amplitude = profile::migration_amplitude(sp.sphere_y, rad, e[1]);
+  out.migration_amplitude = profile::migration_amplitude(sp.sphere_y, sp.sphere_r, e[1]);
   out.box_height = e[1];
 }
 

@@ -16,6 +16,11 @@ foreach(cfg tiny small paper paper_xs)
   set_tests_properties(workflow_dry_run_${cfg} PROPERTIES LABELS workflow
     PASS_REGULAR_EXPRESSION "simulate +[0-9]+.*report +1")
 endforeach()
+# The paper config's header states the cost estimate that `snakemake -n` prints.
+add_test(NAME workflow_paper_estimate
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_estimate.py ${SNAKEMAKE} ${WF}
+    ${WF}/config/paper.yaml ${WF_BIN}/dry_estimate --config ${WF_PATHS})
+set_tests_properties(workflow_paper_estimate PROPERTIES LABELS workflow)
 # The SLURM profile: per-rule resources resolve (threads, memory, run time from N and strain).
 add_test(NAME workflow_dry_run_paper_slurm
   COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --profile ${WF}/profiles/slurm

@@ -3,8 +3,13 @@
 # Spheres: box 20 x 100 x 20, phi_bar 0.48-0.62, mu_p 0.1-0.4 and 0.5; homogeneous series in
 # boxes of the same shape (1:5:1) over the matching phi range. Rods AR 1.5, 2, 3 in
 # 25 x 80 x 25, phi_bar 0.49-0.65. kappa keeps the largest shear rate 2 pi kappa / Ly at 0.01
-# (St <= 0.01). Strains: one snapshot per 0.01 strain (scripts' default), so the second half of
-# a strain-100 run holds ~5000 configurations, the paper's average.
+# (St <= 0.01). Strains: in-run profile sums every 0.1 strain (the workflow's output settings,
+# workflow/rules/common.smk OUTPUT), so the second half of a strain-100 run holds ~500
+# samples of the profiles (samples closer in strain are correlated), snapshots every 2 strain.
+# Cost, from the measured CPU-s per member-step (7.0e-7 for spheres, 1.86x for rod members, one
+# thread; more with 4 threads per run by their parallel efficiency) and bytes per sample
+# (workflow/scripts/cost_estimate.py; `snakemake -n` prints the same line):
+# estimate: 136 runs, 241 CPU-hours, 3.54 GB of run files
 name: paper
 description: The paper's study at full scale (spheres 20 x 100 x 20, rods 25 x 80 x 25).
 engine:
@@ -12,6 +17,8 @@ engine:
   log_term: false
   threads_per_run: 4
   seeds: [1]
+  dt_estimate: {explicit: 2.0e-4, implicit: 4.89e-3, shardlow: 1.22e-3}  # run-time estimates only
+  seconds_per_particle_step: 7.0e-7   # measured on the small study (one thread), for the estimates
 analysis:
   bin_width: 1.0
   phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer

@@ -9,8 +9,9 @@
 # Cost, from the small study's measured 6.7-8.7e-7 CPU-s per particle-step (one thread):
 # sinusoidal runs ~1120 spheres x 2.2e4 steps per strain unit x 24 = ~420 CPU-s each (8 runs),
 # held-out runs ~460 CPU-s each (4), homogeneous N 1000 to strain 5 ~90 CPU-s each (12):
-# ~6300 CPU-s, ~1 h on an idle 2-core workstation (one run per core). Disk: ~8 GB of run files
-# at the default snapshot interval (0.01 strain).
+# ~6300 CPU-s, ~1 h on an idle 2-core workstation (one run per core). Disk: ~45 MB of run files
+# with the workflow's output settings (in-run profile sums, snapshots every 2 strain, float32,
+# compressed; ~8 GB with a snapshot per 0.01 strain); `snakemake -n` prints the estimate.
 name: paper_xs
 description: >-
   Frictional spheres at mu_p = 0.2 in the paper's 20a x 20a cross-section (box 20 x 40 x 20),

@@ -8,6 +8,9 @@ engine:
   log_term: false
   threads_per_run: 1
   seeds: [1, 2]      # two seeds: the seed average (rule average) is exercised too
+# the workflow's output settings at the strains of these runs: ~20 in-run samples per run, a
+# snapshot every 0.1 strain
+output: {profile_strain: 0.01, snapshot_strain: 0.1}
 analysis:
   bin_width: 1.0
   phi: overlap           # local phi by exact slab overlap: by centre, bins of width a layer

@@ -13,6 +13,7 @@
 # averaged over the seeds (rule average: `densus-analyze profiles` of several profile files),
 # keyed by the state point without the seed ("<system>/<point>", table POINTS).
 import math
+import sys
 from pathlib import Path
 
 from snakemake.utils import validate
@@ -24,6 +25,8 @@ ANALYZE = str(REPO / config.get("analyze", "build/analysis/densus-analyze"))
 PYTHON = config.get("python", "/usr/bin/python3")
 PYTHONPATH = str(REPO / config.get("pythonpath", "build/python"))
 SCRIPTS = Path(workflow.basedir) / "scripts"
+sys.path.insert(0, str(SCRIPTS))
+import cost_estimate  # noqa: E402  (workflow/scripts: the run-time, disk and interval estimates)
 OUT = config.get("results", "results") + "/" + config["name"]
 ENGINE = config["engine"]
 ANALYSIS = config["analysis"]
@@ -170,14 +173,14 @@ def _runs():
 # few strain units (configurations to look at, and the end state), float32 and compressed.
 # Intervals in strain units, turned into steps with the run's largest shear rate and the
 # integrator's dt estimate (an interval is then off by the ratio of the engine's dt to it).
-OUTPUT = dict(dict(profile_strain=0.05, snapshot_strain=2.0, observable_strain=0.02,
+OUTPUT = dict(dict(profile_strain=0.1, snapshot_strain=2.0, observable_strain=0.02,
                    precision="float32", compress=True), **config.get("output", {}))
 
 
 def output_args(r):
     """The scene-script options of OUTPUT for run r (the in-run sums with the analysis' bins
     and du window, which the profiles rule must then use)."""
-    dt = ENGINE.get("dt_estimate", {}).get(ENGINE.get("integrator") or "explicit", 2.0e-4)
+    dt = cost_estimate.time_step(ENGINE)
 
     def steps(strain):
         return max(1, int(round(strain / (r["rate"] * dt))))
@@ -203,6 +206,9 @@ PROFILE_SOURCE = "sums" if OUTPUT.get("profile_strain") else "snapshots"
 
 
 RUNS = _runs()
+# The study's cost from measured costs per step and per sample, at every parse (so
+# `snakemake -n` shows it before anything runs).
+print(cost_estimate.line(RUNS, config), file=sys.stderr)
 # state points: one entry per point with its runs (one per seed), for averages and predictions
 POINTS = {}
 for _k, _r in RUNS.items():

@@ -30,7 +30,7 @@ properties:
     type: object
     description: "what a run writes (densus.output); intervals in strain units; snapshot or observable 0 or null: the scripts' default; profile_strain 0 or null: no in-run sums (profiles from the snapshots)"
     properties:
-      profile_strain: {type: ["number", "null"], minimum: 0, default: 0.05}
+      profile_strain: {type: ["number", "null"], minimum: 0, default: 0.1}
       snapshot_strain: {type: ["number", "null"], minimum: 0, default: 2.0}
       observable_strain: {type: ["number", "null"], minimum: 0, default: 0.02}
       precision: {enum: [float32, float64], default: float32}
