@@ -93,6 +93,11 @@ CASES = [
     ("analyze_bad_bin_width", "densus-analyze", ["profiles", "good.h5", "-o", "p.h5",
                                                  "--bin-width", "-1"], None),
     ("analyze_unknown_subcommand", "densus-analyze", ["frobnicate"], None),
+    # ---- densus-analyze profiles from in-run sums: options the sums were not made with ----
+    ("analyze_sums_delta", "densus-analyze", ["profiles", "good.h5", "-o", "p.h5", "--source",
+                                              "sums", "--delta", "0.3"], None),
+    ("analyze_sums_bin_width", "densus-analyze", ["profiles", "good.h5", "-o", "p.h5",
+                                                  "--source", "sums", "--bin-width", "2"], None),
     # ---- densus-analyze profiles: the average of several runs of one state point ----
     ("analyze_average_same_file", "densus-analyze",
      ["profiles", "good.h5", "good.h5", "-o", "p.h5"], None),
@@ -121,6 +126,10 @@ SWEEP_OPTIONS = [
     ("shear.py", "--snapshot-every", 1, _INTS, _SCRIPT_BASE, ["--snapshot-every"]),
     ("shear.py", "--observable-every", 1, _INTS, _SCRIPT_BASE, ["--observable-every"]),
     ("shear.py", "--checkpoint-every", 1, _INTS, _SCRIPT_BASE, ["--checkpoint-every"]),
+    ("shear.py", "--profile-every", 1, _INTS, _SCRIPT_BASE, ["--profile-every"]),
+    ("shear.py", "--profile-bin-width", 1, _FLOATS, _SCRIPT_BASE,
+     ["--profile-bin-width", "profile_bin_width"]),
+    ("shear.py", "--profile-delta", 1, _FLOATS, _SCRIPT_BASE, ["--profile-delta", "profile_delta"]),
     ("shear.py", "--threads", 1, _INTS, _SCRIPT_BASE, ["--threads", "threads"]),
     ("shear.py", "--sort-every", 1, _INTS, _SCRIPT_BASE, ["--sort-every"]),
     ("shear.py", "--shear-rate", 1, _FLOATS, _SCRIPT_BASE, ["shear_rate"]),
@@ -165,13 +174,14 @@ SWEEP_OPTIONS = [
     ("densus-analyze", "--phi-JIH", 1, _FLOATS, _PREDICT_BASE, ["--phi-JIH"]),
 ]
 # Legal extremes: friction 0 or practically infinite (no sliding), seed 0, an output interval
-# longer than the run (first and last step only), never sorting, a uniformly scaled box
+# longer than the run (first and last step only), no in-run profile sums, never sorting, a uniformly scaled box
 # aspect, the steady-state window from t = 0 or to any time past the end, no bootstrap, no bands,
 # any positive LAMMPS time step.
 SWEEP_LEGAL = {("shear.py", "--mu-p", "zero"), ("shear.py", "--mu-p", "huge"),
                ("shear.py", "--seed", "zero"), ("shear.py", "--seed", "huge"),
                ("shear.py", "--snapshot-every", "huge"), ("shear.py", "--observable-every", "huge"),
                ("shear.py", "--checkpoint-every", "huge"), ("shear.py", "--sort-every", "zero"),
+               ("shear.py", "--profile-every", "zero"), ("shear.py", "--profile-every", "huge"),
                ("shear.py", "--sort-every", "huge"), ("shear.py", "--aspect", "huge"),
                ("densus-analyze", "--t-start", "zero"), ("densus-analyze", "--t-end", "huge"),
                ("densus-analyze", "--bootstrap", "zero"), ("densus-analyze", "--bands", "zero"),
