@@ -83,7 +83,9 @@ class H5MDOutput:
         params = dict(parameters or {})
         params.setdefault("engine", "yade")
         self.writer = densus.H5MDWriter(self.scene, filename, snapshot_every, observable_every,
-                                        params)
+                                        params, profile_every=snapshot_every)
+        # the in-run profile sums of a native run, at the snapshots (densus.ProfileSampler)
+        self.sampler = densus.ProfileSampler(self.writer)
 
     def __call__(self):
         O = self.O
@@ -119,6 +121,8 @@ class H5MDOutput:
         kernels.load_state(self.scene, x, v, s.w, image, Sc, Sl, Wc, Wl, contacts, it, O.time,
                            cell.le_offset)
         kernels.apply(self.writer, self.scene)
+        if snap:
+            kernels.apply(self.sampler, self.scene)
 
     def runner(self, label="densus_output"):
         """A PyRunner(iterPeriod=1) calling this output; place it after the densus engine
