@@ -4,7 +4,8 @@ set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/
     laws/test_fit collapse/test_collapse predict/test_predict predict/test_predict_runs
     predict/test_predict_small_v1 predict/test_predict_small predict/test_predict_small_seeds
     collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
-    output/test_figures output/test_prediction_results predict/test_nonlocal)
+    output/test_figures output/test_prediction_results predict/test_nonlocal
+    profiles/test_profile_sums)
 foreach(path ${DENSUS_ANALYSIS_TESTS})
   get_filename_component(t ${path} NAME)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${path}.cpp)
