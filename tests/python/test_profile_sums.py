@@ -13,6 +13,7 @@ import pytest
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 KOLMOGOROV = os.path.join(ROOT, "scripts", "kolmogorov.py")
+SHEAR = os.path.join(ROOT, "scripts", "shear.py")
 BUILD = os.environ.get("DENSUS_BUILD", os.path.join(ROOT, "build"))
 ANALYZE = os.path.join(BUILD, "analysis", "densus-analyze")
 # Sinusoidal flow in a box just large enough for the neighbour list; snapshots and sums at the
@@ -94,6 +95,17 @@ def test_same_profiles_from_sums_and_snapshots(sphere_run, tmp_path):
         assert "migration amplitude" in f.attrs["t_start_method"]
     # a window chosen afterwards, and bins of two stored bins each, local pressure
     compare_paths(tmp_path, sphere_run, "--t-start", "5", "--bin-width", "2", "--pressure", "local")
+
+
+def test_simple_shear_across_the_sheared_boundary(tmp_path):
+    # Lees-Edwards images and the whole-box summary (J from the imposed rate)
+    run = str(tmp_path / "shear.h5")
+    subprocess.run([sys.executable, SHEAR, "--n", "150", "--phi", "0.5", "--strain", "0.3",
+                    "--snapshot-every", "50", "--profile-every", "50", "--quiet", "--threads",
+                    "1", "--out", run], check=True, capture_output=True)
+    snap, _ = compare_paths(tmp_path, run)
+    with h5py.File(snap, "r") as f:
+        assert np.isfinite(f["summary"].attrs["J"])
 
 
 def test_in_run_phi_conserves_the_solid_volume(sphere_run):
