@@ -16,6 +16,7 @@ configure_file(densus/scenes.py ${CMAKE_BINARY_DIR}/python/densus/scenes.py COPY
 configure_file(densus/wall_scenes.py ${CMAKE_BINARY_DIR}/python/densus/wall_scenes.py COPYONLY)
 configure_file(densus/cli.py ${CMAKE_BINARY_DIR}/python/densus/cli.py COPYONLY)
 configure_file(densus/resume_check.py ${CMAKE_BINARY_DIR}/python/densus/resume_check.py COPYONLY)
+configure_file(densus/output.py ${CMAKE_BINARY_DIR}/python/densus/output.py COPYONLY)
 configure_file(densus/parameters.py ${CMAKE_BINARY_DIR}/python/densus/parameters.py COPYONLY)
 configure_file(densus/xdmf.py ${CMAKE_BINARY_DIR}/python/densus/xdmf.py COPYONLY)
 configure_file(densus/restart.py ${CMAKE_BINARY_DIR}/python/densus/restart.py COPYONLY)
