@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "core/scene.hpp"
+#include "core/tabulated_wall_flow.hpp"
 #include "core/version.hpp"
 #include "h5/h5.hpp"
 #include "io/full_step_state.hpp"
@@ -139,6 +140,8 @@ struct H5MDWriter::Impl {
       pg.set_attr("flow", scene.flow().name());
       // A tabulated flow is its samples: without them the file would not say what U(y) was.
       if (const auto* tab = dynamic_cast<const TabulatedFlow*>(&scene.flow()))
+        pg.write("flow_samples", tab->samples().data(), {tab->samples().size()});
+      if (const auto* tab = dynamic_cast<const TabulatedWallFlow*>(&scene.flow()))
         pg.write("flow_samples", tab->samples().data(), {tab->samples().size()});
       pg.set_attr("dt", scene.dt());
       pg.set_attr("eta", scene.eta());

@@ -1,5 +1,5 @@
-"""A scene from its run file alone: the builder of densus.scenes called with the run's
-/parameters, then the state of its checkpoint put back, so that a run can be continued (or
+"""A scene from its run file alone: the builder of densus.scenes (densus.wall_scenes between
+walls) called with the run's /parameters, then the state of its checkpoint put back, so that a run can be continued (or
 inspected at its last checkpoint) from Python without the options that started it::
 
     scene, parameters = densus.restart.scene_from_run("runs/shear.h5")
@@ -87,7 +87,25 @@ def _kolmogorov(p, edges):
     return scenes.kolmogorov_scene(kappa=p["kappa"], box=list(edges), **kw)
 
 
-BUILDERS = {"simple_shear": _shear, "sinusoidal": _kolmogorov, "tabulated": _kolmogorov}
+def _walls(p, edges):
+    from .wall_scenes import wall_scene
+    kw = _common(p)
+    kw.update(box=list(edges), gap=p["gap"], wall_thickness=p["wall_thickness"])
+    if p["walls"] == "couette":
+        kw["wall_speed"] = p["wall_speed"]
+    elif p["walls"] == "channel":
+        kw["u_max"] = p["u_max"]
+    else:
+        if "flow_samples" not in p:
+            raise ValueError("the run's tabulated wall flow has no samples in the file "
+                             "(/parameters/flow_samples): rebuild it with the script's "
+                             "--profile and --resume instead")
+        kw["profile"] = p["flow_samples"]
+    return wall_scene(p["walls"], **kw)
+
+
+BUILDERS = {"simple_shear": _shear, "sinusoidal": _kolmogorov, "tabulated": _kolmogorov,
+            "couette": _walls, "channel": _walls, "tabulated_walls": _walls}
 
 
 def scene_from_run(run_file, checkpoint=None):
