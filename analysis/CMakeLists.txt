@@ -8,7 +8,7 @@ add_library(densus_analysis STATIC
   profiles/accumulator.cpp profiles/compute_profiles.cpp profiles/drag_length.cpp
   profiles/lammps_dump.cpp profiles/lammps_run.cpp profiles/line_stress.cpp
   profiles/profile_average.cpp profiles/profile_io.cpp profiles/run_reader.cpp
-  profiles/profile_sums.cpp profiles/velocity_fluctuation.cpp
+  profiles/profile_sums.cpp profiles/velocity_fluctuation.cpp profiles/wall_record.cpp
   laws/f1b_invertibility.cpp laws/fit_laws.cpp laws/master_curves.cpp laws/points.cpp
   laws/resampling.cpp
   collapse/closure_weights.cpp collapse/optimiser.cpp collapse/relations.cpp
@@ -17,9 +17,10 @@ add_library(densus_analysis STATIC
   predict/closure_calibration.cpp predict/closure_check.cpp predict/closure_options.cpp
   predict/diagnosis.cpp predict/momentum_balance.cpp predict/nonlocal.cpp predict/pipeline.cpp
   predict/pipeline_inputs.cpp predict/predict.cpp predict/predict_bands.cpp
-  predict/pipeline_walls.cpp predict/wall_gap.cpp
+  predict/pipeline_walls.cpp predict/wall_balance.cpp predict/wall_gap.cpp
   output/collapse_results.cpp output/figure_collapse.cpp output/figure_laws.cpp
   output/figure_parts.cpp output/figure_prediction.cpp output/figure_profiles.cpp
+  output/figure_wall_balance.cpp
   output/fit_results.cpp output/plot_gnuplot.cpp output/prediction_results.cpp
   output/prediction_walls.cpp output/report.cpp)
 target_include_directories(densus_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "option_checks.hpp"
 #include "predict/momentum_balance.hpp"
+#include "predict/wall_balance.hpp"
 #include "profiles/lammps_run.hpp"
 #include "profiles/profile_average.hpp"
 #include "profiles/profile_io.hpp"
@@ -125,7 +126,15 @@ void print_summary(const densus::analysis::ProfileResult& r,
       quiet, sheared, quiet - sheared, std::hypot(e_quiet, e_sheared), phi[lo], r.y[lo], phi[hi],
       r.y[hi], std::abs(r.mu.value[mu_max]), r.mu.error[mu_max], r.y[mu_max]);
   // the measured momentum balance (`balance`): a coarse-graining or unit error shows here
-  if (info.flow == "tabulated") {
+  if (r.walls.on) {
+    try {
+      const auto bal = check_wall_balance(r, info.source);
+      std::printf("balance: %s (`densus-analyze balance` for the numbers)\n",
+                  wall_balance_line(bal).c_str());
+    } catch (const densus::analysis::InputError& e) {
+      std::printf("balance: not checked (%s)\n", e.what());
+    }
+  } else if (info.flow == "tabulated") {
     std::printf("balance: tabulated flow: run `densus-analyze balance PROFILE --table U.csv`\n");
   } else {
     try {

@@ -49,6 +49,20 @@ void from_run_file(const std::string& run, WallReport& w, PredictionRun& r) {
   if (!std::isfinite(r.phi_bar) && g.has_attr("phi_gap")) r.phi_bar = g.attr_double("phi_gap");
 }
 
+// The geometry a profile file records of its run's walls (profiles/wall_record.hpp): also in
+// a seed average, whose source is no run file.
+void from_profile(const WallRecord& rec, const std::string& file, WallReport& w, PredictionRun& r) {
+  w.source = file + " /walls";
+  w.flow = rec.flow;
+  w.y_bottom = rec.y_bottom;
+  w.y_top = rec.y_top;
+  w.v_bottom = rec.v_bottom;
+  w.v_top = rec.v_top;
+  if (rec.flow == "channel") w.u_max = rec.u_max;
+  if (!std::isfinite(r.phi_bar))
+    r.phi_bar = r.meas.box.phi * r.meas.geometry.ly / (rec.y_top - rec.y_bottom);
+}
+
 // The mean of /observables/<name>[0] (the x component) over the samples with t0 <= t <= t1;
 // NaN where the run file lacks the series or no sample lies in the window.
 double mean_wall_stress(const std::string& run, const std::string& name, double t0, double t1) {
@@ -154,6 +168,11 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
     w.flow = !o.table.empty() ? "tabulated" : o.wall_flow;
     if (w.flow.empty())
       throw InputError("--walls needs --wall-flow couette|channel (or --table U.csv)");
+  } else if (measured && r.meas.walls.on) {
+    from_profile(r.meas.walls, o.measured, w, r);
+    w.t_start = measured->t_start;
+    w.t_end = measured->t_end;
+    if (!o.table.empty() || r.meas.walls.flow == "tabulated") w.flow = "tabulated";
   } else if (measured && wall_bounded_flow(measured->flow)) {
     from_run_file(measured->source, w, r);
     w.run_file = measured->source;
@@ -263,6 +282,11 @@ void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
   w.rms_theta = rms_relative_error(core_of(p.theta, nw), out.m_theta);
   w.rms_abs_u = rms_abs(core_of(p.u, nw), w.m_u);
   out.measured_P = gap_pressure(meas, w);
+  if (meas.walls.on) {  // recorded over the profile's window (of every run of an average)
+    w.measured_tau_bottom = meas.walls.bottom.value[0];
+    w.measured_tau_top = meas.walls.top.value[0];
+    return;
+  }
   w.measured_tau_bottom = mean_wall_stress(w.run_file, "wall_stress_bottom", w.t_start, w.t_end);
   w.measured_tau_top = mean_wall_stress(w.run_file, "wall_stress_top", w.t_start, w.t_end);
 }

@@ -157,10 +157,15 @@ ProfileResult finish(const ProfileAccumulator& acc, const RunReader& run, Profil
   auto result = acc.result(eta, a, opt.pressure, gd);
   if (run.has_walls()) {
     result.wall_region = wall_regions(run, result);
+    result.walls = wall_record_of_run(run, info.t_start, info.t_end);
     info.notes.push_back(
         "walls: wall particles excluded; /profiles/wall_region marks the bins in a wall layer "
         "(2) and within one large diameter of a wall plane (1); whole-box values are over the "
         "box volume, wall layers included");
+    if (result.walls.n_samples == 0)
+      info.notes.push_back(
+          "walls: no wall_stress_bottom/top or drag_force samples in the window: the "
+          "momentum balance against the walls (`balance`) cannot be checked");
   }
   return result;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/text_io.hpp"
@@ -297,13 +298,57 @@ void average_drag_length(const std::vector<ProfileInput>& runs, const std::vecto
                          format_number(ld_max) + "): their weighted mean is kept");
 }
 
+// Runs with walls: the same walls in every run (else not one state point), the bins' wall
+// regions the first run's, the wall stresses averaged with weights of their sample counts.
+void check_walls(const ProfileInput& a, const ProfileInput& b, const std::string& name_b) {
+  const auto &wa = a.result.walls, &wb = b.result.walls;
+  auto fail = [&](const std::string& what) {
+    throw InputError("profiles: " + name_b + " cannot be averaged with " + a.info.source +
+                     ": their walls differ (" + what + ")");
+  };
+  if (wa.on != wb.on) fail(wa.on ? "the second has none" : "the first has none");
+  if (!wa.on) return;
+  if (wa.flow != wb.flow) fail("flow " + wb.flow + " against " + wa.flow);
+  for (auto [va, vb, what] :
+       {std::tuple{wa.y_bottom, wb.y_bottom, "y_bottom"}, std::tuple{wa.y_top, wb.y_top, "y_top"},
+        std::tuple{wa.v_bottom, wb.v_bottom, "v_bottom"}, std::tuple{wa.v_top, wb.v_top, "v_top"},
+        std::tuple{wa.u_max, wb.u_max, "u_max"}})
+    if (!same(va, vb))
+      fail(std::string(what) + " " + format_number(vb) + " against " + format_number(va));
+  if (wa.flow_samples != wb.flow_samples) fail("the tabulated flow's samples");
+  if (a.result.wall_region != b.result.wall_region) fail("the bins' wall_region");
+}
+
+void average_walls(const std::vector<ProfileInput>& runs, ProfileResult& r) {
+  const auto& w0 = runs[0].result.walls;
+  r.wall_region = runs[0].result.wall_region;
+  if (!w0.on) return;
+  for (std::size_t k = 1; k < runs.size(); ++k) check_walls(runs[0], runs[k], runs[k].info.source);
+  r.walls = w0;
+  std::vector<double> W, q(runs.size()), e(runs.size());
+  r.walls.n_samples = 0;
+  for (const auto& in : runs) {
+    W.push_back(static_cast<double>(in.result.walls.n_samples));
+    r.walls.n_samples += in.result.walls.n_samples;
+  }
+  for (VectorMean WallRecord::*m : {&WallRecord::bottom, &WallRecord::top, &WallRecord::drag})
+    for (std::size_t c = 0; c < 3; ++c) {
+      for (std::size_t k = 0; k < runs.size(); ++k) {
+        q[k] = (runs[k].result.walls.*m).value[c];
+        e[k] = (runs[k].result.walls.*m).error[c];
+      }
+      const Mean mean = combine(q, e, W);
+      (r.walls.*m).value[c] = mean.value;
+      (r.walls.*m).error[c] = mean.error;
+    }
+}
+
 }  // namespace
 
 ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRunInfo& info) {
   check_runs(runs);
   std::vector<double> w(runs.size());
-  for (std::size_t k = 0; k < runs.size(); ++k)
-    w[k] = static_cast<double>(runs[k].result.n_frames);
+  for (std::size_t k = 0; k < runs.size(); ++k) w[k] = static_cast<double>(runs[k].result.n_frames);
   ProfileResult r = empty_average(runs);
   RunMeans means(runs);
   average_box(means, w, r);
@@ -311,6 +356,7 @@ ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRun
   derive_bins(means, w, r);
   info = merged_info(runs);
   average_drag_length(runs, w, r, info);
+  average_walls(runs, r);
   return r;
 }
 

@@ -82,6 +82,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   }
   g.write("sigma", r.sigma.data(), {nb, 3, 3});
   g.write("sigma_err", r.sigma_err.data(), {nb, 3, 3});
+  write_wall_record(root, r.walls);
 
   const auto s = root.create_group("summary");
   const auto& b = r.box;
@@ -177,6 +178,12 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   }
   r.sigma = g.open_dataset("sigma").read_all<double>();
   r.sigma_err = g.open_dataset("sigma_err").read_all<double>();
+  if (g.exists("wall_region")) {
+    r.wall_region = g.open_dataset("wall_region").read_all<int>();
+    if (r.wall_region.size() != r.y.size())
+      throw InputError(filename + ": /profiles/wall_region has the wrong length");
+  }
+  r.walls = read_wall_record(root, filename);
   const auto s = root.open_group("summary");
   auto& b = r.box;
   b.phi = s.attr_double("phi");

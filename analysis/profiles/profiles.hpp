@@ -26,6 +26,7 @@
 #include "profile/frame_sums.hpp"
 #include "profiles/line_stress.hpp"
 #include "profiles/run_reader.hpp"
+#include "profiles/wall_record.hpp"
 
 namespace densus::analysis {
 
@@ -83,6 +84,8 @@ struct ProfileResult {
   // structure orders; their stress lacks the wall particles' share of the wall pairs),
   // 0 = the gap's interior. Empty without walls.
   std::vector<int> wall_region;
+  // Runs with walls: the walls' geometry and flow, and their stresses over the window
+  WallRecord walls;
 };
 
 class ProfileAccumulator {

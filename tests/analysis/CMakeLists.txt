@@ -5,7 +5,7 @@ set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/
     predict/test_predict_small_v1 predict/test_predict_small predict/test_predict_small_seeds
     collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
     output/test_figures output/test_prediction_results predict/test_nonlocal
-    predict/test_predict_walls predict/test_predict_walls_pipeline
+    predict/test_predict_walls predict/test_predict_walls_pipeline predict/test_wall_balance
     profiles/test_profile_sums)
 foreach(path ${DENSUS_ANALYSIS_TESTS})
   get_filename_component(t ${path} NAME)
@@ -323,6 +323,11 @@ cli_test(balance_derived "derived 0[.]25 [(]radii[)]" balance ${CLI_DIR}/sinus.p
 set_tests_properties(analysis_cli_balance_derived PROPERTIES DEPENDS analysis_cli_profiles)
 cli_test(profiles_balance_line "balance: l_d fitted .* derived 0[.]25 [(]radii[)]" profiles
   ${CLI_DIR}/sinus.h5 -o ${CLI_DIR}/sinus_bal.profiles.h5)
+# the figure of the balance is the walls' (a periodic run is refused; wall-bounded runs:
+# tests/python/test_wall_balance.py)
+cli_test(balance_plot_periodic "balance --plot: .*sinus.profiles.h5 is not a wall-bounded run"
+  balance ${CLI_DIR}/sinus.profiles.h5 --plot -o ${CLI_DIR}/bal_sinus_plot)
+set_tests_properties(analysis_cli_balance_plot_periodic PROPERTIES DEPENDS analysis_cli_profiles)
 # predict: l_d from --drag-length, else the relations', else --measured's, else 1 with a warning
 study_data_test(predict_drag_length_default
   "momentum balance: l_d = 1 [(]default of the paper's Eq[.] 22"

@@ -1,8 +1,8 @@
 """In-run profile sums (/observables/profile_sums, engine/io/profile_sampler.hpp): a run that
 writes snapshots and in-run sums at the same samples gives the same profiles and errors from
 either (densus-analyze profiles --source), for the automatic (MSER) start and a window chosen
-afterwards, for spheres and rods; the in-run phi conserves the solid volume; options that
-contradict the sums are refused."""
+afterwards, for spheres and rods, and between walls (the wall particles in neither); the
+in-run phi conserves the solid volume; options that contradict the sums are refused."""
 import os
 import subprocess
 import sys
@@ -106,6 +106,29 @@ def test_simple_shear_across_the_sheared_boundary(tmp_path):
     snap, _ = compare_paths(tmp_path, run)
     with h5py.File(snap, "r") as f:
         assert np.isfinite(f["summary"].attrs["J"])
+
+
+def test_wall_run_leaves_the_wall_particles_out_of_both(tmp_path):
+    # a channel between walls: the sampler and the snapshots' profiles leave the wall
+    # particles out alike, and the walls' record (/walls) is the same from either
+    run = str(tmp_path / "channel.h5")
+    subprocess.run([sys.executable, KOLMOGOROV, "--walls", "channel", "--u-max", "0.02",
+                    "--phi", "0.45", "--box", "8", "20", "8", "--strain", "0.3",
+                    "--snapshot-every", "100", "--profile-every", "100", "--observable-every",
+                    "20", "--quiet", "--threads", "1", "--out", run], check=True,
+                   capture_output=True)
+    snap, _ = compare_paths(tmp_path, run)
+    compare_paths(tmp_path, run, "--t-start", "20", "--bin-width", "2")
+    with h5py.File(run, "r") as r, h5py.File(snap, "r") as f:
+        free = int((r["particles/all/wall"][...] == 0).sum())
+        assert 0 < free < len(r["particles/all/wall"])
+        np.testing.assert_allclose(f["profiles/n"][...].sum(), free, rtol=1e-12)
+        y, w = f["profiles/y"][...], f.attrs["bin_width"]
+        yb, yt = r["parameters"].attrs["y_bottom"], r["parameters"].attrs["y_top"]
+        inside = (y + w / 2 <= yb) | (y - w / 2 >= yt)  # bins wholly in a wall layer
+        assert inside.sum() >= 4
+        np.testing.assert_array_equal(f["profiles/n"][...][inside], 0.0)
+        assert f["walls"].attrs["n_samples"] > 0
 
 
 def test_in_run_phi_conserves_the_solid_volume(sphere_run):

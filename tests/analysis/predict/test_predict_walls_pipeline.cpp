@@ -54,8 +54,10 @@ Closure closure() {
 }
 
 // 40 bins of width 1: the closure's state at phi 0.58 and u = U in the gap; phi 0.05 lower
-// in the measured bins within 1.5 of a wall plane and inside the walls.
-std::string write_profile(const std::string& run) {
+// in the measured bins within 1.5 of a wall plane and inside the walls. With `record`, the
+// profile carries its walls (/walls, as `profiles` writes for a wall-bounded run) and its
+// source is a seed average's, no run file.
+std::string write_profile(const std::string& run, bool record = false) {
   ProfileResult r;
   r.geometry = {10, kLy, 10, 40};
   double J, mu, th;
@@ -78,10 +80,21 @@ std::string write_profile(const std::string& run) {
     r.theta.value[k] = th;
     r.P_local.value[k] = r.P.value[k] = P;
   }
-  r.box.phi = 0.55;
+  r.box.phi = kPhi * (kYt - kYb) / kLy;
   r.box.P = P;
+  if (record) {
+    r.walls.on = true;
+    r.walls.flow = "couette";
+    r.walls.y_bottom = kYb;
+    r.walls.y_top = kYt;
+    r.walls.v_bottom = -kV;
+    r.walls.v_top = kV;
+    r.walls.n_samples = 3;
+    r.walls.bottom.value = {2.5, 0, 0};
+    r.walls.top.value = {-1.5, 0, 0};
+  }
   ProfileRunInfo info;
-  info.source = run;
+  info.source = record ? "mean of 2 runs (a.h5, b.h5)" : run;
   info.flow = "couette";
   info.t_start = 1;
   info.t_end = 3;
@@ -131,7 +144,7 @@ TEST(PredictWallsPipeline, GeometryFromTheRunAndRmsWithoutTheNearWallBins) {
   EXPECT_EQ(w.flow, "couette");
   EXPECT_DOUBLE_EQ(w.y_bottom, kYb);
   EXPECT_DOUBLE_EQ(w.v_top, kV);
-  EXPECT_DOUBLE_EQ(out.phi_bar, kPhi);  // the run's phi_gap, not the whole box's 0.55
+  EXPECT_DOUBLE_EQ(out.phi_bar, kPhi);  // the run's phi_gap, not the whole box's
   const auto& r = out.result;
   ASSERT_EQ(r.y.size(), 32u);  // round(31.6 / 1): bins as wide as the measured ones
   EXPECT_NEAR(r.y.front(), kYb + 31.6 / 64, 1e-12);
@@ -165,6 +178,22 @@ TEST(PredictWallsPipeline, GeometryFromTheRunAndRmsWithoutTheNearWallBins) {
   ASSERT_EQ(fig.panels.size(), 5u);
   EXPECT_EQ(fig.panels[0].vlines, (std::vector<double>{kYb, kYb + 2.8, kYt - 2.8, kYt}));
   EXPECT_NE(fig.panels[4].title.find("u_x"), std::string::npos);
+}
+
+TEST(PredictWallsPipeline, GeometryAndWallStressesFromTheProfilesWalls) {
+  const auto prof = write_profile("", true);
+  const auto out = run_prediction(relations(), options(prof));
+  const auto& w = out.walls;
+  ASSERT_TRUE(w.on);
+  EXPECT_EQ(w.flow, "couette");
+  EXPECT_EQ(w.source, prof + " /walls");
+  EXPECT_DOUBLE_EQ(w.y_top, kYt);
+  EXPECT_DOUBLE_EQ(w.v_bottom, -kV);
+  EXPECT_NEAR(out.phi_bar, kPhi, 1e-12);  // the gap's phi from the box's suspension volume
+  EXPECT_EQ(out.result.y.size(), 32u);
+  EXPECT_LT(w.rms_abs_phi, 1e-9);
+  EXPECT_DOUBLE_EQ(w.measured_tau_bottom, 2.5);
+  EXPECT_DOUBLE_EQ(w.measured_tau_top, -1.5);
 }
 
 TEST(PredictWallsPipeline, ExplicitWallsOverrideAndBadGapsAreRefused) {
