@@ -68,6 +68,34 @@ add_test(NAME workflow_nonlocal_closure
     --directory ${WF_BIN}/dry_nonlocal_closure)
 set_tests_properties(workflow_nonlocal_closure PROPERTIES LABELS workflow
   PASS_REGULAR_EXPRESSION "predict --relations [^\n]*KOL_phi0.520[^\n]*--xi-fit [^ ]*/average/spheres_mup0.2/IH_phi0.500.h5 [^ ]*/average/spheres_mup0.2/IH_phi0.550.h5 --phi-JIH 0.64 -o")
+# held-out runs between walls (unseen: walls): the scene script's options, the prediction
+# between the walls on the seed average, the momentum balance against the walls
+foreach(part couette channel balance)
+  add_test(NAME workflow_walls_flow_${part}
+    COMMAND ${SNAKEMAKE} --dry-run --printshellcmds --cores 1 --snakefile ${WF}/Snakefile
+      --configfile ${CMAKE_CURRENT_SOURCE_DIR}/walls_flow.yaml --config ${WF_PATHS}
+      --directory ${WF_BIN}/dry_walls_flow_${part})
+endforeach()
+set_tests_properties(workflow_walls_flow_couette PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "kolmogorov.py --phi 0.5 [^\n]*--walls couette --wall-speed 0.02 --box 8 30 8 --wall-thickness 5 --strain 1 [^\n]*CO_phi0.500_v0.020_H20_s1.h5")
+set_tests_properties(workflow_walls_flow_channel PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "predict --relations [^\n]*--measured [^ ]*/average/spheres_mup0.2/CH_phi0.520_u0.030_H7.6.h5 [^\n]*--nbins 4 ")
+set_tests_properties(workflow_walls_flow_balance PROPERTIES LABELS workflow
+  PASS_REGULAR_EXPRESSION "balance [^ ]*/average/spheres_mup0.2/CO_phi0.500_v0.020_H20.h5 --plot -o [^ ]*/balance/spheres_mup0.2/CO_phi0.500_v0.020_H20")
+# bad wall-bounded runs: each refused with the key named
+function(walls_bad name regex)
+  add_test(NAME workflow_walls_bad_${name}
+    COMMAND ${SNAKEMAKE} --dry-run --cores 1 --snakefile ${WF}/Snakefile
+      --configfile ${WF}/config/tiny.yaml ${CMAKE_CURRENT_SOURCE_DIR}/walls_${name}.yaml
+      --config ${WF_PATHS} --directory ${WF_BIN}/dry_walls_bad_${name})
+  set_tests_properties(workflow_walls_bad_${name} PROPERTIES LABELS workflow
+    PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+walls_bad(no_u_max "Error validating config file.*'u_max' is a required property")
+walls_bad(bad_key "Error validating config file.*Additional properties are not allowed [(]'wallspeed' was unexpected[)]")
+walls_bad(bad_flow "Error validating config file.*'pipe' is not one of \\['couette', 'channel'\\]")
+walls_bad(wrong_speed "unseen.walls [(]channel, phi_bar 0.55[)]: wall_speed is not an option of flow channel")
+walls_bad(gap_and_box "gap 12 and box Ly 30 disagree [(]Ly = gap [+] 2 wall_thickness = 20.4[)]")
 add_test(NAME workflow_scripts
   COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -35,6 +35,19 @@ def main(root):
         pts = list(csv.DictReader(f))
     if {(p["system"], p["run"]) for p in pts} != runs:
         errors.append("state_points.csv does not cover every run")
+    # wall-bounded runs (unseen: walls): their table, each balance recorded and its figure
+    balances = [os.path.join(d, fn) for d, _, fs in os.walk(os.path.join(root, "balance"))
+                for fn in fs if fn.endswith(".status")]
+    if balances and "### Wall-bounded runs" not in text:
+        errors.append("report lacks '### Wall-bounded runs'")
+    for st in balances:
+        run = os.path.basename(st)[: -len(".status")]
+        if not open(st).read().strip():
+            errors.append(f"balance/{run}.status empty")
+        if f"| {run} |" not in text:
+            errors.append(f"the wall-bounded runs' table lacks {run}")
+        if open(st).read().startswith("ok") and f"balance_{run}.png" not in text:
+            errors.append(f"the report does not show the balance figure of {run}")
     for step in ["fit", "collapse"]:
         for d, _, fs in os.walk(os.path.join(root, step)):
             for fn in fs:

@@ -21,7 +21,7 @@ T=results/tiny/profiles/spheres_mup0.2  # targets are relative to --directory
 grep -Eq "^simulate +4 " "$DIR/run1.log" || fail "partial run: expected four simulate jobs"
 # ... then the whole workflow, which must not redo them.
 "$SM" "${args[@]}" > "$DIR/run2.log" 2>&1 || { tail -60 "$DIR/run2.log"; fail "full run"; }
-grep -Eq "^simulate +12 " "$DIR/run2.log" || fail "full run: expected the twelve missing simulations only"
+grep -Eq "^simulate +14 " "$DIR/run2.log" || fail "full run: expected the fourteen missing simulations only"
 /usr/bin/python3 "$(dirname "$0")/check_report.py" "$R" || fail "report check"
 
 # A simulation cut off after its last checkpoint: its run file and everything after it were

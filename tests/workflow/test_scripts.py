@@ -263,3 +263,47 @@ def test_study_report_paper_column_of_mu_j():
     assert mu.split("|")[-2] != phi.split("|")[-2]
     assert "falls with μ_p" not in mu and "μ_p" in mu
     assert "falls with μ_p" in phi
+
+
+def test_study_report_wall_bounded_runs(tmp_path):
+    """A wall-bounded held-out run in the report: its flow in words, the prediction's errors
+    away from the walls (all bins in brackets) and its wall stresses predicted (measured), the
+    momentum balance's verdict and z, the balance figure copied beside the report."""
+    import h5py
+    m = _study_report()
+    key = "sys/CH_phi0.550_u0.030_H11.6"
+    pred = tmp_path / "predict" / "sys"
+    pred.mkdir(parents=True)
+    (pred / "CH_phi0.550_u0.030_H11.6.status").write_text("ok\n")
+    with h5py.File(pred / "CH_phi0.550_u0.030_H11.6.h5", "w") as f:
+        w = f.create_group("walls")
+        w.attrs.update({"rms_abs_phi_core": 0.012, "rms_rel_J_core": 0.31, "rms_rel_mu_core": 0.2,
+                        "rms_rel_Theta_s_core": 0.4, "wall_stress_bottom": 0.05,
+                        "wall_stress_top": 0.06, "measured_wall_stress_bottom": 0.045,
+                        "measured_wall_stress_top": 0.07, "flow": "channel"})
+        f.create_group("measured").attrs.update({"rms_abs_phi": 0.03, "rms_rel_J": 0.5,
+                                                 "rms_rel_mu": 0.25, "rms_rel_Theta_s": 0.6})
+    bal = tmp_path / "balance" / "sys"
+    bal.mkdir(parents=True)
+    (bal / "CH_phi0.550_u0.030_H11.6.status").write_text("ok\n")
+    (bal / "CH_phi0.550_u0.030_H11.6.json").write_text(
+        '{"avg.h5": {"closes": 0, "z_bottom": -3.5, "z_top": 0.25, "z_drag": 1.0, "max_z": 3}}')
+    (bal / "CH_phi0.550_u0.030_H11.6.png").write_bytes(b"png")
+    walls = {"flow": "channel", "gap": 11.6, "u_max": 0.03, "wall_speed": None}
+    runs = {key: {"role": "unseen", "phi": 0.55, "walls": walls},
+            "sys/KOL_a": {"role": "unseen", "phi": 0.57, "args": "--kappa 0.02"}}
+    assert m.flow_of(runs[key]) == "channel between walls, u_max 0.03, gap 11.6"
+    text = "\n".join(m.predictions_section(str(tmp_path), runs, systems=["sys"]))
+    assert "### Wall-bounded runs" in text
+    assert ("| sys | CH_phi0.550_u0.030_H11.6 | channel between walls, u_max 0.03, gap 11.6 | "
+            "0.55 | ok | φ 0.012 (0.03), J 0.31 (0.5), μ 0.2 (0.25), Θ_s 0.4 (0.6) | 0.05 (0.045) "
+            "| 0.06 (0.07) | **does not close**: z -3.50 bottom, +0.25 top, +1.00 drag (|z| ≤ 3) |"
+            ) in text, text
+    assert "(sys/balance_CH_phi0.550_u0.030_H11.6.png)" in text
+    assert (tmp_path / "report" / "sys" / "balance_CH_phi0.550_u0.030_H11.6.png").exists()
+    # the balance step failed: its status stands in the table
+    (bal / "CH_phi0.550_u0.030_H11.6.status").write_text("failed (exit 2): no interior bins\n")
+    text = "\n".join(m._wall_report().walls_section(str(tmp_path), runs))
+    assert "| failed (exit 2): no interior bins |" in text
+    couette = {"flow": "couette", "gap": 20, "wall_speed": 0.02, "u_max": None}
+    assert m.flow_of({"walls": couette}) == "plane Couette between walls at ∓0.02, gap 20"

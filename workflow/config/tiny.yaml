@@ -30,3 +30,6 @@ systems:
       two_harmonic: [{phi_bar: 0.55, kappa1: 0.016, kappa2: 0.004}]
       # a tabulated U(y) (triangle wave, amplitude 0.03) in a box of its own
       profile: [{phi_bar: 0.55, profile: workflow/config/flows/triangle_Ly16.csv, box: [8, 16, 8]}]
+      # a channel between rough walls (gap 11.6 between wall layers of 4.2), predicted between
+      # the walls and its momentum balance checked against the walls' stresses
+      walls: [{flow: channel, phi_bar: 0.55, u_max: 0.03, box: [8, 20, 8]}]

@@ -155,3 +155,22 @@ rule predict_weights:
         closure=_closure_options,
     shell:
         _predict_shell("{wildcards.weights}")
+
+
+rule wall_balance:
+    """A wall-bounded state point's momentum balance against its walls, on the seed average:
+    sigma_xy across the gap against the walls' shear stresses and the drag (`balance`,
+    docs/ANALYSIS.md §5c): PREFIX.json, .csv and the figure, which the report copies."""
+    wildcard_constraints:
+        run="(CH|CO)_.*",
+    input:
+        OUT + "/average/{system}/{run}.h5",
+    output:
+        status=OUT + "/balance/{system}/{run}.status",
+    log:
+        OUT + "/logs/balance/{system}/{run}.log",
+    params:
+        prefix=OUT + "/balance/{system}/{run}",
+    shell:
+        "{PYTHON} {SCRIPTS}/try_step.py {output.status} {log} -- "
+        "{ANALYZE} balance {input} --plot -o {params.prefix}"

@@ -7,6 +7,9 @@
 #   KOL_phi0.580_k0.040_s1   held-out sinusoidal run (prediction only)
 #   TH_phi0.560_k0.030_0.008_s1  held-out two-harmonic run (prediction only)
 #   TAB_phi0.550_<file>_Ly60_s1  held-out run driven by a tabulated U(y) file (prediction only)
+#   CH_phi0.550_u0.030_H11.6_s1  held-out channel between walls, centre-line speed 0.03 of
+#                                U(y), gap 11.6 (prediction and momentum balance)
+#   CO_phi0.550_v0.030_H11.6_s1  held-out plane Couette between walls at -+0.03, gap 11.6
 #   (KOL_ and TH_ names end in _Ly<Ly> where the run has its own box)
 # A held-out run takes the training box unless it gives its own `box`.
 # Fit and collapse take every seed's profiles; the predictions are compared with the profile
@@ -71,6 +74,46 @@ def _table_rate(path, ly):
 def _profile_path(p):
     """A `profile` of the config: absolute, or relative to the repository."""
     return str(p if Path(p).is_absolute() else REPO / p)
+
+
+# Wall-bounded held-out runs (docs/walls.md): the default wall layer of the scene scripts.
+WALL_THICKNESS = 4.2
+
+
+def _wall_run(sname, s, u, ih):
+    """{key: run} of one wall-bounded held-out run (unseen: walls): plane Couette (walls at
+    -+wall_speed) or channel (walls at rest, drag toward the Poiseuille profile of centre-line
+    speed u_max), the gap from `gap` or the box's Ly minus the two wall layers."""
+    where = f"systems.{sname}.unseen.walls ({u['flow']}, phi_bar {u['phi_bar']:g})"
+    other = "wall_speed" if u["flow"] == "channel" else "u_max"
+    if other in u:
+        raise ValueError(f"{where}: {other} is not an option of flow {u['flow']} (channel: "
+                         "u_max; couette: wall_speed)")
+    t = u.get("wall_thickness", WALL_THICKNESS)
+    b = list(u.get("box", ih["box"]))
+    if "gap" in u:
+        if "box" in u and abs(b[1] - (u["gap"] + 2 * t)) > 1e-9:
+            raise ValueError(f"{where}: gap {u['gap']:g} and box Ly {b[1]:g} disagree (Ly = gap + "
+                             f"2 wall_thickness = {u['gap'] + 2 * t:g}): give one of them")
+        b[1] = u["gap"] + 2 * t
+    gap = b[1] - 2 * t
+    if gap <= 0:
+        raise ValueError(f"{where}: box Ly = {b[1]:g} leaves no gap between two wall layers of "
+                         f"{t:g} (Ly must exceed 2 wall_thickness)")
+    if u["flow"] == "channel":
+        name = f"CH_phi{u['phi_bar']:.3f}_u{u['u_max']:.3f}_H{gap:g}"
+        drive, rate = f"--walls channel --u-max {u['u_max']}", 4 * u["u_max"] / gap
+    else:
+        name = f"CO_phi{u['phi_bar']:.3f}_v{u['wall_speed']:.3f}_H{gap:g}"
+        drive, rate = f"--walls couette --wall-speed {u['wall_speed']}", 2 * u["wall_speed"] / gap
+    box = " ".join(f"{x:g}" for x in b)
+    thick = f" --wall-thickness {t:g}" if "wall_thickness" in u else ""
+    return {f"{sname}/{name}": dict(
+        system=sname, role="unseen", script="kolmogorov.py", phi=u["phi_bar"],
+        args=f"{drive} --box {box}{thick}", strain=u.get("strain", ih["strain"]), rate=rate,
+        members=_members(s, u["phi_bar"], b[0] * b[1] * b[2]), predict_nbins=u.get("predict_nbins"),
+        walls=dict(flow=u["flow"], gap=gap, wall_thickness=t, u_max=u.get("u_max"),
+                   wall_speed=u.get("wall_speed")))}
 
 
 def _runs():
@@ -150,6 +193,8 @@ def _runs():
                 strain=u.get("strain", ih["strain"]), rate=_table_rate(path, b[1]),
                 members=_members(s, u["phi_bar"], uvol), tabulated=dict(file=path, ly=b[1]),
                 flow_ly=b[1], predict_nbins=u.get("predict_nbins"))
+        for u in unseen.get("walls", []):
+            runs.update(_wall_run(sname, s, u, ih))
     seeded = {}
     for key, r in runs.items():
         for seed in SEEDS:
@@ -235,6 +280,11 @@ def profiles_of(system, *roles):
 
 def points_of(system, *roles):
     return [k for k, r in POINTS.items() if r["system"] == system and r["role"] in roles]
+
+
+def wall_points_of(system):
+    """The wall-bounded held-out state points of a system (unseen: walls)."""
+    return [k for k in points_of(system, "unseen") if "walls" in POINTS[k]]
 
 
 def averages_of(system, *roles):

@@ -52,6 +52,9 @@ rule report:
                        for s in config["systems"] for k in points_of(s, "unseen", "inhomogeneous")],
         points=OUT + "/report/state_points.csv",
         windows=OUT + "/report/steady_state.csv",
+        # the wall-bounded points' momentum balance against their walls
+        balances=[f"{OUT}/balance/{k}.status" for s in config["systems"]
+                  for k in wall_points_of(s)],
     output:
         OUT + "/report/report.md",
     params:

@@ -113,3 +113,28 @@ properties:
                       properties: {phi_bar: {type: number}, profile: {type: string}, strain: {type: number},
                                    box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0}},
                                    predict_nbins: {type: integer, minimum: 4}}}
+            walls:
+              type: array
+              description: "held-out runs between rough walls (docs/walls.md): plane Couette (walls at -+wall_speed) or channel (walls at rest, drag toward the Poiseuille profile of centre-line speed u_max), simulated with scripts/kolmogorov.py --walls, predicted between the walls and checked by the momentum balance against the walls' stresses (densus-analyze balance)"
+              items:
+                type: object
+                required: [flow, phi_bar]
+                additionalProperties: false
+                properties:
+                  flow: {enum: [couette, channel]}
+                  phi_bar: {type: number, exclusiveMinimum: 0, maximum: 0.70,
+                            description: "phi of the packing the walls are cut from (the gap's phi: the run's phi_gap)"}
+                  u_max: {type: number, exclusiveMinimum: 0, description: "channel: centre-line speed of U(y)"}
+                  wall_speed: {type: number, exclusiveMinimum: 0, description: "couette: speed of each wall"}
+                  box: {type: array, minItems: 3, maxItems: 3, items: {type: number, exclusiveMinimum: 0},
+                        description: "the run's box, wall layers included (default: the inhomogeneous runs')"}
+                  gap: {type: number, exclusiveMinimum: 0,
+                        description: "distance between the wall planes: sets Ly = gap + 2 wall_thickness"}
+                  wall_thickness: {type: number, minimum: 2.8, description: "each wall's layer (default 4.2)"}
+                  strain: {type: number, exclusiveMinimum: 0, description: "wall shear rate x time"}
+                  predict_nbins: {type: integer, minimum: 4}
+                allOf:
+                  - if: {properties: {flow: {const: channel}}}
+                    then: {required: [u_max]}
+                  - if: {properties: {flow: {const: couette}}}
+                    then: {required: [wall_speed]}

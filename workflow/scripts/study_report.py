@@ -304,8 +304,20 @@ def findings(out, systems, kinds, runs):
             "| finding (paper) | this study | test |", "|---|---|---|"] + rows + [""]
 
 
+def _wall_report():
+    """workflow/scripts/wall_report.py (main() puts the script folder on the path first)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    if here not in sys.path:
+        sys.path.append(here)
+    import wall_report
+    return wall_report
+
+
 def flow_of(r):
-    """The imposed flow of a run, in words: Kolmogorov kappa, or the two-harmonic kappa1, kappa2."""
+    """The imposed flow of a run, in words: Kolmogorov kappa, the two-harmonic kappa1, kappa2,
+    a tabulated U(y), or a flow between walls."""
+    if r.get("walls"):
+        return _wall_report().flow_text(r["walls"])
     th = r.get("two_harmonic")
     if th:
         return f"two-harmonic κ1 {th['kappa1']:g}, κ2 {th['kappa2']:g}"
@@ -654,8 +666,8 @@ def predictions_section(out, runs, weights="paper", weights_also=(), systems=())
              "simulated ones (each state point's profile averaged over its seeds, `average/`). "
              "Held-out runs were never used in fit or collapse: Kolmogorov runs at a φ̄ (and κ) "
              "not in the collapse, as the paper's Fig. 7, and flow shapes the paper never tried "
-             "(two-harmonic, tabulated U(y)); in-sample runs are those of the collapse, for "
-             "reference.", "",
+             "(two-harmonic, tabulated U(y), channel and Couette flow between walls: their own "
+             "table below); in-sample runs are those of the collapse, for reference.", "",
              "Errors: φ as the RMS over the bins of φ_pred − φ_meas; J, μ, Θ_s as the RMS "
              "relative error sqrt(mean(((pred − meas)/meas)²)); P as the ratio of the predicted "
              "to the measured mean pressure. Last column: the fraction of measured bins whose "
@@ -690,6 +702,7 @@ def predictions_section(out, runs, weights="paper", weights_also=(), systems=())
                       f"({sum(r == 'unseen' for r, _ in drawn)} held out, filled; "
                       f"{sum(r != 'unseen' for r, _ in drawn)} in-sample, open). "
                       f"[SVG]({s}/parity.svg)*", ""]
+    lines += _wall_report().walls_section(out, runs)
     closure = closure_table(out, runs, systems)
     if closure:
         lines += ["### The calibrated closure", "",
