@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "output/figures.hpp"
 #include "predict/wall_balance.hpp"
 #include "profiles/profile_average.hpp"
 #include "profiles/profile_io.hpp"
@@ -97,6 +98,14 @@ TEST(WallBalance, ManufacturedChannelClosesExactly) {
   EXPECT_TRUE(std::isfinite(b.G.back()));
   EXPECT_NE(wall_balance_line(b).find("closes against the walls"), std::string::npos);
   EXPECT_NE(wall_balance_text(b).find("shear stress on the top wall"), std::string::npos);
+  // the figure: sigma_xy with the walls' line and their stresses at the planes, and f
+  const auto fig = figure_wall_balance(b);
+  ASSERT_EQ(fig.panels.size(), 2u);
+  EXPECT_EQ(fig.panels[0].vlines, (std::vector<double>{kYb, kYt}));
+  const auto& walls = fig.panels[0].series.back();
+  EXPECT_EQ(walls.x, (std::vector<double>{kYb, kYt}));
+  EXPECT_DOUBLE_EQ(walls.y[1], -r.walls.top.value[0]);
+  EXPECT_NE(fig.title.find("closes"), std::string::npos);
 }
 
 TEST(WallBalance, FailsWithoutTheDragOrWithOtherWallStresses) {
