@@ -6,7 +6,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -20,11 +19,11 @@ inline CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         char* end = nullptr;
-        errno = 0;
         const double v = std::strtod(text.c_str(), &end);
-        const bool parsed = !text.empty() && end && *end == '\0' && errno != ERANGE;
+        const bool parsed = !text.empty() && end && *end == '\0';
         const bool inside = parsed && std::isfinite(v) && (lo_open ? v > lo : v >= lo) &&
                             (hi_open ? v < hi : v <= hi);
+        if (!parsed) return text + " is not a number; allowed: " + allowed;
         return inside ? std::string() : text + " is out of range; allowed: " + allowed;
       },
       allowed);
@@ -37,11 +36,10 @@ inline CLI::Validator integer_in(long long lo, long long hi) {
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         char* end = nullptr;
-        errno = 0;
         const long long v = std::strtoll(text.c_str(), &end, 10);
-        const bool parsed = !text.empty() && end && *end == '\0' && errno != ERANGE;
-        return parsed && v >= lo && v <= hi ? std::string()
-                                            : text + " is out of range; allowed: " + allowed;
+        const bool parsed = !text.empty() && end && *end == '\0';
+        if (!parsed) return text + " is not an integer; allowed: " + allowed;
+        return v >= lo && v <= hi ? std::string() : text + " is out of range; allowed: " + allowed;
       },
       allowed);
 }

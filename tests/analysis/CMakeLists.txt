@@ -70,6 +70,12 @@ cli_test(bad_bin_width "bin_width = -1 is out of range; allowed: 0 < bin_width <
   ${CLI_DIR}/sinus.h5 --bin-width -1)
 cli_test(bad_bin_width_big "bin_width = 1000 is out of range" profiles ${CLI_DIR}/sinus.h5
   --bin-width 1000)
+# A value that is not a number says so (not "out of range", not CLI11's "Could not convert").
+cli_test(bad_bin_width_text "--bin-width = abc is not a number" profiles ${CLI_DIR}/sinus.h5
+  --bin-width abc)
+cli_test(bad_stride_text "--stride: 2.5 is not an integer; allowed: an integer in" profiles
+  ${CLI_DIR}/sinus.h5 --stride 2.5)
+cli_test(bad_delta_text "--delta = x1 is not a number" profiles ${CLI_DIR}/sinus.h5 --delta x1)
 cli_test(bad_pressure "--pressure: bogus not in|pressure" profiles ${CLI_DIR}/sinus.h5
   --pressure bogus)
 cli_test(missing_file "file not found|does not exist" profiles ${CLI_DIR}/nope.h5)
