@@ -9,6 +9,7 @@
 #include "common_options.hpp"
 #include "core/error.hpp"
 #include "core/text_io.hpp"
+#include "option_checks.hpp"
 #include "output/figures.hpp"
 #include "predict/momentum_balance.hpp"
 #include "predict/wall_balance.hpp"
@@ -143,7 +144,8 @@ void setup_balance(CLI::App& app) {
                   "U of a tabulated flow: CSV with columns y, U (profile files do not store it)");
   sub->add_option("--max-z", args->max_z,
                   "walls: the largest |z| (difference over its error) of each wall's shear "
-                  "stress and of the drag for which the balance counts as closed (default 3)");
+                  "stress and of the drag for which the balance counts as closed (default 3)")
+      ->check(densus::cli::number_in(0, 1e6, true, false, "0 < max-z <= 1e6"));
   sub->add_flag("--plot", args->plot,
                 "walls: also draw PREFIX[_<stem>].png/.svg: sigma_xy across the gap against "
                 "the walls' line tau_bottom - int f dy, and the drag per volume");

@@ -119,7 +119,10 @@ def test_seed_average_and_refusals(channel, tmp_path):
     b, _ = balance(tmp_path, avg)
     assert b["closes"] == 1
     r = analyze("balance", prof, "--max-z", "0", "-o", str(tmp_path / "z0"), check=False)
-    assert r.returncode != 0 and "--max-z = 0 is out of range" in r.stderr
+    assert r.returncode == 2
+    assert "--max-z: 0 is out of range; allowed: 0 < max-z <= 1e6" in r.stderr
+    r = analyze("balance", prof, "--max-z", "three", "-o", str(tmp_path / "z0"), check=False)
+    assert r.returncode == 2 and "--max-z: three is not a number" in r.stderr
     # a run file without the wall observables: the profile says so, balance refuses
     bare = str(tmp_path / "bare.h5")
     shutil.copy(run, bare)
