@@ -115,7 +115,8 @@ def test_seed_average_and_refusals(channel, tmp_path):
     analyze("profiles", prof, run, "-o", avg)
     with h5py.File(avg, "r") as a, h5py.File(prof, "r") as p:
         assert a["walls"].attrs["n_samples"] == 2 * p["walls"].attrs["n_samples"]
-        np.testing.assert_array_equal(a["profiles/wall_region"][...], p["profiles/wall_region"][...])
+        np.testing.assert_array_equal(a["profiles/wall_region"][...],
+                                      p["profiles/wall_region"][...])
     b, _ = balance(tmp_path, avg)
     assert b["closes"] == 1
     r = analyze("balance", prof, "--max-z", "0", "-o", str(tmp_path / "z0"), check=False)
