@@ -4,7 +4,8 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is buil
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_densus MODULE NO_EXTRAS export_module.cpp export_core.cpp export_engines.cpp
-  export_io.cpp export_bodies.cpp export_kernels.cpp export_yade.cpp export_parameters.cpp)
+  export_io.cpp export_bodies.cpp export_kernels.cpp export_yade.cpp export_walls.cpp
+  export_parameters.cpp)
 target_link_libraries(_densus PRIVATE densus_engine)
 # Put the compiled module next to the pure-Python package so that PYTHONPATH=<build>/python
 # gives `import densus`.

@@ -23,7 +23,8 @@
 namespace py = pybind11;
 using namespace densus;
 
-void export_yade(py::module_& kernels);  // export_yade.cpp: the implicit squeeze of a YADE step
+void export_yade(py::module_& kernels);   // export_yade.cpp: the implicit squeeze of a YADE step
+void export_walls(py::module_& kernels);  // export_walls.cpp: sphere-plane lubrication
 
 namespace {
 
@@ -442,4 +443,5 @@ void export_kernels(py::module_& parent) {
       },
       py::arg("scene"), "Periodic image counters of the spheres, (N, 3).");
   export_yade(m);
+  export_walls(m);
 }
