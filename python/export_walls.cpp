@@ -72,7 +72,7 @@ void add_wall_pair(const LubricationParams& lp, const Vec3& x, const Vec3& v, co
                    double a, const Planes& pl, std::size_t i, std::size_t k, WallResult& r) {
   PlaneGeometry g = plane_shape(x, a, pl.point[k], pl.normal[k]);
   if (!in_wall_lubrication_range(lp, g)) return;
-  const Vec3 c = x + a * g.n;  // contact point
+  const Vec3 c = x + (a + g.h) * g.n;  // foot of the perpendicular: where the plane is met
   add_plane_velocity(g, pl.velocity[k] + pl.spin[k].cross(c - pl.centre[k]), v, w);
   WallForce out;
   if (!wall_lubrication_force(lp, g, out)) return;
@@ -161,4 +161,21 @@ void export_walls(py::module_& kernels) {
       "or every sphere against every plane. Returns a dict: force, torque (N, 3) on the "
       "spheres, plane_force, plane_torque (P, 3) on the planes' bodies (torque about centre), "
       "pairs (count within h_out).");
+  kernels.def(
+      "wall_lubrication_time_step",
+      [](double a, double rho, double eta, double h_c, double h_out, bool log_term) {
+        LubricationParams lp;
+        lp.eta = eta;
+        lp.h_c = h_c;
+        lp.h_out = h_out;
+        lp.log_term = log_term;
+        lp.validate();
+        require_positive("radius", a);
+        require_positive("rho", rho);
+        return wall_lubrication_time_step(lp, a, rho);
+      },
+      py::arg("radius"), py::arg("rho"), py::arg("eta") = 1.0, py::arg("h_c") = 1e-3,
+      py::arg("h_out") = 0.5, py::arg("log_term") = true,
+      "Stability limit of the explicit sphere-plane terms for a sphere of this radius and "
+      "density: c_lubrication m / zeta(h_c a) (half a pair's), and the log term's.");
 }

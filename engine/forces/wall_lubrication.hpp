@@ -9,7 +9,9 @@
 // plane's surface velocity at the contact point plays the part of sphere j's.
 //
 // For a plane moving with a body (a host code's wall, a box face), the force on the plane is
-// -f applied at the contact point x + a n; its torque about any point follows from there.
+// -f applied where the plane is met, x + (a + h) n (the foot of the perpendicular from the
+// centre); its torque about the body's centre follows from there. The torque on the sphere
+// uses the lever arm a, as a pair's does.
 #pragma once
 
 #include <algorithm>
@@ -67,8 +69,7 @@ inline double wall_effective_gap(const LubricationParams& p, const PlaneGeometry
   return std::max(g.h, p.h_c * g.a);
 }
 
-// What the kernel adds: the force and torque on the sphere (about its centre), and the
-// contact point where the plane receives -f.
+// What the kernel adds: the force and torque on the sphere (about its centre).
 struct WallForce {
   Vec3 f = Vec3::Zero();
   Vec3 torque = Vec3::Zero();
@@ -86,7 +87,7 @@ inline bool wall_lubrication_force(const LubricationParams& p, const PlaneGeomet
   if (p.log_term) {
     const Vec3 ft = wall_shear_log_shape(p.eta, g.a) * std::log(g.a / h_eff) * g.vt;
     out.f += ft;
-    out.torque += g.a * g.n.cross(ft);  // the force acts at the contact point x + a n
+    out.torque += g.a * g.n.cross(ft);  // lever arm a, as for a pair
   }
   return true;
 }

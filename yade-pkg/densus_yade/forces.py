@@ -116,11 +116,15 @@ class Lubrication:
     below the lubrication limit) or 'implicit' (densus' backward-Euler squeeze,
     LubricationSplitting with `tolerance` and `max_sweeps`, solved by the YADE engine for the
     velocities of the step's update: periodic YADE scenes, see implicit.py).
+    walls: also the sphere-plane lubrication against YADE's Wall, Facet and Box bodies (the
+    pair terms with one radius infinite, walls.py), always explicit, added to the spheres and
+    (minus) to the wall bodies by the YADE engine (runner.py).
     """
 
     def __init__(self, eta=1.0, h_c=1e-3, h_out=0.5, log_term=True, ambient_strain=False,
                  flow="shear", kappa=None, samples=None, skin=0.3, squeeze="explicit",
-                 tolerance=1e-3, max_sweeps=100):
+                 tolerance=1e-3, max_sweeps=100, walls=True):
+        self.walls = bool(walls)
         if squeeze not in ("explicit", "implicit"):
             raise ValueError(f"Lubrication: squeeze = {squeeze!r} is invalid: must be "
                              "'explicit' or 'implicit'")

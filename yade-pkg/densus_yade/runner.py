@@ -16,8 +16,11 @@ import time
 
 import numpy as np
 
+from ._densus import kernels
+
 from .forces import Lubrication
 from .implicit import ImplicitSqueeze
+from .walls import WallForces, YadePlanes
 from .yade_io import YadeSpheres, cell_of, omega
 
 _registry = {}
@@ -43,6 +46,10 @@ class DensusForces:
         self.explicit = [f for f in self.forces if not any(f is g for g in implicit)]
         self.implicit = ImplicitSqueeze(implicit[0], self.O) if implicit else None
         self.spheres = YadeSpheres(self.O, gather)
+        self.planes = YadePlanes(self.O)
+        self.walls = [(f, WallForces(f.params)) for f in self.forces
+                      if isinstance(f, Lubrication) and f.walls]
+        self._dt_checked = None
         self.label = label
         self.stress_every = 0  # > 0: per-sphere lubrication stress on steps iter % k == 0
         self.last = {}         # results of the last step, by force class name
@@ -65,6 +72,15 @@ class DensusForces:
             F += r["force"]
             T += r["torque"]
             self.last[type(f).__name__] = r
+        if self.walls and self.planes:
+            planes = self.planes.read()
+            self._check_dt(s)
+            for _, w in self.walls:
+                r = w.compute(s, cell, planes)
+                F += r["force"]
+                T += r["torque"]
+                self._add_to_bodies(r)
+                self.last["Walls"] = r
         if self.implicit is not None:
             r = self.implicit.compute(s, cell, F, T, stress=want_stress)
             F += r["force"]
@@ -77,6 +93,33 @@ class DensusForces:
         self.timers["compute"] += t2 - t1
         self.timers["scatter"] += t3 - t2
         self.steps += 1
+
+
+    def _add_to_bodies(self, r):
+        """The walls' share (minus the spheres') through O.forces, one row per wall body."""
+        kernels.scatter(self.spheres._addF, r["body"], r["body_force"])
+        kernels.scatter(self.spheres._addT, r["body"], r["body_torque"])
+
+    def _check_dt(self, s):
+        """The sphere-plane squeeze is explicit: O.dt must be below its limit (half the
+        sphere-sphere explicit limit), whatever the squeeze of the pairs."""
+        if self._dt_checked == (self.O.dt, len(s.radius)):
+            return
+        mass = np.array([self.O.bodies[int(i)].state.mass for i in s.ids])
+        rho = mass / (4 / 3 * np.pi * s.radius ** 3)
+        for f, _ in self.walls:
+            p = f.params
+            k = int(np.argmin(rho * s.radius ** 2))
+            lim = kernels.wall_lubrication_time_step(float(s.radius[k]), float(rho[k]),
+                                                     p["eta"], p["h_c"], p["h_out"],
+                                                     p["log_term"])
+            if self.O.dt > lim:
+                raise ValueError(
+                    f"O.dt = {self.O.dt:.6g} is invalid with YADE walls: the sphere-wall "
+                    f"lubrication is explicit and needs O.dt <= {lim:.6g} (O.bodies"
+                    f"[{int(s.ids[k])}], radius {s.radius[k]:g}, density {rho[k]:g}; "
+                    "Lubrication(walls=False) leaves the walls dry)")
+        self._dt_checked = (self.O.dt, len(s.radius))
 
 
 def engine(*forces, label="densus", gather="c", O=None):
