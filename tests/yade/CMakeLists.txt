@@ -26,3 +26,10 @@ add_test(NAME yade_example_script
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(yade_example_script PROPERTIES ENVIRONMENT "${_yade_env}" LABELS yade
   TIMEOUT 600)
+# yade-pkg/examples/couette_walls.py end to end at a tiny size: Couette flow between two
+# moving YADE walls, read by densus-analyze profiles, monotonic velocity profile.
+add_test(NAME yade_couette_walls
+  COMMAND /usr/bin/python3 -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/test_couette_walls.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(yade_couette_walls PROPERTIES ENVIRONMENT "${_yade_env}" LABELS yade
+  TIMEOUT 300)
