@@ -91,6 +91,35 @@ def main():
         ref.close(f"box face {want_axis}", O.forces.f(sid), want, 1e-10, 1e-12)
         ref.close(f"box body {want_axis}", O.forces.f(bid), -want, 1e-10, 1e-12)
 
+    # With the implicit squeeze of the pairs the walls stay explicit forces, among the "other
+    # forces" of the implicit solve: a periodic scene with a Box under half the period runs,
+    # and the box gets minus the sphere's wall force.
+    from yade.wrapper import (Bo1_Box_Aabb, Bo1_Sphere_Aabb, ForceResetter, Ig2_Box_Sphere_ScGeom,
+                              Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop,
+                              Ip2_FrictMat_FrictMat_FrictPhys,
+                              Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+    O.reset()
+    O.periodic = True
+    O.cell.setBox(12, 12, 12)
+    s = utils.sphere((3, 3.1, 3), 1.0)
+    s.state.vel = Vector3(0, -0.1, 0)
+    sid = O.bodies.append(s)
+    O.bodies.append(utils.sphere((8, 3.5, 3), 1.0))
+    O.bodies.append(utils.sphere((8, 5.6, 3), 1.0))
+    bid = O.bodies.append(utils.box((3, 1.5, 3), (2, 0.5, 2), fixed=True))
+    runner = dy.engine(dy.Lubrication(log_term=False, squeeze="implicit"))
+    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Box_Aabb()]),
+                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
+                                 [Ip2_FrictMat_FrictMat_FrictPhys()],
+                                 [Law2_ScGeom_FrictPhys_CundallStrack()]),
+                 runner, NewtonIntegrator(damping=0)]
+    O.dt = 1e-2  # the limit at density 1000
+    O.run(10, True)
+    assert dy.engine_of(runner).last["Walls"]["pairs"] == 1
+    f = O.forces.f(sid)
+    assert f[1] > 0, f
+    ref.close("implicit scene: box force", O.forces.f(bid), -np.array(f), 1e-14, 0)
+
     # The wall squeeze is explicit: O.dt above its limit is an error naming O.dt.
     s = utils.sphere((0, a + 0.1, 0), a)
     _, eng = step_once(O, [s, utils.wall(0.0, axis=1)], dy.Lubrication())

@@ -16,9 +16,10 @@
 # meets across them: YADE 2023.02a's periodic collider hangs on a Wall that touches a sphere
 # and misses a Box as large as the period, but handles bodies under half the period. The
 # packing is densus' periodic one in a box of the gap's height with the spheres that would
-# cut a wall left out, so the bulk phi is a little below the packing's.
+# cut a wall left out, packed denser by what the cut removes so that phi between the walls
+# is the one asked for.
 #
-# Options (key=value): phi (0, 0.6], n >= 10 (spheres of the packing before the walls cut),
+# Options (key=value): phi (0, 0.55] (between the walls, to ~2 %), n >= 10 (spheres of the packing before the walls cut),
 # aspect_y > 0 (gap / Lx of the packing), mu_p >= 0, shear_rate > 0 (2 V / gap), strain > 0,
 # seed, dt > 0 (default 0.9 x the explicit sphere-wall limit), margin > 1.4 + 0.5 (wall inset),
 # snapshot_every, observable_every, out.
@@ -59,7 +60,7 @@ def parse(argv):
                   out=str).items()}
     except ValueError as e:
         fail(f"bad option value: {e}")
-    checks = [("phi", 0 < o["phi"] <= 0.6, "in (0, 0.6]"), ("n", o["n"] >= 10, ">= 10"),
+    checks = [("phi", 0 < o["phi"] <= 0.55, "in (0, 0.55]"), ("n", o["n"] >= 10, ">= 10"),
               ("aspect_y", o["aspect_y"] > 0, "> 0"), ("mu_p", o["mu_p"] >= 0, ">= 0"),
               ("shear_rate", o["shear_rate"] > 0, "> 0"), ("strain", o["strain"] > 0, "> 0"),
               ("dt", o["dt"] is None or o["dt"] > 0, "> 0"),
@@ -70,6 +71,23 @@ def parse(argv):
         if not ok:
             fail(f"{name} = {opt[name]} is invalid: must be {allowed}")
     return o
+
+
+def cut_packing(densus, phi, n, aspect_y, seed):
+    """densus' periodic packing with the spheres that would cut a wall (at y = 0 and y = Ly
+    of the packing's box) left out: (packing, kept). Packed once at `phi`, then again at the
+    phi that the cut brings to `phi` (the cut removes ~2 <a> / gap of the spheres)."""
+    import numpy as np
+
+    def cut(phi_pack):
+        pack = densus.random_packing(phi=phi_pack, n=n, aspect=[1.0, aspect_y, 1.0], seed=seed)
+        a, y = np.asarray(pack.radius), np.asarray(pack.x)[:, 1]
+        keep = (y >= a) & (y <= pack.box.edges[1] - a)
+        return pack, keep, float(np.sum(4 / 3 * math.pi * a[keep] ** 3) / np.prod(pack.box.edges))
+
+    pack, keep, got = cut(phi)
+    phi_pack = min(phi * phi / got, 0.6)
+    return cut(phi_pack)[:2] if phi_pack > phi else (pack, keep)
 
 
 def build(o, O):
@@ -85,8 +103,7 @@ def build(o, O):
     import densus_yade as dy
     from densus_yade import suspension
 
-    pack = dy.densus.random_packing(phi=o["phi"], n=o["n"], aspect=[1.0, o["aspect_y"], 1.0],
-                                    seed=o["seed"])
+    pack, keep = cut_packing(dy.densus, o["phi"], o["n"], o["aspect_y"], o["seed"])
     lx, gap, lz = pack.box.edges
     m = o["margin"]
     ly = gap + 2 * m
@@ -94,8 +111,6 @@ def build(o, O):
     O.periodic = True
     O.cell.setBox(lx, ly, lz)
     radius = np.asarray(pack.radius)
-    y = np.asarray(pack.x)[:, 1]
-    keep = (y >= radius) & (y <= gap - radius)  # spheres that cut no wall
     mats = suspension.materials(O, list(radius), mu_p=o["mu_p"])
     x = np.asarray(pack.x)[keep] + np.array([0.0, m, 0.0])
     suspension.add_spheres(O, x, radius[keep], mats)
