@@ -5,6 +5,8 @@ add_library(densus_engine STATIC
   core/neighbour_list.cpp
   core/scene.cpp
   core/spatial_order.cpp
+  core/walls.cpp
+  core/tabulated_wall_flow.cpp
   forces/pair_forces.cpp
   forces/pair_batch.cpp
   forces/range_split.cpp
@@ -21,6 +23,9 @@ add_library(densus_engine STATIC
   core/rigid_bodies.cpp
   bodies/rigid_body_integrator.cpp
   io/h5md_writer.cpp
+  io/full_step_state.cpp
+  io/profile_sampler.cpp
+  io/profile_sums_series.cpp
   io/checkpoint.cpp
   io/checkpoint_writer.cpp
   core/sanity_check.cpp
@@ -45,7 +50,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     COMPILE_OPTIONS "--param=inline-unit-growth=100")
 endif()
 find_package(GSL REQUIRED)
-target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 densus_params GSL::gsl
+target_link_libraries(densus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX densus_h5 densus_params densus_profile GSL::gsl
   PRIVATE densus_warnings)
 # The pair loop is the hot path: let the compiler use the host's vector units only when asked
 # (portable binaries by default).

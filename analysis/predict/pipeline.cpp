@@ -11,7 +11,6 @@
 #include "predict/pipeline_steps.hpp"
 #include "predict/predict.hpp"
 #include "predict/predict_bands.hpp"
-#include "profiles/profile_io.hpp"
 
 namespace densus::analysis {
 
@@ -157,7 +156,8 @@ void solve_balance(const PredictOptions& o, const PredictionRun& r, const Closur
     at.result = predict_profiles(r.in, cl);
   } catch (const InputError& e) {
     const std::string first = e.what();
-    if (first.find("did not converge") == std::string::npos) throw;
+    // the Lorentzian bumps are periodic: no fall-back between walls
+    if (first.find("did not converge") == std::string::npos || r.in.walls.on) throw;
     try {
       at.result = solve_from_lorentzian(r.in, cl, at);
     } catch (const InputError&) {
@@ -172,7 +172,9 @@ void solve_balance(const PredictOptions& o, const PredictionRun& r, const Closur
 void refuse_unphysical(const PredictRelations& rel, const PredictOptions& o, const PredictionRun& r,
                        const Closure& cl, const Attempt& at) {
   const auto viol = physical_violations(at.result, data_range(rel.points), cl.phi_max(),
-                                        o.measured.empty() ? std::nan("") : r.meas.box.P);
+                                        o.measured.empty() ? std::nan("")
+                                        : r.out.walls.on   ? gap_pressure(r.meas, r.out.walls)
+                                                           : r.meas.box.P);
   if (!viol.empty())
     throw InputError("predict: the solution of the momentum balance is not physical:" +
                      indented_lines(viol) + "\n  (closure " + o.closure + ", " + o.weights +
@@ -254,7 +256,12 @@ PredictionOutput run_prediction(const PredictRelations& rel, const PredictOption
   Attempt at = solve(rel, o, r);
   record_solution(rel, at, r);
   add_bands(rel, o, r, at);
-  if (!o.measured.empty()) compare_with_measured(o, r);
+  if (!o.measured.empty()) {
+    if (r.out.walls.on)
+      compare_with_measured_walls(o, r);
+    else
+      compare_with_measured(o, r);
+  }
   r.out.closure_check = at.check;
   if (at.calibrated) r.out.calibration_weights = o.calibration_weights;
   if (at.calibrated) r.out.calibrated_laws = at.cal.laws;  // parameters with their errors
@@ -269,13 +276,10 @@ PredictionOutput run_prediction(const PredictRelations& rel, const PredictOption
 std::string coarser_bins_note(const PredictRelations& rel, const PredictOptions& o,
                               const std::string& why) {
   if (o.nbins != 0 || why.find("did not converge") == std::string::npos) return "";
-  std::size_t nb = 100;
-  if (!o.measured.empty()) {
-    ProfileResult m;
-    ProfileRunInfo info;
-    read_profiles_h5(o.measured, m, info);
-    nb = m.geometry.nbins;
-  }
+  // the default bins: the measured profile's (across the gap with walls), else 100
+  const PredictionRun r0 = prepare_inputs(rel, o, true);
+  const std::size_t nb = r0.nb;
+  const bool walls = r0.out.walls.on;
   if (nb % 2 != 0 || nb / 2 < 8) return "";
   PredictOptions c = o;
   c.nbins = nb / 2;
@@ -285,7 +289,9 @@ std::string coarser_bins_note(const PredictRelations& rel, const PredictOptions&
     const double P = solve(rel, c, r).result.P;
     return "\n  on bins twice as wide the balance has a solution (P = " + format_number(P) +
            "): --nbins " + std::to_string(nb / 2) +
-           (o.measured.empty() ? "" : ", compared with the measured profile averaged in pairs");
+           (o.measured.empty() ? ""
+            : walls            ? ", compared with the measured profile interpolated at them"
+                               : ", compared with the measured profile averaged in pairs");
   } catch (const InputError&) {
     return "\n  (on bins twice as wide it has none either)";
   }

@@ -18,6 +18,10 @@ def add_common_arguments(ap, out_default):
     # first and the last step only (the last step is always written).
     for name in ("snapshot_every", "observable_every", "checkpoint_every"):
         table.add_option(ap, name)
+    # What is written besides snapshots and observables (densus.output): the in-run profile
+    # sums, and the precision of the per-particle series.
+    for name in ("profile_every", "profile_bin_width", "profile_delta", "precision"):
+        table.add_option(ap, name)
     ap.add_argument("--threads", type=int, default=None, help="OpenMP threads")
     table.add_option(ap, "sort_every")
     ap.add_argument("--out", default=out_default)
@@ -31,7 +35,7 @@ def add_common_arguments(ap, out_default):
 # checked where the scene uses them (densus.scenes, the engine), so that the Python API gets
 # the same checks.
 _CHECKED_OPTIONS = ("seed", "sort_every", "snapshot_every", "observable_every",
-                    "checkpoint_every")
+                    "checkpoint_every", "profile_every", "profile_bin_width", "profile_delta")
 
 
 def apply_common_arguments(a):
@@ -73,10 +77,10 @@ def memory_available():
     return None
 
 
-def check_run_size(a, box=None, stream=sys.stderr):
+def check_run_size(a, box=None, stream=sys.stderr, label=None):
     """Refuses, naming the option, a run whose particles cannot fit in this machine's memory,
     and announces the memory and packing time of a large one before the packer starts (it
-    prints nothing while it works)."""
+    prints nothing while it works). label: the option the message names (default: the box)."""
     import math
     if a.rods and not (math.isfinite(a.aspect_ratio) and 1 <= a.aspect_ratio <= 1000 and
                        abs(2 * a.aspect_ratio - round(2 * a.aspect_ratio)) < 1e-9):
@@ -86,7 +90,7 @@ def check_run_size(a, box=None, stream=sys.stderr):
         n = a.n * ((int(round(2 * a.aspect_ratio)) - 1) if a.rods else 1)
     elif box is not None and all(math.isfinite(e) and e > 0 for e in box) and \
             math.isfinite(a.phi) and 0 < a.phi <= 1:
-        option = "--box " + " ".join(f"{e:g}" for e in box)
+        option = label or "--box " + " ".join(f"{e:g}" for e in box)
         volume = box[0] * box[1] * box[2]
         n = a.phi * volume / (_SPHERE_VOLUME if a.rods else _MEAN_SPHERE_VOLUME)
     else:
@@ -153,6 +157,13 @@ def io_error_message(out, error):
     return text
 
 
+def output_arguments(a):
+    """The keyword arguments of densus.scenes.run for the output options."""
+    return dict(compress=a.compress, profile_every=a.profile_every,
+                profile_bin_width=a.profile_bin_width, profile_delta=a.profile_delta,
+                precision=a.precision)
+
+
 def default_snapshot_every(a, scene):
     """One snapshot per 0.01 strain (max shear rate x time) unless given."""
     steps_per_strain = 1.0 / (scene.flow.max_shear_rate * scene.dt)
@@ -187,6 +198,16 @@ def summarize(path, stream=sys.stdout):
             v = obs[name + "/value"][half]
             print(f"  {name:18s} mean {np.mean(v): .5g}  (second half of the run, {len(v)} samples)",
                   file=stream)
+        if "wall_stress_bottom" in obs:  # walls: the stress each wall takes (force / Lx Lz)
+            par = f["parameters"].attrs
+            area = float(par["Lx"]) * float(par["Lz"])
+            for wall in ("bottom", "top"):
+                t = obs[f"wall_stress_{wall}/value"][half]
+                print(f"  wall {wall:6s} shear stress {np.mean(t[:, 0]): .5g}  normal stress "
+                      f"{np.mean(t[:, 1]): .5g}  (force / Lx Lz on the wall)", file=stream)
+            d = obs["drag_force/value"][half][:, 0]
+            print(f"  drag on the suspension / Lx Lz {np.mean(d) / area: .5g}  (steady: the sum "
+                  "of the walls' shear stresses)", file=stream)
         if flow != "simple_shear":
             print(f"  inhomogeneous flow: profiles of phi, stress, mu and J across y with\n"
                   f"    build/analysis/densus-analyze profiles {path} -o PROFILES.h5", file=stream)

@@ -8,6 +8,7 @@ import os
 import sys
 
 from . import _densus as core
+from . import output as run_output
 from . import parameters as table
 from .progress import Progress, ProgressOperation
 
@@ -46,11 +47,14 @@ def _number(name, value):
            "a number")
 
 
-FLOWS = table.choices("flow")
+# The periodic flows; the wall-bounded ones (couette, channel, tabulated_walls) are built by
+# wall_scene (wall_scenes.py), which needs the wall planes.
+FLOWS = tuple(f for f in table.choices("flow") if f in ("simple_shear", "sinusoidal", "tabulated"))
 
 
 def make_flow(name, ly, shear_rate=None, kappa=None, profile=None):
-    """Flow by name: simple_shear (shear_rate), sinusoidal (kappa) or tabulated (profile)."""
+    """Periodic flow by name: simple_shear (shear_rate), sinusoidal (kappa) or tabulated
+    (profile)."""
     if name == "simple_shear":
         return core.SimpleShear(shear_rate, ly)
     if name == "sinusoidal":
@@ -78,7 +82,7 @@ H_C, H_OUT, SKIN = (table.default(k) for k in ("h_c", "h_out", "skin"))
 
 def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
                 integrator=DEFAULT_INTEGRATOR, ambient_strain=False,
-                sort_every=DEFAULT_SORT_EVERY):
+                sort_every=DEFAULT_SORT_EVERY, add_first=None):
     """Scene of the packing's spheres in `flow`, starting with the streaming velocity.
 
     integrator: how the stiff squeeze lubrication is integrated (SPEC §4): "implicit"
@@ -90,6 +94,8 @@ def _suspension(packing, flow, mu_p, log_term, k_n, k_t, h_c, h_out, skin, dt,
     table.check("sort_every", sort_every)
     scene = core.Scene(packing.box, flow)
     scene.sort_every = sort_every
+    if add_first is not None:
+        add_first(scene)  # particles before the packing's (the wall layer of rods in a gap)
     rods = isinstance(packing, core.RodPacking)
     if rods:
         # Rigid rods (SPEC §3.4), at the streaming velocity and rotation of their centres.
@@ -328,10 +334,14 @@ def output_plan(total_steps, snapshot_every, observable_every, checkpoint_every)
 
 
 def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=None,
-        checkpoint_every=None, resume=False, quiet=False, compress=False):
+        checkpoint_every=None, resume=False, quiet=False, compress=False, profile_every=None,
+        profile_bin_width=1.0, profile_delta=0.1, precision="float64"):
     """Runs to total `strain` (max shear rate x time), writing `out` as H5MD (closed at the
-    end; compress: lossless deflate of the per-particle series). `pairs` is not used (the
-    scene holds the per-pair state); it stays in the signature for the scripts that pass it."""
+    end; compress: lossless deflate of the per-particle series; precision: float32 or float64
+    per-particle series). In-run profile sums every `profile_every` steps (densus.output;
+    None: 0.01 strain, 0: none) in bins of profile_bin_width with the du window
+    profile_delta. `pairs` is not used (the scene holds the per-pair state); it stays in the
+    signature for the scripts that pass it."""
     _finite_positive("strain", strain)
     rate = scene.flow.max_shear_rate
     _finite_positive("max shear rate of the flow", rate)
@@ -353,8 +363,11 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     # Checkpoints: every ten snapshots, and at least one per 0.1 strain.
     checkpoint_every = checkpoint_every or min(snapshot_every * 10,
                                                max(1, int(round(0.1 / (rate * scene.dt)))))
+    profile_every = run_output.profile_interval(profile_every, rate, scene.dt)
+    outputs = run_output.recorded(profile_every, profile_bin_width, profile_delta, precision)
     parameters = dict(parameters, total_strain=float(strain), total_steps=total_steps,
-                      checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv))
+                      checkpoint_every=int(checkpoint_every), command=" ".join(sys.argv),
+                      **outputs)
     ckpt = out + ".checkpoint.h5"
     if resume and not os.path.exists(ckpt):
         # Killed before its first checkpoint: nothing to continue, so start over (a job
@@ -369,7 +382,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
         restore_newest(scene, ckpt)
     writer = core.H5MDWriter(scene, out, snapshot_every, observable_every, parameters,
                              resume=resume, compress=compress, live=True,
-                             last_step=total_steps)
+                             last_step=total_steps, **run_output.writer_options(outputs))
     # The blow-up check sees this step's forces before anything is written; both run as the
     # scene's operations, after the step's forces (squeeze impulses included) and before the
     # state advances.
@@ -379,6 +392,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
                              check_overlaps=True)
     scene.add_operation(check, core.Periodic(1))
     scene.add_operation(writer, writer.trigger)
+    sampler = run_output.add_sampler(scene, writer)
     # Checkpoints and the progress line see complete steps. Checkpoints at multiples of
     # checkpoint_every steps done and after the last step (steps 0..total_steps are all
     # evaluated, so the file ends with the state at the full strain).
@@ -390,8 +404,9 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     scene.add_after_step(shown, core.Periodic(_PROGRESS_EVERY))
 
     def leave():  # the run's operations leave with it (the writer with its closed file)
-        for op in (check, writer, checkpoint, shown):
-            scene.remove_operation(op)
+        for op in (check, writer, sampler, checkpoint, shown):
+            if op is not None:
+                scene.remove_operation(op)
     st = scene.rho * rate / scene.eta  # SPEC §1: St = rho gammadot a^2 / eta with a = 1
     if st > 0.01 and not quiet:
         print(f"warning: Stokes number {st:.3g} > 0.01: not in the rate-independent regime "
@@ -404,7 +419,8 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
               f"lubrication {lim.lubrication:.3g}, drag {lim.drag:.3g}), {total_steps} steps",
               file=sys.stderr)
         print("output: " + output_plan(total_steps, snapshot_every, observable_every,
-                                       checkpoint_every), file=sys.stderr)
+                                       checkpoint_every) + "; " +
+              run_output.plan(profile_every, writer, precision, total_steps), file=sys.stderr)
     try:
         if scene.step <= total_steps:
             scene.run(total_steps + 1 - scene.step)
@@ -435,3 +451,7 @@ def run(scene, pairs, parameters, out, strain, snapshot_every, observable_every=
     from .xdmf import write_xdmf
     write_xdmf(out)  # ParaView / VisIt sidecar: <out minus .h5>.xdmf
     return writer
+
+
+# Wall-bounded scenes (plane Couette, channel): python/densus/wall_scenes.py.
+from .wall_scenes import channel_scene, couette_scene, wall_scene  # noqa: E402,F401

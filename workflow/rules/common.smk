@@ -13,6 +13,7 @@
 # averaged over the seeds (rule average: `densus-analyze profiles` of several profile files),
 # keyed by the state point without the seed ("<system>/<point>", table POINTS).
 import math
+import sys
 from pathlib import Path
 
 from snakemake.utils import validate
@@ -24,6 +25,8 @@ ANALYZE = str(REPO / config.get("analyze", "build/analysis/densus-analyze"))
 PYTHON = config.get("python", "/usr/bin/python3")
 PYTHONPATH = str(REPO / config.get("pythonpath", "build/python"))
 SCRIPTS = Path(workflow.basedir) / "scripts"
+sys.path.insert(0, str(SCRIPTS))
+import cost_estimate  # noqa: E402  (workflow/scripts: the run-time, disk and interval estimates)
 OUT = config.get("results", "results") + "/" + config["name"]
 ENGINE = config["engine"]
 ANALYSIS = config["analysis"]
@@ -160,11 +163,52 @@ def _runs():
             material += " --no-log-term"
         if ENGINE.get("integrator"):
             material += f" --integrator {ENGINE['integrator']}"
-        r["args"] = f"{material} {r['args']} --strain {r['strain']} --threads {ENGINE['threads_per_run']}"
+        r["args"] = (f"{material} {r['args']} --strain {r['strain']} --threads "
+                     f"{ENGINE['threads_per_run']}{output_args(r)}")
     return seeded
 
 
+# What a run writes (densus.output, docs/FILE_FORMAT.md), unless the config's `output` says
+# otherwise: in-run profile sums, which the profiles are formed from, snapshots only every
+# few strain units (configurations to look at, and the end state), float32 and compressed.
+# Intervals in strain units, turned into steps with the run's largest shear rate and the
+# integrator's dt estimate (an interval is then off by the ratio of the engine's dt to it).
+OUTPUT = dict(dict(profile_strain=0.1, snapshot_strain=2.0, observable_strain=0.02,
+                   precision="float32", compress=True), **config.get("output", {}))
+
+
+def output_args(r):
+    """The scene-script options of OUTPUT for run r (the in-run sums with the analysis' bins
+    and du window, which the profiles rule must then use)."""
+    dt = cost_estimate.time_step(ENGINE)
+
+    def steps(strain):
+        return max(1, int(round(strain / (r["rate"] * dt))))
+
+    words = [f"--precision {OUTPUT['precision']}"]
+    for name in ("snapshot", "observable"):
+        if OUTPUT.get(f"{name}_strain"):
+            words.append(f"--{name}-every {steps(OUTPUT[name + '_strain'])}")
+    if OUTPUT.get("profile_strain"):
+        delta = config["systems"][r["system"]].get("delta", ANALYSIS["delta"])
+        words.append(f"--profile-every {steps(OUTPUT['profile_strain'])} --profile-bin-width "
+                     f"{ANALYSIS['bin_width']} --profile-delta {delta}")
+    else:
+        words.append("--profile-every 0")
+    if OUTPUT.get("compress"):
+        words.append("--compress")
+    return " " + " ".join(words)
+
+
+# The profiles rule's source: the in-run sums when the runs write them (also for
+# pressure-imposed runs, whose sparse snapshots the automatic choice would take).
+PROFILE_SOURCE = "sums" if OUTPUT.get("profile_strain") else "snapshots"
+
+
 RUNS = _runs()
+# The study's cost from measured costs per step and per sample, at every parse (so
+# `snakemake -n` shows it before anything runs).
+print(cost_estimate.line(RUNS, config), file=sys.stderr)
 # state points: one entry per point with its runs (one per seed), for averages and predictions
 POINTS = {}
 for _k, _r in RUNS.items():
