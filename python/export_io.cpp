@@ -3,8 +3,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <optional>
 
+#include "core/errors.hpp"
 #include "core/sanity_check.hpp"
 #include "core/scene.hpp"
 #include "forces/pair_forces.hpp"
@@ -48,12 +50,16 @@ void export_io(py::module_& m) {
       "reads it while the run goes on; close() it at the end. last_step: also sample at this "
       "step (the run's last), whatever the intervals. precision='float32': the per-particle "
       "series in single precision. profile_every > 0: lays out /observables/profile_sums "
-      "(bins of profile_bin_width, du window profile_delta) for a ProfileSampler(writer).")
+      "(bins of profile_bin_width, du window profile_delta) for a ProfileSampler(writer). "
+      "host_walls=True: the walls are bodies of the host code (YADE), not particles: the file "
+      "lays out the wall observables and the host appends them (append_host_walls).")
       .def(py::init([](const Scene& scene, const std::string& filename, Index snapshot_every,
                        Index observable_every, const py::dict& parameters, bool resume,
                        bool compress, bool live, Index last_step, const std::string& precision,
-                       Index profile_every, double profile_bin_width, double profile_delta) {
+                       Index profile_every, double profile_bin_width, double profile_delta,
+                       bool host_walls) {
              H5MDWriter::Options opt;
+             opt.host_walls = host_walls;
              opt.compress = compress;
              opt.live = live;
              opt.last_step = last_step;
@@ -73,7 +79,7 @@ void export_io(py::module_& m) {
            py::arg("resume") = false, py::arg("compress") = false, py::arg("live") = false,
            py::arg("last_step") = -1, py::arg("precision") = "float64",
            py::arg("profile_every") = 0, py::arg("profile_bin_width") = 1.0,
-           py::arg("profile_delta") = 0.1)
+           py::arg("profile_delta") = 0.1, py::arg("host_walls") = false)
       .def_property_readonly("filename", &H5MDWriter::filename)
       .def_property_readonly("trigger", &H5MDWriter::trigger,
                              "The steps it writes at (either interval, and last_step).")
@@ -81,6 +87,22 @@ void export_io(py::module_& m) {
                              "True when the file is written in SWMR mode (readable while running)")
       .def_property_readonly("profile_nbins", &H5MDWriter::profile_nbins,
                              "slabs of the in-run sums (0: none)")
+      .def(
+          "append_host_walls",
+          [](H5MDWriter& w, Index step, double time, const std::array<double, 3>& bottom,
+             const std::array<double, 3>& top, const std::array<double, 3>& drag) {
+            auto vec = [](const std::array<double, 3>& a, const char* name) {
+              for (double c : a) require_finite(name, c);
+              return Vec3(a[0], a[1], a[2]);
+            };
+            w.append_host_walls(step, time, vec(bottom, "stress_bottom"), vec(top, "stress_top"),
+                                vec(drag, "drag_force"));
+          },
+          py::arg("step"), py::arg("time"), py::arg("stress_bottom"), py::arg("stress_top"),
+          py::arg("drag_force"),
+          "One sample of the host's walls (host_walls=True): the stress on the bottom and the "
+          "top wall (force on the wall / (Lx Lz): shear x, normal y, z) and the total drag on "
+          "the suspension, to /observables/wall_stress_bottom, wall_stress_top, drag_force.")
       .def("flush", &H5MDWriter::flush)
       .def("close", &H5MDWriter::close, py::arg("complete") = true,
            "Closes the run file (marked complete unless complete=False, after a failure); "

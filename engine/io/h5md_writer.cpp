@@ -169,6 +169,8 @@ struct H5MDWriter::Impl {
         std::vector<std::int32_t> wall;
         for (std::size_t k = 0; k < p.wall.size(); ++k) wall.push_back(p.wall[index(k)]);
         all.write("wall", wall.data(), {n});
+      } else if (options.host_walls) {
+        all.write("wall", std::vector<std::int32_t>(n, 0).data(), {n});
       }
       if (scene.bodies.size() > 0) {
         all.write("body", body.data(), {n});
@@ -196,7 +198,7 @@ struct H5MDWriter::Impl {
       root.create_group("observables");
     }
     has_bodies = scene.bodies.size() > 0;
-    has_walls = scene.particles.has_walls();
+    has_walls = scene.particles.has_walls() || options.host_walls;
     if (has_bodies) {
       const auto bg = root.open_group("particles/bodies");
       const auto nb = static_cast<hsize_t>(scene.bodies.size());
@@ -289,6 +291,10 @@ H5MDWriter::H5MDWriter(const Scene& scene, const std::string& filename, Index sn
   require(snapshot_every >= 1, "snapshot_every", static_cast<double>(snapshot_every), ">= 1");
   require(observable_every >= 1, "observable_every", static_cast<double>(observable_every), ">= 1");
   if (scene.particles.size() == 0) throw InputError("H5MDWriter: the scene has no particles");
+  if (options.host_walls && scene.particles.has_walls())
+    throw InputError(
+        "H5MDWriter: host_walls is for walls that are not particles, but the "
+        "scene has wall particles");
   impl_ = std::make_unique<Impl>(scene, filename, snapshot_every, observable_every, parameters,
                                  mode == Mode::create, options);
 }
@@ -306,6 +312,18 @@ void H5MDWriter::append_profile_sums(Index step, double time, const ProfileSampl
   m.file();  // throws if closed
   if (!m.sums) throw InputError("H5MDWriter: the run file has no in-run profile sums");
   m.sums->append(step, time, sample);
+  m.file().flush();
+}
+
+void H5MDWriter::append_host_walls(Index step, double time, const Vec3& stress_bottom,
+                                   const Vec3& stress_top, const Vec3& drag_force) {
+  Impl& m = *impl_;
+  m.file();  // throws if closed
+  if (!m.options.host_walls)
+    throw InputError("H5MDWriter: append_host_walls needs a writer made with host_walls");
+  m.obs_wall_bottom->append(step, time, stress_bottom.data());
+  m.obs_wall_top->append(step, time, stress_top.data());
+  m.obs_drag->append(step, time, drag_force.data());
   m.file().flush();
 }
 
@@ -364,7 +382,7 @@ void H5MDWriter::apply(Scene& scene) {
       m.obs_phi->append(step, time, &o.phi);
       m.obs_height->append(step, time, &o.box_height);
     }
-    if (m.has_walls) {
+    if (m.has_walls && !m.options.host_walls) {
       const Vec3 bottom = o.wall_force_bottom / o.wall_area, top = o.wall_force_top / o.wall_area;
       m.obs_wall_bottom->append(step, time, bottom.data());
       m.obs_wall_top->append(step, time, top.data());

@@ -33,6 +33,11 @@ struct H5MDWriterOptions {
   // In-run sums of the profiles (io/profile_sampler.hpp): the writer lays out
   // /observables/profile_sums when every > 0; a ProfileSampler fills it.
   ProfileSumsOptions profile;
+  // Walls that are bodies of a host code (YADE's Box, Wall, Facet), not particles: the file
+  // gets a run with walls' wall observables and /particles/all/wall (every particle 0,
+  // suspension), and the host appends the walls' samples (append_host_walls), since only it
+  // knows the forces on its bodies. Refused for a scene with wall particles.
+  bool host_walls = false;
 };
 
 class H5MDWriter final : public Engine {
@@ -64,6 +69,11 @@ class H5MDWriter final : public Engine {
   std::size_t profile_nbins() const;
   // Appends one sample to /observables/profile_sums and flushes (ProfileSampler::apply).
   void append_profile_sums(Index step, double time, const ProfileSample& sample);
+  // Appends one sample of the host's walls (options.host_walls) and flushes: the stress on
+  // each wall (force on it / wall area) and the total drag on the suspension, as the
+  // observables of a run with wall particles.
+  void append_host_walls(Index step, double time, const Vec3& stress_bottom, const Vec3& stress_top,
+                         const Vec3& drag_force);
 
  private:
   struct Impl;

@@ -112,6 +112,9 @@ CASES = [
     ("api_writer_snapshot_zero", "python",
      "s, p, par = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=20); "
      "densus.H5MDWriter(s, 'w.h5', 0, 1, par)", None),
+    ("api_writer_host_walls_with_wall_particles", "python",
+     "s, p, par = scenes.couette_scene(phi=0.5, mu_p=0.2, box=[10, 20, 10]); "
+     "densus.H5MDWriter(s, 'w.h5', 5, 5, par, host_walls=True)", None),
     ("api_reorder_not_permutation", "python",
      "s, p, _ = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=20); "
      "s.reorder([0] * 20)", None),

@@ -176,3 +176,36 @@ def test_tabulated_profile_between_walls():
         scenes.wall_scene("tabulated", phi=0.5, mu_p=0.2, box=BOX)
     with pytest.raises(ValueError, match="profile is for walls = 'tabulated'"):
         scenes.channel_scene(phi=0.5, mu_p=0.2, box=BOX, profile=samples)
+
+
+def test_host_walls_writer_lays_out_the_wall_observables(tmp_path):
+    # Walls that are bodies of another code (YADE): a scene without wall particles whose
+    # writer is made with host_walls gets the wall datasets, filled by the host's samples only.
+    import densus
+    scene, _, par = scenes.shear_scene(phi=0.4, mu_p=0.2, shear_rate=0.01, n=60)
+    out = str(tmp_path / "host.h5")
+    w = densus.H5MDWriter(scene, out, 5, 5, par, host_walls=True)
+    scene.add_operation(w, w.trigger)
+    samples = []
+    for k in range(3):  # (the writer samples a step's state as that step begins)
+        b, t, d = [0.1 * k, -0.2, 0.0], [-0.1 * k, 0.2, 0.0], [1e-3 * k, 0.0, 2.0]
+        w.append_host_walls(scene.step, scene.time, b, t, d)
+        samples.append((scene.step, b, t, d))
+        scene.run(5)
+    w.close()
+    with h5py.File(out, "r") as f:
+        np.testing.assert_array_equal(f["particles/all/wall"][...], np.zeros(60))
+        o = f["observables"]
+        np.testing.assert_array_equal(o["wall_stress_bottom/step"][...], [s[0] for s in samples])
+        np.testing.assert_array_equal(o["wall_stress_bottom/value"][...], [s[1] for s in samples])
+        np.testing.assert_array_equal(o["wall_stress_top/value"][...], [s[2] for s in samples])
+        np.testing.assert_array_equal(o["drag_force/value"][...], [s[3] for s in samples])
+        # the writer's own observables at the same steps, no wall sample of its own
+        np.testing.assert_array_equal(o["stress/step"][...], [s[0] for s in samples])
+    plain = densus.H5MDWriter(scene, str(tmp_path / "plain.h5"), 5, 5, par)
+    with pytest.raises(ValueError, match="append_host_walls needs a writer made with host_walls"):
+        plain.append_host_walls(0, 0.0, [0, 0, 0], [0, 0, 0], [0, 0, 0])
+    plain.close()
+    walled, _, wpar = scenes.couette_scene(phi=0.5, mu_p=0.2, box=BOX, wall_speed=0.1)
+    with pytest.raises(ValueError, match="host_walls is for walls that are not particles"):
+        densus.H5MDWriter(walled, str(tmp_path / "w.h5"), 5, 5, wpar, host_walls=True)

@@ -12,7 +12,7 @@ if(NOT YADE_EXECUTABLE)
   return()
 endif()
 foreach(t lubrication_pair drag_relaxation sheared_boundary round_trip implicit_squeeze
-    implicit_clump walls)
+    implicit_clump walls wall_stresses)
   add_test(NAME yade_${t}
     COMMAND ${YADE_EXECUTABLE} -n -j1 -x ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,7 +1,8 @@
 """yade-pkg/examples/couette_walls.py end to end under the real yade binary, at a tiny size:
 the run between two moving YADE walls writes a file that `densus-analyze profiles` reads,
 /parameters describe the gap, the spheres stay between the walls, and the mean velocity
-profile rises monotonically across the gap; bad options exit 2 naming the option."""
+profile rises monotonically across the gap, the walls' stresses are recorded with the signs
+of Couette flow; bad options exit 2 naming the option."""
 import csv
 import os
 import subprocess
@@ -27,12 +28,22 @@ def test_couette_between_walls(tmp_path):
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     with h5py.File(out) as f:
         prm = f["parameters"].attrs
-        lo, hi, V = prm["wall_y_lo"], prm["wall_y_hi"], prm["wall_speed"]
-        assert np.isclose(hi - lo, prm["gap"]) and np.isclose(prm["shear_rate"], 2 * V / prm["gap"])
+        lo, hi, V = prm["y_bottom"], prm["y_top"], prm["wall_speed"]
+        assert prm["walls"] == "couette" and prm["flow"] == "couette"
+        assert np.isclose(hi - lo, prm["gap"])
+        assert np.isclose(prm["max_shear_rate"], 2 * V / prm["gap"])
         y = f["particles/all/position/value"][-1][:, 1]
         a = f["particles/all/radius"][:]
         # no sphere went through a wall (overlaps of a contact at most)
         assert np.all(y - a > lo - 0.05) and np.all(y + a < hi + 0.05), (y.min(), y.max())
+        # the walls' stresses, sampled with the observables: the suspension, dragged toward
+        # U (faster than the bottom wall, slower than the top one) pulls the bottom wall
+        # along +x and the top one along -x, and presses on both
+        o = f["observables"]
+        np.testing.assert_array_equal(o["wall_stress_bottom/step"][...], o["stress/step"][...])
+        tb, tt = o["wall_stress_bottom/value"][...], o["wall_stress_top/value"][...]
+        assert tb[:, 0].mean() > 0 > tt[:, 0].mean(), (tb[:, 0].mean(), tt[:, 0].mean())
+        assert tb[:, 1].mean() < 0 < tt[:, 1].mean(), (tb[:, 1].mean(), tt[:, 1].mean())
     prof = str(tmp_path / "p.h5")
     table = str(tmp_path / "p.csv")
     r = subprocess.run([ANALYZE, "profiles", out, "-o", prof, "--csv", table, "--bin-width", "3",

@@ -10,7 +10,10 @@ What goes in, per output step (the PyRunner runs after the densus engine, before
   e_x, full-step V and W) and their members move rigidly with them (V + W x arm, spin W);
 - stresses: contact part from YADE's interactions (F = normalForce + shearForce, the force on
   id2; branch r_12 = pos2 - pos1 + hSize . cellDist), lubrication part from the densus
-  engine's pair sums; per-sphere S_i = -(1/2) sum_j r_ij (x) F_ij on snapshot steps.
+  engine's pair sums; per-sphere S_i = -(1/2) sum_j r_ij (x) F_ij on snapshot steps;
+- with `walls` (the YADE bodies of a bottom and a top wall): a run with walls' observables
+  (docs/walls.md), the force on each wall's bodies in O.forces (YADE's contacts and the densus
+  sphere-wall lubrication) over Lx Lz, and the total Stokes drag on the spheres.
 """
 import math
 
@@ -133,13 +136,36 @@ class Clumps:
         kernels.load_bodies(self.scene, x, image, _qmul_rows(q, self.r), v, W)
 
 
+def _wall_ids(O, walls, spheres):
+    """The YADE body ids of the bottom and the top wall, checked: existing bodies that are
+    not among the spheres the densus engine acts on."""
+    if walls is None:
+        return None
+    if len(walls) != 2 or not all(len(w) for w in walls):
+        raise ValueError("H5MDOutput: walls must be (bottom ids, top ids), each a non-empty "
+                         "list of YADE body ids")
+    n = len(O.bodies)
+    out = []
+    for side, ids in zip(("bottom", "top"), walls):
+        for i in ids:
+            if not (0 <= int(i) < n) or O.bodies[int(i)] is None:
+                raise ValueError(f"H5MDOutput: {side} wall body O.bodies[{i}] does not exist")
+            if int(i) in spheres:
+                raise ValueError(f"H5MDOutput: {side} wall body O.bodies[{i}] is one of the "
+                                 "suspended spheres")
+        out.append(np.asarray(ids, dtype=np.int64))
+    return out
+
+
 class H5MDOutput:
     """Writes the YADE scene every `observable_every` (rheology) and `snapshot_every`
     (particles) steps. `forces` is the DensusForces object of the densus engine
-    (densus_yade.engine_of(runner)); flow: the densus flow of the run (for J and St)."""
+    (densus_yade.engine_of(runner)); flow: the densus flow of the run (for J and St).
+    walls: (bottom ids, top ids), the YADE bodies of two walls, whose stresses (force / (Lx
+    Lz)) and the spheres' total drag the file then records as a native run with walls does."""
 
     def __init__(self, filename, forces, flow, snapshot_every, observable_every,
-                 parameters=None, O=None, eta=1.0):
+                 parameters=None, O=None, eta=1.0, walls=None):
         self.O = O or omega()
         self.forces = forces
         forces.stress_every = snapshot_every
@@ -150,6 +176,8 @@ class H5MDOutput:
         sp = forces.spheres
         sp.snapshot()  # builds the body list
         self.index_of = {int(b): k for k, b in enumerate(sp.ids)}
+        self.walls = _wall_ids(self.O, walls, self.index_of)
+        self.wall_samples = []  # (time, stress bottom, stress top, drag / area), as written
         radii = sorted({round(a, 12) for a in sp.radius})
         self.mass = np.array([self.O.bodies[int(i)].state.mass for i in sp.ids])
         for k, g in enumerate(sp.group):  # a clump member's mass is the clump's share
@@ -174,7 +202,8 @@ class H5MDOutput:
         params = dict(parameters or {})
         params.setdefault("engine", "yade")
         self.writer = densus.H5MDWriter(self.scene, filename, snapshot_every, observable_every,
-                                        params, profile_every=snapshot_every)
+                                        params, profile_every=snapshot_every,
+                                        host_walls=self.walls is not None)
         # the in-run profile sums of a native run, at the snapshots (densus.ProfileSampler)
         self.sampler = densus.ProfileSampler(self.writer)
 
@@ -221,6 +250,18 @@ class H5MDOutput:
         kernels.apply(self.writer, self.scene)
         if snap:
             kernels.apply(self.sampler, self.scene)
+        if self.walls is not None and it % self.observable_every == 0:
+            self._append_walls(it, lx * lz)
+
+    def _append_walls(self, it, area):
+        """The walls' sample: O.forces on their bodies is complete here (contacts from
+        InteractionLoop, sphere-wall lubrication from the densus engine, which runs before)."""
+        O = self.O
+        bottom, top = (kernels.gather_by_id(O.forces.f, ids).sum(axis=0) for ids in self.walls)
+        drag = self.forces.last.get("StokesDrag")
+        d = drag["force"].sum(axis=0) if drag is not None else np.zeros(3)
+        self.writer.append_host_walls(it, O.time, bottom / area, top / area, d)
+        self.wall_samples.append((O.time, bottom / area, top / area, d / area))
 
     def runner(self, label="densus_output"):
         """A PyRunner(iterPeriod=1) calling this output; place it after the densus engine
