@@ -77,6 +77,21 @@ def main():
         ref.close(f"facet, inside={inside}", O.forces.f(sid), [0, want, 0], 1e-10)
         ref.close(f"facet body, inside={inside}", O.forces.f(fid), [0, -want, 0], 1e-10)
 
+    # A facet whose vertices are collinear has no plane: refused, naming the body.
+    O.reset()
+    O.bodies.append(utils.sphere((1.0, a + 0.1, 1.0), a))
+    O.bodies.append(utils.facet([(0, 0, 0), (1, 0, 0), (2, 0, 0)]))
+    O.dt = 1e-5
+    try:
+        # the engine's Python side directly (a PyRunner would print the error)
+        dy.engine_of(dy.engine(dy.Lubrication(log_term=False))).step()
+    except ValueError as e:
+        if "O.bodies[1] is a Facet without a plane" not in str(e):
+            raise AssertionError(f"error does not name the facet: {e}") from e
+        print("refused:", e)
+    else:
+        raise AssertionError("a facet with collinear vertices was accepted")
+
     # Box: its faces, for spheres outside projecting inside a face.
     for x, want_axis in (((0.3, 1.0 + a + 0.1, 0.2), 1), ((-2.0 - a - 0.1, 0.5, 0.4), 0),
                          ((2.0 + a + 0.05, 1.0 + a + 0.05, 0.0), None)):

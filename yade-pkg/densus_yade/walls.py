@@ -44,7 +44,12 @@ def _faces(b):
     if kind == "Facet":
         v = np.array([_vec(p) for p in b.shape.vertices])
         n = np.cross(v[1] - v[0], v[2] - v[0])
-        n /= np.linalg.norm(n)
+        size = np.linalg.norm(n)
+        if not size > 1e-12 * max(float(np.sum((v - v[0]) ** 2)), 1e-300):
+            raise ValueError(f"densus_yade walls: O.bodies[{b.id}] is a Facet without a plane "
+                             f"(vertices {v.tolist()} are collinear): give it three vertices "
+                             "spanning a triangle, or leave it out of the scene")
+        n /= size
         t1 = (v[1] - v[0]) / np.linalg.norm(v[1] - v[0])
         return ([(v[0], n, t1, np.cross(n, t1), inf, inf, 0, v)],
                 float(np.max(np.linalg.norm(v, axis=1))))
