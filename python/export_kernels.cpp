@@ -24,8 +24,8 @@ namespace py = pybind11;
 using namespace densus;
 
 void export_yade(py::module_& kernels);  // export_yade.cpp: the implicit squeeze of a YADE step
-void export_wall_lubrication(
-    py::module_& kernels);  // export_wall_lubrication.cpp: sphere-plane lubrication
+// export_wall_lubrication.cpp: the sphere-plane lubrication
+void export_wall_lubrication(py::module_& kernels);
 
 namespace {
 
