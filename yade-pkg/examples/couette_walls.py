@@ -4,11 +4,13 @@
 # the densus engine adds the Stokes drag relative to the streaming flow, linear between the
 # walls (U_x = -V at the lower wall, +V at the upper), the sphere-sphere lubrication and the
 # sphere-wall lubrication (the pair terms with one radius infinite). Output in the densus
-# H5MD layout, read by `densus-analyze profiles`.
+# H5MD layout with a native wall run's wall stresses and drag, read by `densus-analyze
+# profiles`; couette_balance.py checks the momentum balance between the walls.
 #
-#   yade -n -j1 -x yade-pkg/examples/couette_walls.py phi=0.5 n=400 strain=1.5 \
+#   yade -n -j1 -x yade-pkg/examples/couette_walls.py phi=0.5 n=800 strain=6 \
 #        out=runs/couette_walls.h5
-#   build/analysis/densus-analyze profiles runs/couette_walls.h5 --bin-width 2 --csv prof.csv
+#   build/analysis/densus-analyze profiles runs/couette_walls.h5 --bin-width 1 --t-start 10 \
+#        --csv prof.csv
 #
 # The cell is periodic in x, y and z with the walls inside it: YADE has no cell periodic in
 # two directions only, and the densus layout is a periodic box. The walls are each a layer
