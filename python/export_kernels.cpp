@@ -24,6 +24,8 @@ namespace py = pybind11;
 using namespace densus;
 
 void export_yade(py::module_& kernels);  // export_yade.cpp: the implicit squeeze of a YADE step
+// export_wall_lubrication.cpp: the sphere-plane lubrication
+void export_wall_lubrication(py::module_& kernels);
 
 namespace {
 
@@ -442,4 +444,5 @@ void export_kernels(py::module_& parent) {
       },
       py::arg("scene"), "Periodic image counters of the spheres, (N, 3).");
   export_yade(m);
+  export_wall_lubrication(m);
 }
