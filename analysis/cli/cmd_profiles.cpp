@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <numeric>
 #include <system_error>
 #include <vector>
 
@@ -63,11 +62,11 @@ densus::analysis::ProfileOptions options(const ProfilesArgs& a) {
   return opt;
 }
 
-// Index of the largest value of `key(k)` over the bins.
+// The bin of the largest value of `key(k)` among `bins` (not empty).
 template <class Key>
-std::size_t arg_max(std::size_t n, Key key) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < n; ++k)
+std::size_t arg_max(const std::vector<std::size_t>& bins, Key key) {
+  std::size_t best = bins.front();
+  for (const std::size_t k : bins)
     if (key(k) > key(best)) best = k;
   return best;
 }
@@ -87,22 +86,26 @@ void print_summary(const densus::analysis::ProfileResult& r,
     std::printf("\n");
     return;
   }
-  const std::size_t n = r.y.size();
   std::printf("box: phi = %.5f  P = %.5g +- %.2g (no box mu or J: %s flow)\n", b.phi, b.P, b.P_err,
               info.flow.c_str());
-  if (n == 0) return;
+  // with walls, the gap's interior: the wall layers hold no suspension (phi 0, no shear) and
+  // the near-wall layers are ordered by the wall, so either would set the range
+  std::vector<std::size_t> bins;
+  for (std::size_t k = 0; k < r.y.size(); ++k)
+    if (r.wall_region.empty() || r.wall_region[k] == 0) bins.push_back(k);
+  if (bins.empty()) return;
+  const std::size_t n = bins.size();
   const auto& phi = r.phi.value;
   const auto& err = r.phi.error;
-  const std::size_t hi = arg_max(n, [&](std::size_t k) { return phi[k]; });
-  const std::size_t lo = arg_max(n, [&](std::size_t k) { return -phi[k]; });
-  const std::size_t mu_max = arg_max(n, [&](std::size_t k) {
+  const std::size_t hi = arg_max(bins, [&](std::size_t k) { return phi[k]; });
+  const std::size_t lo = arg_max(bins, [&](std::size_t k) { return -phi[k]; });
+  const std::size_t mu_max = arg_max(bins, [&](std::size_t k) {
     return std::isfinite(r.mu.value[k]) ? std::abs(r.mu.value[k]) : -1.0;
   });
   // Migration: mean phi of the quarter of the bins sheared least minus that of the quarter
   // sheared most (measured |du_x/dy|), the contrast shear-induced migration builds; a
   // max - min would pick up the scatter of single bins instead.
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::size_t> order = bins;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
     return std::abs(r.gammadot.value[i]) < std::abs(r.gammadot.value[j]);
   });
@@ -119,11 +122,12 @@ void print_summary(const densus::analysis::ProfileResult& r,
   double e_quiet = 0, e_sheared = 0;
   const double quiet = quarter_mean(0, e_quiet), sheared = quarter_mean(n - q, e_sheared);
   std::printf(
-      "profiles: migration: phi %.4f in the quarter of the bins sheared least, %.4f in the "
+      "profiles: migration%s: phi %.4f in the quarter of the bins sheared least, %.4f in the "
       "quarter sheared most: contrast %+.4f +- %.2g; phi from %.4f (y = %.3g) to %.4f (y = "
       "%.3g); max |mu| = %.4g +- %.2g at y = %.3g\n",
-      quiet, sheared, quiet - sheared, std::hypot(e_quiet, e_sheared), phi[lo], r.y[lo], phi[hi],
-      r.y[hi], std::abs(r.mu.value[mu_max]), r.mu.error[mu_max], r.y[mu_max]);
+      r.wall_region.empty() ? "" : " (the gap's interior, wall_region 0)", quiet, sheared,
+      quiet - sheared, std::hypot(e_quiet, e_sheared), phi[lo], r.y[lo], phi[hi], r.y[hi],
+      std::abs(r.mu.value[mu_max]), r.mu.error[mu_max], r.y[mu_max]);
   // the measured momentum balance (`balance`): a coarse-graining or unit error shows here
   if (info.flow == "tabulated") {
     std::printf("balance: tabulated flow: run `densus-analyze balance PROFILE --table U.csv`\n");

@@ -27,7 +27,7 @@ std::size_t bins_for_width(double bin_width, double ly) {
 }
 
 ProfileAccumulator::ProfileAccumulator(const SlabGeometry& g, double delta)
-    : g_(g), delta_(delta), box_(bDim) {
+    : g_(g), delta_(delta), box_(bDim), interior_sigma_(9) {
   require(g.nbins >= 1, "nbins", static_cast<double>(g.nbins), ">= 1");
   require(std::isfinite(delta) && delta > 0 && 2 * delta < g.ly, "delta", delta,
           "0 < delta < Ly/2");
@@ -54,6 +54,23 @@ void ProfileAccumulator::add_sums(const double* bins, const double* box, std::si
   records_ += records;
   for (std::size_t b = 0; b < g_.nbins; ++b) bins_[b].push(bins + b * kBinDim);
   box_.push(box);
+  if (!interior_.empty()) {
+    double s[9] = {};
+    for (const std::size_t b : interior_)
+      for (std::size_t q = 0; q < 9; ++q) s[q] += bins[b * kBinDim + kSig + q];
+    for (double& x : s) x /= static_cast<double>(interior_.size());
+    interior_sigma_.push(s);
+  }
+}
+
+void ProfileAccumulator::use_interior_pressure(const std::vector<int>& wall_region) {
+  if (frames() > 0)
+    throw InputError("ProfileAccumulator::use_interior_pressure: frames were added already");
+  if (wall_region.size() != g_.nbins)
+    throw InputError("ProfileAccumulator::use_interior_pressure: one region per bin needed");
+  interior_.clear();
+  for (std::size_t b = 0; b < wall_region.size(); ++b)
+    if (wall_region[b] == 0) interior_.push_back(b);
 }
 
 namespace {
@@ -110,9 +127,15 @@ void box_summary(const BlockingAccumulator& box, double eta, double a, double ga
   s.J_err = std::abs(s.J) * s.P_err / std::abs(s.P);
 }
 
-// Bin b's P, mu and Theta_s: with the bin's own pressure (local), or the box's.
+// The uniform pressure is P_u +- dP_u: the box's, or the gap interior's with walls.
+struct UniformPressure {
+  double P, err;
+};
+
+// Bin b's P, mu and Theta_s: with the bin's own pressure (local), or the uniform one.
 void bin_stress_ratios(const BlockingAccumulator& acc, const std::vector<double>& m, std::size_t b,
-                       double pl, double eta, double a, PressureMode mode, ProfileResult& r) {
+                       double pl, double eta, double a, PressureMode mode, UniformPressure pu,
+                       ProfileResult& r) {
   const double sxy = m[kSig + 1];
   if (mode == PressureMode::local) {
     r.P.value[b] = pl;
@@ -135,7 +158,7 @@ void bin_stress_ratios(const BlockingAccumulator& acc, const std::vector<double>
                                   r);
     }
   } else {
-    const double P = r.box.P, dP = r.box.P_err;
+    const double P = pu.P, dP = pu.err;
     r.P.value[b] = P;
     r.P.error[b] = dP;
     r.mu.value[b] = sxy / P;
@@ -147,7 +170,7 @@ void bin_stress_ratios(const BlockingAccumulator& acc, const std::vector<double>
 
 // Bin b's means with their errors: n, phi, stress, local P, u_x, du, then P, mu, Theta_s.
 void bin_profile(const BlockingAccumulator& acc, std::size_t b, double eta, double a,
-                 PressureMode mode, ProfileResult& r) {
+                 PressureMode mode, UniformPressure pu, ProfileResult& r) {
   const auto m = acc.means();
   r.n.value[b] = m[kN];
   r.n.error[b] = error_of(acc, grad({{kN, 1}}), r);
@@ -170,7 +193,7 @@ void bin_profile(const BlockingAccumulator& acc, std::size_t b, double eta, doub
     r.du.value[b] = du;
     r.du.error[b] = error_of(acc, grad({{kDu, 1 / m[kN]}, {kN, -du / m[kN]}}), r);
   }
-  bin_stress_ratios(acc, m, b, pl, eta, a, mode, r);
+  bin_stress_ratios(acc, m, b, pl, eta, a, mode, pu, r);
 }
 
 // The shear rate by centred differences of u_x (periodic) and J from it.
@@ -214,10 +237,19 @@ ProfileResult ProfileAccumulator::result(double eta, double a, PressureMode mode
   r.sigma_err.assign(nb * 9, 0.0);
   r.y.resize(nb);
   box_summary(box_, eta, a, gammadot_imposed, r);
+  UniformPressure pu{r.box.P, r.box.P_err};
+  if (!interior_.empty()) {
+    const auto m = interior_sigma_.means();
+    pu.P = -(m[0] + m[4] + m[8]) / 3;
+    std::vector<double> g(9, 0.0);
+    for (auto d : kDiag) g[d] = -1.0 / 3;
+    pu.err = error_of(interior_sigma_, g, r);
+    r.pressure_region = "gap interior";
+  }
   const double w = g_.width();
   for (std::size_t b = 0; b < nb; ++b) {
     r.y[b] = (static_cast<double>(b) + 0.5) * w;
-    bin_profile(bins_[b], b, eta, a, mode, r);
+    bin_profile(bins_[b], b, eta, a, mode, pu, r);
   }
   shear_rate_and_J(w, eta, r);
   if (!std::isfinite(gammadot_imposed)) {  // inhomogeneous: no imposed rate for the box

@@ -125,21 +125,27 @@ std::vector<std::size_t> window_frames(const std::vector<double>& times, const P
 
 // Per bin of a run with walls: 2 = reaches outside the gap, 1 = within one large diameter
 // (2 x the largest radius) of a wall plane, 0 = the gap's interior (profiles.hpp).
-std::vector<int> wall_regions(const RunReader& run, const ProfileResult& r) {
+std::vector<int> wall_regions(const RunReader& run, const SlabGeometry& g) {
   const auto& prm = run.parameters();
   const double yb = prm.number(params::find("y_bottom")), yt = prm.number(params::find("y_top"));
   double amax = 0;
   for (const double a : run.radius()) amax = std::max(amax, a);
-  const double w = r.geometry.ly / static_cast<double>(r.geometry.nbins);
-  std::vector<int> region(r.y.size(), 0);
-  for (std::size_t b = 0; b < r.y.size(); ++b) {
-    const double lo = r.y[b] - 0.5 * w, hi = r.y[b] + 0.5 * w;
+  const double w = g.width();
+  std::vector<int> region(g.nbins, 0);
+  for (std::size_t b = 0; b < g.nbins; ++b) {
+    const double lo = static_cast<double>(b) * w, hi = lo + w;
     if (lo < yb - 1e-9 || hi > yt + 1e-9)
       region[b] = 2;
     else if (lo < yb + 2 * amax || hi > yt - 2 * amax)
       region[b] = 1;
   }
   return region;
+}
+
+void prepare(ProfileAccumulator& acc, const RunReader& run, const SlabGeometry& g,
+             const ProfileOptions& opt) {
+  if (run.has_walls() && opt.pressure == PressureMode::uniform)
+    acc.use_interior_pressure(wall_regions(run, g));
 }
 
 ProfileResult finish(const ProfileAccumulator& acc, const RunReader& run, ProfileRunInfo& info,
@@ -156,11 +162,17 @@ ProfileResult finish(const ProfileAccumulator& acc, const RunReader& run, Profil
     throw InputError(run.filename() + ": simple_shear run without /parameters@shear_rate");
   auto result = acc.result(eta, a, opt.pressure, gd);
   if (run.has_walls()) {
-    result.wall_region = wall_regions(run, result);
+    result.wall_region = wall_regions(run, result.geometry);
     info.notes.push_back(
         "walls: wall particles excluded; /profiles/wall_region marks the bins in a wall layer "
         "(2) and within one large diameter of a wall plane (1); whole-box values are over the "
         "box volume, wall layers included");
+    if (opt.pressure == PressureMode::uniform)
+      info.notes.push_back(result.pressure_region == "gap interior"
+                               ? "walls: the uniform P is the gap interior's (the bins of "
+                                 "wall_region 0), not the whole box's"
+                               : "walls: no bin of the gap's interior (wall_region 0): the "
+                                 "uniform P is the whole box's, diluted by the wall layers");
   }
   return result;
 }
@@ -319,6 +331,7 @@ ProfileResult from_snapshots(const RunReader& run, const ProfileOptions& opt, Pa
     rod_volumes(run, members, box, v.body, v.members_per_body);
   }
   ProfileAccumulator acc(g, opt.delta);
+  prepare(acc, run, g, opt);
   ParticleData pd;
   for (std::size_t k : chosen) {
     frame_data(run, k, mode, box, v, members, bodies, pd);

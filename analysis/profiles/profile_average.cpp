@@ -77,6 +77,8 @@ void check_match(const ProfileInput& a, const ProfileInput& b, const std::string
   if (a.result.pressure != b.result.pressure)
     fail("pressure", a.result.pressure == PressureMode::uniform ? "uniform" : "local",
          b.result.pressure == PressureMode::uniform ? "uniform" : "local");
+  if (a.result.pressure_region != b.result.pressure_region)
+    fail("pressure_region", a.result.pressure_region, b.result.pressure_region);
   if (a.info.flow != b.info.flow) fail("flow", a.info.flow, b.info.flow);
   if (a.info.homogeneous != b.info.homogeneous)
     fail("homogeneous", a.info.homogeneous ? "yes" : "no", b.info.homogeneous ? "yes" : "no");
@@ -147,6 +149,7 @@ ProfileResult empty_average(const std::vector<ProfileInput>& runs) {
   r.eta = r0.eta;
   r.a = r0.a;
   r.pressure = r0.pressure;
+  r.pressure_region = r0.pressure_region;
   r.y = r0.y;
   r.n_frames = 0;
   r.plateau_all = true;
@@ -235,6 +238,8 @@ void derive_bins(RunMeans& m, const std::vector<double>& w, ProfileResult& r) {
     if (r.pressure == PressureMode::local) {
       r.P.value[b] = r.P_local.value[b];
       r.P.error[b] = r.P_local.error[b];
+    } else if (r.pressure_region != "box") {  // walls: the runs' gap-interior P, averaged
+      assign(r.P, b, m.column(&ProfileResult::P, b, w));
     } else {
       r.P.value[b] = r.box.P;
       r.P.error[b] = r.box.P_err;
@@ -302,8 +307,7 @@ void average_drag_length(const std::vector<ProfileInput>& runs, const std::vecto
 ProfileResult average_profiles(const std::vector<ProfileInput>& runs, ProfileRunInfo& info) {
   check_runs(runs);
   std::vector<double> w(runs.size());
-  for (std::size_t k = 0; k < runs.size(); ++k)
-    w[k] = static_cast<double>(runs[k].result.n_frames);
+  for (std::size_t k = 0; k < runs.size(); ++k) w[k] = static_cast<double>(runs[k].result.n_frames);
   ProfileResult r = empty_average(runs);
   RunMeans means(runs);
   average_box(means, w, r);

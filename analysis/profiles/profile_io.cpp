@@ -43,6 +43,7 @@ void write_profiles_h5(const std::string& filename, const ProfileResult& r,
   root.set_attr("particles", info.particles);
   root.set_attr("stress_binning", info.stress_binning);
   root.set_attr("pressure", r.pressure == PressureMode::uniform ? "uniform" : "local");
+  root.set_attr("pressure_region", r.pressure_region);
   root.set_attr("t_start", info.t_start);
   root.set_attr("t_end", info.t_end);
   root.set_attr("t_start_method", info.t_start_method);
@@ -161,6 +162,7 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
   info.mu_p = root.attr_double("mu_p");
   r.pressure =
       root.attr_string("pressure") == "local" ? PressureMode::local : PressureMode::uniform;
+  if (root.has_attr("pressure_region")) r.pressure_region = root.attr_string("pressure_region");
   r.geometry = SlabGeometry{root.attr_double("Lx"), root.attr_double("Ly"), root.attr_double("Lz"),
                             static_cast<std::size_t>(root.attr_int("nbins"))};
   r.delta = root.attr_double("delta");

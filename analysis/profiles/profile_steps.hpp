@@ -41,6 +41,11 @@ void steady_start(const RunReader& run, const ProfileOptions& opt, const StartIn
 std::vector<std::size_t> window_frames(const std::vector<double>& times, const ProfileOptions& opt,
                                        const std::string& noun, ProfileRunInfo& info);
 
+// Before the first frame: a run with walls and the uniform P takes the P of the gap's interior
+// bins (wall_region 0) instead of the whole box's.
+void prepare(ProfileAccumulator& acc, const RunReader& run, const SlabGeometry& g,
+             const ProfileOptions& opt);
+
 // The result of the accumulated frames, with the notes on lone du windows.
 ProfileResult finish(const ProfileAccumulator& acc, const RunReader& run, ProfileRunInfo& info,
                      const ProfileOptions& opt);

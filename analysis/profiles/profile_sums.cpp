@@ -153,6 +153,7 @@ ProfileResult profiles_from_sums(const RunReader& run, const ProfileOptions& opt
   const std::size_t factor = merge_factor(sums, opt, box[1]);
   const SlabGeometry g{box[0], box[1], box[2], sums.nbins() / factor};
   ProfileAccumulator acc(g, sums.delta());
+  prepare(acc, run, g, opt);
   std::size_t records = mode == ParticleMode::bodies ? run.n_bodies() : run.n_particles();
   if (mode != ParticleMode::bodies && run.has_walls())  // the sampler skips wall particles
     records -= static_cast<std::size_t>(

@@ -9,7 +9,8 @@
 //   u_x    = <sum u_x,i> / <n>,  du = <sum du_i> / <n>                 (ratio estimators)
 //   sigma  = <sum_{centre in b} S_i> / V_b  (paper)  or the line split (line_stress.hpp)
 //   gammadot_b = (u_x,b+1 - u_x,b-1) / (2w)  (periodic)
-//   P_local = -tr(sigma)/3; P = box average (uniform, the paper's) or P_local (--pressure local)
+//   P_local = -tr(sigma)/3; P = box average (uniform, the paper's) or P_local (--pressure local);
+//   runs with walls: the uniform P is the mean stress of the gap's interior bins (wall_region 0)
 //   mu = sigma_xy / P,  J = eta |gammadot| / P,  Theta_s = eta du / (a P)
 // Standard errors: Flyvbjerg–Petersen blocking over frames with the delta method for ratios.
 #pragma once
@@ -83,6 +84,10 @@ struct ProfileResult {
   // structure orders; their stress lacks the wall particles' share of the wall pairs),
   // 0 = the gap's interior. Empty without walls.
   std::vector<int> wall_region;
+  // Where the uniform P comes from: "box" (the whole box), or "gap interior" (runs with walls:
+  // the mean stress of the bins with wall_region 0; the whole box holds the wall layers, whose
+  // volume dilutes the suspension's stress).
+  std::string pressure_region = "box";
 };
 
 class ProfileAccumulator {
@@ -94,6 +99,10 @@ class ProfileAccumulator {
   // Adds one frame's sums as profile::frame_sums() forms them (bins: [nbins][kBinColumns],
   // box: [kBoxColumns]); `alone` of `records` particles had no du neighbour.
   void add_sums(const double* bins, const double* box, std::size_t alone, std::size_t records);
+  // Runs with walls, before the first frame: the uniform P becomes the mean stress of the bins
+  // whose region is 0 (the gap's interior), block-averaged frame by frame like the box's.
+  // No bin of region 0: the box's P is kept.
+  void use_interior_pressure(const std::vector<int>& wall_region);
   std::size_t frames() const { return box_.count(); }
   // Fraction of particle records whose du window held no other particle (du = 0 there).
   double alone_fraction() const {
@@ -107,6 +116,8 @@ class ProfileAccumulator {
   double delta_;
   std::vector<BlockingAccumulator> bins_;
   BlockingAccumulator box_;
+  std::vector<std::size_t> interior_;   // bins of the uniform P with walls (empty: the box)
+  BlockingAccumulator interior_sigma_;  // per frame: mean sigma of the interior bins [9]
   profile::FrameSums sums_;
   std::size_t alone_ = 0, records_ = 0;
 };

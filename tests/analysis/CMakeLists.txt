@@ -6,7 +6,7 @@ set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/
     collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
     output/test_figures output/test_prediction_results predict/test_nonlocal
     predict/test_predict_walls predict/test_predict_walls_pipeline
-    profiles/test_profile_sums)
+    profiles/test_profile_sums profiles/test_profiles_walls)
 foreach(path ${DENSUS_ANALYSIS_TESTS})
   get_filename_component(t ${path} NAME)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${path}.cpp)

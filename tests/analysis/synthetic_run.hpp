@@ -28,6 +28,10 @@ struct SyntheticRun {
   std::vector<SyntheticFrame> bodies_frames;  // rods: body position/velocity/stress per frame
   bool observables = true;
   bool write_stress = true;  // false: leave /particles/all/stress out (missing-group tests)
+  // a run with walls (docs/walls.md): each particle's wall (0 suspension, 1 bottom, 2 top)
+  // and the wall planes; empty: no walls
+  std::vector<std::int32_t> wall;
+  double y_bottom = 0, y_top = 0;
 };
 
 // Writes the header (h5md, parameters, box, radius) and returns the file; frames are then
@@ -65,6 +69,12 @@ class SyntheticWriter {
     all.write("radius", run.radius.data(), {n});
     std::vector<std::int32_t> species(n, 0);
     all.write("species", species.data(), {n});
+    if (!run.wall.empty()) {
+      all.write("wall", run.wall.data(), {n});
+      p.set_attr("walls", run.flow);
+      p.set_attr("y_bottom", run.y_bottom);
+      p.set_attr("y_top", run.y_top);
+    }
     pos_ = h5::TimeSeries::create(all, "position", {n, 3});
     vel_ = h5::TimeSeries::create(all, "velocity", {n, 3});
     if (run.write_stress) str_ = h5::TimeSeries::create(all, "stress", {n, 3, 3});

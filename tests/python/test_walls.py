@@ -128,8 +128,8 @@ def test_couette_run_file_and_bitwise_resume(tmp_path):
         assert 'Attribute Name="wall"' in f.read()
     # Profiles of the suspension: the wall particles are left out, the bins marked.
     prof = str(tmp_path / "prof.h5")
-    subprocess.run([ANALYZE, "profiles", ref, "-o", prof, "--t-start", "0"], check=True,
-                   capture_output=True, text=True)
+    out = subprocess.run([ANALYZE, "profiles", ref, "-o", prof, "--t-start", "0"], check=True,
+                         capture_output=True, text=True).stdout
     with h5py.File(ref, "r") as a, h5py.File(prof, "r") as f:
         yb, yt = a["parameters"].attrs["y_bottom"], a["parameters"].attrs["y_top"]
         g = f["profiles"]
@@ -145,6 +145,17 @@ def test_couette_run_file_and_bitwise_resume(tmp_path):
         assert np.all(region[(y - w / 2 >= yb + 2.8) & (y + w / 2 <= yt - 2.8)] == 0)
         assert np.all(phi[region == 0] > 0.2)
         assert any("wall particles excluded" in str(x) for x in f.attrs["notes"])
+        # The uniform P is the gap interior's mean stress, not the whole box's (which divides
+        # the suspension's stress by a volume holding the wall layers), and mu is at that P.
+        assert f.attrs["pressure_region"] == "gap interior"
+        P, P_local, sxy, mu = (g[k][...] for k in ("P", "P_local", "sigma", "mu"))
+        np.testing.assert_allclose(P, np.mean(P_local[region == 0]), rtol=1e-12)
+        assert P[0] > 1.2 * f["summary"].attrs["P"]  # the gap is 11.6 of the box's 20 a
+        np.testing.assert_allclose(mu, sxy[:, 0, 1] / P, rtol=1e-12)
+    # The summary line's migration and phi range are the gap interior's, not the empty layers'.
+    line = next(x for x in out.splitlines() if x.startswith("profiles: migration"))
+    assert "(the gap's interior, wall_region 0)" in line
+    assert float(line.split("phi from ")[1].split()[0]) > 0.2
 
 
 def test_rods_between_walls():
