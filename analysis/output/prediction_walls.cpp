@@ -123,7 +123,10 @@ std::string walls_text(const PredictionOutput& p) {
       << format_number(b.tau_top_hi) << "])";
   s << "; drag per wall area " << format_number(r.drag_per_area) << "\n";
   if (std::isfinite(w.measured_tau_bottom) || std::isfinite(w.measured_tau_top))
-    s << "  measured wall shear stresses (the run's wall_stress_*, mean over t in ["
+    s << "  measured wall shear stresses ("
+      << (w.run_files.size() > 1 ? "the mean of the " + std::to_string(w.run_files.size()) +
+                                       " runs' wall_stress_*, each over its own window, t in ["
+                                 : std::string("the run's wall_stress_*, mean over t in ["))
       << format_number(w.t_start) << ", " << format_number(w.t_end) << "]): bottom "
       << format_number(w.measured_tau_bottom) << ", top " << format_number(w.measured_tau_top)
       << "\n";

@@ -49,6 +49,38 @@ void from_run_file(const std::string& run, WallReport& w, PredictionRun& r) {
   if (!std::isfinite(r.phi_bar) && g.has_attr("phi_gap")) r.phi_bar = g.attr_double("phi_gap");
 }
 
+// The runs behind the measured profile (one, or the seeds of an average) with their windows;
+// the geometry from the first, which every other run must share.
+void from_run_files(const ProfileRunInfo& m, WallReport& w, PredictionRun& r) {
+  const bool average = !m.averaged_from.empty();
+  w.run_files = average ? m.averaged_from : std::vector<std::string>{m.source};
+  w.run_t_start = average ? m.averaged_t_start : std::vector<double>{m.t_start};
+  w.run_t_end = average ? m.averaged_t_end : std::vector<double>{m.t_end};
+  const bool phi_given = std::isfinite(r.phi_bar);
+  from_run_file(w.run_files.front(), w, r);
+  const WallReport first = w;
+  double phi_sum = r.phi_bar;  // without --phi-bar: the mean of the runs' phi_gap
+  for (std::size_t k = 1; k < w.run_files.size(); ++k) {
+    WallReport other;
+    if (!phi_given) r.phi_bar = std::nan("");
+    from_run_file(w.run_files[k], other, r);
+    phi_sum += r.phi_bar;
+    const bool same =
+        other.flow == first.flow && other.y_bottom == first.y_bottom &&
+        other.y_top == first.y_top && other.v_bottom == first.v_bottom &&
+        other.v_top == first.v_top &&
+        (other.u_max == first.u_max || (std::isnan(other.u_max) && std::isnan(first.u_max)));
+    if (!same)
+      throw InputError("the measured profile averages runs of different walls: " + w.run_files[k] +
+                       " and " + w.run_files.front() +
+                       " differ in the wall planes, speeds or flow");
+  }
+  r.phi_bar = phi_given ? r.phi_bar : phi_sum / static_cast<double>(w.run_files.size());
+  w.source =
+      first.source +
+      (average ? " (the first of " + std::to_string(w.run_files.size()) + " runs averaged)" : "");
+}
+
 // The mean of /observables/<name>[0] (the x component) over the samples with t0 <= t <= t1;
 // NaN where the run file lacks the series or no sample lies in the window.
 double mean_wall_stress(const std::string& run, const std::string& name, double t0, double t1) {
@@ -70,6 +102,14 @@ double mean_wall_stress(const std::string& run, const std::string& name, double 
       ++k;
     }
   return k ? s / static_cast<double>(k) : std::nan("");
+}
+
+// The runs' wall shear stresses, each over its own window, averaged (NaN if any run has none).
+double mean_over_runs(const WallReport& w, const std::string& name) {
+  double s = 0;
+  for (std::size_t k = 0; k < w.run_files.size(); ++k)
+    s += mean_wall_stress(w.run_files[k], name, w.run_t_start.at(k), w.run_t_end.at(k));
+  return w.run_files.empty() ? std::nan("") : s / static_cast<double>(w.run_files.size());
 }
 
 // Linear interpolation of v(x) at t, x ascending; the end values outside.
@@ -155,8 +195,7 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
     if (w.flow.empty())
       throw InputError("--walls needs --wall-flow couette|channel (or --table U.csv)");
   } else if (measured && wall_bounded_flow(measured->flow)) {
-    from_run_file(measured->source, w, r);
-    w.run_file = measured->source;
+    from_run_files(*measured, w, r);
     w.t_start = measured->t_start;
     w.t_end = measured->t_end;
     if (!o.table.empty() || measured->flow == "tabulated_walls") w.flow = "tabulated";
@@ -263,8 +302,8 @@ void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
   w.rms_theta = rms_relative_error(core_of(p.theta, nw), out.m_theta);
   w.rms_abs_u = rms_abs(core_of(p.u, nw), w.m_u);
   out.measured_P = gap_pressure(meas, w);
-  w.measured_tau_bottom = mean_wall_stress(w.run_file, "wall_stress_bottom", w.t_start, w.t_end);
-  w.measured_tau_top = mean_wall_stress(w.run_file, "wall_stress_top", w.t_start, w.t_end);
+  w.measured_tau_bottom = mean_over_runs(w, "wall_stress_bottom");
+  w.measured_tau_top = mean_over_runs(w, "wall_stress_top");
 }
 
 }  // namespace densus::analysis

@@ -23,8 +23,11 @@ struct WallReport {
   double rms_abs_phi = rms_phi, rms_abs_u = rms_phi, rms_abs_u_all = rms_phi;
   std::size_t n_core = 0;  // bins away from the walls
   // the run's own wall shear stresses (observables/wall_stress_*[0]) averaged over the
-  // measured profile's window [t_start, t_end]; NaN where the run file has none
-  std::string run_file;
+  // measured profile's window [t_start, t_end]; NaN where the run file has none. A seed
+  // average: the mean over its runs, each over its own window (run_t_start, run_t_end), and
+  // [t_start, t_end] spans them.
+  std::vector<std::string> run_files;
+  std::vector<double> run_t_start, run_t_end;
   double t_start = std::nan(""), t_end = std::nan("");
   double measured_tau_bottom = std::nan(""), measured_tau_top = std::nan("");
 };

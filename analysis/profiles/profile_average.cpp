@@ -77,6 +77,14 @@ void check_match(const ProfileInput& a, const ProfileInput& b, const std::string
   if (a.result.pressure != b.result.pressure)
     fail("pressure", a.result.pressure == PressureMode::uniform ? "uniform" : "local",
          b.result.pressure == PressureMode::uniform ? "uniform" : "local");
+  auto regions = [](const ProfileResult& x) {
+    std::string t;
+    for (int v : x.wall_region) t += static_cast<char>('0' + v);
+    return t.empty() ? std::string("none (no walls)") : t;
+  };
+  if (regions(a.result) != regions(b.result))
+    fail("wall_region (bins in a wall layer 2, near a wall 1, interior 0)", regions(a.result),
+         regions(b.result));
   if (a.result.pressure_region != b.result.pressure_region)
     fail("pressure_region", a.result.pressure_region, b.result.pressure_region);
   if (a.info.flow != b.info.flow) fail("flow", a.info.flow, b.info.flow);
@@ -150,6 +158,7 @@ ProfileResult empty_average(const std::vector<ProfileInput>& runs) {
   r.a = r0.a;
   r.pressure = r0.pressure;
   r.pressure_region = r0.pressure_region;
+  r.wall_region = r0.wall_region;  // the same in every run (check_match)
   r.y = r0.y;
   r.n_frames = 0;
   r.plateau_all = true;

@@ -178,6 +178,12 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
       throw InputError(filename + ": /profiles/" + c.name + " has the wrong length");
   }
   r.sigma = g.open_dataset("sigma").read_all<double>();
+  if (g.exists("wall_region")) {
+    const auto wr = g.open_dataset("wall_region").read_all<std::int32_t>();
+    r.wall_region.assign(wr.begin(), wr.end());
+    if (r.wall_region.size() != r.y.size())
+      throw InputError(filename + ": /profiles/wall_region has the wrong length");
+  }
   r.sigma_err = g.open_dataset("sigma_err").read_all<double>();
   const auto s = root.open_group("summary");
   auto& b = r.box;
@@ -205,6 +211,16 @@ void read_profiles_h5(const std::string& filename, ProfileResult& r, ProfileRunI
       !root.has_attr("steady_state_reliable") || root.attr_int("steady_state_reliable") != 0;
   r.plateau_all = !root.has_attr("blocking_plateau_everywhere") ||
                   root.attr_int("blocking_plateau_everywhere") != 0;
+  if (root.has_attr("averaged_from")) {  // a seed average: its runs and their windows
+    info.averaged_from = root.attr_strings("averaged_from");
+    info.averaged_t_start = root.attr_doubles("averaged_t_start");
+    info.averaged_t_end = root.attr_doubles("averaged_t_end");
+    if (info.averaged_t_start.size() != info.averaged_from.size() ||
+        info.averaged_t_end.size() != info.averaged_from.size())
+      throw InputError(filename +
+                       ": @averaged_t_start and @averaged_t_end need one value per "
+                       "run of @averaged_from");
+  }
   if (root.has_attr("drag_length"))
     r.drag_length = root.attr_double("drag_length");
   else

@@ -257,6 +257,33 @@ std::string Group::attr_string(const std::string& name) const {
   return s;
 }
 
+std::vector<std::string> Group::attr_strings(const std::string& name) const {
+  Handle a = open_attr(id(), path_, name);
+  Handle ftype(check_id(H5Aget_type(a.id()), "attribute type"), H5Tclose);
+  if (H5Tget_class(ftype.id()) != H5T_STRING) throw Error(path_ + "@" + name + " is not a string");
+  const auto n = static_cast<std::size_t>(attr_points(a));
+  std::vector<std::string> out;
+  if (H5Tis_variable_str(ftype.id()) > 0) {
+    Handle t = string_type();
+    std::vector<char*> p(n, nullptr);
+    check(H5Aread(a.id(), t.id(), p.data()), "read " + path_ + "@" + name);
+    for (char* c : p) {
+      out.emplace_back(c ? c : "");
+      H5free_memory(c);
+    }
+    return out;
+  }
+  const std::size_t len = H5Tget_size(ftype.id());
+  std::vector<char> buf(n * len, '\0');
+  check(H5Aread(a.id(), ftype.id(), buf.data()), "read " + path_ + "@" + name);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::string s(buf.data() + k * len, len);
+    s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+    out.push_back(s);
+  }
+  return out;
+}
+
 std::vector<std::string> Group::attr_names() const {
   std::vector<std::string> out;
   H5Aiterate2(

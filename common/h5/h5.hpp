@@ -113,6 +113,8 @@ class Group {
   std::int64_t attr_int(const std::string& name) const;
   std::string attr_string(const std::string& name) const;
   std::vector<double> attr_doubles(const std::string& name) const;
+  // A string attribute of any length (a scalar one gives one string).
+  std::vector<std::string> attr_strings(const std::string& name) const;
   std::vector<std::string> attr_names() const;
 
   // Fixed-size dataset written at once.

@@ -38,6 +38,9 @@ TEST(H5, AttributesRoundTrip) {
   EXPECT_THROW(g.attr_double("missing"), Error);
   EXPECT_THROW(g.attr_string("edges"), Error);  // not a string
   EXPECT_THROW(g.attr_string("names"), Error);  // a vector, not a scalar: error, no crash
+  EXPECT_EQ(g.attr_strings("names"), (std::vector<std::string>{"x", "y", "z"}));
+  EXPECT_EQ(g.attr_strings("flow"), (std::vector<std::string>{"simple_shear"}));
+  EXPECT_THROW(g.attr_strings("edges"), Error);  // not a string
   EXPECT_THROW(f.root().open_group("nope"), Error);
   EXPECT_FALSE(f.root().exists("a/b/c"));
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "h5/h5.hpp"
@@ -25,24 +26,26 @@ std::string temp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("densus_wallpred_" + name)).string();
 }
 
-// A run file with only what predict reads of a wall-bounded run: /parameters.
-std::string write_run_file() {
-  const std::string f = temp("run.h5");
+// A run file with only what predict reads of a wall-bounded run: /parameters, and the walls'
+// shear stresses at t = 0..4, 1 + k + shift on the bottom wall and -(k + shift) on the top.
+std::string write_run_file(const std::string& name = "run.h5", double shift = 0, double y_top = kYt,
+                           double phi_gap = kPhi) {
+  const std::string f = temp(name);
   densus::h5::File file(f, densus::h5::File::Mode::create);
   const auto p = file.root().create_group("parameters");
   p.set_attr("flow", "couette");
   p.set_attr("walls", "couette");
   p.set_attr("y_bottom", kYb);
-  p.set_attr("y_top", kYt);
+  p.set_attr("y_top", y_top);
   p.set_attr("wall_speed", kV);
-  p.set_attr("phi_gap", kPhi);
+  p.set_attr("phi_gap", phi_gap);
   p.set_attr("Ly", kLy);
-  // the walls' shear stresses at t = 0..4: the profile's window [1, 3] averages 2..4 and -1..-3
+  // the profile's window [1, 3] averages 2..4 and -1..-3 (shift 0)
   const auto obs = file.root().create_group("observables");
   const auto tb = densus::h5::TimeSeries::create<double>(obs, "wall_stress_bottom", {3});
   const auto tt = densus::h5::TimeSeries::create<double>(obs, "wall_stress_top", {3});
   for (int k = 0; k <= 4; ++k) {
-    const double vb[3] = {1.0 + k, 0, 0}, vt[3] = {-1.0 * k, 0, 0};
+    const double vb[3] = {1.0 + k + shift, 0, 0}, vt[3] = {-1.0 * k - shift, 0, 0};
     tb.append(k, k, vb);
     tt.append(k, k, vt);
   }
@@ -54,8 +57,10 @@ Closure closure() {
 }
 
 // 40 bins of width 1: the closure's state at phi 0.58 and u = U in the gap; phi 0.05 lower
-// in the measured bins within 1.5 of a wall plane and inside the walls.
-std::string write_profile(const std::string& run) {
+// in the measured bins within 1.5 of a wall plane and inside the walls. With `seeds`, the
+// profile is their average, each run over its own window (`windows`: t_start, t_end pairs).
+std::string write_profile(const std::string& run, const std::vector<std::string>& seeds = {},
+                          const std::vector<double>& windows = {}) {
   ProfileResult r;
   r.geometry = {10, kLy, 10, 40};
   double J, mu, th;
@@ -85,7 +90,14 @@ std::string write_profile(const std::string& run) {
   info.flow = "couette";
   info.t_start = 1;
   info.t_end = 3;
-  const std::string f = temp("prof.h5");
+  info.averaged_from = seeds;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    info.averaged_t_start.push_back(windows.at(2 * k));
+    info.averaged_t_end.push_back(windows.at(2 * k + 1));
+    info.averaged_n_frames.push_back(10);
+  }
+  if (!seeds.empty()) info.source = "mean of " + std::to_string(seeds.size()) + " runs";
+  const std::string f = temp(seeds.empty() ? "prof.h5" : "prof_avg.h5");
   write_profiles_h5(f, r, info);
   return f;
 }
@@ -165,6 +177,29 @@ TEST(PredictWallsPipeline, GeometryFromTheRunAndRmsWithoutTheNearWallBins) {
   ASSERT_EQ(fig.panels.size(), 5u);
   EXPECT_EQ(fig.panels[0].vlines, (std::vector<double>{kYb, kYb + 2.8, kYt - 2.8, kYt}));
   EXPECT_NE(fig.panels[4].title.find("u_x"), std::string::npos);
+}
+
+// A seed average of two runs: the geometry from the runs (their phi_gap averaged), the
+// measured wall stresses the mean of each run's own window; runs of other walls refused.
+TEST(PredictWallsPipeline, SeedAverageReadsItsRunsAndAveragesTheirWallStresses) {
+  const auto a = write_run_file("seed1.h5", 0, kYt, 0.58);
+  const auto b = write_run_file("seed2.h5", 2, kYt, 0.56);
+  // a over [1, 3]: 3 and -2; b over [0, 2]: 4 and -3
+  const auto out = run_prediction(relations(), options(write_profile("", {a, b}, {1, 3, 0, 2})));
+  ASSERT_TRUE(out.walls.on);
+  EXPECT_DOUBLE_EQ(out.walls.y_top, kYt);
+  EXPECT_NEAR(out.phi_bar, 0.57, 1e-12);
+  EXPECT_DOUBLE_EQ(out.walls.measured_tau_bottom, 3.5);
+  EXPECT_DOUBLE_EQ(out.walls.measured_tau_top, -2.5);
+  EXPECT_NE(out.walls.source.find("the first of 2 runs averaged"), std::string::npos);
+  const auto c = write_run_file("seed3.h5", 0, kYt - 1, 0.58);
+  try {
+    run_prediction(relations(), options(write_profile("", {a, c}, {1, 3, 1, 3})));
+    ADD_FAILURE() << "an average of runs with different walls was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("averages runs of different walls"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PredictWallsPipeline, ExplicitWallsOverrideAndBadGapsAreRefused) {

@@ -103,9 +103,11 @@ TEST(ProfilesWithWalls, UniformPressureIsTheGapInteriors) {
   ProfileInput back;
   read_profiles_h5(pf, back.result, back.info);
   EXPECT_EQ(back.result.pressure_region, "gap interior");
+  EXPECT_EQ(back.result.wall_region, r.wall_region);
   ProfileRunInfo ainfo;
   const auto avg = average_profiles({back, back}, ainfo);
   EXPECT_EQ(avg.pressure_region, "gap interior");
+  EXPECT_EQ(avg.wall_region, r.wall_region);
   for (std::size_t b = 1; b < 9; ++b) {
     EXPECT_NEAR(avg.P.value[b], Pgap, 1e-12);
     EXPECT_NEAR(avg.mu.value[b], r.mu.value[b], 1e-12);
@@ -113,5 +115,7 @@ TEST(ProfilesWithWalls, UniformPressureIsTheGapInteriors) {
   // a periodic run and a wall run are no seeds of one state point
   ProfileInput periodic = back;
   periodic.result.pressure_region = "box";
+  EXPECT_THROW(average_profiles({back, periodic}, ainfo), InputError);
+  periodic.result.wall_region.clear();
   EXPECT_THROW(average_profiles({back, periodic}, ainfo), InputError);
 }
