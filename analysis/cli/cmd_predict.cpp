@@ -186,6 +186,11 @@ void setup_predict(CLI::App& app) {
                   "plane, e.g. a wall particle's radius for the wall layer's surface (default 0: "
                   "at the wall planes)")
       ->check(number_in(0, 1e6, false, false, "0 <= offset <= 1e6 (units of a)"));
+  sub->add_option("--slip-length", opt.slip_length,
+                  "walls: Navier slip length b at the no-slip planes, u - V = b du/dn (n into the "
+                  "gap; default 0: no slip); the measured slip of a run: its interior u(y) "
+                  "extrapolated to the wall planes")
+      ->check(number_in(0, 1e6, false, false, "0 <= b <= 1e6 (units of a)"));
   sub->add_option("--near-wall-width", opt.near_wall_width,
                   "walls: bins whose centres lie within this of a wall plane are left out of the "
                   "second set of RMS errors (default 2.8: one large diameter)")

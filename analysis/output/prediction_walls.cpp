@@ -23,6 +23,7 @@ void write_walls_h5(const h5::Group& root, const PredictionOutput& p) {
   g.set_attr("y_bottom", w.y_bottom);
   g.set_attr("y_top", w.y_top);
   g.set_attr("no_slip_offset", w.no_slip_offset);
+  g.set_attr("slip_length", w.slip_length);
   g.set_attr("v_bottom", w.v_bottom);
   g.set_attr("v_top", w.v_top);
   g.set_attr("u_max", w.u_max);
@@ -70,6 +71,7 @@ void read_walls_h5(const h5::Group& root, PredictionOutput& p) {
   w.y_bottom = g.attr_double("y_bottom");
   w.y_top = g.attr_double("y_top");
   w.no_slip_offset = g.attr_double("no_slip_offset");
+  if (g.has_attr("slip_length")) w.slip_length = g.attr_double("slip_length");
   w.v_bottom = g.attr_double("v_bottom");
   w.v_top = g.attr_double("v_top");
   w.u_max = g.attr_double("u_max");
@@ -113,8 +115,10 @@ std::string walls_text(const PredictionOutput& p) {
   std::ostringstream s;
   s << "  walls (" << w.source << "): planes y = " << format_number(w.y_bottom) << ", "
     << format_number(w.y_top) << ", velocities " << format_number(w.v_bottom) << ", "
-    << format_number(w.v_top) << "; no slip at " << format_number(w.no_slip_offset)
-    << " into the gap\n"
+    << format_number(w.v_top) << "; "
+    << (w.slip_length > 0 ? "Navier slip length " + format_number(w.slip_length) + " at "
+                          : std::string("no slip at "))
+    << format_number(w.no_slip_offset) << " into the gap\n"
     << "  wall shear stresses (force/area on the wall along x): bottom "
     << format_number(r.wall_stress_bottom) << ", top " << format_number(r.wall_stress_top);
   if (std::isfinite(b.tau_bottom_lo))

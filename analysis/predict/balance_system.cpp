@@ -74,9 +74,11 @@ bool residuals(const BalanceSystem& s, const double* x, double* R, std::vector<d
   R[n] = 10 * (mean_phi - in.phi_bar);
   if (in.walls.on) {
     // the last face is the top wall (U_face[n-1] = V_top): no slip there, no balance across it;
-    // c is u' at the bottom wall
-    R[n - 1] = s.U_face[n - 1] * in.eta / (in.a * P) - c - (dy / in.a) * cum;
-    R[n + 1] = in.walls.v_bottom * in.eta / (in.a * P) - c;
+    // c is u' at the bottom wall. Navier slip b: u - V = b du/dn with n into the gap, the shear
+    // rate at a wall that of the bin next to it, du/dy = P J*/eta, i.e. u' - V' = +-(b/a) J*
+    const double b = in.walls.slip_length / in.a;
+    R[n - 1] = s.U_face[n - 1] * in.eta / (in.a * P) - b * Js[n - 1] - c - (dy / in.a) * cum;
+    R[n + 1] = in.walls.v_bottom * in.eta / (in.a * P) + b * Js[0] - c;
   } else {
     R[n + 1] = cum * dy / in.a / static_cast<double>(n);  // u periodic: sum of J* dy = 0
   }

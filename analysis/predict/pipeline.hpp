@@ -33,11 +33,11 @@ struct PredictOptions {
   // wall-bounded gap (pipeline_walls.cpp): the wall planes and velocities (empty: from the
   // measured run's /parameters when it has walls, else periodic), the flow kind (couette,
   // channel; --table for a tabulated U), the channel's centre-line speed, where no slip holds
-  // (this far into the gap from each wall plane) and the near-wall band left out of the
-  // second set of RMS errors
+  // (this far into the gap from each wall plane), the Navier slip length there (0: no slip)
+  // and the near-wall band left out of the second set of RMS errors
   std::vector<double> walls, wall_velocity;
   std::string wall_flow;
-  double u_max = std::nan(""), no_slip_offset = 0, near_wall_width = 2.8;
+  double u_max = std::nan(""), no_slip_offset = 0, slip_length = 0, near_wall_width = 2.8;
 };
 
 // The master curves of the chosen weights and what the closure needs of the collapse.

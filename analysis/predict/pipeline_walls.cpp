@@ -225,6 +225,7 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
           ">= 0 (distance into the gap from each wall plane)");
   require(o.near_wall_width >= 0, "--near-wall-width", o.near_wall_width, ">= 0");
   w.no_slip_offset = o.no_slip_offset;
+  w.slip_length = o.slip_length;
   w.near_wall_width = o.near_wall_width;
   return true;
 }
@@ -250,8 +251,14 @@ void wall_flow(const PredictOptions& o, PredictionRun& r) {
       r.in.sign.push_back((s < 0.5 ? 1.0 : (s > 0.5 ? -1.0 : 0.0)) * (w.u_max > 0 ? 1 : -1));
     }
   }
-  r.in.walls = {
-      true, y0, y1, w.v_bottom, w.v_top, imposed_U(o, w, ty, tu, y0), imposed_U(o, w, ty, tu, y1)};
+  r.in.walls = {true,
+                y0,
+                y1,
+                w.v_bottom,
+                w.v_top,
+                imposed_U(o, w, ty, tu, y0),
+                imposed_U(o, w, ty, tu, y1),
+                w.slip_length};
   r.in.ly = r.ly;
   check_wall_gap(r.in);  // before the closure is built: a bad gap is refused at once
   r.out.flow = w.flow;

@@ -41,6 +41,8 @@ struct WallGap {
   double y0 = 0, y1 = 0;           // ends of the binned gap, 0 <= y0 < y1 <= PredictInput::ly
   double v_bottom = 0, v_top = 0;  // the walls' velocities (x), at y0 and y1
   double U_bottom = 0, U_top = 0;  // imposed U_x at y0 and y1 (the drag there: wall stresses)
+  // Navier slip length at y0 and y1: u - V = b du/dn, n into the gap (0: no slip)
+  double slip_length = 0;
 };
 
 struct PredictInput {

@@ -15,7 +15,7 @@ namespace densus::analysis {
 struct WallReport {
   bool on = false;
   std::string flow, source;  // couette, channel or tabulated; where the geometry came from
-  double y_bottom = 0, y_top = 0, no_slip_offset = 0, near_wall_width = 0;
+  double y_bottom = 0, y_top = 0, no_slip_offset = 0, near_wall_width = 0, slip_length = 0;
   double v_bottom = 0, v_top = 0, u_max = std::nan("");
   std::vector<double> m_u, m_u_err;  // measured u_x at the predicted bins
   std::vector<double> near_wall;     // 1 for a bin within near_wall_width of a wall plane, else 0

@@ -18,6 +18,8 @@ void check_wall_gap(const PredictInput& in) {
           "<= Ly = " + format_number(in.ly) + " (the gap inside the box)");
   require(std::isfinite(w.v_bottom), "--wall-velocity VB", w.v_bottom, "finite");
   require(std::isfinite(w.v_top), "--wall-velocity VT", w.v_top, "finite");
+  require(std::isfinite(w.slip_length) && w.slip_length >= 0, "--slip-length", w.slip_length,
+          ">= 0 (Navier slip length at the no-slip planes, units of a)");
   require(in.U.size() >= 4, "--nbins (bins across the gap)", static_cast<double>(in.U.size()),
           ">= 4");
 }

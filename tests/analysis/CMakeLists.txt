@@ -114,6 +114,14 @@ cli_result_test(predict_couette_walls "prediction: couette flow.*wall shear stre
 cli_result_test(predict_walls_outside_box "--walls Y1 .top of the gap. = 50 is out of range"
   predict --relations ${CLI_DIR}/collapse.h5 --walls 4 50 --wall-flow couette --wall-velocity
   -0.05 0.05 --Ly 40 --phi-bar 0.58)
+# a Navier slip length: said in the text; a negative one refused by the option's range
+cli_result_test(predict_couette_slip "Navier slip length 0.5 at 0 into the gap" predict
+  --relations ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05
+  0.05 --Ly 40 --phi-bar 0.58 --nbins 32 --closure f1a --calibration-weights bins --bands 0
+  --slip-length 0.5 -o ${CLI_DIR}/prediction_couette_slip)
+cli_result_test(predict_negative_slip "--slip-length.*0 <= b <= 1e6" predict --relations
+  ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05 0.05 --Ly 40
+  --phi-bar 0.58 --slip-length -1)
 cli_result_test(plot_collapse "wrote .*collapse_fig.svg" plot collapse ${CLI_DIR}/collapse.h5
   -o ${CLI_DIR}/collapse_fig)
 cli_result_test(report "wrote .*report.md" report --fit ${CLI_DIR}/fit.h5 --collapse

@@ -156,6 +156,58 @@ TEST(PredictWalls, ChannelPoiseuilleBalancesTheDrag) {
   EXPECT_GT(r.phi[n / 2], r.phi[0]);
 }
 
+// Plane Couette with Navier slip b at both walls, manufactured: phi(s) = 0.58 + 0.01 cos(pi s)
+// (denser by the bottom wall), u from the forward model with u(y0) = 0 (c = 0), and the walls'
+// velocities those that slip b implies, V_bottom = u(y0) - b du/dy, V_top = u(y1) + b du/dy
+// (the shear rate at a wall that of the bin next to it). predict recovers phi, P and c from
+// U and V alone; with b = 0 the same walls give a different state (the slip is what the test
+// checks), and a negative b is refused.
+TEST(PredictWalls, RecoversManufacturedCouetteWithSlip) {
+  const Closure cl = test_closure();
+  const double H = 30, y0 = 4.2, b = 0.7, P = 1.5;
+  const std::size_t n = 30;
+  PredictInput in = gap_input(y0, H, H, n);
+  std::vector<double> phi(n), sign(n, 1.0);
+  double mean = 0;
+  for (std::size_t l = 0; l < n; ++l) {
+    const double s = (static_cast<double>(l) + 0.5) / static_cast<double>(n);
+    phi[l] = 0.58 + 0.01 * std::cos(std::numbers::pi * s);
+    mean += phi[l] / static_cast<double>(n);
+  }
+  const auto Uf = forward_U(phi, sign, P, 0.0, in, cl);
+  double J0, Jn, m, t;
+  ASSERT_TRUE(cl.eval(phi[0], J0, m, t));
+  ASSERT_TRUE(cl.eval(phi[n - 1], Jn, m, t));
+  const double rate0 = P * J0 / in.eta, rate1 = P * Jn / in.eta;  // du/dy next to each wall
+  in.ly = H + 8.4;
+  in.walls.slip_length = b;
+  in.walls.v_bottom = in.walls.U_bottom = 0.0 - b * rate0;
+  in.walls.v_top = in.walls.U_top = Uf[n - 1] + b * rate1;
+  in.U_face = Uf;
+  for (std::size_t l = 0; l < n; ++l)
+    in.U[l] = 0.5 * ((l == 0 ? 0.0 : Uf[l - 1]) + (l == n - 1 ? Uf[n - 1] : Uf[l]));
+  in.sign = sign;
+  in.phi_bar = mean;
+  const auto r = predict_profiles(in, cl);
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_NEAR(r.P, P, 1e-6 * P);
+  EXPECT_NEAR(r.c, 0.0, 1e-9);
+  for (std::size_t l = 0; l < n; ++l) EXPECT_NEAR(r.phi[l], phi[l], 1e-7) << "bin " << l;
+  // the suspension slips: slower than the top wall, faster than the bottom one
+  EXPECT_LT(r.u[n - 1], in.walls.v_top);
+  EXPECT_GT(r.u[0], in.walls.v_bottom);
+  // the walls still take what the drag and the suspension's stress leave (momentum)
+  EXPECT_NEAR(r.wall_stress_bottom + r.wall_stress_top, r.drag_per_area,
+              1e-8 * std::abs(r.wall_stress_bottom));
+  PredictInput noslip = in;
+  noslip.walls.slip_length = 0;
+  const auto r0 = predict_profiles(noslip, cl);
+  EXPECT_GT(std::abs(r0.P - P), 1e-3 * P);
+  PredictInput bad = in;
+  bad.walls.slip_length = -1;
+  EXPECT_THROW(predict_profiles(bad, cl), InputError);
+}
+
 TEST(PredictWalls, BadGapsAreRefusedNamingTheParameter) {
   const Closure cl = test_closure();
   auto refused = [&](PredictInput in, const std::string& what) {
