@@ -1,10 +1,11 @@
 """The walls' effect on the local rheology: mu(J) and phi(J) of the bins of wall-bounded runs,
 near-wall against interior, next to the periodic study's points and its calibrated closure.
 
-Each profile file's bins are classed by /profiles/wall_region: 1 = within one large
-diameter (2.8 a) of a wall plane ("near wall"), 0 = the gap's interior; bins inside the wall
-layers (2) are left out, and so are bins whose J is not above its own error (the plug and the
-Couette run's noise floor), where ln J is noise. For each kept bin the deviation from the
+Each profile file's bins are classed by /profiles/wall_region (0 = the gap's interior, 1 =
+within one large diameter, 2.8 a, of a wall plane, 2 = inside a wall layer, left out), the
+near-wall ones split by the distance d of the bin's centre from the nearer wall plane: the
+first layer (d < 1 a, the spheres touching the wall) and the next (1 a <= d < 2.8 a). Bins
+whose J is not above its own error (the channel's plug) are left out: ln J is noise there. For each kept bin the deviation from the
 closure at the bin's J is computed: d ln mu = ln(mu / mu_closure(J)) and d phi = phi -
 phi_closure(J), the closure taken as the parametric curve (J(phi), mu(phi)) of `predict
 --closure-table`. The same deviations of the periodic study's inhomogeneous bins (the
@@ -42,20 +43,28 @@ def deviations(phi, J, mu, curve):
     return dmu, dphi
 
 
+CLASSES = ("interior", "next layers (1-2.8 a)", "first layer (< 1 a)")
+
+
 def wall_bins(path, phi_name):
     with h5py.File(path, "r") as f:
         g = f["profiles"]
         region = g["wall_region"][...]
         cols = {k: g[k][...] for k in ("y", "J", "J_err", "mu", "Theta_s")}
         cols["phi"] = g[phi_name][...]
-        source = f.attrs["source"]
-        source = source.decode() if isinstance(source, bytes) else str(source)
+        avg = "averaged_from" in f.attrs
+        run = f.attrs["averaged_from"][0] if avg else f.attrs["source"]
+        run = run.decode() if isinstance(run, bytes) else str(run)
+    with h5py.File(run, "r") as f:
+        y0, y1 = float(f["parameters"].attrs["y_bottom"]), float(f["parameters"].attrs["y_top"])
     keep = (region < 2) & (cols["J"] > cols["J_err"]) & (cols["J"] > 0)
     n_dropped = int(((region < 2) & ~keep).sum())
     out = {k: v[keep] for k, v in cols.items()}
     out["mu"] = np.abs(out["mu"])
-    out["near_wall"] = region[keep] == 1
-    return out, n_dropped, os.path.splitext(os.path.basename(source))[0]
+    d = np.minimum(out["y"] - y0, y1 - out["y"])
+    out["cls"] = np.where(region[keep] == 0, 0, np.where(d < 1, 2, 1))
+    name = os.path.splitext(os.path.basename(path))[0].replace("_prof", "")
+    return out, n_dropped, name
 
 
 def periodic_points(path):
@@ -89,17 +98,19 @@ def main():
           f"{stats(ih_dmu)} | {stats(ih_dphi)} |")
     runs = []
     with open(a.out + ".csv", "w") as f:
-        f.write("run,y,near_wall,phi,J,mu,Theta_s,dlnmu,dphi\n")
+        f.write("run,y,layer,phi,J,mu,Theta_s,dlnmu,dphi\n")
         for path in a.profiles:
             b, dropped, name = wall_bins(path, a.phi)
             dmu, dphi = deviations(b["phi"], b["J"], b["mu"], curve)
             runs.append((name, b))
-            for cls, sel in (("interior", ~b["near_wall"]), ("near wall", b["near_wall"])):
+            for k, cls in enumerate(CLASSES):
+                sel = b["cls"] == k
                 print(f"| {name}, {cls} | {int(sel.sum())} | {stats(dmu[sel])} | "
                       f"{stats(dphi[sel])} |")
-            print(f"| {name}: bins left out (J not above its error) | {dropped} | | |")
+            if dropped:
+                print(f"| {name}: bins left out (J not above its error) | {dropped} | | |")
             for k in range(len(b["y"])):
-                f.write(f"{name},{b['y'][k]:.4g},{int(b['near_wall'][k])},{b['phi'][k]:.6g},"
+                f.write(f"{name},{b['y'][k]:.4g},{int(b['cls'][k])},{b['phi'][k]:.6g},"
                         f"{b['J'][k]:.6g},{b['mu'][k]:.6g},{b['Theta_s'][k]:.6g},"
                         f"{dmu[k]:.6g},{dphi[k]:.6g}\n")
     plot(runs, H, IH, curve, a.out + ".png")
@@ -120,11 +131,16 @@ def plot(runs, H, IH, curve, file):
     markers = ["o", "^", "D", "v", "s", "P"]
     for k, (name, b) in enumerate(runs):
         m = markers[k % len(markers)]
-        for sel, colr, lab in ((~b["near_wall"], "tab:blue", "interior"),
-                               (b["near_wall"], "tab:red", "near wall")):
+        for cls, colr in zip(range(3), ("tab:blue", "tab:orange", "tab:red")):
+            sel, lab = b["cls"] == cls, CLASSES[cls]
             am.plot(b["J"][sel], b["mu"][sel], m, mfc="none", color=colr, ms=5,
                     label=f"{name} {lab}")
             ap_.plot(b["J"][sel], b["phi"][sel], m, mfc="none", color=colr, ms=5)
+    # the data's J range (the closure plunges towards J = 0 at its jamming point)
+    Jall = np.concatenate([IH[:, 1], H[:, 1]] + [b["J"] for _, b in runs])
+    for ax in (am, ap_):
+        ax.set_xlim(Jall.min() / 2, Jall.max() * 2)
+    am.set_ylim(0.05, 4)
     am.set_yscale("log")
     am.set_ylabel("mu")
     ap_.set_ylabel("phi (slab overlap)")
