@@ -14,6 +14,9 @@ errors come from a moving-block bootstrap of the residuals (blocks of 2 strain u
 than the correlation time of the fluctuations), not from the least-squares covariance, which
 treats the 100 samples per strain unit as independent.
 
+Model-free companions: gamma_50 and gamma_90, the first strains at which the running mean of
+Delta over one strain unit has covered 50 % and 90 % of the way from Delta_0 to Delta_inf.
+
 The time scale against the half-width h = H/2 of the gap: gamma_m / (h/a)^2, and the
 effective migration diffusivity D_eff = h^2 / (pi^2 t_m) of the slowest mode of a diffusion
 across the half-width (no flux at the wall and at the centre line), in units of
@@ -104,6 +107,18 @@ def fit(gamma, delta, rng, block_strain=2.0, replicas=200):
     return p, err, len(draws), replicas
 
 
+def crossing(gamma, delta, d0, dinf, frac, window=1.0):
+    """First strain where the running mean over `window` strain has covered `frac` of the way
+    from d0 to dinf (NaN if never)."""
+    step = np.median(np.diff(gamma))
+    k = max(1, int(round(window / step)))
+    run = np.convolve(delta, np.ones(k) / k, mode="valid")
+    g = gamma[k // 2: k // 2 + len(run)]
+    target = d0 + frac * (dinf - d0)
+    hit = np.nonzero((run - target) * np.sign(dinf - d0) >= 0)[0]
+    return g[hit[0]] if len(hit) else np.nan
+
+
 def block_means(gamma, cols, width=0.1):
     edges = np.arange(0, gamma[-1] + width, width)
     which = np.digitize(gamma, edges)
@@ -138,12 +153,14 @@ def analyse(path, out_dir, rng):
     tail = gamma >= gamma[-1] - 0.5 * (gamma[-1] - gamma[0])
     res = dict(run=name, flow=flow, gap=2 * h, strain=gamma[-1], source=source,
                delta_0=d0, delta_inf=dinf, delta_inf_err=err[1], gamma_m=gm, gamma_m_err=err[2],
-               gamma_90=gm * np.log(10), gamma_m_per_h2=gm / h ** 2,
+               gamma_50=crossing(gamma, delta, d0, dinf, 0.5),
+               gamma_90=crossing(gamma, delta, d0, dinf, 0.9), gamma_m_per_h2=gm / h ** 2,
                D_eff=h ** 2 / (np.pi ** 2 * gm), phi_centre_late=phi["centre"][tail].mean(),
                phi_walls_late=phi["walls"][tail].mean(), bootstrap_ok=f"{n_ok}/{n_rep}")
     print(f"{name} ({flow}, gap {2 * h:.1f}, to strain {gamma[-1]:.1f}; {source}): "
           f"Delta_0 {d0:.3f}, Delta_inf {dinf:.3f} +- {err[1]:.3f}, gamma_m {gm:.2f} +- "
-          f"{err[2]:.2f} (90 % by strain {gm * np.log(10):.1f}); gamma_m/(h/a)^2 = "
+          f"{err[2]:.2f}; gamma_50 {res['gamma_50']:.1f}, gamma_90 {res['gamma_90']:.1f}; "
+          f"gamma_m/(h/a)^2 = "
           f"{gm / h ** 2:.4f}, D_eff = {h ** 2 / (np.pi ** 2 * gm):.1f} a^2 x wall rate; "
           f"second half: phi centre {res['phi_centre_late']:.3f}, walls "
           f"{res['phi_walls_late']:.3f}")
