@@ -230,15 +230,15 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
   return true;
 }
 
-void wall_flow(const PredictOptions& o, PredictionRun& r) {
-  const WallReport& w = r.out.walls;
-  const double y0 = w.y_bottom + w.no_slip_offset, y1 = w.y_top - w.no_slip_offset;
-  require(y1 > y0, "--no-slip-offset", w.no_slip_offset,
-          "< half the gap between the wall planes, " + format_number(w.y_bottom) + " and " +
-              format_number(w.y_top));
-  std::vector<double> ty, tu;
-  if (!o.table.empty()) read_table(o.table, ty, tu);
+// U at the bins' centres and faces and sgn(gammadot) per bin; false where a bin's centre lies
+// on the channel's centre line (sign 0: the bin's net shear is zero, its J* 0 for any phi).
+bool wall_bins(const PredictOptions& o, const WallReport& w, double y0, double y1,
+               const std::vector<double>& ty, const std::vector<double>& tu, PredictionRun& r) {
+  r.in.U.clear();
+  r.in.U_face.clear();
+  r.in.sign.clear();
   const double dy = (y1 - y0) / static_cast<double>(r.nb);
+  bool centred = false;
   for (std::size_t l = 0; l < r.nb; ++l) {
     const double yc = y0 + (static_cast<double>(l) + 0.5) * dy;
     r.in.U.push_back(imposed_U(o, w, ty, tu, yc));
@@ -248,8 +248,36 @@ void wall_flow(const PredictOptions& o, PredictionRun& r) {
     if (w.flow == "couette") r.in.sign.push_back(w.v_top > w.v_bottom ? 1.0 : -1.0);
     if (w.flow == "channel") {
       const double s = (yc - w.y_bottom) / (w.y_top - w.y_bottom);
-      r.in.sign.push_back((s < 0.5 ? 1.0 : (s > 0.5 ? -1.0 : 0.0)) * (w.u_max > 0 ? 1 : -1));
+      const bool on_centre = std::abs(s - 0.5) < 1e-9;
+      centred = centred || on_centre;
+      r.in.sign.push_back((on_centre ? 0.0 : (s < 0.5 ? 1.0 : -1.0)) * (w.u_max > 0 ? 1 : -1));
     }
+  }
+  return !centred;
+}
+
+void wall_flow(const PredictOptions& o, PredictionRun& r) {
+  const WallReport& w = r.out.walls;
+  const double y0 = w.y_bottom + w.no_slip_offset, y1 = w.y_top - w.no_slip_offset;
+  require(y1 > y0, "--no-slip-offset", w.no_slip_offset,
+          "< half the gap between the wall planes, " + format_number(w.y_bottom) + " and " +
+              format_number(w.y_top));
+  std::vector<double> ty, tu;
+  if (!o.table.empty()) read_table(o.table, ty, tu);
+  // A bin centred on the channel's centre line has no net shear (sign 0): its J* is zero for
+  // any phi, so the local closure puts it at the jamming point, the edge of the solver's phi
+  // range, where the balance does not converge (or converges to a spurious state). An odd
+  // default bin count is made even; an odd --nbins is refused.
+  if (!wall_bins(o, w, y0, y1, ty, tu, r)) {
+    if (o.nbins != 0)
+      throw InputError("--nbins " + std::to_string(r.nb) +
+                       " puts a bin's centre on the channel's centre line, where the shear rate "
+                       "changes sign and the bin's J* is zero for any phi: give an even --nbins");
+    r.nb += 1;
+    wall_bins(o, w, y0, y1, ty, tu, r);
+    r.out.notes.push_back(std::to_string(r.nb) + " bins across the gap: the default " +
+                          std::to_string(r.nb - 1) +
+                          " would centre a bin on the channel's centre line");
   }
   r.in.walls = {true,
                 y0,

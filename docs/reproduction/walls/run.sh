@@ -81,10 +81,13 @@ analysis() {
     gap=$(gap_of "$RUNS/${name}_prof.h5")
     for nb in a 2a; do
       opt=()
-      [ $nb = 2a ] && opt=(--nbins $((gap / 2)))
+      half=$((gap / 2 + (gap / 2) % 2))  # bins of ~2a, an even count (predict.md §5c)
+      [ $nb = 2a ] && opt=(--nbins $half)
+      table=()
+      [ "$name $nb" = "ch30_avg a" ] && table=(--closure-table "$OUT/closure.csv")
       rm -f "$OUT/pred_${name}_$nb".{h5,csv,txt,err}
       if $A predict --relations $REL --measured "$RUNS/${name}_prof.h5" --bands 0 "${opt[@]}" \
-        --closure-table "$OUT/closure.csv" -o "$OUT/pred_${name}_$nb" >/dev/null \
+        "${table[@]}" -o "$OUT/pred_${name}_$nb" >/dev/null \
         2>"$OUT/pred_${name}_$nb.err"; then
         rm -f "$OUT/pred_${name}_$nb.err"
       else

@@ -235,4 +235,12 @@ TEST(PredictWallsPipeline, ExplicitWallsOverrideAndBadGapsAreRefused) {
   b = o;
   b.no_slip_offset = 20;
   refused(b, "--no-slip-offset = 20 is out of range");
+  // a channel of an odd bin count centres a bin on the centre line, where the shear changes
+  // sign and the bin's J* vanishes for any phi (the balance does not converge there)
+  b = o;
+  b.wall_flow = "channel";
+  b.wall_velocity = {0, 0};
+  b.u_max = 0.05;
+  b.nbins = 31;
+  refused(b, "--nbins 31 puts a bin's centre on the channel's centre line");
 }
