@@ -63,6 +63,38 @@ void from_profile(const WallRecord& rec, const std::string& file, WallReport& w,
     r.phi_bar = r.meas.box.phi * r.meas.geometry.ly / (rec.y_top - rec.y_bottom);
 }
 
+// The runs behind the measured profile (one, or the seeds of an average) with their windows;
+// the geometry from the first, which every other run must share.
+void from_run_files(const ProfileRunInfo& m, WallReport& w, PredictionRun& r) {
+  const bool average = !m.averaged_from.empty();
+  w.run_files = average ? m.averaged_from : std::vector<std::string>{m.source};
+  w.run_t_start = average ? m.averaged_t_start : std::vector<double>{m.t_start};
+  w.run_t_end = average ? m.averaged_t_end : std::vector<double>{m.t_end};
+  const bool phi_given = std::isfinite(r.phi_bar);
+  from_run_file(w.run_files.front(), w, r);
+  const WallReport first = w;
+  double phi_sum = r.phi_bar;  // without --phi-bar: the mean of the runs' phi_gap
+  for (std::size_t k = 1; k < w.run_files.size(); ++k) {
+    WallReport other;
+    if (!phi_given) r.phi_bar = std::nan("");
+    from_run_file(w.run_files[k], other, r);
+    phi_sum += r.phi_bar;
+    const bool same =
+        other.flow == first.flow && other.y_bottom == first.y_bottom &&
+        other.y_top == first.y_top && other.v_bottom == first.v_bottom &&
+        other.v_top == first.v_top &&
+        (other.u_max == first.u_max || (std::isnan(other.u_max) && std::isnan(first.u_max)));
+    if (!same)
+      throw InputError("the measured profile averages runs of different walls: " + w.run_files[k] +
+                       " and " + w.run_files.front() +
+                       " differ in the wall planes, speeds or flow");
+  }
+  r.phi_bar = phi_given ? r.phi_bar : phi_sum / static_cast<double>(w.run_files.size());
+  w.source =
+      first.source +
+      (average ? " (the first of " + std::to_string(w.run_files.size()) + " runs averaged)" : "");
+}
+
 // The mean of /observables/<name>[0] (the x component) over the samples with t0 <= t <= t1;
 // NaN where the run file lacks the series or no sample lies in the window.
 double mean_wall_stress(const std::string& run, const std::string& name, double t0, double t1) {
@@ -84,6 +116,14 @@ double mean_wall_stress(const std::string& run, const std::string& name, double 
       ++k;
     }
   return k ? s / static_cast<double>(k) : std::nan("");
+}
+
+// The runs' wall shear stresses, each over its own window, averaged (NaN if any run has none).
+double mean_over_runs(const WallReport& w, const std::string& name) {
+  double s = 0;
+  for (std::size_t k = 0; k < w.run_files.size(); ++k)
+    s += mean_wall_stress(w.run_files[k], name, w.run_t_start.at(k), w.run_t_end.at(k));
+  return w.run_files.empty() ? std::nan("") : s / static_cast<double>(w.run_files.size());
 }
 
 // Linear interpolation of v(x) at t, x ascending; the end values outside.
@@ -174,8 +214,7 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
     w.t_end = measured->t_end;
     if (!o.table.empty() || r.meas.walls.flow == "tabulated") w.flow = "tabulated";
   } else if (measured && wall_bounded_flow(measured->flow)) {
-    from_run_file(measured->source, w, r);
-    w.run_file = measured->source;
+    from_run_files(*measured, w, r);
     w.t_start = measured->t_start;
     w.t_end = measured->t_end;
     if (!o.table.empty() || measured->flow == "tabulated_walls") w.flow = "tabulated";
@@ -205,8 +244,35 @@ bool wall_geometry(const PredictOptions& o, const ProfileRunInfo* measured, Pred
           ">= 0 (distance into the gap from each wall plane)");
   require(o.near_wall_width >= 0, "--near-wall-width", o.near_wall_width, ">= 0");
   w.no_slip_offset = o.no_slip_offset;
+  w.slip_length = o.slip_length;
   w.near_wall_width = o.near_wall_width;
   return true;
+}
+
+// U at the bins' centres and faces and sgn(gammadot) per bin; false where a bin's centre lies
+// on the channel's centre line (sign 0: the bin's net shear is zero, its J* 0 for any phi).
+bool wall_bins(const PredictOptions& o, const WallReport& w, double y0, double y1,
+               const std::vector<double>& ty, const std::vector<double>& tu, PredictionRun& r) {
+  r.in.U.clear();
+  r.in.U_face.clear();
+  r.in.sign.clear();
+  const double dy = (y1 - y0) / static_cast<double>(r.nb);
+  bool centred = false;
+  for (std::size_t l = 0; l < r.nb; ++l) {
+    const double yc = y0 + (static_cast<double>(l) + 0.5) * dy;
+    r.in.U.push_back(imposed_U(o, w, ty, tu, yc));
+    // the last face is the top wall: the solver puts V_top there
+    r.in.U_face.push_back(
+        l + 1 < r.nb ? imposed_U(o, w, ty, tu, y0 + (static_cast<double>(l) + 1) * dy) : w.v_top);
+    if (w.flow == "couette") r.in.sign.push_back(w.v_top > w.v_bottom ? 1.0 : -1.0);
+    if (w.flow == "channel") {
+      const double s = (yc - w.y_bottom) / (w.y_top - w.y_bottom);
+      const bool on_centre = std::abs(s - 0.5) < 1e-9;
+      centred = centred || on_centre;
+      r.in.sign.push_back((on_centre ? 0.0 : (s < 0.5 ? 1.0 : -1.0)) * (w.u_max > 0 ? 1 : -1));
+    }
+  }
+  return !centred;
 }
 
 void wall_flow(const PredictOptions& o, PredictionRun& r) {
@@ -217,21 +283,29 @@ void wall_flow(const PredictOptions& o, PredictionRun& r) {
               format_number(w.y_top));
   std::vector<double> ty, tu;
   if (!o.table.empty()) read_table(o.table, ty, tu);
-  const double dy = (y1 - y0) / static_cast<double>(r.nb);
-  for (std::size_t l = 0; l < r.nb; ++l) {
-    const double yc = y0 + (static_cast<double>(l) + 0.5) * dy;
-    r.in.U.push_back(imposed_U(o, w, ty, tu, yc));
-    // the last face is the top wall: the solver puts V_top there
-    r.in.U_face.push_back(
-        l + 1 < r.nb ? imposed_U(o, w, ty, tu, y0 + (static_cast<double>(l) + 1) * dy) : w.v_top);
-    if (w.flow == "couette") r.in.sign.push_back(w.v_top > w.v_bottom ? 1.0 : -1.0);
-    if (w.flow == "channel") {
-      const double s = (yc - w.y_bottom) / (w.y_top - w.y_bottom);
-      r.in.sign.push_back((s < 0.5 ? 1.0 : (s > 0.5 ? -1.0 : 0.0)) * (w.u_max > 0 ? 1 : -1));
-    }
+  // A bin centred on the channel's centre line has no net shear (sign 0): its J* is zero for
+  // any phi, so the local closure puts it at the jamming point, the edge of the solver's phi
+  // range, where the balance does not converge (or converges to a spurious state). An odd
+  // default bin count is made even; an odd --nbins is refused.
+  if (!wall_bins(o, w, y0, y1, ty, tu, r)) {
+    if (o.nbins != 0)
+      throw InputError("--nbins " + std::to_string(r.nb) +
+                       " puts a bin's centre on the channel's centre line, where the shear rate "
+                       "changes sign and the bin's J* is zero for any phi: give an even --nbins");
+    r.nb += 1;
+    wall_bins(o, w, y0, y1, ty, tu, r);
+    r.out.notes.push_back(std::to_string(r.nb) + " bins across the gap: the default " +
+                          std::to_string(r.nb - 1) +
+                          " would centre a bin on the channel's centre line");
   }
-  r.in.walls = {
-      true, y0, y1, w.v_bottom, w.v_top, imposed_U(o, w, ty, tu, y0), imposed_U(o, w, ty, tu, y1)};
+  r.in.walls = {true,
+                y0,
+                y1,
+                w.v_bottom,
+                w.v_top,
+                imposed_U(o, w, ty, tu, y0),
+                imposed_U(o, w, ty, tu, y1),
+                w.slip_length};
   r.in.ly = r.ly;
   check_wall_gap(r.in);  // before the closure is built: a bad gap is refused at once
   r.out.flow = w.flow;
@@ -287,8 +361,8 @@ void compare_with_measured_walls(const PredictOptions& o, PredictionRun& r) {
     w.measured_tau_top = meas.walls.top.value[0];
     return;
   }
-  w.measured_tau_bottom = mean_wall_stress(w.run_file, "wall_stress_bottom", w.t_start, w.t_end);
-  w.measured_tau_top = mean_wall_stress(w.run_file, "wall_stress_top", w.t_start, w.t_end);
+  w.measured_tau_bottom = mean_over_runs(w, "wall_stress_bottom");
+  w.measured_tau_top = mean_over_runs(w, "wall_stress_top");
 }
 
 }  // namespace densus::analysis

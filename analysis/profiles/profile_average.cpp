@@ -78,6 +78,16 @@ void check_match(const ProfileInput& a, const ProfileInput& b, const std::string
   if (a.result.pressure != b.result.pressure)
     fail("pressure", a.result.pressure == PressureMode::uniform ? "uniform" : "local",
          b.result.pressure == PressureMode::uniform ? "uniform" : "local");
+  auto regions = [](const ProfileResult& x) {
+    std::string t;
+    for (int v : x.wall_region) t += static_cast<char>('0' + v);
+    return t.empty() ? std::string("none (no walls)") : t;
+  };
+  if (regions(a.result) != regions(b.result))
+    fail("wall_region (bins in a wall layer 2, near a wall 1, interior 0)", regions(a.result),
+         regions(b.result));
+  if (a.result.pressure_region != b.result.pressure_region)
+    fail("pressure_region", a.result.pressure_region, b.result.pressure_region);
   if (a.info.flow != b.info.flow) fail("flow", a.info.flow, b.info.flow);
   if (a.info.homogeneous != b.info.homogeneous)
     fail("homogeneous", a.info.homogeneous ? "yes" : "no", b.info.homogeneous ? "yes" : "no");
@@ -148,6 +158,8 @@ ProfileResult empty_average(const std::vector<ProfileInput>& runs) {
   r.eta = r0.eta;
   r.a = r0.a;
   r.pressure = r0.pressure;
+  r.pressure_region = r0.pressure_region;
+  r.wall_region = r0.wall_region;  // the same in every run (check_match)
   r.y = r0.y;
   r.n_frames = 0;
   r.plateau_all = true;
@@ -236,6 +248,8 @@ void derive_bins(RunMeans& m, const std::vector<double>& w, ProfileResult& r) {
     if (r.pressure == PressureMode::local) {
       r.P.value[b] = r.P_local.value[b];
       r.P.error[b] = r.P_local.error[b];
+    } else if (r.pressure_region != "box") {  // walls: the runs' gap-interior P, averaged
+      assign(r.P, b, m.column(&ProfileResult::P, b, w));
     } else {
       r.P.value[b] = r.box.P;
       r.P.error[b] = r.box.P_err;

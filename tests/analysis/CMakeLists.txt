@@ -6,7 +6,7 @@ set(DENSUS_ANALYSIS_TESTS profiles/test_profiles profiles/test_line_stress core/
     collapse/test_closure_weights predict/test_calibration_weighting profiles/test_errors
     output/test_figures output/test_prediction_results predict/test_nonlocal
     predict/test_predict_walls predict/test_predict_walls_pipeline predict/test_wall_balance
-    profiles/test_profile_sums)
+    profiles/test_profile_sums profiles/test_profiles_walls)
 foreach(path ${DENSUS_ANALYSIS_TESTS})
   get_filename_component(t ${path} NAME)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${path}.cpp)
@@ -120,6 +120,14 @@ cli_result_test(predict_couette_walls "prediction: couette flow.*wall shear stre
 cli_result_test(predict_walls_outside_box "--walls Y1 .top of the gap. = 50 is out of range"
   predict --relations ${CLI_DIR}/collapse.h5 --walls 4 50 --wall-flow couette --wall-velocity
   -0.05 0.05 --Ly 40 --phi-bar 0.58)
+# a Navier slip length: said in the text; a negative one refused by the option's range
+cli_result_test(predict_couette_slip "Navier slip length 0.5 at 0 into the gap" predict
+  --relations ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05
+  0.05 --Ly 40 --phi-bar 0.58 --nbins 32 --closure f1a --calibration-weights bins --bands 0
+  --slip-length 0.5 -o ${CLI_DIR}/prediction_couette_slip)
+cli_result_test(predict_negative_slip "--slip-length.*0 <= b <= 1e6" predict --relations
+  ${CLI_DIR}/collapse.h5 --walls 4.2 35.8 --wall-flow couette --wall-velocity -0.05 0.05 --Ly 40
+  --phi-bar 0.58 --slip-length -1)
 cli_result_test(plot_collapse "wrote .*collapse_fig.svg" plot collapse ${CLI_DIR}/collapse.h5
   -o ${CLI_DIR}/collapse_fig)
 cli_result_test(report "wrote .*report.md" report --fit ${CLI_DIR}/fit.h5 --collapse
