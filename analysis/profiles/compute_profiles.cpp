@@ -350,20 +350,48 @@ ProfileResult from_snapshots(const RunReader& run, const ProfileOptions& opt, Pa
 
 }  // namespace
 
+namespace {
+
+// Why the in-run sums cannot give the profiles asked for (empty: they can).
+std::string sums_unfit(const ProfileSums& s, const ProfileOptions& opt) {
+  if (opt.delta_given && std::abs(opt.delta - s.delta()) > 1e-12 * s.delta())
+    return "--delta " + profile_steps::fmt_g(opt.delta) + " differs from their du window " +
+           profile_steps::fmt_g(s.delta());
+  const std::size_t want = bins_for_width(opt.bin_width, s.box()[1]);
+  if (want == 0 || s.nbins() % want != 0)
+    return "--bin-width " + profile_steps::fmt_g(opt.bin_width) + " does not merge their " +
+           std::to_string(s.nbins()) + " bins";
+  return "";
+}
+
+}  // namespace
+
 ProfileResult compute_profiles(const RunReader& run, const ProfileOptions& opt,
                                ProfileRunInfo& info) {
   require(opt.stride >= 1, "stride", static_cast<double>(opt.stride), ">= 1");
   // automatic: the sums where they hold more samples than the snapshots (at the same samples
   // both give the same profiles), not for a box whose height changes, where the snapshots
   // are mapped onto the window's mean height and the sums were binned in each sample's own
-  const bool sums = opt.source == ProfileSource::sums ||
-                    (opt.source == ProfileSource::automatic && run.has_profile_sums() &&
-                     !run.dynamic_box() && ProfileSums(run).samples() > run.n_snapshots());
+  // box; nor where the sums cannot give what was asked (another --delta, or a --bin-width
+  // whose bin count does not divide theirs) and the file holds snapshots enough for a
+  // window: those come from the snapshots, with a note (with fewer, the sums' refusal says
+  // what to ask instead).
+  std::string unfit;
+  bool sums = opt.source == ProfileSource::sums;
+  if (opt.source == ProfileSource::automatic && run.has_profile_sums() && !run.dynamic_box()) {
+    const ProfileSums s(run);
+    unfit = sums_unfit(s, opt);
+    constexpr std::size_t kEnoughSnapshots = 10;
+    sums = s.samples() > run.n_snapshots() &&
+           (unfit.empty() || run.n_snapshots() < kEnoughSnapshots);
+  }
   if (opt.source == ProfileSource::sums && !run.has_profile_sums())
     throw InputError("--source sums: " + run.filename() +
                      " has no /observables/profile_sums (the run was made without "
                      "--profile-every); use --source snapshots");
   describe_run(run, info);
+  if (!sums && !unfit.empty() && run.n_snapshots() > 0)
+    info.notes.push_back("profiles from the snapshots, not the in-run sums: " + unfit);
   const ParticleMode mode = particle_mode(run, opt, info);
   if (opt.stress == StressBinning::line)
     info.notes.push_back(

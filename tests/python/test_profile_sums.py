@@ -181,6 +181,26 @@ def test_sparse_snapshots_and_refused_options(tmp_path):
     assert r.returncode != 0 and "has no /observables/profile_sums" in r.stderr
 
 
+def test_options_the_sums_cannot_give_come_from_the_snapshots(tmp_path):
+    # automatic source, sums denser than the snapshots but snapshots enough for a window:
+    # another --delta, or a bin width that does not merge the sums' bins, is taken from the
+    # snapshots (the same profiles as --source snapshots), and the notes say so
+    run = str(tmp_path / "half.h5")
+    run_kolmogorov(run, "--phi", "0.5", "--strain", "0.4", "--snapshot-every", "80")
+    out, snap = str(tmp_path / "p.h5"), str(tmp_path / "snap.h5")
+    analyze(run, "-o", out)
+    with h5py.File(out, "r") as f:
+        assert f.attrs["frames_from"] == "in-run sums"
+    for option, value in (("--delta", "0.3"), ("--bin-width", "3")):
+        r = analyze(run, "-o", out, option, value)
+        assert "profiles from the snapshots, not the in-run sums: " + option in r.stderr
+        analyze(run, "-o", snap, option, value, "--source", "snapshots")
+        with h5py.File(out, "r") as fa, h5py.File(snap, "r") as fb:
+            assert fa.attrs["frames_from"] == "snapshots"
+            for name in ("phi", "ux", "mu", "J"):
+                np.testing.assert_array_equal(fa["profiles"][name][...], fb["profiles"][name][...])
+
+
 def test_float32_compressed_snapshots(tmp_path):
     run = str(tmp_path / "f32.h5")
     run_kolmogorov(run, "--phi", "0.5", "--strain", "0.2", "--precision", "float32",
